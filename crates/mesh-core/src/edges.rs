@@ -1,0 +1,135 @@
+//! Unique undirected edges and their incidence with faces.
+
+use rayon::prelude::*;
+
+/// Unique undirected edges of a triangle soup, with face–edge incidence.
+///
+/// Conventions (shared by every crate that indexes edges, e.g. DEC's `d0`/`d1`):
+/// - edge `e` joins `vertices()[e] = [a, b]` with `a < b`; its fixed orientation runs `a → b`;
+/// - edges are sorted lexicographically by `[a, b]`, so the numbering depends only on the faces;
+/// - `face_edges()[f][k]` is the edge opposite corner `k` of face `f`, i.e. joining corners
+///   `k + 1` and `k + 2` (mod 3), as libigl's `edge_topology`/`cotmatrix` do;
+/// - an edge may have any number of incident faces (non-manifold edges have more than two).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Edges {
+    vertices: Vec<[u32; 2]>,
+    face_edges: Vec<[u32; 3]>,
+    /// CSR offsets into `incident`: faces of edge `e` are `incident[offsets[e]..offsets[e + 1]]`.
+    offsets: Vec<u32>,
+    /// Incident faces, in increasing face order per edge.
+    incident: Vec<u32>,
+}
+
+impl Edges {
+    /// Builds the edge structure of `faces` (indices must be valid; [`crate::TriMesh`] ensures it).
+    pub fn build(faces: &[[u32; 3]], _n_vertices: usize) -> Self {
+        // One key per face corner: the sorted edge opposite the corner in the high bits, so that a
+        // single sort groups equal edges; the corner id in the low bits keeps the sort stable and
+        // deterministic (face order within an edge).
+        let mut keys: Vec<(u64, u32)> = faces
+            .par_iter()
+            .enumerate()
+            .flat_map_iter(|(f, t)| {
+                (0..3).map(move |k| {
+                    let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+                    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+                    ((u64::from(lo) << 32) | u64::from(hi), (f * 3 + k) as u32)
+                })
+            })
+            .collect();
+        keys.par_sort_unstable();
+
+        let mut vertices = Vec::with_capacity(keys.len() / 2 + 1);
+        let mut offsets = Vec::with_capacity(keys.len() / 2 + 2);
+        let mut incident = Vec::with_capacity(keys.len());
+        let mut face_edges = vec![[0u32; 3]; faces.len()];
+        let mut last = u64::MAX;
+        for &(key, corner) in &keys {
+            if key != last {
+                offsets.push(incident.len() as u32);
+                vertices.push([(key >> 32) as u32, key as u32]);
+                last = key;
+            }
+            let e = (vertices.len() - 1) as u32;
+            let (f, k) = (corner as usize / 3, corner as usize % 3);
+            face_edges[f][k] = e;
+            incident.push(f as u32);
+        }
+        offsets.push(incident.len() as u32);
+        Self { vertices, face_edges, offsets, incident }
+    }
+
+    /// Number of unique edges.
+    pub fn len(&self) -> usize {
+        self.vertices.len()
+    }
+
+    /// True when there are no edges.
+    pub fn is_empty(&self) -> bool {
+        self.vertices.is_empty()
+    }
+
+    /// Endpoints `[a, b]`, `a < b`, of every edge.
+    pub fn vertices(&self) -> &[[u32; 2]] {
+        &self.vertices
+    }
+
+    /// For each face, the edges opposite its three corners.
+    pub fn face_edges(&self) -> &[[u32; 3]] {
+        &self.face_edges
+    }
+
+    /// Faces incident to edge `e`, in increasing order (a face appears once per time it uses the
+    /// edge; duplicate faces appear separately).
+    pub fn faces_of(&self, e: usize) -> &[u32] {
+        &self.incident[self.offsets[e] as usize..self.offsets[e + 1] as usize]
+    }
+
+    /// Number of faces incident to edge `e`.
+    pub fn valence(&self, e: usize) -> usize {
+        (self.offsets[e + 1] - self.offsets[e]) as usize
+    }
+
+    /// Edges with exactly one incident face.
+    pub fn boundary(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&e| self.valence(e) == 1)
+    }
+
+    /// Edges with more than two incident faces.
+    pub fn non_manifold(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&e| self.valence(e) > 2)
+    }
+
+    /// Index of the edge joining `a` and `b`, if any (binary search).
+    pub fn find(&self, a: u32, b: u32) -> Option<usize> {
+        let key = if a < b { [a, b] } else { [b, a] };
+        self.vertices.binary_search(&key).ok()
+    }
+
+    /// Orientation of edge `face_edges()[f][k]` within face `f`: `+1` when the face traverses it
+    /// `a → b` (its fixed orientation), `-1` otherwise.
+    pub fn sign_in_face(&self, faces: &[[u32; 3]], f: usize, k: usize) -> f64 {
+        let t = faces[f];
+        let e = self.face_edges[f][k] as usize;
+        if self.vertices[e][0] == t[(k + 1) % 3] { 1.0 } else { -1.0 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_triangles() {
+        let faces = [[0, 1, 2], [2, 1, 3]];
+        let e = Edges::build(&faces, 4);
+        assert_eq!(e.vertices(), &[[0, 1], [0, 2], [1, 2], [1, 3], [2, 3]]);
+        assert_eq!(e.face_edges()[0], [2, 1, 0]);
+        assert_eq!(e.faces_of(2), &[0, 1]);
+        assert_eq!(e.boundary().count(), 4);
+        assert_eq!(e.non_manifold().count(), 0);
+        assert_eq!(e.find(3, 2), Some(4));
+        assert_eq!(e.sign_in_face(&faces, 0, 0), 1.0);
+        assert_eq!(e.sign_in_face(&faces, 1, 2), -1.0);
+    }
+}

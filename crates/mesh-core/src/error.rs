@@ -1,0 +1,104 @@
+//! The one error type of `meridian-mesh-core`.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong when building, reading, writing or querying a mesh.
+///
+/// Messages are lowercase and name the offending element, so that the CLI can print one line.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshError {
+    /// The mesh has no faces (or no vertices).
+    #[error("the mesh is empty: {what}")]
+    Empty {
+        /// What was empty ("no faces", "no vertices").
+        what: &'static str,
+    },
+    /// A vertex position is NaN or infinite.
+    #[error("vertex {vertex} has a non-finite coordinate")]
+    NonFinitePosition {
+        /// Index of the vertex.
+        vertex: usize,
+    },
+    /// A face refers to a vertex that does not exist.
+    #[error("face {face} refers to vertex {index}, but the mesh has {n_vertices} vertices")]
+    IndexOutOfRange {
+        /// Index of the face.
+        face: usize,
+        /// The bad vertex index.
+        index: i64,
+        /// Number of vertices.
+        n_vertices: usize,
+    },
+    /// A face uses the same vertex twice (a combinatorially degenerate triangle).
+    #[error("face {face} uses vertex {vertex} more than once")]
+    RepeatedIndex {
+        /// Index of the face.
+        face: usize,
+        /// The repeated vertex.
+        vertex: u32,
+    },
+    /// A per-vertex attribute array has the wrong length.
+    #[error("attribute `{name}` has {got} entries, expected {expected}")]
+    AttributeLength {
+        /// Name of the attribute.
+        name: &'static str,
+        /// Expected length (the vertex count).
+        expected: usize,
+        /// Actual length.
+        got: usize,
+    },
+    /// More vertices than a `u32` index can address.
+    #[error("{n} vertices do not fit in u32 indices")]
+    TooManyVertices {
+        /// Number of vertices.
+        n: usize,
+    },
+    /// A polygon could not be triangulated (fewer than three vertices).
+    #[error("polygon {polygon} has {n} vertices; a face needs at least 3")]
+    PolygonTooSmall {
+        /// Index of the polygon in the input.
+        polygon: usize,
+        /// Its vertex count.
+        n: usize,
+    },
+    /// An operation needs an edge-manifold mesh; these edges have more than two faces.
+    #[error("the mesh is not edge-manifold: {} edge(s) have more than two faces (first: {:?})", edges.len(), edges.first())]
+    NotEdgeManifold {
+        /// Offending edges as vertex pairs.
+        edges: Vec<[u32; 2]>,
+    },
+    /// Reading or writing a file failed at the operating-system level.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file's content is malformed.
+    #[error("{}: {location}: {message}", path.display())]
+    Parse {
+        /// The file (or a stand-in name for in-memory data).
+        path: PathBuf,
+        /// Where: "line 12", "face 3", "byte 1024", ...
+        location: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file extension or content names no format we read or write.
+    #[error("{}: unsupported format: {message}", path.display())]
+    UnsupportedFormat {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// An argument is out of its valid range.
+    #[error("invalid argument: {0}")]
+    InvalidArgument(String),
+}
+
+/// Shorthand for `Result<T, MeshError>`.
+pub type Result<T, E = MeshError> = std::result::Result<T, E>;
