@@ -1,5 +1,12 @@
 //! The `meridian` command-line tool.
+//!
+//! Conventions every subcommand follows: a failure exits non-zero with one line on stderr naming
+//! the file and what is wrong; point inputs come from mesh vertices or N×3 `.txt`/`.csv`/`.npy`;
+//! per-element results go to `--out FILE` (`.txt`, `.csv`, `.npy`, `.ply`, `.glb`).
 #![allow(clippy::print_stdout)]
+
+mod cmd;
+mod error;
 
 use clap::{Parser, Subcommand};
 
@@ -11,21 +18,20 @@ struct Cli {
     command: Command,
 }
 
+/// One variant per subcommand; each lives in `cmd/<name>.rs` with its `Args` and `run`.
 #[derive(Subcommand)]
 enum Command {
-    /// Counts of a built-in shape (placeholder until IO lands).
-    Demo,
+    /// Run the built-in demo on procedural shapes and write its results to a folder.
+    Demo(cmd::demo::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
-    match cli.command {
-        Command::Demo => match meridian_mesh_core::shapes::icosphere(3) {
-            Ok(s) => println!("icosphere(3): {} vertices, {} faces", s.n_vertices(), s.n_faces()),
-            Err(e) => {
-                eprintln!("meridian: {e}");
-                std::process::exit(1);
-            }
-        },
+    let result = match cli.command {
+        Command::Demo(args) => cmd::demo::run(&args),
+    };
+    if let Err(e) = result {
+        eprintln!("meridian: {e}");
+        std::process::exit(1);
     }
 }
