@@ -68,6 +68,13 @@ pub enum MeshError {
         /// Offending edges as vertex pairs.
         edges: Vec<[u32; 2]>,
     },
+    /// An operation needs consistently oriented faces; these edges are traversed in the same
+    /// direction by both of their faces.
+    #[error("the faces are not consistently oriented: {} edge(s) are traversed the same way by both faces (first: {:?})", edges.len(), edges.first())]
+    InconsistentOrientation {
+        /// Offending edges as vertex pairs.
+        edges: Vec<[u32; 2]>,
+    },
     /// Reading or writing a file failed at the operating-system level.
     #[error("{}: {source}", path.display())]
     Io {

@@ -24,6 +24,8 @@ pub mod geometry;
 pub mod mesh;
 pub mod par;
 pub mod shapes;
+pub mod subdivide;
+pub mod topology;
 pub mod triangulate;
 
 pub use edges::Edges;

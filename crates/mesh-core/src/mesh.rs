@@ -6,6 +6,7 @@ use nalgebra::{Point3, Vector3};
 
 use crate::edges::Edges;
 use crate::error::{MeshError, Result};
+use crate::topology::{HalfedgeFailure, Halfedges, Topology, VertexFaces};
 
 /// Optional per-vertex attributes that mesh files carry.
 ///
@@ -42,6 +43,9 @@ impl VertexAttributes {
 #[derive(Debug, Default)]
 pub(crate) struct ConnectivityCache {
     pub(crate) edges: OnceLock<Edges>,
+    pub(crate) vertex_faces: OnceLock<VertexFaces>,
+    pub(crate) topology: OnceLock<Topology>,
+    pub(crate) halfedges: OnceLock<std::result::Result<Halfedges, HalfedgeFailure>>,
 }
 
 /// A triangle mesh: `f64` vertex positions and `u32` triangles, counter-clockwise seen from the
@@ -172,6 +176,35 @@ impl TriMesh {
     /// Unique undirected edges and face–edge incidence, built once and cached.
     pub fn edges(&self) -> &Edges {
         self.cache.edges.get_or_init(|| Edges::build(&self.faces, self.positions.len()))
+    }
+
+    /// Faces around every vertex, built once and cached.
+    pub fn vertex_faces(&self) -> &VertexFaces {
+        self.cache
+            .vertex_faces
+            .get_or_init(|| VertexFaces::build(&self.faces, self.positions.len()))
+    }
+
+    /// Connectivity summary (components, boundary loops, manifoldness, orientability, χ, genus),
+    /// built once on first use from [`TriMesh::edges`] and cached.
+    pub fn topology(&self) -> &Topology {
+        self.cache
+            .topology
+            .get_or_init(|| Topology::build(&self.faces, self.edges(), self.vertex_faces()))
+    }
+
+    /// Half-edge connectivity, built once and cached.
+    ///
+    /// # Errors
+    /// [`MeshError::NotEdgeManifold`] listing the edges with more than two faces, or
+    /// [`MeshError::InconsistentOrientation`] listing the edges whose two faces traverse them in
+    /// the same direction (re-orient first with [`crate::topology::reorient`]).
+    pub fn halfedges(&self) -> Result<&Halfedges> {
+        self.cache
+            .halfedges
+            .get_or_init(|| Halfedges::build(&self.faces, self.edges()))
+            .as_ref()
+            .map_err(HalfedgeFailure::to_error)
     }
 }
 

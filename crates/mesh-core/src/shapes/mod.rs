@@ -1,9 +1,36 @@
 //! Procedural shapes for tests, demos and benchmarks.
 //!
-//! Every generator returns a valid, consistently oriented [`TriMesh`] with outward normals.
+//! Every generator returns a valid, consistently oriented [`crate::TriMesh`] with outward
+//! normals (planar shapes face +z).
+//!
+//! | shape | χ | boundary loops | genus |
+//! |---|---|---|---|
+//! | [`icosphere`], [`uv_sphere`], [`cube`] | 2 | 0 | 0 |
+//! | [`torus`] | 0 | 0 | 1 |
+//! | [`double_torus`] | −2 | 0 | 2 |
+//! | [`cylinder`] | 0 | 2 | 0 |
+//! | [`grid`], [`disk`] | 1 | 1 | 0 |
+//! | [`pants`] | −1 | 3 | 0 |
 
+mod cube;
+mod cylinder;
+mod double_torus;
 mod icosphere;
+mod noise;
+mod pants;
+mod planar;
 mod torus;
+mod uv_sphere;
 
+pub use cube::cube;
+pub use cylinder::cylinder;
+pub use double_torus::double_torus;
 pub use icosphere::icosphere;
+pub use noise::{NoiseDirection, add_noise};
+pub use pants::pants;
+pub use planar::{disk, grid};
 pub use torus::torus;
+pub use uv_sphere::uv_sphere;
+
+#[cfg(test)]
+mod tests;

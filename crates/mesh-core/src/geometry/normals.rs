@@ -1,0 +1,61 @@
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+use crate::mesh::TriMesh;
+
+/// Weighting of face normals in [`vertex_normals`], as libigl's `PerVertexNormalsWeightingType`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum NormalWeighting {
+    /// Each incident face's unit normal counts once.
+    Uniform,
+    /// Unit normals weighted by face area (libigl's default in 2.6.3, and trimesh's).
+    #[default]
+    Area,
+    /// Unit normals weighted by the corner angle at the vertex.
+    Angle,
+}
+
+/// Unit vertex normals: the weighted sum of the unit normals of the incident faces, normalised,
+/// exactly as libigl's `per_vertex_normals` (zero-area faces contribute nothing; a vertex whose
+/// sum vanishes, e.g. an unreferenced one, gets the zero vector).
+///
+/// Each vertex sums its faces in increasing face order, so the result is the same for any thread
+/// count.
+///
+/// ```
+/// use meridian_mesh_core::{geometry::{vertex_normals, NormalWeighting}, shapes::icosphere};
+/// let s = icosphere(2)?;
+/// let n = vertex_normals(&s, NormalWeighting::Angle);
+/// // On a sphere the normal is the position.
+/// assert!(s.positions().iter().zip(&n).all(|(p, n)| p.coords.dot(n) > 0.999));
+/// # Ok::<(), meridian_mesh_core::MeshError>(())
+/// ```
+pub fn vertex_normals(mesh: &TriMesh, weighting: NormalWeighting) -> Vec<Vector3<f64>> {
+    let vf = mesh.vertex_faces();
+    (0..mesh.n_vertices())
+        .into_par_iter()
+        .map(|v| {
+            let mut sum = Vector3::zeros();
+            for &c in vf.corners_of(v) {
+                let (f, k) = (c as usize / 3, c as usize % 3);
+                let p = mesh.triangle(f);
+                let cross = (p[1] - p[0]).cross(&(p[2] - p[0]));
+                let len = cross.norm();
+                if len == 0.0 {
+                    continue;
+                }
+                let unit = cross / len;
+                sum += match weighting {
+                    NormalWeighting::Uniform => unit,
+                    NormalWeighting::Area => cross * 0.5,
+                    NormalWeighting::Angle => {
+                        let (u, w) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+                        unit * u.cross(&w).norm().atan2(u.dot(&w))
+                    }
+                };
+            }
+            let len = sum.norm();
+            if len > 0.0 { sum / len } else { sum }
+        })
+        .collect()
+}

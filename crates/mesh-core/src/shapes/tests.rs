@@ -1,0 +1,112 @@
+use proptest::prelude::*;
+
+use super::*;
+use crate::geometry::{signed_volume, total_area};
+use crate::subdivide::midpoint;
+
+#[test]
+fn closed_shapes_face_outward() {
+    for m in [
+        icosphere(1).unwrap(),
+        uv_sphere(10, 6).unwrap(),
+        cube().unwrap(),
+        torus(1.0, 0.3, 12, 6).unwrap(),
+        double_torus(8, 1, 0.3).unwrap(),
+    ] {
+        assert!(signed_volume(&m) > 0.0);
+        assert!(m.topology().is_closed());
+    }
+}
+
+#[test]
+fn planar_shapes_face_up() {
+    for m in [grid(3, 2).unwrap(), disk(1.0, 2, 9).unwrap(), pants(8, 1, 0.0).unwrap()] {
+        let n = crate::geometry::face_normals(&m);
+        assert!(n.iter().all(|n| (n.z - 1.0).abs() < 1e-12));
+    }
+}
+
+#[test]
+fn pants_loops() {
+    let p = pants(16, 2, 0.0).unwrap();
+    let mut lens: Vec<usize> =
+        p.topology().boundary_loops().iter().map(|l| l.vertices.len()).collect();
+    lens.sort_unstable();
+    // Two holes of 16 vertices; the outer rectangle: 2·16 − 2·(16/4 + 1) + 2 shared corners.
+    assert_eq!(lens, vec![16, 16, 2 * 16 - (16 / 4 + 1) - (16 / 4 + 1) + 2]);
+    assert!(total_area(&p) < 2.0);
+}
+
+#[test]
+fn bad_arguments_are_errors() {
+    assert!(uv_sphere(2, 5).is_err());
+    assert!(cylinder(-1.0, 1.0, 8, 1).is_err());
+    assert!(grid(0, 3).is_err());
+    assert!(disk(1.0, 0, 8).is_err());
+    assert!(pants(12, 1, 0.0).is_err());
+    assert!(pants(16, 1, f64::NAN).is_err());
+    assert!(double_torus(16, 1, 0.0).is_err());
+    let s = icosphere(0).unwrap();
+    assert!(add_noise(&s, -1.0, NoiseDirection::Isotropic, 0).is_err());
+    assert!(add_noise(&s, f64::INFINITY, NoiseDirection::Isotropic, 0).is_err());
+}
+
+#[test]
+fn noise_is_seeded_and_scaled() {
+    let s = icosphere(3).unwrap();
+    let a = add_noise(&s, 0.01, NoiseDirection::AlongNormals, 1).unwrap();
+    let b = add_noise(&s, 0.01, NoiseDirection::AlongNormals, 2).unwrap();
+    assert_ne!(a.positions(), b.positions());
+    // Along normals on the unit sphere: the radius changes, the direction does not.
+    let d: Vec<f64> = a.positions().iter().map(|p| p.coords.norm() - 1.0).collect();
+    let rms = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
+    assert!((rms - 0.01).abs() < 0.002, "{rms}");
+    let worst = a
+        .positions()
+        .iter()
+        .zip(s.positions())
+        .map(|(p, q)| 1.0 - p.coords.normalize().dot(&q.coords))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "{worst}");
+    let iso = add_noise(&s, 0.01, NoiseDirection::Isotropic, 1).unwrap();
+    let d2: f64 =
+        iso.positions().iter().zip(s.positions()).map(|(p, q)| (p - q).norm_squared()).sum();
+    let rms3 = (d2 / (3.0 * s.n_vertices() as f64)).sqrt();
+    assert!((rms3 - 0.01).abs() < 0.002, "{rms3}");
+    assert!(std::ptr::eq(iso.edges(), s.edges()));
+}
+
+#[test]
+fn subdivision_counts_and_geometry() {
+    let t = torus(1.0, 0.3, 8, 6).unwrap();
+    let s = midpoint(&t).unwrap();
+    assert_eq!(s.n_vertices(), t.n_vertices() + t.edges().len());
+    assert_eq!(s.edges().len(), 2 * t.edges().len() + 3 * t.n_faces());
+    assert!((total_area(&s) - total_area(&t)).abs() < 1e-12);
+    assert!(s.topology().is_consistently_oriented());
+    let p = crate::subdivide::midpoint_n(&pants(8, 1, 0.0).unwrap(), 2).unwrap();
+    assert_eq!(p.topology().boundary_loops().len(), 3);
+    assert_eq!(p.topology().euler_characteristic(), -1);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    #[test]
+    fn subdivision_keeps_chi_and_quadruples_faces(which in 0usize..6, levels in 1u32..3) {
+        let m = match which {
+            0 => icosphere(0).unwrap(),
+            1 => torus(1.0, 0.3, 6, 4).unwrap(),
+            2 => double_torus(8, 1, 0.2).unwrap(),
+            3 => pants(8, 1, 0.1).unwrap(),
+            4 => cylinder(1.0, 1.0, 5, 2).unwrap(),
+            _ => disk(1.0, 2, 5).unwrap(),
+        };
+        let s = crate::subdivide::midpoint_n(&m, levels).unwrap();
+        prop_assert_eq!(s.n_faces(), m.n_faces() * 4usize.pow(levels));
+        prop_assert_eq!(s.topology().euler_characteristic(), m.topology().euler_characteristic());
+        prop_assert_eq!(s.topology().genus(), m.topology().genus());
+        prop_assert_eq!(s.topology().boundary_loops().len(), m.topology().boundary_loops().len());
+        prop_assert!((signed_volume(&s) - signed_volume(&m)).abs() < 1e-9 * (1.0 + signed_volume(&m).abs()) || !m.topology().is_closed());
+    }
+}
