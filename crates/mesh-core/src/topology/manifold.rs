@@ -59,3 +59,28 @@ pub fn non_manifold_vertices(edges: &Edges, vf: &VertexFaces) -> Vec<u32> {
         .flatten_iter()
         .collect()
 }
+
+/// Components (labels from `face_component`) that have more than one fan at vertex `v`: the
+/// components that `v` pinches on their own, as opposed to a vertex merely shared by two
+/// components (which leaves each of them manifold).
+pub(crate) fn pinched_components(
+    v: usize,
+    edges: &Edges,
+    vf: &VertexFaces,
+    face_component: &[u32],
+) -> Vec<u32> {
+    let mut scratch = (Vec::new(), UnionFind::new(0));
+    fan_count(v, edges, vf, &mut scratch);
+    let uf = &mut scratch.1;
+    let mut fans: Vec<(u32, u32)> = vf
+        .corners_of(v)
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| (face_component[c as usize / 3], uf.find(i as u32)))
+        .collect();
+    fans.sort_unstable();
+    fans.dedup();
+    let mut out: Vec<u32> = fans.windows(2).filter(|w| w[0].0 == w[1].0).map(|w| w[0].0).collect();
+    out.dedup();
+    out
+}

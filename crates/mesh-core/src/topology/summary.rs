@@ -3,7 +3,7 @@
 use super::boundary::{BoundaryLoop, boundary_loops};
 use super::components::Components;
 use super::defects::{duplicate_faces, unreferenced_vertices};
-use super::manifold::{non_manifold_edges, non_manifold_vertices};
+use super::manifold::{non_manifold_edges, non_manifold_vertices, pinched_components};
 use super::orientation::Orientation;
 use super::vertex_faces::VertexFaces;
 use crate::edges::Edges;
@@ -22,7 +22,9 @@ pub struct ComponentTopology {
     pub boundary_loops: usize,
     /// χ = V − E + F of the component.
     pub euler_characteristic: i64,
-    /// No non-manifold edge and no non-manifold vertex in the component.
+    /// The component on its own is manifold: no edge with more than two faces and no vertex with
+    /// more than one fan *of this component* (a vertex shared with another component only does
+    /// not count).
     pub manifold: bool,
     /// Orientation propagates without contradiction.
     pub orientable: bool,
@@ -109,8 +111,8 @@ impl Topology {
             }
         }
         for &v in &non_manifold_vertices {
-            for f in vf.faces_of(v as usize) {
-                per[fc[f as usize] as usize].manifold = false;
+            for c in pinched_components(v as usize, edges, vf, fc) {
+                per[c as usize].manifold = false;
             }
         }
         for l in &boundary {
@@ -162,9 +164,12 @@ impl Topology {
         self.n_referenced_vertices() as i64 - self.n_edges as i64 + self.n_faces as i64
     }
 
-    /// Total genus (sum over components), `None` if any component's genus is undefined
-    /// (non-manifold or non-orientable).
+    /// Total genus (sum over components), `None` when the mesh is not manifold (including
+    /// vertices shared between components) or a component's genus is undefined.
     pub fn genus(&self) -> Option<u32> {
+        if !self.is_manifold() {
+            return None;
+        }
         self.per_component.iter().map(|c| c.genus).sum()
     }
 

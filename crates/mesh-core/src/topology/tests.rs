@@ -74,7 +74,24 @@ fn components_pinches_and_unreferenced() {
     assert_eq!(t.n_referenced_vertices(), 5);
     assert_eq!(t.euler_characteristic(), 5 - 6 + 2);
     assert_eq!(t.genus(), None);
+    // Each triangle alone is a manifold disk: the shared vertex pinches neither.
+    assert!(t.per_component().iter().all(|c| c.manifold && c.genus == Some(0)));
     assert_eq!(t.boundary_loops().len(), 2);
+}
+
+#[test]
+fn pinch_within_one_component() {
+    // Two triangles at vertex 0 joined through two more faces away from it: one component
+    // pinched at vertex 0 (like cow.obj).
+    let m = mesh(
+        &[[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [-1., 0., 1.], [0., -1., 1.]],
+        &[[0, 1, 2], [0, 3, 4], [1, 4, 3], [2, 1, 3]],
+    );
+    let t = m.topology();
+    assert_eq!(t.components().len(), 1);
+    assert_eq!(t.non_manifold_vertices(), &[0]);
+    assert!(!t.per_component()[0].manifold);
+    assert_eq!(t.per_component()[0].genus, None);
 }
 
 #[test]
