@@ -1,5 +1,6 @@
-//! Subdivision: midpoint 1 → 4 refinement.
+//! Subdivision: midpoint and Loop 1 → 4 refinement (same connectivity, different positions).
 
+use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
 use crate::error::{MeshError, Result};
@@ -35,6 +36,15 @@ pub fn midpoint(mesh: &TriMesh) -> Result<TriMesh> {
     positions.par_extend(
         edges.vertices().par_iter().map(|&[a, b]| nalgebra::center(&p[a as usize], &p[b as usize])),
     );
+    let faces = split_faces(mesh);
+    let attributes = subdivide_attributes(mesh.attributes(), edges.vertices());
+    TriMesh::with_attributes(positions, faces, attributes)
+}
+
+/// The 1 → 4 split of every face, with edge vertex `V + e`.
+fn split_faces(mesh: &TriMesh) -> Vec<[u32; 3]> {
+    let edges = mesh.edges();
+    let nv = mesh.n_vertices();
     let mut faces = vec![[0u32; 3]; 4 * mesh.n_faces()];
     let base = nv as u32;
     faces
@@ -45,8 +55,107 @@ pub fn midpoint(mesh: &TriMesh) -> Result<TriMesh> {
             let (bc, ca, ab) = (base + fe[0], base + fe[1], base + fe[2]);
             out.copy_from_slice(&[[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
         });
+    faces
+}
+
+/// Loop subdivision (Loop 1987): the connectivity of [`midpoint`], with smoothed positions.
+///
+/// - Edge vertex of an interior edge `ab` with opposite vertices `c, d`: `⅜(a + b) + ⅛(c + d)`;
+///   of a boundary or non-manifold edge: the midpoint.
+/// - Old interior vertex of valence n: `(1 − nβ) v + β Σ neighbours` with Loop's
+///   `β = (⅝ − (⅜ + ¼ cos 2π/n)²) / n`; old boundary vertex: `¾ v + ⅛ (b₁ + b₂)` from its two
+///   boundary neighbours (so boundary curves are refined as cubic B-splines, independently of the
+///   interior).
+/// - Vertices on non-manifold edges, pinched vertices and unreferenced vertices stay in place.
+///
+/// Attributes are carried as in [`midpoint`] (averaged, not smoothed). Numbering as
+/// [`midpoint`].
+///
+/// ```
+/// use meridian_mesh_core::{geometry::signed_volume, shapes::icosphere, subdivide::loop_subdivide};
+/// let s = icosphere(1)?;
+/// let l = loop_subdivide(&s)?;
+/// assert_eq!(l.n_faces(), 4 * s.n_faces());
+/// // Loop shrinks a convex polyhedron.
+/// assert!(signed_volume(&l) < signed_volume(&s));
+/// # Ok::<(), meridian_mesh_core::MeshError>(())
+/// ```
+///
+/// # Errors
+/// [`MeshError::TooManyVertices`] when V + E exceeds `u32` indices.
+pub fn loop_subdivide(mesh: &TriMesh) -> Result<TriMesh> {
+    let edges = mesh.edges();
+    let nv = mesh.n_vertices();
+    if nv + edges.len() > u32::MAX as usize {
+        return Err(MeshError::TooManyVertices { n: nv + edges.len() });
+    }
+    let p = mesh.positions();
+    let faces = mesh.faces();
+    let vf = mesh.vertex_faces();
+    let mut pinched = vec![false; nv];
+    for &v in mesh.topology().non_manifold_vertices() {
+        pinched[v as usize] = true;
+    }
+    let old: Vec<Point3<f64>> = (0..nv)
+        .into_par_iter()
+        .map(|v| {
+            let corners = vf.corners_of(v);
+            if corners.is_empty() || pinched[v] {
+                return p[v];
+            }
+            let mut ring = Vector3::zeros();
+            let mut boundary = Vector3::zeros();
+            let mut n_boundary = 0;
+            for &c in corners {
+                let (f, k) = (c as usize / 3, c as usize % 3);
+                let fe = edges.face_edges()[f];
+                let t = faces[f];
+                for (e, w) in [(fe[(k + 2) % 3], t[(k + 1) % 3]), (fe[(k + 1) % 3], t[(k + 2) % 3])]
+                {
+                    let q = p[w as usize].coords;
+                    ring += q;
+                    match edges.valence(e as usize) {
+                        1 => {
+                            boundary += q;
+                            n_boundary += 1;
+                        }
+                        2 => {}
+                        _ => return p[v],
+                    }
+                }
+            }
+            match n_boundary {
+                // Each interior neighbour was seen from its two faces.
+                0 => {
+                    let n = corners.len() as f64;
+                    let x = 0.375 + 0.25 * (std::f64::consts::TAU / n).cos();
+                    let beta = (0.625 - x * x) / n;
+                    Point3::from(p[v].coords * (1.0 - n * beta) + ring * (0.5 * beta))
+                }
+                2 => Point3::from(p[v].coords * 0.75 + boundary * 0.125),
+                _ => p[v],
+            }
+        })
+        .collect();
+    let mut positions = old;
+    positions.par_extend((0..edges.len()).into_par_iter().map(|e| {
+        let [a, b] = edges.vertices()[e];
+        let (pa, pb) = (p[a as usize].coords, p[b as usize].coords);
+        match *edges.faces_of(e) {
+            [f, g] => {
+                let opposite = |f: u32| {
+                    let k = (0..3)
+                        .find(|&k| edges.face_edges()[f as usize][k] as usize == e)
+                        .unwrap_or(0);
+                    p[faces[f as usize][k] as usize].coords
+                };
+                Point3::from((pa + pb) * 0.375 + (opposite(f) + opposite(g)) * 0.125)
+            }
+            _ => Point3::from((pa + pb) * 0.5),
+        }
+    }));
     let attributes = subdivide_attributes(mesh.attributes(), edges.vertices());
-    TriMesh::with_attributes(positions, faces, attributes)
+    TriMesh::with_attributes(positions, split_faces(mesh), attributes)
 }
 
 fn extend_mid<T: Copy + Send + Sync>(

@@ -110,3 +110,29 @@ proptest! {
         prop_assert!((signed_volume(&s) - signed_volume(&m)).abs() < 1e-9 * (1.0 + signed_volume(&m).abs()) || !m.topology().is_closed());
     }
 }
+
+#[test]
+fn loop_subdivision_converges_towards_a_smooth_surface() {
+    use crate::subdivide::loop_subdivide;
+    // A regular (valence-6) flat grid stays flat; a sphere stays closed and shrinks a little.
+    let g = grid(4, 4).unwrap();
+    let lg = loop_subdivide(&g).unwrap();
+    assert!(lg.positions().iter().all(|p| p.z == 0.0));
+    assert_eq!(lg.topology().euler_characteristic(), 1);
+    // Boundary corners of the grid move along the boundary rule but the square stays inside.
+    assert!(
+        lg.positions().iter().all(|p| (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y))
+    );
+    let s = icosphere(2).unwrap();
+    let mut l = s.clone();
+    for _ in 0..2 {
+        l = loop_subdivide(&l).unwrap();
+    }
+    let r: Vec<f64> = l.positions().iter().map(|p| p.coords.norm()).collect();
+    let (lo, hi) = r.iter().fold((f64::MAX, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(lo > 0.97 && hi <= 1.0 + 1e-12 && hi - lo < 0.01, "{lo} {hi}");
+    assert!(l.topology().is_consistently_oriented() && signed_volume(&l) > 0.0);
+    // The torus keeps its genus.
+    let t = loop_subdivide(&torus(1.0, 0.3, 8, 6).unwrap()).unwrap();
+    assert_eq!(t.topology().genus(), Some(1));
+}
