@@ -15,6 +15,10 @@
 //! let chi = sphere.n_vertices() as i64 - edges.len() as i64 + sphere.n_faces() as i64;
 //! assert_eq!(chi, 2);
 //! assert_eq!(geometry::face_areas(&sphere).len(), 320);
+//! // The cached topology summary says the same, and more.
+//! let topo = sphere.topology();
+//! assert_eq!((topo.euler_characteristic(), topo.genus()), (2, Some(0)));
+//! assert!(topo.is_closed() && topo.is_manifold() && topo.is_orientable());
 //! # Ok::<(), meridian_mesh_core::MeshError>(())
 //! ```
 
@@ -29,6 +33,7 @@ pub mod topology;
 pub mod triangulate;
 
 pub use edges::Edges;
+pub use topology::Topology;
 pub use error::{MeshError, Result};
 pub use mesh::{TriMesh, VertexAttributes};
 pub use nalgebra;
