@@ -33,7 +33,7 @@ pub mod topology;
 pub mod triangulate;
 
 pub use edges::Edges;
-pub use topology::Topology;
 pub use error::{MeshError, Result};
 pub use mesh::{TriMesh, VertexAttributes};
 pub use nalgebra;
+pub use topology::Topology;

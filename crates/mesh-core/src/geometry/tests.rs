@@ -204,3 +204,20 @@ proptest! {
         prop_assert!(close(total_area(&t), total_area(&m) * s * s, 1e-12));
     }
 }
+
+#[test]
+fn reductions_do_not_depend_on_the_thread_count() {
+    let m = crate::subdivide::midpoint_n(&shapes::torus(1.0, 0.3, 64, 32).unwrap(), 2).unwrap();
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            (
+                signed_volume(&m).to_bits(),
+                total_area(&m).to_bits(),
+                surface_centroid(&m).coords.map(f64::to_bits),
+                vertex_normals(&m, NormalWeighting::Angle)[123].map(f64::to_bits),
+            )
+        })
+    };
+    assert_eq!(run(1), run(3));
+}

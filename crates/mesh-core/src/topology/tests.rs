@@ -254,3 +254,32 @@ proptest! {
         prop_assert!(r.mesh.topology().is_consistently_oriented());
     }
 }
+
+#[test]
+fn halfedges_at_a_pinched_boundary_vertex() {
+    // The bow-tie: vertex 0 has two incoming and two outgoing boundary half-edges.
+    let m = mesh(
+        &[[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [-1., 0., 0.], [0., -1., 0.]],
+        &[[0, 1, 2], [0, 3, 4]],
+    );
+    let h = m.halfedges().unwrap();
+    assert_eq!(h.len(), 12);
+    let mut seen = [false; 12];
+    for i in 0..12u32 {
+        assert_eq!(h.head(i), h.vertex(h.next(i)));
+        assert!(!std::mem::replace(&mut seen[h.next(i) as usize], true));
+    }
+}
+
+#[test]
+fn inconsistent_orientation_blocks_halfedges() {
+    let s = shapes::icosphere(0).unwrap();
+    let mut faces = s.faces().to_vec();
+    faces[0].swap(1, 2);
+    let m = TriMesh::new(s.positions().to_vec(), faces).unwrap();
+    match m.halfedges() {
+        Err(MeshError::InconsistentOrientation { edges }) => assert_eq!(edges.len(), 3),
+        other => panic!("expected InconsistentOrientation, got {other:?}"),
+    }
+    assert!(m.topology().is_orientable() && !m.topology().is_consistently_oriented());
+}
