@@ -23,6 +23,8 @@ pub struct Orientation {
     n_patches: usize,
     /// Edges where the propagation met a contradiction (a Möbius-like twist), in the order found.
     conflicts: Vec<u32>,
+    /// A face at each conflicting edge (to find its component).
+    conflict_faces: Vec<u32>,
     /// Orientable flag per component.
     orientable: Vec<bool>,
 }
@@ -35,13 +37,21 @@ fn forward(faces: &[[u32; 3]], edges: &Edges, f: usize, e: u32) -> bool {
 }
 
 impl Orientation {
-    /// Propagates orientation over the faces of a mesh.
+    /// Propagates orientation over the faces of a mesh; `components` gives the per-component
+    /// flags.
     pub fn build(faces: &[[u32; 3]], edges: &Edges, components: &Components) -> Self {
+        let mut o = Self::propagate(faces, edges);
+        o.set_components(components);
+        o
+    }
+
+    /// The propagation alone (independent of the components, so it can run beside them).
+    pub(crate) fn propagate(faces: &[[u32; 3]], edges: &Edges) -> Self {
         let n = faces.len();
         let mut flip = vec![false; n];
         let mut patch = vec![u32::MAX; n];
         let mut conflicts = Vec::new();
-        let mut orientable = vec![true; components.len()];
+        let mut conflict_faces = Vec::new();
         let mut queue = VecDeque::new();
         let mut n_patches = 0u32;
         for seed in 0..n {
@@ -67,13 +77,30 @@ impl Orientation {
                     } else if flip[g] != want && f < g {
                         // Each contradiction is seen from both faces; record it once.
                         conflicts.push(e);
-                        orientable[components.face_component()[f] as usize] = false;
+                        conflict_faces.push(f as u32);
                     }
                 }
             }
             n_patches += 1;
         }
-        Self { flip, patch, n_patches: n_patches as usize, conflicts, orientable }
+        Self {
+            flip,
+            patch,
+            n_patches: n_patches as usize,
+            conflicts,
+            conflict_faces,
+            orientable: Vec::new(),
+        }
+    }
+
+    /// Fills the per-component flags: a component is orientable when none of its edges is a
+    /// contradiction.
+    pub(crate) fn set_components(&mut self, components: &Components) {
+        let mut orientable = vec![true; components.len()];
+        for &f in &self.conflict_faces {
+            orientable[components.face_component()[f as usize] as usize] = false;
+        }
+        self.orientable = orientable;
     }
 
     /// Whether every component is orientable.

@@ -68,15 +68,30 @@ impl Topology {
     /// Builds the summary from faces, their edges and the vertex–face incidence.
     pub fn build(faces: &[[u32; 3]], edges: &Edges, vf: &VertexFaces) -> Self {
         let n_vertices = vf.n_vertices();
-        let components = Components::build(edges, vf, faces.len());
-        let (boundary, (non_manifold_edges, non_manifold_vertices)) = rayon::join(
-            || boundary_loops(faces, edges, n_vertices),
-            || (non_manifold_edges(edges), non_manifold_vertices(edges, vf)),
-        );
-        let (orientation, duplicate) = rayon::join(
-            || Orientation::build(faces, edges, &components),
-            || duplicate_faces(faces),
-        );
+        // Four independent passes; the sequential ones (components, orientation) run beside the
+        // parallel ones.
+        let ((components, mut orientation), ((boundary, non_manifold_vertices), duplicate)) =
+            rayon::join(
+                || {
+                    rayon::join(
+                        || Components::build(edges, vf, faces.len()),
+                        || Orientation::propagate(faces, edges),
+                    )
+                },
+                || {
+                    rayon::join(
+                        || {
+                            rayon::join(
+                                || boundary_loops(faces, edges, n_vertices),
+                                || non_manifold_vertices(edges, vf),
+                            )
+                        },
+                        || duplicate_faces(faces),
+                    )
+                },
+            );
+        orientation.set_components(&components);
+        let non_manifold_edges = non_manifold_edges(edges);
         let unreferenced = unreferenced_vertices(vf);
 
         let nc = components.len();
@@ -102,6 +117,13 @@ impl Topology {
         }
         let mut seen: Vec<u32> = Vec::new();
         for v in 0..n_vertices {
+            let mut faces_at = vf.faces_of(v);
+            let Some(first) = faces_at.next().map(|f| fc[f as usize]) else { continue };
+            // The common case: every face at v is in one component.
+            if faces_at.all(|f| fc[f as usize] == first) {
+                per[first as usize].vertices += 1;
+                continue;
+            }
             seen.clear();
             seen.extend(vf.faces_of(v).map(|f| fc[f as usize]));
             seen.sort_unstable();
