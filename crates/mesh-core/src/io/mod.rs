@@ -1,0 +1,273 @@
+//! Reading and writing meshes, point sets and per-element values.
+//!
+//! [`read`] and [`write`] choose the format from the file extension ([`Format::from_path`]);
+//! variants inside a format (PLY ascii/binary, STL ascii/binary) are told apart by content.
+//! Every reader returns a typed error for malformed input ([`MeshError::Parse`] names the file
+//! and the line, byte or element), never panics and never returns a silently wrong mesh.
+//!
+//! ```
+//! use meridian_mesh_core::{io, shapes};
+//! let sphere = shapes::icosphere(1)?;
+//! let bytes = io::write_bytes(&sphere, io::Format::Ply)?;
+//! let back = io::read_bytes(&bytes, io::Format::Ply, "sphere.ply")?;
+//! assert_eq!(back.positions(), sphere.positions());
+//! assert_eq!(back.faces(), sphere.faces());
+//! # Ok::<(), meridian_mesh_core::MeshError>(())
+//! ```
+
+mod base64;
+pub mod colormap;
+mod gltf_io;
+pub mod npy;
+mod obj;
+mod off;
+pub mod ply;
+pub mod points;
+mod source;
+mod stl;
+pub mod values;
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Point3, Vector3};
+
+use crate::error::{MeshError, Result};
+use crate::mesh::{TriMesh, VertexAttributes};
+
+pub use gltf_io::write_glb;
+pub use ply::PlyWriteOptions;
+
+/// A mesh file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Format {
+    /// Wavefront OBJ (`.obj`).
+    Obj,
+    /// Stanford PLY (`.ply`), ascii or binary.
+    Ply,
+    /// Geomview OFF (`.off`) and its COFF/NOFF/STOFF variants.
+    Off,
+    /// STL (`.stl`), ascii or binary.
+    Stl,
+    /// glTF 2.0 JSON (`.gltf`); buffers embedded as data URIs or in files next to it.
+    Gltf,
+    /// Binary glTF 2.0 (`.glb`).
+    Glb,
+}
+
+impl Format {
+    /// Every format, in a fixed order.
+    pub const ALL: [Format; 6] =
+        [Format::Obj, Format::Ply, Format::Off, Format::Stl, Format::Gltf, Format::Glb];
+
+    /// The format named by a file's extension (case-insensitive).
+    ///
+    /// # Errors
+    /// [`MeshError::UnsupportedFormat`] for any other extension.
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Format> {
+        let path = path.as_ref();
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("obj") => Ok(Format::Obj),
+            Some("ply") => Ok(Format::Ply),
+            Some("off") => Ok(Format::Off),
+            Some("stl") => Ok(Format::Stl),
+            Some("gltf") => Ok(Format::Gltf),
+            Some("glb") => Ok(Format::Glb),
+            _ => Err(MeshError::UnsupportedFormat {
+                path: path.to_path_buf(),
+                message: "expected one of .obj .ply .off .stl .gltf .glb".into(),
+            }),
+        }
+    }
+
+    /// The usual file extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Obj => "obj",
+            Format::Ply => "ply",
+            Format::Off => "off",
+            Format::Stl => "stl",
+            Format::Gltf => "gltf",
+            Format::Glb => "glb",
+        }
+    }
+}
+
+/// Reads a mesh, choosing the format from the extension.
+///
+/// # Errors
+/// [`MeshError::Io`] when the file cannot be opened or read, [`MeshError::UnsupportedFormat`] for
+/// an unknown extension, [`MeshError::Parse`] for malformed content.
+pub fn read(path: impl AsRef<Path>) -> Result<TriMesh> {
+    let path = path.as_ref();
+    let format = Format::from_path(path)?;
+    let io_err = |source| MeshError::Io { path: path.to_path_buf(), source };
+    match format {
+        // Streamed: peak memory is the final arrays plus a small buffer.
+        Format::Obj | Format::Ply | Format::Off => {
+            let file = File::open(path).map_err(io_err)?;
+            read_raw_from(file, format, path)?.build(path)
+        }
+        _ => {
+            let bytes = std::fs::read(path).map_err(io_err)?;
+            read_bytes(&bytes, format, path)
+        }
+    }
+}
+
+/// Reads a mesh from bytes in memory; `name` stands for the file in error messages (and, for
+/// `.gltf`, is the base for relative buffer paths).
+///
+/// # Errors
+/// As [`read`].
+pub fn read_bytes(bytes: &[u8], format: Format, name: impl AsRef<Path>) -> Result<TriMesh> {
+    let name = name.as_ref();
+    read_raw_from(bytes, format, name)?.build(name)
+}
+
+fn read_raw_from<R: std::io::Read>(reader: R, format: Format, name: &Path) -> Result<RawMesh> {
+    match format {
+        Format::Obj => obj::read(reader, name),
+        Format::Ply => ply::read(reader, name),
+        Format::Off => off::read(reader, name),
+        Format::Stl => stl::read(&read_all(reader, name)?, name),
+        Format::Gltf | Format::Glb => gltf_io::read(&read_all(reader, name)?, name),
+    }
+}
+
+fn read_all<R: std::io::Read>(mut reader: R, name: &Path) -> Result<Vec<u8>> {
+    let mut v = Vec::new();
+    reader
+        .read_to_end(&mut v)
+        .map_err(|source| MeshError::Io { path: name.to_path_buf(), source })?;
+    Ok(v)
+}
+
+/// Reads the vertices (and whatever faces there are) of a file without requiring faces; used by
+/// [`points`].
+pub(crate) fn read_raw(path: &Path, format: Format) -> Result<RawMesh> {
+    let file = File::open(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
+    read_raw_from(file, format, path)
+}
+
+/// Writes a mesh, choosing the format from the extension (PLY is written binary little-endian).
+///
+/// # Errors
+/// [`MeshError::Io`], [`MeshError::UnsupportedFormat`].
+pub fn write(path: impl AsRef<Path>, mesh: &TriMesh) -> Result<()> {
+    let path = path.as_ref();
+    let format = Format::from_path(path)?;
+    let bytes = write_bytes(mesh, format)?;
+    std::fs::write(path, bytes).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })
+}
+
+/// Encodes a mesh in memory. glTF is written with its buffer embedded as a base64 data URI.
+///
+/// # Errors
+/// [`MeshError::InvalidArgument`] when the mesh cannot be stored in the format.
+pub fn write_bytes(mesh: &TriMesh, format: Format) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    match format {
+        Format::Obj => obj::write(&mut out, mesh),
+        Format::Ply => ply::write(&mut out, mesh, &PlyWriteOptions::default())?,
+        Format::Off => off::write(&mut out, mesh),
+        Format::Stl => stl::write(&mut out, mesh),
+        Format::Gltf => return gltf_io::write(mesh, None, false),
+        Format::Glb => return gltf_io::write(mesh, None, true),
+    }
+    Ok(out)
+}
+
+/// A mesh as a reader produced it, before validation.
+#[derive(Debug, Default)]
+pub(crate) struct RawMesh {
+    pub(crate) positions: Vec<Point3<f64>>,
+    pub(crate) faces: Vec<[u32; 3]>,
+    pub(crate) normals: Option<Vec<Vector3<f64>>>,
+    pub(crate) uvs: Option<Vec<[f64; 2]>>,
+    pub(crate) colors: Option<Vec<[f32; 4]>>,
+}
+
+impl RawMesh {
+    /// Validates and builds the mesh; invariant violations become [`MeshError::Parse`] errors that
+    /// name the file and the element.
+    pub(crate) fn build(mut self, path: &Path) -> Result<TriMesh> {
+        if self.positions.is_empty() {
+            return Err(parse_err(path, "file", "no vertices"));
+        }
+        if self.faces.is_empty() {
+            return Err(parse_err(path, "file", "no faces"));
+        }
+        self.positions.shrink_to_fit();
+        self.faces.shrink_to_fit();
+        let attrs =
+            VertexAttributes { normals: self.normals, uvs: self.uvs, colors: self.colors };
+        TriMesh::with_attributes(self.positions, self.faces, attrs).map_err(|e| match e {
+            MeshError::NonFinitePosition { vertex } => {
+                parse_err(path, format!("vertex {vertex}"), "non-finite coordinate")
+            }
+            MeshError::IndexOutOfRange { face, index, n_vertices } => parse_err(
+                path,
+                format!("face {face}"),
+                format!("vertex index {index} out of range ({n_vertices} vertices)"),
+            ),
+            MeshError::RepeatedIndex { face, vertex } => parse_err(
+                path,
+                format!("face {face}"),
+                format!("degenerate triangle: vertex {vertex} used twice"),
+            ),
+            MeshError::AttributeLength { name, expected, got } => parse_err(
+                path,
+                "file",
+                format!("{got} values of `{name}` for {expected} vertices"),
+            ),
+            other => other,
+        })
+    }
+
+    /// Checks that positions are finite (readers that do not build a mesh, e.g. point sets).
+    pub(crate) fn check_finite(&self, path: &Path) -> Result<()> {
+        match self.positions.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
+            Some(v) => Err(parse_err(path, format!("vertex {v}"), "non-finite coordinate")),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A [`MeshError::Parse`].
+pub(crate) fn parse_err(
+    path: &Path,
+    location: impl Into<String>,
+    message: impl Into<String>,
+) -> MeshError {
+    MeshError::Parse {
+        path: PathBuf::from(path),
+        location: location.into(),
+        message: message.into(),
+    }
+}
+
+/// Area-weighted vertex normals (for writers that need normals the mesh does not carry).
+pub(crate) fn vertex_normals(mesh: &TriMesh) -> Vec<Vector3<f64>> {
+    let p = mesh.positions();
+    let mut n = vec![Vector3::zeros(); p.len()];
+    for f in mesh.faces() {
+        let [a, b, c] = f.map(|i| i as usize);
+        let fnorm = (p[b] - p[a]).cross(&(p[c] - p[a]));
+        for v in [a, b, c] {
+            n[v] += fnorm;
+        }
+    }
+    for v in &mut n {
+        let l = v.norm();
+        if l > 0.0 {
+            *v /= l;
+        }
+    }
+    n
+}
+
+#[cfg(test)]
+mod tests;
