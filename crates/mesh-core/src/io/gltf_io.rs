@@ -33,14 +33,15 @@ pub(crate) fn read(bytes: &[u8], path: &Path) -> Result<RawMesh> {
 }
 
 fn read_inner(bytes: &[u8], path: &Path) -> Result<RawMesh> {
-    let g = gltf::Gltf::from_slice(bytes).map_err(|e| parse_err(path, "file", format!("invalid glTF: {e}")))?;
+    let g = gltf::Gltf::from_slice(bytes)
+        .map_err(|e| parse_err(path, "file", format!("invalid glTF: {e}")))?;
     let doc = &g.document;
     let mut buffers: Vec<Cow<'_, [u8]>> = Vec::new();
     for b in doc.buffers() {
         let data: Cow<'_, [u8]> = match b.source() {
-            gltf::buffer::Source::Bin => Cow::Borrowed(
-                g.blob.as_deref().ok_or_else(|| parse_err(path, format!("buffer {}", b.index()), "GLB has no binary chunk"))?,
-            ),
+            gltf::buffer::Source::Bin => Cow::Borrowed(g.blob.as_deref().ok_or_else(|| {
+                parse_err(path, format!("buffer {}", b.index()), "GLB has no binary chunk")
+            })?),
             gltf::buffer::Source::Uri(uri) => Cow::Owned(load_uri(uri, path, b.index())?),
         };
         if data.len() < b.length() {
@@ -54,7 +55,11 @@ fn read_inner(bytes: &[u8], path: &Path) -> Result<RawMesh> {
     }
     for a in doc.accessors() {
         if a.count() == 0 || a.count() > u32::MAX as usize {
-            return Err(parse_err(path, format!("accessor {}", a.index()), format!("bad count {}", a.count())));
+            return Err(parse_err(
+                path,
+                format!("accessor {}", a.index()),
+                format!("bad count {}", a.count()),
+            ));
         }
     }
     let scene = doc
@@ -67,7 +72,11 @@ fn read_inner(bytes: &[u8], path: &Path) -> Result<RawMesh> {
         scene.nodes().map(|n| (n, Matrix4::identity(), 0)).collect();
     while let Some((node, parent, depth)) = stack.pop() {
         if depth > 64 {
-            return Err(parse_err(path, format!("node {}", node.index()), "node hierarchy too deep (a cycle?)"));
+            return Err(parse_err(
+                path,
+                format!("node {}", node.index()),
+                "node hierarchy too deep (a cycle?)",
+            ));
         }
         let local: [[f32; 4]; 4] = node.transform().matrix();
         let m = parent * Matrix4::from_fn(|r, c| f64::from(local[c][r]));
@@ -89,7 +98,8 @@ fn load_uri(uri: &str, path: &Path, index: usize) -> Result<Vec<u8>> {
             .split_once(";base64,")
             .map(|(_, d)| d)
             .ok_or_else(|| parse_err(path, loc(), "data URI is not base64"))?;
-        return base64::decode(data.as_bytes()).ok_or_else(|| parse_err(path, loc(), "invalid base64 in data URI"));
+        return base64::decode(data.as_bytes())
+            .ok_or_else(|| parse_err(path, loc(), "invalid base64 in data URI"));
     }
     let file = path.parent().unwrap_or(Path::new(".")).join(uri);
     std::fs::read(&file).map_err(|source| MeshError::Io { path: file, source })
@@ -109,7 +119,9 @@ fn add_primitive(
     }
     let loc = || format!("mesh primitive {}", prim.index());
     let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d[..]));
-    let pos = reader.read_positions().ok_or_else(|| parse_err(path, loc(), "no readable POSITION accessor"))?;
+    let pos = reader
+        .read_positions()
+        .ok_or_else(|| parse_err(path, loc(), "no readable POSITION accessor"))?;
     let base = out.positions.len();
     let lin: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into_owned();
     for p in pos {
@@ -150,7 +162,11 @@ fn add_primitive(
     match mode {
         Mode::Triangles => {
             if idx.len() % 3 != 0 {
-                return Err(parse_err(path, loc(), format!("{} indices is not a multiple of 3", idx.len())));
+                return Err(parse_err(
+                    path,
+                    loc(),
+                    format!("{} indices is not a multiple of 3", idx.len()),
+                ));
             }
             idx.chunks_exact(3).for_each(|t| push([t[0], t[1], t[2]]));
         }
@@ -193,7 +209,8 @@ pub(crate) fn write(mesh: &TriMesh, values: Option<&[f64]>, glb: bool) -> Result
         None => None,
     };
     let normals = mesh.attributes().normals.clone().unwrap_or_else(|| super::vertex_normals(mesh));
-    let mut bin: Vec<u8> = Vec::with_capacity(n * 24 + mesh.n_faces() * 12 + colors.as_ref().map_or(0, |_| n * 16));
+    let mut bin: Vec<u8> =
+        Vec::with_capacity(n * 24 + mesh.n_faces() * 12 + colors.as_ref().map_or(0, |_| n * 16));
     let mut lo = [f32::INFINITY; 3];
     let mut hi = [f32::NEG_INFINITY; 3];
     for p in mesh.positions() {
@@ -225,24 +242,51 @@ pub(crate) fn write(mesh: &TriMesh, values: Option<&[f64]>, glb: bool) -> Result
         }
     }
     let total = bin.len();
-    let uri = if glb { String::new() } else { format!(r#","uri":"data:application/octet-stream;base64,{}""#, base64::encode(&bin)) };
+    let uri = if glb {
+        String::new()
+    } else {
+        format!(r#","uri":"data:application/octet-stream;base64,{}""#, base64::encode(&bin))
+    };
     let mut j = String::new();
-    let _ = write!(j, r#"{{"asset":{{"version":"2.0","generator":"meridian"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],"#);
+    let _ = write!(
+        j,
+        r#"{{"asset":{{"version":"2.0","generator":"meridian"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],"#
+    );
     let color_attr = if colors.is_some() { r#","COLOR_0":2"# } else { "" };
     let idx_acc = if colors.is_some() { 3 } else { 2 };
-    let _ = write!(j, r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1{color_attr}}},"indices":{idx_acc},"mode":4}}]}}],"#);
+    let _ = write!(
+        j,
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1{color_attr}}},"indices":{idx_acc},"mode":4}}]}}],"#
+    );
     let _ = write!(j, r#""buffers":[{{"byteLength":{total}{uri}}}],"bufferViews":["#);
     let _ = write!(j, r#"{{"buffer":0,"byteOffset":0,"byteLength":{},"target":34962}},"#, nrm_off);
-    let _ = write!(j, r#"{{"buffer":0,"byteOffset":{nrm_off},"byteLength":{},"target":34962}},"#, col_off - nrm_off);
+    let _ = write!(
+        j,
+        r#"{{"buffer":0,"byteOffset":{nrm_off},"byteLength":{},"target":34962}},"#,
+        col_off - nrm_off
+    );
     if colors.is_some() {
-        let _ = write!(j, r#"{{"buffer":0,"byteOffset":{col_off},"byteLength":{},"target":34962}},"#, idx_off - col_off);
+        let _ = write!(
+            j,
+            r#"{{"buffer":0,"byteOffset":{col_off},"byteLength":{},"target":34962}},"#,
+            idx_off - col_off
+        );
     }
-    let _ = write!(j, r#"{{"buffer":0,"byteOffset":{idx_off},"byteLength":{},"target":34963}}],"#, total - idx_off);
+    let _ = write!(
+        j,
+        r#"{{"buffer":0,"byteOffset":{idx_off},"byteLength":{},"target":34963}}],"#,
+        total - idx_off
+    );
     let f = |x: f32| format!("{x:?}");
     let _ = write!(
         j,
         r#""accessors":[{{"bufferView":0,"componentType":5126,"count":{n},"type":"VEC3","min":[{},{},{}],"max":[{},{},{}]}},"#,
-        f(lo[0]), f(lo[1]), f(lo[2]), f(hi[0]), f(hi[1]), f(hi[2])
+        f(lo[0]),
+        f(lo[1]),
+        f(lo[2]),
+        f(hi[0]),
+        f(hi[1]),
+        f(hi[2])
     );
     let _ = write!(j, r#"{{"bufferView":1,"componentType":5126,"count":{n},"type":"VEC3"}},"#);
     if colors.is_some() {

@@ -148,7 +148,8 @@ fn read_all<R: std::io::Read>(mut reader: R, name: &Path) -> Result<Vec<u8>> {
 /// Reads the vertices (and whatever faces there are) of a file without requiring faces; used by
 /// [`points`].
 pub(crate) fn read_raw(path: &Path, format: Format) -> Result<RawMesh> {
-    let file = File::open(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
+    let file =
+        File::open(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
     read_raw_from(file, format, path)
 }
 
@@ -202,8 +203,7 @@ impl RawMesh {
         }
         self.positions.shrink_to_fit();
         self.faces.shrink_to_fit();
-        let attrs =
-            VertexAttributes { normals: self.normals, uvs: self.uvs, colors: self.colors };
+        let attrs = VertexAttributes { normals: self.normals, uvs: self.uvs, colors: self.colors };
         TriMesh::with_attributes(self.positions, self.faces, attrs).map_err(|e| match e {
             MeshError::NonFinitePosition { vertex } => {
                 parse_err(path, format!("vertex {vertex}"), "non-finite coordinate")
@@ -218,11 +218,9 @@ impl RawMesh {
                 format!("face {face}"),
                 format!("degenerate triangle: vertex {vertex} used twice"),
             ),
-            MeshError::AttributeLength { name, expected, got } => parse_err(
-                path,
-                "file",
-                format!("{got} values of `{name}` for {expected} vertices"),
-            ),
+            MeshError::AttributeLength { name, expected, got } => {
+                parse_err(path, "file", format!("{got} values of `{name}` for {expected} vertices"))
+            }
             other => other,
         })
     }

@@ -60,7 +60,8 @@ impl NpyArray {
     /// [`MeshError::Io`], or [`MeshError::Parse`] for anything malformed or unsupported.
     pub fn read(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
+        let bytes = std::fs::read(path)
+            .map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
         Self::from_bytes(&bytes, path)
     }
 
@@ -70,7 +71,8 @@ impl NpyArray {
     /// [`MeshError::Io`].
     pub fn write(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
-        std::fs::write(path, self.to_bytes()).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })
+        std::fs::write(path, self.to_bytes())
+            .map_err(|source| MeshError::Io { path: path.to_path_buf(), source })
     }
 
     /// Encodes the array as `.npy` bytes.
@@ -83,7 +85,8 @@ impl NpyArray {
             [n] => format!("({n},)"),
             s => format!("({})", s.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")),
         };
-        let mut header = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
+        let mut header =
+            format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
         // Magic (6) + version (2) + length (2) + header + '\n' must be a multiple of 64.
         while (10 + header.len() + 1) % 64 != 0 {
             header.push(' ');
@@ -120,7 +123,8 @@ impl NpyArray {
         let header = bytes
             .get(start..start.saturating_add(hlen))
             .ok_or_else(|| err("header", "truncated header".into()))?;
-        let header = std::str::from_utf8(header).map_err(|_| err("header", "header is not text".into()))?;
+        let header =
+            std::str::from_utf8(header).map_err(|_| err("header", "header is not text".into()))?;
         let descr = dict_str(header, "descr").ok_or_else(|| err("header", "no 'descr'".into()))?;
         let fortran = match dict_raw(header, "fortran_order") {
             Some(v) if v.starts_with("True") => true,
@@ -129,10 +133,17 @@ impl NpyArray {
         };
         let shape = parse_shape(header).ok_or_else(|| err("header", "bad 'shape'".into()))?;
         if shape.len() > 2 {
-            return Err(err("header", format!("{}-D arrays are not supported (1-D or 2-D only)", shape.len())));
+            return Err(err(
+                "header",
+                format!("{}-D arrays are not supported (1-D or 2-D only)", shape.len()),
+            ));
         }
-        let n = shape.iter().try_fold(1usize, |a, &b| a.checked_mul(b)).ok_or_else(|| err("header", "shape overflows".into()))?;
-        let (order, kind, size) = parse_descr(descr).ok_or_else(|| err("header", format!("unsupported dtype '{descr}'")))?;
+        let n = shape
+            .iter()
+            .try_fold(1usize, |a, &b| a.checked_mul(b))
+            .ok_or_else(|| err("header", "shape overflows".into()))?;
+        let (order, kind, size) = parse_descr(descr)
+            .ok_or_else(|| err("header", format!("unsupported dtype '{descr}'")))?;
         let body = &bytes[start + hlen..];
         let need = n.checked_mul(size).ok_or_else(|| err("header", "shape overflows".into()))?;
         if body.len() < need {
@@ -154,7 +165,9 @@ impl NpyArray {
         };
         let chunks = body[..need].chunks_exact(size);
         let mut data = match (kind, size) {
-            (b'f', 4) => NpyData::F64(chunks.map(|c| f64::from(f32::from_bits(word(c) as u32))).collect()),
+            (b'f', 4) => {
+                NpyData::F64(chunks.map(|c| f64::from(f32::from_bits(word(c) as u32))).collect())
+            }
             (b'f', 8) => NpyData::F64(chunks.map(|c| f64::from_bits(word(c))).collect()),
             (b'i', _) => {
                 let shift = 64 - 8 * size as u32;
@@ -163,7 +176,10 @@ impl NpyArray {
             (b'u' | b'b', _) => {
                 let v: Vec<u64> = chunks.map(word).collect();
                 if let Some(k) = v.iter().position(|&x| x > i64::MAX as u64) {
-                    return Err(err(&format!("element {k}"), "unsigned value does not fit i64".into()));
+                    return Err(err(
+                        &format!("element {k}"),
+                        "unsigned value does not fit i64".into(),
+                    ));
                 }
                 NpyData::I64(v.into_iter().map(|x| x as i64).collect())
             }
@@ -221,7 +237,10 @@ mod tests {
     use super::*;
 
     fn header(descr: &str, fortran: bool, shape: &str, v2: bool) -> Vec<u8> {
-        let h = format!("{{'descr': '{descr}', 'fortran_order': {}, 'shape': {shape}, }}\n", if fortran { "True" } else { "False" });
+        let h = format!(
+            "{{'descr': '{descr}', 'fortran_order': {}, 'shape': {shape}, }}\n",
+            if fortran { "True" } else { "False" }
+        );
         let mut out = b"\x93NUMPY".to_vec();
         if v2 {
             out.extend_from_slice(&[2, 0]);
@@ -248,7 +267,10 @@ mod tests {
         for x in [0.5f32, -1.25, 3.0] {
             b.extend_from_slice(&x.to_le_bytes());
         }
-        assert_eq!(NpyArray::from_bytes(&b, "t.npy").unwrap().data, NpyData::F64(vec![0.5, -1.25, 3.0]));
+        assert_eq!(
+            NpyArray::from_bytes(&b, "t.npy").unwrap().data,
+            NpyData::F64(vec![0.5, -1.25, 3.0])
+        );
         let mut b = header("<u8", false, "(2,)", false);
         for x in [7u64, u64::MAX] {
             b.extend_from_slice(&x.to_le_bytes());

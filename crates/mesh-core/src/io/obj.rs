@@ -101,7 +101,8 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
                     if k == 7 {
                         return Err(err("too many numbers on a `v` line".into()));
                     }
-                    c[k] = parse_f64(t).ok_or_else(|| err(format!("expected a number, found {}", show(t))))?;
+                    c[k] = parse_f64(t)
+                        .ok_or_else(|| err(format!("expected a number, found {}", show(t))))?;
                     k += 1;
                 }
                 if k < 3 {
@@ -153,7 +154,9 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
                     corner.push(pi);
                 }
                 match corner.len() {
-                    n if n < 3 => return Err(err(format!("a face needs at least 3 vertices, found {n}"))),
+                    n if n < 3 => {
+                        return Err(err(format!("a face needs at least 3 vertices, found {n}")));
+                    }
                     3 => faces.push([corner[0], corner[1], corner[2]]),
                     n => {
                         polys.push((faces.len(), poly_idx.len(), n, line_no));
@@ -189,7 +192,9 @@ fn read3<'a>(toks: &mut impl Iterator<Item = &'a [u8]>) -> std::result::Result<[
     let mut v = [0.0; 3];
     for x in &mut v {
         let t = toks.next().ok_or("expected 3 numbers")?;
-        *x = parse_f64(t).filter(|x| x.is_finite()).ok_or_else(|| format!("expected a finite number, found {}", show(t)))?;
+        *x = parse_f64(t)
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("expected a finite number, found {}", show(t)))?;
     }
     Ok(v)
 }

@@ -67,7 +67,9 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
     } else {
         first
     };
-    let count = |t: Option<&Vec<u8>>| t.and_then(|t| parse_i64(t)).filter(|&v| (0..=u32::MAX as i64).contains(&v));
+    let count = |t: Option<&Vec<u8>>| {
+        t.and_then(|t| parse_i64(t)).filter(|&v| (0..=u32::MAX as i64).contains(&v))
+    };
     let (Some(nv), Some(nf)) = (count(counts.first()), count(counts.get(1))) else {
         return Err(src.err_line("expected `vertices faces [edges]` counts"));
     };
@@ -85,19 +87,24 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
         };
         vals.clear();
         for tok in &t {
-            let v = parse_f64(tok).ok_or_else(|| src.err_line(format!("expected a number, found {}", show(tok))))?;
+            let v = parse_f64(tok)
+                .ok_or_else(|| src.err_line(format!("expected a number, found {}", show(tok))))?;
             if !v.is_finite() {
                 return Err(src.err_line(format!("vertex {i}: non-finite value")));
             }
             vals.push(v);
         }
         if vals.len() < 3 {
-            return Err(src.err_line(format!("vertex {i} has {} coordinates, expected 3", vals.len())));
+            return Err(
+                src.err_line(format!("vertex {i} has {} coordinates, expected 3", vals.len()))
+            );
         }
         positions.push(Point3::new(vals[0], vals[1], vals[2]));
         let mut k = 3;
         if n {
-            let v = vals.get(k..k + 3).ok_or_else(|| src.err_line(format!("vertex {i}: missing normal")))?;
+            let v = vals
+                .get(k..k + 3)
+                .ok_or_else(|| src.err_line(format!("vertex {i}: missing normal")))?;
             normals.push(Vector3::new(v[0], v[1], v[2]));
             k += 3;
         }
@@ -117,7 +124,9 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
             all_colored = false;
         }
         if st {
-            let v = vals.get(k..k + 2).ok_or_else(|| src.err_line(format!("vertex {i}: missing texture coordinates")))?;
+            let v = vals
+                .get(k..k + 2)
+                .ok_or_else(|| src.err_line(format!("vertex {i}: missing texture coordinates")))?;
             uvs.push([v[0], v[1]]);
         }
     }
@@ -127,7 +136,8 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
         let Some(t) = content(&mut src)? else {
             return Err(src.err_line(format!("the file ends at face {f}; the header says {nf}")));
         };
-        let k = parse_i64(&t[0]).ok_or_else(|| src.err_line(format!("face {f}: bad vertex count {}", show(&t[0]))))?;
+        let k = parse_i64(&t[0])
+            .ok_or_else(|| src.err_line(format!("face {f}: bad vertex count {}", show(&t[0]))))?;
         if k < 3 {
             return Err(src.err_line(format!("face {f} has {k} vertices; a face needs at least 3")));
         }
@@ -137,9 +147,11 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
         }
         poly.clear();
         for tok in &t[1..=k] {
-            let i = parse_i64(tok).ok_or_else(|| src.err_line(format!("face {f}: bad index {}", show(tok))))?;
+            let i = parse_i64(tok)
+                .ok_or_else(|| src.err_line(format!("face {f}: bad index {}", show(tok))))?;
             if i < 0 || i as usize >= nv {
-                return Err(src.err_line(format!("face {f}: vertex index {i} out of range ({nv} vertices)")));
+                return Err(src
+                    .err_line(format!("face {f}: vertex index {i} out of range ({nv} vertices)")));
             }
             poly.push(i as u32);
         }

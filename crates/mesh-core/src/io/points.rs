@@ -40,7 +40,8 @@ pub fn read_points(path: impl AsRef<Path>) -> Result<PointSet> {
             PointSet { points: raw.positions, normals: raw.normals }
         }
         Some("txt" | "csv" | "xyz") => {
-            let bytes = std::fs::read(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
+            let bytes = std::fs::read(path)
+                .map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
             parse_text(&bytes, path)?
         }
         Some("npy") => from_npy(&NpyArray::read(path)?, path)?,
@@ -75,7 +76,9 @@ pub fn parse_text(bytes: &[u8], path: &Path) -> Result<PointSet> {
         }
         row.clear();
         for tok in line.split(|&b| b == b',' || b.is_ascii_whitespace()).filter(|t| !t.is_empty()) {
-            let v = parse_f64(tok).ok_or_else(|| err(format!("expected a number, found `{}`", String::from_utf8_lossy(tok))))?;
+            let v = parse_f64(tok).ok_or_else(|| {
+                err(format!("expected a number, found `{}`", String::from_utf8_lossy(tok)))
+            })?;
             if !v.is_finite() {
                 return Err(err("non-finite value".into()));
             }
@@ -83,8 +86,12 @@ pub fn parse_text(bytes: &[u8], path: &Path) -> Result<PointSet> {
         }
         match (cols, row.len()) {
             (None, 3 | 6) => cols = Some(row.len()),
-            (None, n) => return Err(err(format!("{n} columns; expected 3 (x y z) or 6 (x y z nx ny nz)"))),
-            (Some(c), n) if c != n => return Err(err(format!("{n} columns; earlier rows have {c}"))),
+            (None, n) => {
+                return Err(err(format!("{n} columns; expected 3 (x y z) or 6 (x y z nx ny nz)")));
+            }
+            (Some(c), n) if c != n => {
+                return Err(err(format!("{n} columns; earlier rows have {c}")));
+            }
             _ => {}
         }
         points.push(Point3::new(row[0], row[1], row[2]));
@@ -107,6 +114,7 @@ fn from_npy(a: &NpyArray, path: &Path) -> Result<PointSet> {
         return Err(parse_err(path, format!("row {}", k / c), "non-finite value"));
     }
     let points = (0..n).map(|i| Point3::new(v[i * c], v[i * c + 1], v[i * c + 2])).collect();
-    let normals = (c == 6).then(|| (0..n).map(|i| Vector3::new(v[i * c + 3], v[i * c + 4], v[i * c + 5])).collect());
+    let normals = (c == 6)
+        .then(|| (0..n).map(|i| Vector3::new(v[i * c + 3], v[i * c + 4], v[i * c + 5])).collect());
     Ok(PointSet { points, normals })
 }

@@ -54,7 +54,11 @@ impl<R: Read> Source<R> {
     }
 
     /// A parse error at an arbitrary location.
-    pub(crate) fn err_at(&self, location: impl Into<String>, message: impl Into<String>) -> MeshError {
+    pub(crate) fn err_at(
+        &self,
+        location: impl Into<String>,
+        message: impl Into<String>,
+    ) -> MeshError {
         super::parse_err(&self.path, location, message)
     }
 

@@ -28,17 +28,26 @@ pub(crate) fn read(bytes: &[u8], path: &Path) -> Result<RawMesh> {
     }
     let head = &bytes[..bytes.len().min(512)];
     let starts_solid = tokens(head).next() == Some(b"solid");
-    if starts_solid && std::str::from_utf8(head).is_ok() || starts_solid && bytes.len() < 84 {
+    // Text has no NUL bytes; a binary header that starts with `solid` is followed by binary data.
+    if starts_solid && !head.contains(&0) {
         return read_ascii(bytes, path);
     }
     if bytes.len() < 84 {
-        return Err(super::parse_err(path, format!("byte {}", bytes.len()), "binary STL header truncated"));
+        return Err(super::parse_err(
+            path,
+            format!("byte {}", bytes.len()),
+            "binary STL header truncated",
+        ));
     }
     let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
     Err(super::parse_err(
         path,
         format!("byte {}", bytes.len()),
-        format!("binary STL of {n} triangles needs {} bytes, the file has {}", 84 + 50 * n, bytes.len()),
+        format!(
+            "binary STL of {n} triangles needs {} bytes, the file has {}",
+            84 + 50 * n,
+            bytes.len()
+        ),
     ))
 }
 
@@ -51,7 +60,11 @@ struct Welder {
 impl Welder {
     fn new(n_tri: usize) -> Self {
         let cap = n_tri.min(1 << 24);
-        Self { map: HashMap::with_capacity(cap / 2 + 3), positions: Vec::with_capacity(cap / 2 + 3), faces: Vec::with_capacity(cap) }
+        Self {
+            map: HashMap::with_capacity(cap / 2 + 3),
+            positions: Vec::with_capacity(cap / 2 + 3),
+            faces: Vec::with_capacity(cap),
+        }
     }
     fn vertex(&mut self, p: [f64; 3]) -> u32 {
         // Adding 0.0 maps -0.0 to +0.0 so the two zeros weld.
@@ -65,7 +78,11 @@ impl Welder {
     fn triangle(&mut self, c: [[f64; 3]; 3], path: &Path) -> Result<()> {
         let t = self.faces.len();
         if let Some(x) = c.iter().flatten().find(|x| !x.is_finite()) {
-            return Err(super::parse_err(path, format!("triangle {t}"), format!("non-finite coordinate {x}")));
+            return Err(super::parse_err(
+                path,
+                format!("triangle {t}"),
+                format!("non-finite coordinate {x}"),
+            ));
         }
         let f = c.map(|p| self.vertex(p));
         if f[0] == f[1] || f[1] == f[2] || f[0] == f[2] {
@@ -89,7 +106,8 @@ fn read_binary(bytes: &[u8], n: usize, path: &Path) -> Result<RawMesh> {
     }
     let mut w = Welder::new(n);
     for rec in bytes[84..].chunks_exact(50) {
-        let f = |o: usize| f64::from(f32::from_le_bytes([rec[o], rec[o + 1], rec[o + 2], rec[o + 3]]));
+        let f =
+            |o: usize| f64::from(f32::from_le_bytes([rec[o], rec[o + 1], rec[o + 2], rec[o + 3]]));
         let c = [0, 1, 2].map(|k| {
             let o = 12 + 12 * k;
             [f(o), f(o + 4), f(o + 8)]
@@ -114,7 +132,8 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<RawMesh> {
                 let mut p = [0.0; 3];
                 for c in &mut p {
                     let tok = t.next().ok_or_else(|| err("`vertex` needs 3 numbers".into()))?;
-                    *c = parse_f64(tok).ok_or_else(|| err(format!("expected a number, found {}", show(tok))))?;
+                    *c = parse_f64(tok)
+                        .ok_or_else(|| err(format!("expected a number, found {}", show(tok))))?;
                 }
                 corners.push(p);
             }
@@ -128,7 +147,11 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<RawMesh> {
                 }
                 w.triangle([corners[0], corners[1], corners[2]], path).map_err(|e| match e {
                     crate::error::MeshError::Parse { path, location, message } => {
-                        crate::error::MeshError::Parse { path, location: format!("{location} (line {})", i + 1), message }
+                        crate::error::MeshError::Parse {
+                            path,
+                            location: format!("{location} (line {})", i + 1),
+                            message,
+                        }
                     }
                     e => e,
                 })?;
@@ -139,7 +162,11 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<RawMesh> {
         }
     }
     if in_loop {
-        return Err(super::parse_err(path, "end of file", "the file ends inside a facet (truncated)"));
+        return Err(super::parse_err(
+            path,
+            "end of file",
+            "the file ends inside a facet (truncated)",
+        ));
     }
     if w.faces.is_empty() {
         return Err(super::parse_err(path, "file", "no facets"));

@@ -60,12 +60,21 @@ fn attributes_round_trip() {
     let back = read_bytes(&ascii, Format::Ply, "t").expect("r");
     assert_eq!(back, m);
     // Colours: PLY stores uchar, OFF floats.
-    let cols: Vec<[f32; 4]> = (0..m.n_vertices()).map(|i| [(i % 256) as f32 / 255.0, 0.0, 1.0, 1.0]).collect();
-    let c = m.with_vertex_attributes(VertexAttributes { colors: Some(cols.clone()), ..Default::default() }).expect("c");
+    let cols: Vec<[f32; 4]> =
+        (0..m.n_vertices()).map(|i| [(i % 256) as f32 / 255.0, 0.0, 1.0, 1.0]).collect();
+    let c = m
+        .with_vertex_attributes(VertexAttributes {
+            colors: Some(cols.clone()),
+            ..Default::default()
+        })
+        .expect("c");
     for format in [Format::Ply, Format::Off] {
         let back = read_bytes(&write_bytes(&c, format).expect("w"), format, "t").expect("r");
         let got = back.attributes().colors.as_ref().expect("colours");
-        assert!(got.iter().zip(&cols).all(|(a, b)| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6)), "{format:?}");
+        assert!(
+            got.iter().zip(&cols).all(|(a, b)| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6)),
+            "{format:?}"
+        );
     }
 }
 
@@ -174,7 +183,9 @@ fn values_and_points_round_trip() {
         flat.extend_from_slice(&[p.x, p.y, p.z]);
     }
     std::fs::write(dir.join("p.txt"), xyz).expect("txt");
-    npy::NpyArray { shape: vec![m.n_vertices(), 3], data: npy::NpyData::F64(flat) }.write(dir.join("p.npy")).expect("npy");
+    npy::NpyArray { shape: vec![m.n_vertices(), 3], data: npy::NpyData::F64(flat) }
+        .write(dir.join("p.npy"))
+        .expect("npy");
     for f in ["m.obj", "m.off", "m.ply", "p.txt", "p.npy"] {
         let s = points::read_points(dir.join(f)).expect(f);
         assert_eq!(s.points, m.positions(), "{f}");
@@ -242,7 +253,10 @@ fn samples() -> Vec<(Format, Vec<u8>)> {
     let m = with_attrs(&f32_mesh());
     let mut v: Vec<(Format, Vec<u8>)> =
         Format::ALL.iter().map(|&f| (f, write_bytes(&m, f).expect("write"))).collect();
-    v.push((Format::Ply, ply::write_ply(&m, &PlyWriteOptions { ascii: true, extra: vec![] }).expect("w")));
+    v.push((
+        Format::Ply,
+        ply::write_ply(&m, &PlyWriteOptions { ascii: true, extra: vec![] }).expect("w"),
+    ));
     let mut stl_ascii = String::from("solid x\n");
     for f in 0..m.n_faces().min(6) {
         stl_ascii.push_str("facet normal 0 0 0\nouter loop\n");

@@ -30,7 +30,11 @@ pub struct Column<'a> {
 /// # Errors
 /// [`MeshError::InvalidArgument`] for ragged columns, a missing mesh or a length that is not the
 /// vertex count; [`MeshError::UnsupportedFormat`]; [`MeshError::Io`].
-pub fn write_values(path: impl AsRef<Path>, columns: &[Column<'_>], mesh: Option<&TriMesh>) -> Result<()> {
+pub fn write_values(
+    path: impl AsRef<Path>,
+    columns: &[Column<'_>],
+    mesh: Option<&TriMesh>,
+) -> Result<()> {
     let path = path.as_ref();
     let bytes = encode_values(path, columns, mesh)?;
     std::fs::write(path, bytes).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })
@@ -40,19 +44,33 @@ pub fn write_values(path: impl AsRef<Path>, columns: &[Column<'_>], mesh: Option
 ///
 /// # Errors
 /// As [`write_values`], except I/O.
-pub fn encode_values(path: &Path, columns: &[Column<'_>], mesh: Option<&TriMesh>) -> Result<Vec<u8>> {
+pub fn encode_values(
+    path: &Path,
+    columns: &[Column<'_>],
+    mesh: Option<&TriMesh>,
+) -> Result<Vec<u8>> {
     let Some(first) = columns.first() else {
         return Err(MeshError::InvalidArgument("no columns to write".into()));
     };
     let n = first.values.len();
     if let Some(c) = columns.iter().find(|c| c.values.len() != n) {
-        return Err(MeshError::InvalidArgument(format!("column `{}` has {} values, `{}` has {n}", c.name, c.values.len(), first.name)));
+        return Err(MeshError::InvalidArgument(format!(
+            "column `{}` has {} values, `{}` has {n}",
+            c.name,
+            c.values.len(),
+            first.name
+        )));
     }
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let per_vertex = || -> Result<&TriMesh> {
-        let m = mesh.ok_or_else(|| MeshError::InvalidArgument(format!("{}: needs a mesh", path.display())))?;
+        let m = mesh.ok_or_else(|| {
+            MeshError::InvalidArgument(format!("{}: needs a mesh", path.display()))
+        })?;
         if m.n_vertices() != n {
-            return Err(MeshError::InvalidArgument(format!("{n} values for {} vertices", m.n_vertices())));
+            return Err(MeshError::InvalidArgument(format!(
+                "{n} values for {} vertices",
+                m.n_vertices()
+            )));
         }
         Ok(m)
     };

@@ -171,13 +171,18 @@ pub(crate) fn parse<R: Read>(src: &mut Source<R>) -> Result<Header> {
                     return Err(src.err_line("a list count must have an integer type"));
                 }
                 let name = String::from_utf8_lossy(name).into_owned();
-                let el = elements.last_mut().ok_or_else(|| src.err_line("property before any element"))?;
+                let el = elements
+                    .last_mut()
+                    .ok_or_else(|| src.err_line("property before any element"))?;
                 el.props.push(Property::List { name, count, item });
             }
             [b"property", ty, name] => {
-                let ty = Scalar::parse(ty).ok_or_else(|| src.err_line(format!("unknown property type {}", show(ty))))?;
+                let ty = Scalar::parse(ty)
+                    .ok_or_else(|| src.err_line(format!("unknown property type {}", show(ty))))?;
                 let name = String::from_utf8_lossy(name).into_owned();
-                let el = elements.last_mut().ok_or_else(|| src.err_line("property before any element"))?;
+                let el = elements
+                    .last_mut()
+                    .ok_or_else(|| src.err_line("property before any element"))?;
                 el.props.push(Property::Scalar { name, ty });
             }
             _ => return Err(src.err_line("malformed header line")),

@@ -22,8 +22,8 @@ use crate::error::Result;
 use crate::triangulate::triangulate_polygon;
 use header::{Element, Encoding, Header, Property, Scalar};
 
-pub use write::{PlyWriteOptions, write_ply};
 pub(crate) use write::write;
+pub use write::{PlyWriteOptions, write_ply};
 
 /// Largest up-front reservation taken from a header count (elements beyond it grow the arrays).
 const MAX_RESERVE: usize = 1 << 24;
@@ -195,7 +195,11 @@ impl FaceSink {
             next = at;
             let poly = &self.poly_idx[start..start + n];
             if poly.windows(2).any(|w| w[0] == w[1]) || poly[0] == poly[n - 1] {
-                return Err(super::parse_err(path, format!("face {rec}"), "polygon repeats a vertex"));
+                return Err(super::parse_err(
+                    path,
+                    format!("face {rec}"),
+                    "polygon repeats a vertex",
+                ));
             }
             triangulate_polygon(positions, poly, rec, &mut out)?;
         }
@@ -234,7 +238,11 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
                 let n_vertices = verts.as_ref().map_or(0, |v| v.positions.len());
                 let mut sink = FaceSink {
                     strips: el.name == "tristrips",
-                    faces: Vec::with_capacity(if el.name == "face" { el.count.min(MAX_RESERVE) } else { 0 }),
+                    faces: Vec::with_capacity(if el.name == "face" {
+                        el.count.min(MAX_RESERVE)
+                    } else {
+                        0
+                    }),
                     polys: Vec::new(),
                     poly_idx: Vec::new(),
                     n_records: 0,
@@ -248,7 +256,9 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
     if header.encoding == Encoding::Ascii {
         while let Some(line) = src.line()? {
             if tokens(line).next().is_some() {
-                return Err(src.err_line("data after the last element (counts in the header too small?)"));
+                return Err(
+                    src.err_line("data after the last element (counts in the header too small?)")
+                );
             }
         }
     }
@@ -282,11 +292,14 @@ fn read_vertices<R: Read>(
         // Fixed-size records: decode blocks straight from the buffer.
         let offs: Vec<(usize, Scalar)> = {
             let mut o = 0;
-            sink.types.iter().map(|&t| {
-                let r = (o, t);
-                o += t.size();
-                r
-            }).collect()
+            sink.types
+                .iter()
+                .map(|&t| {
+                    let r = (o, t);
+                    o += t.size();
+                    r
+                })
+                .collect()
         };
         let rec: usize = sink.types.iter().map(|t| t.size()).sum();
         let big = header.encoding == Encoding::BigEndian;
@@ -341,7 +354,11 @@ fn read_faces<R: Read>(
         .iter()
         .position(|p| matches!(p, Property::List { name, .. } if name == "vertex_indices" || name == "vertex_index"));
     let Some(target) = target else {
-        return Err(super::parse_err(&src.path, "header", format!("element `{}` has no vertex_indices list", el.name)));
+        return Err(super::parse_err(
+            &src.path,
+            "header",
+            format!("element `{}` has no vertex_indices list", el.name),
+        ));
     };
     let path = src.path.clone();
     let mut idx: Vec<i64> = Vec::with_capacity(16);
@@ -354,7 +371,8 @@ fn read_faces<R: Read>(
         for _ in 0..el.count {
             let off = src.offset();
             let c = count.decode(src.take(cs, "a face's vertex count")?, big);
-            let n = list_len(c).ok_or_else(|| src.err_at(format!("byte {off}"), format!("bad list count {c}")))?;
+            let n = list_len(c)
+                .ok_or_else(|| src.err_at(format!("byte {off}"), format!("bad list count {c}")))?;
             let bytes = src.take(n * is, "a face's indices")?;
             idx.clear();
             idx.extend(bytes.chunks_exact(is).map(|b| item.decode_int(b, big)));
@@ -376,7 +394,10 @@ fn read_faces<R: Read>(
                         for _ in 0..n {
                             let v = rec.scalar(src, *item)?;
                             if v.fract() != 0.0 {
-                                return Err(src.err_at(format!("{} {i}", el.name), "non-integer vertex index"));
+                                return Err(src.err_at(
+                                    format!("{} {i}", el.name),
+                                    "non-integer vertex index",
+                                ));
                             }
                             idx.push(v as i64);
                         }
@@ -434,7 +455,9 @@ impl Record {
         }
         loop {
             let Some(line) = src.line()? else {
-                return Err(src.err_line(format!("the file ends before {what} (fewer elements than the header says)")));
+                return Err(src.err_line(format!(
+                    "the file ends before {what} (fewer elements than the header says)"
+                )));
             };
             let mut vals = Vec::with_capacity(8);
             let mut bad = None;
@@ -459,7 +482,9 @@ impl Record {
     fn scalar<R: Read>(&mut self, src: &mut Source<R>, ty: Scalar) -> Result<f64> {
         match &mut self.ascii {
             Some((vals, k)) => {
-                let v = *vals.get(*k).ok_or_else(|| src.err_line(format!("{}: too few values", self.what)))?;
+                let v = *vals
+                    .get(*k)
+                    .ok_or_else(|| src.err_line(format!("{}: too few values", self.what)))?;
                 *k += 1;
                 Ok(v)
             }
@@ -477,7 +502,9 @@ impl Record {
 
     fn end<R: Read>(self, src: &Source<R>) -> Result<()> {
         match self.ascii {
-            Some((vals, k)) if k != vals.len() => Err(src.err_line(format!("{}: {} values, expected {k}", self.what, vals.len()))),
+            Some((vals, k)) if k != vals.len() => {
+                Err(src.err_line(format!("{}: {} values, expected {k}", self.what, vals.len())))
+            }
             _ => Ok(()),
         }
     }

@@ -53,7 +53,9 @@ pub(crate) fn write(out: &mut Vec<u8>, mesh: &TriMesh, opt: &PlyWriteOptions) ->
         h.push_str("property double u\nproperty double v\n");
     }
     if a.colors.is_some() {
-        h.push_str("property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n");
+        h.push_str(
+            "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n",
+        );
     }
     for (name, _) in &opt.extra {
         let _ = writeln!(h, "property double {name}");
