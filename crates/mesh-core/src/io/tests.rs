@@ -217,6 +217,24 @@ fn dev_meshes_read_with_manifest_counts() {
         let m = read(d.join(file)).expect(file);
         assert_eq!((m.n_vertices(), m.n_faces()), (v, f), "{file}");
     }
+    // Every dev mesh reads, and survives a write/read round trip through every lossless format.
+    let mut files: Vec<PathBuf> = Vec::new();
+    for dir in [d.clone(), d.join("edge-cases")] {
+        for e in std::fs::read_dir(dir).expect("dir").flatten() {
+            if Format::from_path(e.path()).is_ok() {
+                files.push(e.path());
+            }
+        }
+    }
+    assert!(files.len() >= 17, "{} dev meshes", files.len());
+    for path in files {
+        let m = read(&path).unwrap_or_else(|e| panic!("{e}"));
+        for format in [Format::Obj, Format::Ply, Format::Off] {
+            let back = read_bytes(&write_bytes(&m, format).expect("w"), format, "t").expect("r");
+            assert_eq!(back.positions(), m.positions(), "{} {format:?}", path.display());
+            assert_eq!(back.faces(), m.faces(), "{} {format:?}", path.display());
+        }
+    }
 }
 
 fn bad_dir() -> PathBuf {
