@@ -35,6 +35,22 @@ fn content<R: Read>(src: &mut Source<R>) -> Result<Option<Vec<Vec<u8>>>> {
     Ok(None)
 }
 
+/// Copies the next line with content (comments stripped) into `buf`; false at the end of input.
+fn content_into<R: Read>(src: &mut Source<R>, buf: &mut Vec<u8>) -> Result<bool> {
+    while let Some(line) = src.line()? {
+        let line = match line.iter().position(|&b| b == b'#') {
+            Some(i) => &line[..i],
+            None => line,
+        };
+        if tokens(line).next().is_some() {
+            buf.clear();
+            buf.extend_from_slice(line);
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}
+
 pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
     let mut src = Source::new(reader, path);
     let Some(mut first) = content(&mut src)? else {
@@ -81,12 +97,13 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
     let mut colors: Vec<[f32; 4]> = Vec::new();
     let mut vals: Vec<f64> = Vec::with_capacity(12);
     let mut all_colored = true;
+    let mut line: Vec<u8> = Vec::with_capacity(128);
     for i in 0..nv {
-        let Some(t) = content(&mut src)? else {
+        if !content_into(&mut src, &mut line)? {
             return Err(src.err_line(format!("the file ends at vertex {i}; the header says {nv}")));
-        };
+        }
         vals.clear();
-        for tok in &t {
+        for tok in tokens(&line) {
             let v = parse_f64(tok)
                 .ok_or_else(|| src.err_line(format!("expected a number, found {}", show(tok))))?;
             if !v.is_finite() {
@@ -133,20 +150,22 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
     let mut faces: Vec<[u32; 3]> = Vec::with_capacity(cap(nf));
     let mut poly: Vec<u32> = Vec::with_capacity(8);
     for f in 0..nf {
-        let Some(t) = content(&mut src)? else {
+        if !content_into(&mut src, &mut line)? {
             return Err(src.err_line(format!("the file ends at face {f}; the header says {nf}")));
-        };
-        let k = parse_i64(&t[0])
-            .ok_or_else(|| src.err_line(format!("face {f}: bad vertex count {}", show(&t[0]))))?;
+        }
+        let mut t = tokens(&line);
+        let first = t.next().unwrap_or_default();
+        let k = parse_i64(first)
+            .ok_or_else(|| src.err_line(format!("face {f}: bad vertex count {}", show(first))))?;
         if k < 3 {
             return Err(src.err_line(format!("face {f} has {k} vertices; a face needs at least 3")));
         }
         let k = k as usize;
-        if t.len() < k + 1 {
-            return Err(src.err_line(format!("face {f}: {} indices, expected {k}", t.len() - 1)));
-        }
         poly.clear();
-        for tok in &t[1..=k] {
+        for _ in 0..k {
+            let Some(tok) = t.next() else {
+                return Err(src.err_line(format!("face {f}: {} indices, expected {k}", poly.len())));
+            };
             let i = parse_i64(tok)
                 .ok_or_else(|| src.err_line(format!("face {f}: bad index {}", show(tok))))?;
             if i < 0 || i as usize >= nv {

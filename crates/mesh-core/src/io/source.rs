@@ -89,6 +89,11 @@ impl<R: Read> Source<R> {
         Ok(self.end - self.pos)
     }
 
+    /// True when at least `n` more bytes are available.
+    pub(crate) fn has(&mut self, n: usize) -> Result<bool, MeshError> {
+        Ok(self.fill(n)? >= n)
+    }
+
     /// The next `n` bytes, or a "truncated" error naming `what`.
     pub(crate) fn take(&mut self, n: usize, what: &str) -> Result<&[u8], MeshError> {
         if self.fill(n)? < n {

@@ -318,8 +318,9 @@ fn read_vertices<R: Read>(
         }
         return Ok(());
     }
+    let mut rec = Record::new(header, "vertex");
     for i in 0..el.count {
-        let mut rec = Record::new(src, header, i, "vertex")?;
+        rec.start(src, i)?;
         for (j, p) in el.props.iter().enumerate() {
             match p {
                 Property::Scalar { ty, .. } => {
@@ -380,8 +381,9 @@ fn read_faces<R: Read>(
         }
         return Ok(());
     }
+    let mut rec = Record::new(header, &el.name);
     for i in 0..el.count {
-        let mut rec = Record::new(src, header, i, &el.name)?;
+        rec.start(src, i)?;
         for (j, p) in el.props.iter().enumerate() {
             match p {
                 Property::Scalar { ty, .. } => {
@@ -416,8 +418,9 @@ fn read_faces<R: Read>(
 }
 
 fn skip_element<R: Read>(src: &mut Source<R>, header: &Header, el: &Element) -> Result<()> {
+    let mut rec = Record::new(header, &el.name);
     for i in 0..el.count {
-        let mut rec = Record::new(src, header, i, &el.name)?;
+        rec.start(src, i)?;
         for p in &el.props {
             match p {
                 Property::Scalar { ty, .. } => {
@@ -440,30 +443,52 @@ fn list_len(c: f64) -> Option<usize> {
     (c >= 0.0 && c.fract() == 0.0 && c <= 1e6).then_some(c as usize)
 }
 
-/// One element record, ascii (a line of tokens) or binary.
-struct Record {
-    ascii: Option<(Vec<f64>, usize)>,
+/// Reads the records of one element, ascii (a line of tokens) or binary; the token buffer is
+/// reused from record to record.
+struct Record<'n> {
+    vals: Vec<f64>,
+    k: usize,
+    ascii: bool,
     big: bool,
-    what: String,
+    name: &'n str,
+    i: usize,
 }
 
-impl Record {
-    fn new<R: Read>(src: &mut Source<R>, header: &Header, i: usize, name: &str) -> Result<Self> {
-        let what = format!("{name} {i}");
-        if header.encoding != Encoding::Ascii {
-            return Ok(Self { ascii: None, big: header.encoding == Encoding::BigEndian, what });
+impl<'n> Record<'n> {
+    fn new(header: &Header, name: &'n str) -> Self {
+        Self {
+            vals: Vec::with_capacity(16),
+            k: 0,
+            ascii: header.encoding == Encoding::Ascii,
+            big: header.encoding == Encoding::BigEndian,
+            name,
+            i: 0,
+        }
+    }
+
+    fn what(&self) -> String {
+        format!("{} {}", self.name, self.i)
+    }
+
+    /// Starts record `i` (for ascii: reads its line, skipping blank ones).
+    fn start<R: Read>(&mut self, src: &mut Source<R>, i: usize) -> Result<()> {
+        self.i = i;
+        self.k = 0;
+        if !self.ascii {
+            return Ok(());
         }
         loop {
             let Some(line) = src.line()? else {
                 return Err(src.err_line(format!(
-                    "the file ends before {what} (fewer elements than the header says)"
+                    "the file ends before {} (fewer elements than the header says)",
+                    self.what()
                 )));
             };
-            let mut vals = Vec::with_capacity(8);
+            self.vals.clear();
             let mut bad = None;
             for t in tokens(line) {
                 match parse_f64(t) {
-                    Some(v) => vals.push(v),
+                    Some(v) => self.vals.push(v),
                     None => {
                         bad = Some(show(t));
                         break;
@@ -471,41 +496,44 @@ impl Record {
                 }
             }
             if let Some(b) = bad {
-                return Err(src.err_line(format!("{what}: expected a number, found {b}")));
+                return Err(src.err_line(format!("{}: expected a number, found {b}", self.what())));
             }
-            if !vals.is_empty() {
-                return Ok(Self { ascii: Some((vals, 0)), big: false, what });
+            if !self.vals.is_empty() {
+                return Ok(());
             }
         }
     }
 
     fn scalar<R: Read>(&mut self, src: &mut Source<R>, ty: Scalar) -> Result<f64> {
-        match &mut self.ascii {
-            Some((vals, k)) => {
-                let v = *vals
-                    .get(*k)
-                    .ok_or_else(|| src.err_line(format!("{}: too few values", self.what)))?;
-                *k += 1;
-                Ok(v)
-            }
-            None => {
-                let b = src.take(ty.size(), &self.what)?;
-                Ok(ty.decode(b, self.big))
-            }
+        if self.ascii {
+            let v = *self
+                .vals
+                .get(self.k)
+                .ok_or_else(|| src.err_line(format!("{}: too few values", self.what())))?;
+            self.k += 1;
+            return Ok(v);
+        }
+        if src.has(ty.size())? {
+            Ok(ty.decode(src.take(ty.size(), "")?, self.big))
+        } else {
+            Err(src.err_byte(format!("the file ends inside {} (truncated)", self.what())))
         }
     }
 
     fn count<R: Read>(&mut self, src: &mut Source<R>, ty: Scalar) -> Result<usize> {
         let c = self.scalar(src, ty)?;
-        list_len(c).ok_or_else(|| src.err_at(self.what.clone(), format!("bad list count {c}")))
+        list_len(c).ok_or_else(|| src.err_at(self.what(), format!("bad list count {c}")))
     }
 
-    fn end<R: Read>(self, src: &Source<R>) -> Result<()> {
-        match self.ascii {
-            Some((vals, k)) if k != vals.len() => {
-                Err(src.err_line(format!("{}: {} values, expected {k}", self.what, vals.len())))
-            }
-            _ => Ok(()),
+    fn end<R: Read>(&self, src: &Source<R>) -> Result<()> {
+        if self.ascii && self.k != self.vals.len() {
+            return Err(src.err_line(format!(
+                "{}: {} values, expected {}",
+                self.what(),
+                self.vals.len(),
+                self.k
+            )));
         }
+        Ok(())
     }
 }
