@@ -1,5 +1,7 @@
 //! The CLI's error: every failure becomes one line on stderr.
 
+use std::path::PathBuf;
+
 use meridian_mesh_core::MeshError;
 
 /// A failed subcommand.
@@ -8,6 +10,31 @@ pub enum CliError {
     /// An error from the mesh layer (its message names the file and the place).
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    /// Creating an output folder or file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Serialising a report failed (not expected for our plain data).
+    #[error("could not serialise the report: {0}")]
+    Json(String),
+}
+
+impl CliError {
+    /// Wraps a serde_json error.
+    pub fn json(e: serde_json::Error) -> Self {
+        Self::Json(e.to_string())
+    }
+
+    /// Wraps an IO error with its path.
+    pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
+        let path = path.into();
+        move |source| Self::Io { path, source }
+    }
 }
 
 /// Shorthand for subcommand results.

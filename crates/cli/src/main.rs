@@ -7,6 +7,7 @@
 
 mod cmd;
 mod error;
+mod report;
 
 use clap::{Parser, Subcommand};
 
@@ -21,6 +22,10 @@ struct Cli {
 /// One variant per subcommand; each lives in `cmd/<name>.rs` with its `Args` and `run`.
 #[derive(Subcommand)]
 enum Command {
+    /// Print counts, topology and measures of a mesh file.
+    Info(cmd::info::Args),
+    /// Convert a mesh between formats (by extension).
+    Convert(cmd::convert::Args),
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
 }
@@ -28,6 +33,8 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Info(args) => cmd::info::run(&args),
+        Command::Convert(args) => cmd::convert::run(&args),
         Command::Demo(args) => cmd::demo::run(&args),
     };
     if let Err(e) = result {
