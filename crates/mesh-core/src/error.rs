@@ -95,6 +95,46 @@ pub enum MeshError {
         /// Why.
         message: String,
     },
+    /// A query point (or ray origin) has a NaN or infinite coordinate.
+    #[error("query {index} has a non-finite coordinate")]
+    NonFiniteQuery {
+        /// Index of the query in the batch (0 for a single query).
+        index: usize,
+    },
+    /// A point set given to a spatial index or sampler is empty.
+    #[error("the point set is empty")]
+    EmptyPointSet,
+    /// A ray has a zero (or non-finite) direction.
+    #[error("ray {index} has a zero or non-finite direction")]
+    ZeroDirection {
+        /// Index of the ray in the batch (0 for a single ray).
+        index: usize,
+    },
+    /// A regular grid has a zero dimension (or is too small to hold a cell).
+    #[error("grid of {dims:?} points has a dimension below 2")]
+    GridDimension {
+        /// Points along x, y and z.
+        dims: [usize; 3],
+    },
+    /// A scalar field sample is NaN or infinite.
+    #[error("field value {index} is not finite")]
+    NonFiniteValue {
+        /// Flat index of the sample (x + nx·(y + ny·z)).
+        index: usize,
+    },
+    /// An operation needs a closed mesh (every edge with exactly two faces).
+    #[error(
+        "the mesh is not closed: {boundary_edges} boundary edge(s), {non_manifold_edges} non-manifold edge(s)"
+    )]
+    NotClosed {
+        /// Edges with one face.
+        boundary_edges: usize,
+        /// Edges with more than two faces.
+        non_manifold_edges: usize,
+    },
+    /// The mesh has zero total area, so area-weighted sampling is undefined.
+    #[error("the mesh has zero total area")]
+    ZeroArea,
     /// An argument is out of its valid range.
     #[error("invalid argument: {0}")]
     InvalidArgument(String),

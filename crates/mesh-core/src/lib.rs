@@ -24,6 +24,7 @@ pub mod geometry;
 pub mod mesh;
 pub mod par;
 pub mod shapes;
+pub mod spatial;
 pub mod triangulate;
 
 pub use edges::Edges;

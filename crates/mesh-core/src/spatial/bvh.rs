@@ -1,0 +1,425 @@
+//! A bounding-volume hierarchy over triangles: binned SAH, one flat node array, built in parallel.
+//!
+//! Layout: nodes are stored depth first. An internal node's left child is the next node; its right
+//! child is `skip` nodes further on (stored relative, so that subtrees built in parallel are
+//! concatenated without fixing indices). A leaf lists `count` entries of the permuted triangle
+//! index array starting at `first`.
+//!
+//! Bounds are stored as `f32`, rounded outward, so a node is 32 bytes. With SAH leaves of one to
+//! eight triangles the tree costs about 40 bytes per triangle (node array plus the `u32`
+//! permutation), inside the 64 bytes per triangle budget; `Bvh::memory_bytes` reports it and a
+//! test checks it. Queries work in `f64`; the outward rounding keeps them conservative.
+//!
+//! Build: every node bins triangle centroids into [`BINS`] buckets along each axis and takes the
+//! split of least surface-area cost (MacDonald and Booth 1990; binning after Wald 2007). Subtrees
+//! above [`PAR_THRESHOLD`] triangles are built with `rayon::join`. The result does not depend on
+//! the thread count: every decision is a function of the node's triangles only.
+
+use nalgebra::Point3;
+use rayon::prelude::*;
+
+use crate::mesh::TriMesh;
+
+/// Number of SAH bins per axis.
+pub const BINS: usize = 16;
+/// Largest leaf the SAH may choose.
+pub const MAX_LEAF: usize = 8;
+/// Subtrees with more triangles than this are built in parallel.
+pub const PAR_THRESHOLD: usize = 4096;
+
+/// An axis-aligned box in `f64`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// Lower corner.
+    pub min: [f64; 3],
+    /// Upper corner.
+    pub max: [f64; 3],
+}
+
+impl Aabb {
+    /// The empty box (grows from nothing).
+    pub const EMPTY: Aabb = Aabb { min: [f64::INFINITY; 3], max: [f64::NEG_INFINITY; 3] };
+
+    /// Smallest box holding `self` and `p`.
+    #[inline]
+    pub fn grow_point(&mut self, p: &[f64; 3]) {
+        for k in 0..3 {
+            self.min[k] = self.min[k].min(p[k]);
+            self.max[k] = self.max[k].max(p[k]);
+        }
+    }
+
+    /// Smallest box holding `self` and `o`.
+    #[inline]
+    pub fn grow(&mut self, o: &Aabb) {
+        for k in 0..3 {
+            self.min[k] = self.min[k].min(o.min[k]);
+            self.max[k] = self.max[k].max(o.max[k]);
+        }
+    }
+
+    /// Half the surface area (the SAH only needs ratios); 0 for an empty box.
+    #[inline]
+    pub fn half_area(&self) -> f64 {
+        let d = [self.max[0] - self.min[0], self.max[1] - self.min[1], self.max[2] - self.min[2]];
+        if d[0] < 0.0 { 0.0 } else { d[0] * d[1] + d[1] * d[2] + d[2] * d[0] }
+    }
+
+    /// Squared distance from `p` to the box (0 inside).
+    #[inline]
+    pub fn distance_squared(&self, p: &[f64; 3]) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let d = (self.min[k] - p[k]).max(p[k] - self.max[k]).max(0.0);
+            d2 += d * d;
+        }
+        d2
+    }
+}
+
+/// One node: `f32` bounds rounded outward, then either a leaf (`count > 0`: triangles
+/// `first..first + count` of the permutation) or an internal node (`count == 0`: left child is
+/// the next node, right child `first` nodes further on).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct Node {
+    min: [f32; 3],
+    max: [f32; 3],
+    first: u32,
+    count: u32,
+}
+
+impl Node {
+    /// The node's box in `f64` (contains every triangle below it).
+    #[inline]
+    pub fn bounds(&self) -> Aabb {
+        Aabb {
+            min: [self.min[0] as f64, self.min[1] as f64, self.min[2] as f64],
+            max: [self.max[0] as f64, self.max[1] as f64, self.max[2] as f64],
+        }
+    }
+
+    /// True for a leaf.
+    #[inline]
+    pub fn is_leaf(&self) -> bool {
+        self.count > 0
+    }
+
+    /// Range of the permutation array a leaf covers (empty for internal nodes).
+    #[inline]
+    pub fn leaf_range(&self) -> std::ops::Range<usize> {
+        if self.count > 0 { self.first as usize..(self.first + self.count) as usize } else { 0..0 }
+    }
+
+    /// Index of the right child of the internal node stored at `index`.
+    #[inline]
+    pub fn right_child(&self, index: usize) -> usize {
+        index + self.first as usize
+    }
+
+    fn new(b: &Aabb, first: u32, count: u32) -> Self {
+        Node { min: b.min.map(round_down), max: b.max.map(round_up), first, count }
+    }
+}
+
+/// Largest `f32` not above `x`.
+fn round_down(x: f64) -> f32 {
+    let y = x as f32;
+    if (y as f64) <= x { y } else { step_f32(y, false) }
+}
+
+/// Smallest `f32` not below `x`.
+fn round_up(x: f64) -> f32 {
+    let y = x as f32;
+    if (y as f64) >= x { y } else { step_f32(y, true) }
+}
+
+/// The adjacent `f32` towards +∞ (`up`) or −∞, for finite `y` (what `f32::next_up` does, which is
+/// newer than our minimum Rust version).
+fn step_f32(y: f32, up: bool) -> f32 {
+    if y == 0.0 {
+        let tiny = f32::from_bits(1);
+        return if up { tiny } else { -tiny };
+    }
+    let bits = y.to_bits();
+    let away_from_zero = (y > 0.0) == up;
+    f32::from_bits(if away_from_zero { bits + 1 } else { bits - 1 })
+}
+
+/// A BVH over the triangles of one mesh. It stores no geometry: queries take the mesh again
+/// (the owners in this module, e.g. [`crate::spatial::ClosestPoint`], keep both together).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+    prims: Vec<u32>,
+}
+
+struct BuildInput<'a> {
+    bounds: &'a [Aabb],
+    centroids: &'a [[f64; 3]],
+}
+
+impl Bvh {
+    /// Builds the tree over every face of `mesh`.
+    ///
+    /// ```
+    /// use meridian_mesh_core::{shapes, spatial::Bvh};
+    /// let mesh = shapes::icosphere(3)?;
+    /// let bvh = Bvh::build(&mesh);
+    /// assert!(bvh.memory_bytes() <= 64 * mesh.n_faces());
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    pub fn build(mesh: &TriMesh) -> Self {
+        let (bounds, centroids): (Vec<Aabb>, Vec<[f64; 3]>) = (0..mesh.n_faces())
+            .into_par_iter()
+            .map(|f| {
+                let mut b = Aabb::EMPTY;
+                for p in mesh.triangle(f) {
+                    b.grow_point(&[p.x, p.y, p.z]);
+                }
+                let c = [
+                    0.5 * (b.min[0] + b.max[0]),
+                    0.5 * (b.min[1] + b.max[1]),
+                    0.5 * (b.min[2] + b.max[2]),
+                ];
+                (b, c)
+            })
+            .unzip();
+        Self::from_bounds(&bounds, &centroids)
+    }
+
+    /// Builds the tree over arbitrary primitives given their boxes and reference points (the
+    /// centroids that SAH bins). `bounds.len()` must equal `centroids.len()` and be non-zero.
+    ///
+    /// # Panics
+    /// When the lengths differ or are zero (a contract between our modules).
+    #[track_caller]
+    pub fn from_bounds(bounds: &[Aabb], centroids: &[[f64; 3]]) -> Self {
+        assert!(
+            !bounds.is_empty() && bounds.len() == centroids.len(),
+            "Bvh::from_bounds: bad input"
+        );
+        let mut prims: Vec<u32> = (0..bounds.len() as u32).collect();
+        let input = BuildInput { bounds, centroids };
+        let nodes = build_node(&input, &mut prims, 0);
+        Bvh { nodes, prims }
+    }
+
+    /// The node array, root first.
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    /// The permutation of primitive (face) indices that leaves point into.
+    pub fn primitives(&self) -> &[u32] {
+        &self.prims
+    }
+
+    /// Bytes held by the tree beyond the mesh: nodes plus the permutation.
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<Node>()
+            + self.prims.len() * std::mem::size_of::<u32>()
+    }
+
+    /// Box of everything in the tree.
+    pub fn bounds(&self) -> Aabb {
+        self.nodes[0].bounds()
+    }
+}
+
+/// Builds the subtree of `prims` (which start at `offset` in the full permutation) and returns
+/// its nodes, depth first.
+fn build_node(input: &BuildInput<'_>, prims: &mut [u32], offset: usize) -> Vec<Node> {
+    let mut out = Vec::with_capacity(2 * prims.len() / 3 + 1);
+    build_into(input, prims, offset, &mut out);
+    out
+}
+
+fn build_into(input: &BuildInput<'_>, prims: &mut [u32], offset: usize, out: &mut Vec<Node>) {
+    let mut bounds = Aabb::EMPTY;
+    let mut cbounds = Aabb::EMPTY;
+    for &p in prims.iter() {
+        bounds.grow(&input.bounds[p as usize]);
+        cbounds.grow_point(&input.centroids[p as usize]);
+    }
+    let n = prims.len();
+    let leaf = |out: &mut Vec<Node>| out.push(Node::new(&bounds, offset as u32, n as u32));
+    if n <= 2 {
+        return leaf(out);
+    }
+    let mid = match sah_split(input, prims, &bounds, &cbounds) {
+        Some(mid) => mid,
+        None if n <= MAX_LEAF => return leaf(out),
+        // Every centroid in one bin (coincident triangles) and too many for one leaf: split by
+        // index, which keeps leaves small and the build finite.
+        None => n / 2,
+    };
+    let me = out.len();
+    out.push(Node::new(&bounds, 0, 0));
+    let (lo, hi) = prims.split_at_mut(mid);
+    if n > PAR_THRESHOLD {
+        let (left, right) =
+            rayon::join(|| build_node(input, lo, offset), || build_node(input, hi, offset + mid));
+        out[me].first = 1 + left.len() as u32;
+        out.extend_from_slice(&left);
+        out.extend_from_slice(&right);
+    } else {
+        build_into(input, lo, offset, out);
+        out[me].first = (out.len() - me) as u32;
+        build_into(input, hi, offset + mid, out);
+    }
+}
+
+/// Partitions `prims` by the cheapest binned SAH split and returns the split position, or `None`
+/// when a leaf is cheaper (or no split separates the centroids).
+fn sah_split(input: &BuildInput<'_>, prims: &mut [u32], bounds: &Aabb, cb: &Aabb) -> Option<usize> {
+    let n = prims.len();
+    // Cost model: traversal 1, intersection 1 per triangle, in units of the parent's area.
+    let leaf_cost = n as f64;
+    let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bin boundary)
+    for axis in 0..3 {
+        let extent = cb.max[axis] - cb.min[axis];
+        if extent <= 0.0 {
+            continue;
+        }
+        let scale = BINS as f64 / extent;
+        let mut bin_box = [Aabb::EMPTY; BINS];
+        let mut bin_n = [0usize; BINS];
+        for &p in prims.iter() {
+            let b = bin_of(input.centroids[p as usize][axis], cb.min[axis], scale);
+            bin_box[b].grow(&input.bounds[p as usize]);
+            bin_n[b] += 1;
+        }
+        // Sweep from the right to get the area and count of every right part.
+        let mut right_area = [0.0; BINS];
+        let mut right_n = [0usize; BINS];
+        let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
+        for b in (1..BINS).rev() {
+            acc.grow(&bin_box[b]);
+            cnt += bin_n[b];
+            right_area[b] = acc.half_area();
+            right_n[b] = cnt;
+        }
+        let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
+        for b in 1..BINS {
+            acc.grow(&bin_box[b - 1]);
+            cnt += bin_n[b - 1];
+            if cnt == 0 || right_n[b] == 0 {
+                continue;
+            }
+            let cost = 1.0
+                + (acc.half_area() * cnt as f64 + right_area[b] * right_n[b] as f64)
+                    / bounds.half_area().max(f64::MIN_POSITIVE);
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, axis, b));
+            }
+        }
+    }
+    let (cost, axis, split) = best?;
+    if cost >= leaf_cost && n <= MAX_LEAF {
+        return None;
+    }
+    let scale = BINS as f64 / (cb.max[axis] - cb.min[axis]);
+    let mut i = 0;
+    let mut j = n;
+    while i < j {
+        if bin_of(input.centroids[prims[i] as usize][axis], cb.min[axis], scale) < split {
+            i += 1;
+        } else {
+            j -= 1;
+            prims.swap(i, j);
+        }
+    }
+    Some(i)
+}
+
+#[inline]
+fn bin_of(c: f64, min: f64, scale: f64) -> usize {
+    (((c - min) * scale) as usize).min(BINS - 1)
+}
+
+/// Converts a point to the array form the tree's box tests use.
+#[inline]
+pub(crate) fn arr(p: &Point3<f64>) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+
+    /// Every triangle appears in exactly one leaf and inside every box on its path.
+    fn check_tree(mesh: &TriMesh, bvh: &Bvh) {
+        let mut seen = vec![0u32; mesh.n_faces()];
+        let mut stack =
+            vec![(0usize, Aabb { min: [f64::NEG_INFINITY; 3], max: [f64::INFINITY; 3] })];
+        while let Some((i, parent)) = stack.pop() {
+            let node = &bvh.nodes()[i];
+            let b = node.bounds();
+            for k in 0..3 {
+                assert!(b.min[k] >= parent.min[k] && b.max[k] <= parent.max[k]);
+            }
+            if node.is_leaf() {
+                for &f in &bvh.primitives()[node.leaf_range()] {
+                    seen[f as usize] += 1;
+                    for p in mesh.triangle(f as usize) {
+                        for k in 0..3 {
+                            assert!(b.min[k] <= p[k] && p[k] <= b.max[k]);
+                        }
+                    }
+                }
+            } else {
+                stack.push((i + 1, b));
+                stack.push((node.right_child(i), b));
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+    }
+
+    #[test]
+    fn covers_every_triangle_once() -> crate::Result<()> {
+        for mesh in [shapes::icosphere(4)?, shapes::torus(1.0, 0.3, 64, 32)?] {
+            let bvh = Bvh::build(&mesh);
+            check_tree(&mesh, &bvh);
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn memory_within_64_bytes_per_triangle() -> crate::Result<()> {
+        assert_eq!(std::mem::size_of::<Node>(), 32);
+        for mesh in [shapes::icosphere(6)?, shapes::torus(1.0, 0.3, 400, 200)?] {
+            let bvh = Bvh::build(&mesh);
+            let per_tri = bvh.memory_bytes() as f64 / mesh.n_faces() as f64;
+            assert_eq!(
+                bvh.memory_bytes(),
+                bvh.nodes().len() * 32 + 4 * mesh.n_faces(),
+                "nodes and permutation are all the tree holds"
+            );
+            assert!(per_tri <= 64.0, "{per_tri} bytes per triangle");
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn coincident_triangles_terminate() -> crate::Result<()> {
+        let p = vec![
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(0.0, 1.0, 0.0),
+        ];
+        let faces = vec![[0, 1, 2]; 1000];
+        let mesh = TriMesh::new(p, faces)?;
+        let bvh = Bvh::build(&mesh);
+        check_tree(&mesh, &bvh);
+        Ok(())
+    }
+
+    #[test]
+    fn outward_rounding() {
+        for x in [0.1, -0.1, 1e-30, -3.3, 0.0, 1e7 + 0.3] {
+            assert!((round_down(x) as f64) <= x && (round_up(x) as f64) >= x);
+        }
+    }
+}

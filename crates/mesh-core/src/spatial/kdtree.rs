@@ -1,0 +1,320 @@
+//! k-nearest and radius search over 3D point sets: a static kd-tree of our own.
+//!
+//! **Why not `kiddo`.** `kiddo` 6 is well kept and fast, and was the first candidate. We kept our
+//! own tree because (1) its v6 query API is generic over distance metrics and buckets in ways our
+//! callers (sampling, registration, reconstruction) never need, and its tie order between equal
+//! distances is not documented, whereas our callers need results that are identical for any
+//! thread count and input order of equal-distance neighbours (ties go to the lower index here);
+//! (2) it adds a handful of transitive crates to the bottom layer of the workspace, which every
+//! crate builds; (3) the tree below is ~250 lines, static (points do not move between queries in
+//! any of our uses), and its query cost is dominated by the same leaf scans. The benches
+//! (`benches/spatial.rs`) measure it; if a caller ever needs dynamic insertion, `kiddo` is the
+//! one to take.
+//!
+//! Layout: the points are copied in tree order (so leaves are contiguous in memory) with their
+//! original indices beside them. Every internal node splits its index range at the middle, along
+//! the axis of largest extent, at the median (`select_nth_unstable`), so the tree is balanced and
+//! its nodes are addressed as a heap (children of `i` are `2i+1`, `2i+2`); a node only stores its
+//! axis and split value.
+
+use nalgebra::Point3;
+use rayon::prelude::*;
+
+use super::closest::check_finite;
+use crate::error::{MeshError, Result};
+
+/// Points per leaf.
+const LEAF: usize = 16;
+
+/// A neighbour found by a query.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbour {
+    /// Index of the point in the input order.
+    pub index: u32,
+    /// Squared distance to the query.
+    pub distance_squared: f64,
+}
+
+/// A static kd-tree over a point set.
+#[derive(Clone, Debug)]
+pub struct KdTree {
+    points: Vec<[f64; 3]>,
+    index: Vec<u32>,
+    split: Vec<(f64, u8)>,
+}
+
+impl KdTree {
+    /// Builds the tree.
+    ///
+    /// ```
+    /// use meridian_mesh_core::{spatial::KdTree, nalgebra::Point3};
+    /// let pts: Vec<_> = (0..100).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
+    /// let tree = KdTree::new(&pts)?;
+    /// let nn = tree.nearest(&Point3::new(41.2, 1.0, 0.0), 2)?;
+    /// assert_eq!((nn[0].index, nn[1].index), (41, 42));
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`MeshError::EmptyPointSet`]; [`MeshError::NonFiniteQuery`] for a non-finite point;
+    /// [`MeshError::TooManyVertices`] beyond `u32` indices.
+    pub fn new(points: &[Point3<f64>]) -> Result<Self> {
+        if points.is_empty() {
+            return Err(MeshError::EmptyPointSet);
+        }
+        check_finite(points)?;
+        if points.len() > u32::MAX as usize {
+            return Err(MeshError::TooManyVertices { n: points.len() });
+        }
+        let mut order: Vec<u32> = (0..points.len() as u32).collect();
+        let mut leaves = 1;
+        while leaves * LEAF < points.len() {
+            leaves *= 2;
+        }
+        let mut split = vec![(0.0, 0u8); 2 * leaves];
+        build(points, &mut order, 0, &mut split);
+        Ok(KdTree {
+            points: order
+                .iter()
+                .map(|&i| {
+                    let p = points[i as usize];
+                    [p.x, p.y, p.z]
+                })
+                .collect(),
+            index: order,
+            split,
+        })
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Always false: an empty tree cannot be built.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// The `k` nearest points to `q`, nearest first (ties by lower index); fewer when the set
+    /// has fewer than `k` points.
+    ///
+    /// # Errors
+    /// [`MeshError::NonFiniteQuery`].
+    pub fn nearest(&self, q: &Point3<f64>, k: usize) -> Result<Vec<Neighbour>> {
+        check_finite(std::slice::from_ref(q))?;
+        let mut out = Vec::with_capacity(k);
+        self.knn(&[q.x, q.y, q.z], k, &mut out);
+        Ok(out)
+    }
+
+    /// Every point within `radius` of `q` (inclusive), nearest first (ties by lower index).
+    ///
+    /// # Errors
+    /// [`MeshError::NonFiniteQuery`]; [`MeshError::InvalidArgument`] for a negative radius.
+    pub fn within(&self, q: &Point3<f64>, radius: f64) -> Result<Vec<Neighbour>> {
+        check_finite(std::slice::from_ref(q))?;
+        check_radius(radius)?;
+        let mut out = Vec::new();
+        self.radius(&[q.x, q.y, q.z], radius * radius, &mut out);
+        Ok(out)
+    }
+
+    /// [`KdTree::nearest`] for many queries, in parallel, in input order.
+    ///
+    /// # Errors
+    /// [`MeshError::NonFiniteQuery`] naming the first bad query.
+    pub fn nearest_batch(&self, queries: &[Point3<f64>], k: usize) -> Result<Vec<Vec<Neighbour>>> {
+        check_finite(queries)?;
+        Ok(queries
+            .par_iter()
+            .map(|q| {
+                let mut out = Vec::with_capacity(k);
+                self.knn(&[q.x, q.y, q.z], k, &mut out);
+                out
+            })
+            .collect())
+    }
+
+    /// [`KdTree::within`] for many queries, in parallel, in input order.
+    ///
+    /// # Errors
+    /// As [`KdTree::within`], naming the first bad query.
+    pub fn within_batch(
+        &self,
+        queries: &[Point3<f64>],
+        radius: f64,
+    ) -> Result<Vec<Vec<Neighbour>>> {
+        check_finite(queries)?;
+        check_radius(radius)?;
+        Ok(queries
+            .par_iter()
+            .map(|q| {
+                let mut out = Vec::new();
+                self.radius(&[q.x, q.y, q.z], radius * radius, &mut out);
+                out
+            })
+            .collect())
+    }
+
+    /// Visits the leaves whose cell may hold points within `bound()` of `q`, depth first,
+    /// nearer side first.
+    fn visit(
+        &self,
+        q: &[f64; 3],
+        node: usize,
+        lo: usize,
+        hi: usize,
+        f: &mut impl FnMut(usize, &mut f64),
+        bound: &mut f64,
+    ) {
+        if hi - lo <= LEAF {
+            for i in lo..hi {
+                f(i, bound);
+            }
+            return;
+        }
+        let mid = (lo + hi) / 2;
+        let (s, axis) = self.split[node];
+        let d = q[axis as usize] - s;
+        let (first, second) = if d < 0.0 {
+            ((2 * node + 1, lo, mid), (2 * node + 2, mid, hi))
+        } else {
+            ((2 * node + 2, mid, hi), (2 * node + 1, lo, mid))
+        };
+        self.visit(q, first.0, first.1, first.2, f, bound);
+        if d * d <= *bound {
+            self.visit(q, second.0, second.1, second.2, f, bound);
+        }
+    }
+
+    fn knn(&self, q: &[f64; 3], k: usize, out: &mut Vec<Neighbour>) {
+        out.clear();
+        if k == 0 {
+            return;
+        }
+        let mut bound = f64::INFINITY;
+        let mut f = |i: usize, bound: &mut f64| {
+            let n = Neighbour { index: self.index[i], distance_squared: d2(q, &self.points[i]) };
+            if out.len() == k && !before(&n, &out[k - 1]) {
+                return;
+            }
+            if out.len() == k {
+                out.pop();
+            }
+            let at = out.partition_point(|o| before(o, &n));
+            out.insert(at, n);
+            if out.len() == k {
+                *bound = out[k - 1].distance_squared;
+            }
+        };
+        self.visit(q, 0, 0, self.points.len(), &mut f, &mut bound);
+    }
+
+    fn radius(&self, q: &[f64; 3], r2: f64, out: &mut Vec<Neighbour>) {
+        out.clear();
+        let mut bound = r2;
+        let mut f = |i: usize, _: &mut f64| {
+            let d = d2(q, &self.points[i]);
+            if d <= r2 {
+                out.push(Neighbour { index: self.index[i], distance_squared: d });
+            }
+        };
+        self.visit(q, 0, 0, self.points.len(), &mut f, &mut bound);
+        out.sort_by(|a, b| {
+            a.distance_squared.total_cmp(&b.distance_squared).then(a.index.cmp(&b.index))
+        });
+    }
+}
+
+#[inline]
+fn before(a: &Neighbour, b: &Neighbour) -> bool {
+    (a.distance_squared, a.index) < (b.distance_squared, b.index)
+}
+
+#[inline]
+fn d2(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    let (x, y, z) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+    x * x + y * y + z * z
+}
+
+fn check_radius(r: f64) -> Result<()> {
+    if r >= 0.0 {
+        Ok(())
+    } else {
+        Err(MeshError::InvalidArgument(format!("radius must be >= 0, got {r}")))
+    }
+}
+
+fn build(points: &[Point3<f64>], order: &mut [u32], node: usize, split: &mut [(f64, u8)]) {
+    if order.len() <= LEAF {
+        return;
+    }
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for &i in order.iter() {
+        let p = points[i as usize];
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let axis = (0..3).max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b]))).unwrap_or(0);
+    let mid = order.len() / 2;
+    // Order by coordinate then index, so the tree does not depend on the input's tie order.
+    order.select_nth_unstable_by(mid, |&a, &b| {
+        points[a as usize][axis].total_cmp(&points[b as usize][axis]).then(a.cmp(&b))
+    });
+    split[node] = (points[order[mid] as usize][axis], axis as u8);
+    let (l, r) = order.split_at_mut(mid);
+    build(points, l, 2 * node + 1, split);
+    build(points, r, 2 * node + 2, split);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn brute(points: &[Point3<f64>], q: &Point3<f64>) -> Vec<Neighbour> {
+        let mut all: Vec<Neighbour> = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Neighbour { index: i as u32, distance_squared: (p - q).norm_squared() })
+            .collect();
+        all.sort_by(|a, b| {
+            a.distance_squared.total_cmp(&b.distance_squared).then(a.index.cmp(&b.index))
+        });
+        all
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn knn_and_radius_match_brute_force(
+            coords in proptest::collection::vec(-1.0f64..1.0, 3..1500),
+            q in proptest::collection::vec(-1.2f64..1.2, 3),
+            k in 1usize..20,
+            r in 0.0f64..0.8,
+        ) {
+            // Rounded coordinates make many exact ties.
+            let pts: Vec<_> = coords.chunks_exact(3).map(|c| Point3::new((c[0] * 8.0).round(), (c[1] * 8.0).round(), c[2])).collect();
+            let q = Point3::new(q[0] * 8.0, q[1] * 8.0, q[2]);
+            let tree = KdTree::new(&pts).unwrap_or_else(|e| panic!("{e}"));
+            let b = brute(&pts, &q);
+            let got = tree.nearest(&q, k).unwrap_or_else(|e| panic!("{e}"));
+            prop_assert_eq!(&got[..], &b[..k.min(b.len())]);
+            let rr = r * 8.0;
+            let within = tree.within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
+            let expect: Vec<_> = b.iter().copied().filter(|n| n.distance_squared <= rr * rr).collect();
+            prop_assert_eq!(within, expect);
+        }
+    }
+
+    #[test]
+    fn bad_input() {
+        assert!(matches!(KdTree::new(&[]), Err(MeshError::EmptyPointSet)));
+        let nan = [Point3::new(0.0, f64::NAN, 0.0)];
+        assert!(matches!(KdTree::new(&nan), Err(MeshError::NonFiniteQuery { index: 0 })));
+    }
+}

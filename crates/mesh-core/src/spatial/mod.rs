@@ -1,0 +1,58 @@
+//! Spatial queries on triangle meshes and point sets.
+//!
+//! - [`Bvh`]: a triangle bounding-volume hierarchy (binned SAH, flat nodes, parallel build).
+//! - [`MeshBvh`]: a mesh with its BVH, answering closest-point ([`closest`]), signed-distance
+//!   ([`signed`]) and ray ([`ray`]) queries, one at a time or batched in parallel.
+//! - [`KdTree`]: k-nearest and radius search over point sets ([`kdtree`]).
+//!
+//! ```
+//! use meridian_mesh_core::{shapes, spatial::MeshBvh, nalgebra::Point3};
+//! let sphere = shapes::icosphere(3)?;
+//! let tree = MeshBvh::new(&sphere);
+//! let hit = tree.closest_point(&Point3::new(0.0, 0.0, 2.0))?;
+//! assert!((hit.distance_squared.sqrt() - 1.0).abs() < 1e-2);
+//! # Ok::<(), meridian_mesh_core::MeshError>(())
+//! ```
+
+#![allow(clippy::needless_range_loop, reason = "x, y, z loops index several arrays at once")]
+
+pub mod bvh;
+pub mod closest;
+pub mod kdtree;
+pub mod ray;
+pub mod signed;
+pub mod triangle;
+
+pub use bvh::{Aabb, Bvh};
+pub use closest::Closest;
+pub use kdtree::{KdTree, Neighbour};
+pub use ray::{Ray, RayHit};
+pub use signed::SignedDistance;
+pub use triangle::{Feature, TrianglePoint, closest_on_triangle};
+
+use crate::mesh::TriMesh;
+
+/// A mesh together with its [`Bvh`]: owns both (the mesh is a cheap reference-counted clone), is
+/// `Send + Sync`, and answers queries from any thread.
+#[derive(Clone, Debug)]
+pub struct MeshBvh {
+    mesh: TriMesh,
+    bvh: Bvh,
+}
+
+impl MeshBvh {
+    /// Builds the BVH of `mesh` (in parallel).
+    pub fn new(mesh: &TriMesh) -> Self {
+        Self { mesh: mesh.clone(), bvh: Bvh::build(mesh) }
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &TriMesh {
+        &self.mesh
+    }
+
+    /// The tree.
+    pub fn bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+}

@@ -1,0 +1,427 @@
+//! Ray casting: first hit and all hits, with a watertight ray–triangle test.
+//!
+//! The triangle test is Woop, Benthin and Wald, "Watertight ray/triangle intersection" (JCGT
+//! 2013): the ray is made the +z axis by a shear (no rotation, so the transformed vertices are
+//! the same for every triangle that shares them), and the three 2D edge functions are computed
+//! in a form whose value for an edge is exactly the negation of the value its neighbour computes
+//! for the same edge traversed backwards. So a ray through an edge or a vertex is never lost.
+//!
+//! The paper reports a hit on *both* triangles when an edge function is exactly zero. We break
+//! that tie by symbolic perturbation: the ray is treated as if moved by an infinitesimal
+//! `(ε, ε²)` in the sheared plane, which puts it strictly inside exactly one triangle of a
+//! consistently oriented fan or strip. For an edge value that is exactly 0 the sign is then that
+//! of the edge direction's `y` (then `−x`), the same decision on both sides of the edge with
+//! opposite signs. Hence a ray through a shared edge or vertex of a surface is counted exactly
+//! once, which parity-based inside tests and hit counts need.
+//!
+//! Box tests are slab tests in `f64` against the outward-rounded `f32` node boxes; an axis with a
+//! zero direction component is tested by containment, so no `0·∞` NaN loses a node.
+
+use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
+
+use super::MeshBvh;
+use super::bvh::Aabb;
+use crate::error::{MeshError, Result};
+
+/// A ray `origin + t·direction`, `t` in `[t_min, t_max]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Origin.
+    pub origin: Point3<f64>,
+    /// Direction (any non-zero length; `t` is in its units).
+    pub direction: Vector3<f64>,
+    /// Smallest accepted `t`.
+    pub t_min: f64,
+    /// Largest accepted `t`.
+    pub t_max: f64,
+}
+
+impl Ray {
+    /// A ray over `t ∈ [0, ∞)`.
+    pub fn new(origin: Point3<f64>, direction: Vector3<f64>) -> Self {
+        Ray { origin, direction, t_min: 0.0, t_max: f64::INFINITY }
+    }
+
+    fn check(&self, index: usize) -> Result<()> {
+        let o = self.origin;
+        if !(o.x.is_finite() && o.y.is_finite() && o.z.is_finite())
+            || self.t_min.is_nan()
+            || self.t_max.is_nan()
+        {
+            return Err(MeshError::NonFiniteQuery { index });
+        }
+        let d = self.direction;
+        let finite = d.x.is_finite() && d.y.is_finite() && d.z.is_finite();
+        if !finite || d == Vector3::zeros() {
+            return Err(MeshError::ZeroDirection { index });
+        }
+        Ok(())
+    }
+}
+
+/// A ray–triangle hit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayHit {
+    /// Face hit.
+    pub face: u32,
+    /// Ray parameter of the hit.
+    pub t: f64,
+    /// Barycentric coordinates of the hit point in `face`.
+    pub barycentric: [f64; 3],
+}
+
+/// Per-ray precomputation of the shear (section 3 of the paper).
+struct Sheared {
+    org: [f64; 3],
+    k: [usize; 3],
+    s: [f64; 3],
+    inv: [f64; 3],
+    t_min: f64,
+    t_max: f64,
+}
+
+impl Sheared {
+    fn new(r: &Ray) -> Self {
+        let d = [r.direction.x, r.direction.y, r.direction.z];
+        let mut kz = 0;
+        for k in 1..3 {
+            if d[k].abs() > d[kz].abs() {
+                kz = k;
+            }
+        }
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        Sheared {
+            org: [r.origin.x, r.origin.y, r.origin.z],
+            k: [kx, ky, kz],
+            s: [d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]],
+            inv: d.map(|x| 1.0 / x),
+            t_min: r.t_min,
+            t_max: r.t_max,
+        }
+    }
+
+    /// Entry parameter of the ray into `b` within `[t_min, t_max_now]`, if it enters.
+    #[inline]
+    fn enter(&self, b: &Aabb, t_max_now: f64) -> Option<f64> {
+        let (mut lo, mut hi) = (self.t_min, t_max_now);
+        for a in 0..3 {
+            if self.inv[a].is_infinite() {
+                if self.org[a] < b.min[a] || self.org[a] > b.max[a] {
+                    return None;
+                }
+                continue;
+            }
+            let t0 = (b.min[a] - self.org[a]) * self.inv[a];
+            let t1 = (b.max[a] - self.org[a]) * self.inv[a];
+            let (n, f) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+            // Widen by a few ulps (Ize 2013) so that rounding in the slab test never culls a box
+            // the ray touches.
+            lo = lo.max(n - n.abs() * 4.0 * f64::EPSILON);
+            hi = hi.min(f + f.abs() * 4.0 * f64::EPSILON);
+            if lo > hi {
+                return None;
+            }
+        }
+        Some(lo)
+    }
+
+    /// The watertight test against triangle `t`, within `[t_min, t_max_now]`.
+    #[inline]
+    fn triangle(&self, t: &[Point3<f64>; 3], t_max_now: f64) -> Option<(f64, [f64; 3])> {
+        let [kx, ky, kz] = self.k;
+        let [sx, sy, sz] = self.s;
+        let v = |p: &Point3<f64>| {
+            let a = [p.x - self.org[0], p.y - self.org[1], p.z - self.org[2]];
+            (a[kx] - sx * a[kz], a[ky] - sy * a[kz], sz * a[kz])
+        };
+        let (ax, ay, az) = v(&t[0]);
+        let (bx, by, bz) = v(&t[1]);
+        let (cx, cy, cz) = v(&t[2]);
+        let u = cx * by - cy * bx;
+        let vv = ax * cy - ay * cx;
+        let w = bx * ay - by * ax;
+        let det = u + vv + w;
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let sign = det.signum();
+        // Edge directions: U is edge b→c, V is c→a, W is a→b.
+        let edges = [(u, cx - bx, cy - by), (vv, ax - cx, ay - cy), (w, bx - ax, by - ay)];
+        for (e, dx, dy) in edges {
+            let e = e * sign;
+            if e < 0.0 {
+                return None;
+            }
+            if e == 0.0 {
+                // Symbolic perturbation: E(p + (ε, ε²)) = E + ε·dy − ε²·dx.
+                let (dx, dy) = (dx * sign, dy * sign);
+                if !(dy > 0.0 || (dy == 0.0 && dx < 0.0)) {
+                    return None;
+                }
+            }
+        }
+        let tt = (u * az + vv * bz + w * cz) / det;
+        if tt < self.t_min || tt > t_max_now || tt.is_nan() {
+            return None;
+        }
+        Some((tt, [u / det, vv / det, w / det]))
+    }
+}
+
+impl MeshBvh {
+    /// The nearest hit of `ray`, if any.
+    ///
+    /// ```
+    /// use meridian_mesh_core::{shapes, spatial::{MeshBvh, Ray}, nalgebra::{Point3, Vector3}};
+    /// let tree = MeshBvh::new(&shapes::icosphere(3)?);
+    /// let hit = tree.first_hit(&Ray::new(Point3::new(0.0, 0.0, -5.0), Vector3::z()))?;
+    /// assert!((hit.map(|h| h.t).unwrap_or(0.0) - 4.0).abs() < 1e-2);
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`MeshError::ZeroDirection`], [`MeshError::NonFiniteQuery`].
+    pub fn first_hit(&self, ray: &Ray) -> Result<Option<RayHit>> {
+        ray.check(0)?;
+        Ok(self.first_hit_unchecked(ray, &mut Vec::with_capacity(64)))
+    }
+
+    /// Every hit of `ray`, sorted by `t` (then face index).
+    ///
+    /// # Errors
+    /// As [`MeshBvh::first_hit`].
+    pub fn all_hits(&self, ray: &Ray) -> Result<Vec<RayHit>> {
+        ray.check(0)?;
+        let mut out = Vec::new();
+        self.all_hits_into(ray, &mut Vec::with_capacity(64), &mut out);
+        Ok(out)
+    }
+
+    /// First hits of many rays, in parallel, in input order.
+    ///
+    /// # Errors
+    /// As [`MeshBvh::first_hit`], naming the first bad ray.
+    pub fn first_hits(&self, rays: &[Ray]) -> Result<Vec<Option<RayHit>>> {
+        rays.iter().enumerate().try_for_each(|(i, r)| r.check(i))?;
+        Ok(rays
+            .par_iter()
+            .map_init(|| Vec::with_capacity(64), |stack, r| self.first_hit_unchecked(r, stack))
+            .collect())
+    }
+
+    /// All hits of many rays, in parallel, in input order.
+    ///
+    /// # Errors
+    /// As [`MeshBvh::first_hit`], naming the first bad ray.
+    pub fn all_hits_batch(&self, rays: &[Ray]) -> Result<Vec<Vec<RayHit>>> {
+        rays.iter().enumerate().try_for_each(|(i, r)| r.check(i))?;
+        Ok(rays
+            .par_iter()
+            .map_init(
+                || Vec::with_capacity(64),
+                |stack, r| {
+                    let mut out = Vec::new();
+                    self.all_hits_into(r, stack, &mut out);
+                    out
+                },
+            )
+            .collect())
+    }
+
+    fn first_hit_unchecked(&self, ray: &Ray, stack: &mut Vec<(u32, f64)>) -> Option<RayHit> {
+        let s = Sheared::new(ray);
+        let nodes = self.bvh().nodes();
+        let prims = self.bvh().primitives();
+        let mut best: Option<RayHit> = None;
+        let mut t_best = s.t_max;
+        stack.clear();
+        if let Some(t0) = s.enter(&nodes[0].bounds(), t_best) {
+            stack.push((0, t0));
+        }
+        while let Some((i, t_enter)) = stack.pop() {
+            if t_enter > t_best {
+                continue;
+            }
+            let node = &nodes[i as usize];
+            if node.is_leaf() {
+                for &f in &prims[node.leaf_range()] {
+                    if let Some((t, b)) = s.triangle(&self.mesh().triangle(f as usize), t_best) {
+                        if t < t_best || best.is_none_or(|h| t == h.t && f < h.face) {
+                            t_best = t;
+                            best = Some(RayHit { face: f, t, barycentric: b });
+                        }
+                    }
+                }
+            } else {
+                let (l, r) = (i as usize + 1, node.right_child(i as usize));
+                let tl = s.enter(&nodes[l].bounds(), t_best);
+                let tr = s.enter(&nodes[r].bounds(), t_best);
+                match (tl, tr) {
+                    (Some(a), Some(b)) => {
+                        let (near, tn, far, tf) = if a <= b { (l, a, r, b) } else { (r, b, l, a) };
+                        stack.push((far as u32, tf));
+                        stack.push((near as u32, tn));
+                    }
+                    (Some(a), None) => stack.push((l as u32, a)),
+                    (None, Some(b)) => stack.push((r as u32, b)),
+                    (None, None) => {}
+                }
+            }
+        }
+        best
+    }
+
+    fn all_hits_into(&self, ray: &Ray, stack: &mut Vec<(u32, f64)>, out: &mut Vec<RayHit>) {
+        let s = Sheared::new(ray);
+        let nodes = self.bvh().nodes();
+        let prims = self.bvh().primitives();
+        stack.clear();
+        if s.enter(&nodes[0].bounds(), s.t_max).is_some() {
+            stack.push((0, 0.0));
+        }
+        while let Some((i, _)) = stack.pop() {
+            let node = &nodes[i as usize];
+            if node.is_leaf() {
+                for &f in &prims[node.leaf_range()] {
+                    if let Some((t, b)) = s.triangle(&self.mesh().triangle(f as usize), s.t_max) {
+                        out.push(RayHit { face: f, t, barycentric: b });
+                    }
+                }
+            } else {
+                for c in [i as usize + 1, node.right_child(i as usize)] {
+                    if s.enter(&nodes[c].bounds(), s.t_max).is_some() {
+                        stack.push((c as u32, 0.0));
+                    }
+                }
+            }
+        }
+        out.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.face.cmp(&b.face)));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::TriMesh;
+    use crate::shapes;
+    use proptest::prelude::*;
+    use rand::{Rng, SeedableRng};
+
+    fn brute_all(mesh: &TriMesh, r: &Ray) -> Vec<RayHit> {
+        let s = Sheared::new(r);
+        let mut out: Vec<RayHit> = (0..mesh.n_faces())
+            .filter_map(|f| {
+                s.triangle(&mesh.triangle(f), s.t_max).map(|(t, b)| RayHit {
+                    face: f as u32,
+                    t,
+                    barycentric: b,
+                })
+            })
+            .collect();
+        out.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.face.cmp(&b.face)));
+        out
+    }
+
+    /// An `n × n` grid of unit squares in the plane z = 0, two triangles each, CCW seen from +z.
+    fn grid(n: u32) -> TriMesh {
+        let mut pos = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                pos.push(Point3::new(i as f64, j as f64, 0.0));
+            }
+        }
+        let id = |i: u32, j: u32| j * (n + 1) + i;
+        let mut faces = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                // Alternate the diagonal so vertices have mixed valences.
+                if (i + j) % 2 == 0 {
+                    faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                    faces.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+                } else {
+                    faces.push([id(i, j), id(i + 1, j), id(i, j + 1)]);
+                    faces.push([id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+                }
+            }
+        }
+        TriMesh::new(pos, faces).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn edges_and_vertices_counted_once() -> Result<()> {
+        let mesh = grid(6);
+        let tree = MeshBvh::new(&mesh);
+        let mut rays = Vec::new();
+        // Half-integer steps hit vertices (integer, integer), edges (integer, half) and the
+        // diagonals (half, half), from both sides and obliquely.
+        for j in 2..=10 {
+            for i in 2..=10 {
+                let (x, y) = (i as f64 * 0.5, j as f64 * 0.5);
+                for d in [
+                    Vector3::new(0.0, 0.0, -1.0),
+                    Vector3::new(0.0, 0.0, 1.0),
+                    Vector3::new(0.25, -0.5, -1.0),
+                ] {
+                    let origin = Point3::new(x, y, 0.0) - d * 3.0;
+                    rays.push(Ray::new(origin, d));
+                }
+            }
+        }
+        for (r, hits) in rays.iter().zip(tree.all_hits_batch(&rays)?) {
+            assert_eq!(hits.len(), 1, "ray {r:?} hit {hits:?}");
+            assert!((hits[0].t - 3.0).abs() < 1e-12);
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn closed_mesh_parity() -> Result<()> {
+        // Rays from the centre cross a closed sphere exactly once, also through its vertices.
+        let mesh = shapes::icosphere(2)?;
+        let tree = MeshBvh::new(&mesh);
+        let rays: Vec<Ray> =
+            mesh.positions().iter().map(|p| Ray::new(Point3::origin(), p.coords)).collect();
+        for hits in tree.all_hits_batch(&rays)? {
+            assert_eq!(hits.len(), 1, "{hits:?}");
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        #[test]
+        fn matches_brute_force(seed in 0u64..1000) {
+            let mesh = shapes::torus(1.0, 0.3, 24, 12).unwrap_or_else(|e| panic!("{e}"));
+            let tree = MeshBvh::new(&mesh);
+            let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+            let rays: Vec<Ray> = (0..50).map(|_| {
+                let o = Point3::new(rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0));
+                let d = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                Ray::new(o, d)
+            }).collect();
+            let firsts = tree.first_hits(&rays).unwrap_or_else(|e| panic!("{e}"));
+            let alls = tree.all_hits_batch(&rays).unwrap_or_else(|e| panic!("{e}"));
+            for ((r, first), all) in rays.iter().zip(&firsts).zip(&alls) {
+                let b = brute_all(&mesh, r);
+                prop_assert_eq!(all, &b);
+                prop_assert_eq!(first.map(|h| (h.t, h.face)), b.first().map(|h| (h.t, h.face)));
+            }
+        }
+    }
+
+    #[test]
+    fn bad_rays_are_errors() -> Result<()> {
+        let tree = MeshBvh::new(&shapes::icosphere(1)?);
+        let zero = Ray::new(Point3::origin(), Vector3::zeros());
+        assert!(matches!(tree.first_hit(&zero), Err(MeshError::ZeroDirection { index: 0 })));
+        let ok = Ray::new(Point3::origin(), Vector3::x());
+        let nan = Ray::new(Point3::new(f64::NAN, 0.0, 0.0), Vector3::x());
+        assert!(matches!(tree.first_hits(&[ok, nan]), Err(MeshError::NonFiniteQuery { index: 1 })));
+        Ok(())
+    }
+}
