@@ -23,6 +23,7 @@ pub mod error;
 pub mod geometry;
 pub mod mesh;
 pub mod par;
+pub mod sampling;
 pub mod shapes;
 pub mod spatial;
 pub mod triangulate;
