@@ -71,7 +71,8 @@ impl MeshBvh {
     /// use meridian_mesh_core::{shapes, spatial::MeshBvh, nalgebra::Point3};
     /// let tree = MeshBvh::new(&shapes::icosphere(2)?);
     /// let c = tree.closest_points(&[Point3::origin(), Point3::new(3.0, 0.0, 0.0)])?;
-    /// assert!(c[1].distance_squared > 3.9 && c[1].distance_squared < 4.0);
+    /// let d = c[1].distance_squared.sqrt();
+    /// assert!(d >= 2.0 && d < 2.05);
     /// # Ok::<(), meridian_mesh_core::MeshError>(())
     /// ```
     ///
