@@ -21,6 +21,7 @@
 pub mod edges;
 pub mod error;
 pub mod geometry;
+pub mod marching;
 pub mod mesh;
 pub mod par;
 pub mod sampling;
