@@ -76,44 +76,47 @@ pub(crate) fn polygonise(cell: &Cell<'_>, tris: &mut Vec<[u32; 3]>, extra: &mut 
         }
     }
     let mut seen = [false; 12];
-    let mut loop_edges: Vec<(u8, u8)> = Vec::with_capacity(12);
+    // A loop has at most 12 vertices (one per cube edge): fixed arrays, no allocation per cell.
+    let mut ends_of = [(0u8, 0u8); 12];
+    let mut verts = [0u32; 12];
     for start in 0..12 {
         if next[start].0 == u8::MAX || seen[start] {
             continue;
         }
-        loop_edges.clear();
+        let mut len = 0;
         let mut faces_used = 0u8;
         let mut twice = false;
         let mut e = start;
         while !seen[e] && next[e].0 != u8::MAX {
             seen[e] = true;
-            loop_edges.push(ends[e]);
+            let (a, b) = ends[e];
+            ends_of[len] = (a, b);
+            verts[len] = cell.vertex(a.min(b), a.max(b));
+            len += 1;
             let (to, f) = next[e];
             twice |= faces_used & (1 << f) != 0;
             faces_used |= 1 << f;
             e = to as usize;
         }
-        let verts: Vec<u32> =
-            loop_edges.iter().map(|&(a, b)| cell.vertex(a.min(b), a.max(b))).collect();
-        if verts.len() < 3 {
+        if len < 3 {
             continue;
         }
         if !twice {
-            for i in 1..verts.len() - 1 {
+            for i in 1..len - 1 {
                 tris.push([verts[0], verts[i], verts[i + 1]]);
             }
         } else {
             // A loop that visits a face twice: a fan diagonal between that face's crossings could
             // coincide with one of the neighbouring cube's, so fan around a new centre instead.
             let mut c = nalgebra::Vector3::zeros();
-            for &(a, b) in &loop_edges {
-                let (pa, pb) = (&cell.pos[a as usize], &cell.pos[b as usize]);
-                c += crossing(pa, pb, cell.rel[a as usize], cell.rel[b as usize]).coords;
+            for &(a, b) in &ends_of[..len] {
+                let (pa, pb) = (cell.position(a), cell.position(b));
+                c += crossing(&pa, &pb, cell.rel[a as usize], cell.rel[b as usize]).coords;
             }
             let centre = EXTRA | extra.len() as u32;
-            extra.push(Point3::from(c / loop_edges.len() as f64));
-            for i in 0..verts.len() {
-                tris.push([centre, verts[i], verts[(i + 1) % verts.len()]]);
+            extra.push(Point3::from(c / len as f64));
+            for i in 0..len {
+                tris.push([centre, verts[i], verts[(i + 1) % len]]);
             }
         }
     }

@@ -49,8 +49,8 @@ pub(crate) fn offset(c: u8) -> [usize; 3] {
 pub(crate) struct Cell<'a> {
     /// Sample minus iso at the 8 corners (corner `c` at offset `offset(c)`).
     pub rel: [f64; 8],
-    /// Corner positions.
-    pub pos: [Point3<f64>; 8],
+    origin: Point3<f64>,
+    spacing: nalgebra::Vector3<f64>,
     table: [&'a [u32]; 2],
     slot: [u8; 8],
     base: usize,
@@ -59,6 +59,14 @@ pub(crate) struct Cell<'a> {
 }
 
 impl Cell<'_> {
+    /// Position of corner `c`.
+    #[inline]
+    pub fn position(&self, c: u8) -> Point3<f64> {
+        let [dx, dy, dz] = offset(c);
+        self.origin
+            + self.spacing.component_mul(&nalgebra::Vector3::new(dx as f64, dy as f64, dz as f64))
+    }
+
     /// Global vertex of the edge from corner `lo` to corner `hi`, where `lo`'s bits are a subset
     /// of `hi`'s.
     #[inline]
@@ -218,13 +226,10 @@ impl Ctx<'_> {
                 if mask == 0 || mask == 0xff {
                     continue;
                 }
-                let pos = std::array::from_fn(|c| {
-                    let [dx, dy, dz] = offset(c as u8);
-                    self.grid.point(i + dx, j + dy, k + dz)
-                });
                 let cell = Cell {
                     rel,
-                    pos,
+                    origin: self.grid.point(i, j, k),
+                    spacing: self.grid.spacing,
                     table: [&t0, &t1],
                     slot,
                     base: j * nx + i,
