@@ -89,6 +89,12 @@ impl<R: Read> Source<R> {
         Ok(self.end - self.pos)
     }
 
+    /// Gives back the last `n` bytes taken; only valid right after a `take` of at least `n`.
+    pub(crate) fn unread(&mut self, n: usize) {
+        debug_assert!(n <= self.pos);
+        self.pos -= n.min(self.pos);
+    }
+
     /// True when at least `n` more bytes are available.
     pub(crate) fn has(&mut self, n: usize) -> Result<bool, MeshError> {
         Ok(self.fill(n)? >= n)

@@ -369,7 +369,22 @@ fn read_faces<R: Read>(
     {
         let big = header.encoding == Encoding::BigEndian;
         let (cs, is) = (count.size(), item.size());
+        let tri = cs + 3 * is;
+        let integer_items = !matches!(item, Scalar::F32 | Scalar::F64);
         for _ in 0..el.count {
+            // Triangles in one step: read a whole triangle record, keep it when its count is 3.
+            if !sink.strips && integer_items && src.has(tri)? {
+                let b = src.take(tri, "")?;
+                if count.decode(b, big) == 3.0 {
+                    let t = [0, 1, 2].map(|k| item.decode_int(&b[cs + k * is..], big));
+                    if t.iter().all(|&i| i >= 0 && (i as usize) < n_vertices) {
+                        sink.faces.push(t.map(|i| i as u32));
+                        sink.n_records += 1;
+                        continue;
+                    }
+                }
+                src.unread(tri);
+            }
             let off = src.offset();
             let c = count.decode(src.take(cs, "a face's vertex count")?, big);
             let n = list_len(c)
