@@ -56,7 +56,7 @@ impl Scalar {
     }
 
     /// Decodes one value from the front of `b` (which holds at least `size()` bytes).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn decode(self, b: &[u8], big: bool) -> f64 {
         macro_rules! get {
             ($t:ty, $n:literal) => {{
@@ -79,7 +79,7 @@ impl Scalar {
 
     /// Decodes an index; floats are truncated towards a value that fails range checks when they
     /// are not integers.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn decode_int(self, b: &[u8], big: bool) -> i64 {
         match self {
             Scalar::I32 => {

@@ -110,7 +110,7 @@ impl VertexSink {
         })
     }
 
-    #[inline]
+    #[inline(always)]
     fn push(&mut self, vals: &[f64; 16]) {
         let mut p = [0.0; 3];
         let mut n = [0.0; 3];
@@ -376,9 +376,13 @@ fn read_faces<R: Read>(
             if !sink.strips && integer_items && src.has(tri)? {
                 let b = src.take(tri, "")?;
                 if count.decode(b, big) == 3.0 {
-                    let t = [0, 1, 2].map(|k| item.decode_int(&b[cs + k * is..], big));
+                    let t = [
+                        item.decode_int(&b[cs..], big),
+                        item.decode_int(&b[cs + is..], big),
+                        item.decode_int(&b[cs + 2 * is..], big),
+                    ];
                     if t.iter().all(|&i| i >= 0 && (i as usize) < n_vertices) {
-                        sink.faces.push(t.map(|i| i as u32));
+                        sink.faces.push([t[0] as u32, t[1] as u32, t[2] as u32]);
                         sink.n_records += 1;
                         continue;
                     }
