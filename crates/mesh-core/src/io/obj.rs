@@ -12,7 +12,8 @@
 //! - `vn`/`vt`: a position gets the normal/UV of the corners that use it. When one position is
 //!   used with two different values (a seam) the whole attribute is dropped rather than keeping an
 //!   arbitrary one: a mesh with wrong UVs at seams would be silently wrong. Split the seams
-//!   upstream if you need them;
+//!   upstream if you need them. The attribute is also dropped when a face refers to a vertex
+//!   defined later in the file (a forward reference, allowed for positions);
 //! - `l`, `p`, `o`, `g`, `s`, `usemtl`, `mtllib` and unknown keywords are ignored; line
 //!   continuations (`\`) are not supported.
 
@@ -42,8 +43,14 @@ impl AttrMap {
     fn new() -> Self {
         Self { of_pos: Vec::new(), seam: false, used: false }
     }
-    fn set<T: PartialEq>(&mut self, pos: usize, idx: u32, values: &[T]) {
+    fn set<T: PartialEq>(&mut self, pos: usize, idx: u32, values: &[T], n_positions: usize) {
         self.used = true;
+        if pos >= n_positions {
+            // A forward reference to a vertex not read yet: give up on the attribute rather than
+            // growing the table to an index that may be out of range.
+            self.seam = true;
+            return;
+        }
         if self.of_pos.len() <= pos {
             self.of_pos.resize(pos + 1, UNSET);
         }
@@ -140,12 +147,12 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
                     if let Some(tv) = parts.next().filter(|s| !s.is_empty()) {
                         let ti = resolve(tv, uvs.len(), false)
                             .map_err(|m| err(format!("texture index {}: {m}", show(tv))))?;
-                        t_map.set(pi as usize, ti, &uvs);
+                        t_map.set(pi as usize, ti, &uvs, positions.len());
                     }
                     if let Some(nv) = parts.next().filter(|s| !s.is_empty()) {
                         let ni = resolve(nv, normals.len(), false)
                             .map_err(|m| err(format!("normal index {}: {m}", show(nv))))?;
-                        n_map.set(pi as usize, ni, &normals);
+                        n_map.set(pi as usize, ni, &normals, positions.len());
                     }
                     if i64::from(pi) >= max_index {
                         max_index = i64::from(pi) + 1;

@@ -90,7 +90,7 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
         return Err(src.err_line("expected `vertices faces [edges]` counts"));
     };
     let (nv, nf) = (nv as usize, nf as usize);
-    let cap = |k: usize| k.min(1 << 24);
+    let cap = |k: usize| k.min(1 << 22);
     let mut positions = Vec::with_capacity(cap(nv));
     let mut normals = Vec::with_capacity(if n { cap(nv) } else { 0 });
     let mut uvs = Vec::with_capacity(if st { cap(nv) } else { 0 });

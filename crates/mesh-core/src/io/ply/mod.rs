@@ -26,7 +26,7 @@ pub(crate) use write::write;
 pub use write::{PlyWriteOptions, write_ply};
 
 /// Largest up-front reservation taken from a header count (elements beyond it grow the arrays).
-const MAX_RESERVE: usize = 1 << 24;
+const MAX_RESERVE: usize = 1 << 22;
 
 /// Where a vertex property goes.
 #[derive(Clone, Copy, PartialEq)]
