@@ -1,7 +1,49 @@
 //! `cargo xtask`: reference dumps, validation and benchmark reports.
+//!
+//! - `refs`: makes the peers' venv, exports Meridian's meshes, writes `testdata/reference/`.
+//! - `validate`: compares Meridian with the committed references (no Python needed).
+//! - `bench`: runs our and the peers' benchmark cases side by side, writes `docs/benchmarks.md`.
 #![allow(clippy::print_stdout)]
 
-fn main() -> anyhow::Result<()> {
-    let task = std::env::args().nth(1).unwrap_or_default();
-    anyhow::bail!("unknown task `{task}`; expected refs, validate or bench")
+use std::process::ExitCode;
+
+use xtask::{bench, refs, validate};
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "cargo xtask", about = "Meridian's developer tasks")]
+struct Cli {
+    #[command(subcommand)]
+    task: Task,
+}
+
+#[derive(Subcommand)]
+enum Task {
+    /// Write the reference dumps of testdata/reference (needs python3; makes target/peers-venv).
+    Refs(refs::Args),
+    /// Compare Meridian with the committed reference dumps.
+    Validate(validate::Args),
+    /// Run the benchmark cases, ours and the peers', and write docs/benchmarks.md.
+    Bench(bench::Args),
+    /// Internal: time one of our benchmark cases in this process and print JSON.
+    BenchCase(bench::CaseArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.task {
+        Task::Refs(a) => refs::run(a).map(|()| true),
+        Task::Validate(a) => validate::run(a),
+        Task::Bench(a) => bench::run(a).map(|()| true),
+        Task::BenchCase(a) => bench::run_case(a).map(|()| true),
+    };
+    match result {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("xtask: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -1,0 +1,78 @@
+"""Reference dumps of the core area: counts, topology, face/vertex geometry, loader facts.
+
+Peers: libigl (counts, χ, boundary loops, components, areas, normals) and trimesh (total area,
+volume, and what trimesh.load(process=False) reads from the original file).
+"""
+
+import igl
+import numpy as np
+import trimesh
+
+import refs_common as rc
+
+
+def loader_facts(d, path):
+    """Vertex/face counts as trimesh reads the original file, for the loader check."""
+    try:
+        t = trimesh.load(path, process=False, force="mesh")
+        nv, nf = len(t.vertices), len(t.faces)
+    except Exception as e:  # a peer that cannot read the file has no answer
+        print(f"  trimesh cannot load {path}: {e}")
+        nv = nf = None
+    d.count("loader_vertices", nv, peer="trimesh.load(process=False).vertices")
+    d.count("loader_faces", nf, peer="trimesh.load(process=False).faces")
+
+
+def boundary(d, V, F):
+    loops = igl.boundary_loop_all(F)
+    d.count("boundary_loops", len(loops), peer="igl.boundary_loop_all")
+    sizes = sorted(len(l) for l in loops)
+    d.small_array("boundary_loop_sizes", sizes, peer="igl.boundary_loop_all (sorted vertex counts)")
+    lengths = sorted(float(np.linalg.norm(V[l] - V[np.roll(l, -1)], axis=1).sum()) for l in loops)
+    d.small_array("boundary_loop_lengths", lengths, peer="igl.boundary_loop_all (sorted perimeters)")
+
+
+def core(mesh, out):
+    V, F = mesh.V, mesh.F
+    d = rc.Dump("core", mesh, out)
+    d.count("n_vertices", len(V), peer="numpy")
+    d.count("n_faces", len(F), peer="numpy")
+    d.count("n_edges", len(igl.edges(F)), peer="igl.edges")
+    d.count("euler_characteristic", igl.euler_characteristic(F), peer="igl.euler_characteristic (referenced vertices)")
+    used = np.unique(F)
+    d.count("unreferenced_vertices", len(V) - len(used), peer="numpy")
+    labels = igl.vertex_components(F)
+    d.count("components", len(np.unique(labels[used])), peer="igl.vertex_components (referenced vertices)")
+    d.count("face_components", igl.facet_components(F)[0], peer="igl.facet_components (edge adjacency)")
+    boundary(d, V, F)
+
+    d.per_element("face_areas", igl.doublearea(V, F) / 2, peer="igl.doublearea/2")
+    d.per_element("face_normals", igl.per_face_normals(V, F, np.zeros(3)), peer="igl.per_face_normals(Z=0)")
+    W = igl.PerVertexNormalsWeightingType
+    for tag, w in [
+        ("area", W.PER_VERTEX_NORMALS_WEIGHTING_TYPE_AREA),
+        ("angle", W.PER_VERTEX_NORMALS_WEIGHTING_TYPE_ANGLE),
+        ("uniform", W.PER_VERTEX_NORMALS_WEIGHTING_TYPE_UNIFORM),
+    ]:
+        d.per_element(f"vertex_normals_{tag}", igl.per_vertex_normals(V, F, w), peer=f"igl.per_vertex_normals({tag})")
+
+    t = trimesh.Trimesh(V, F, process=False)
+    d.scalar("total_area", t.area, peer="trimesh.area")
+    d.scalar("volume", t.volume, peer="trimesh.volume (signed)")
+    if mesh.file is not None:
+        loader_facts(d, mesh.file)
+    d.close()
+
+
+def main():
+    args = rc.parse_args()
+    done = []
+    for mesh in rc.meshes(args):
+        print(f"  core: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)")
+        core(mesh, args.out)
+        done.append(mesh)
+    rc.finish("core", args.out, ["libigl", "trimesh", "numpy", "scipy"], done)
+
+
+if __name__ == "__main__":
+    main()

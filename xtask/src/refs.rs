@@ -1,0 +1,89 @@
+//! `cargo xtask refs`: writes the reference dumps of `testdata/reference/`.
+//!
+//! For each input mesh, Meridian's own loaded `V`, `F` go to `target/refs-input/<mesh>/{V,F}.npy`
+//! so that the peers compute on exactly our triangulation; then each area script
+//! `xtask/py/refs_<area>.py` writes `testdata/reference/<mesh>/<quantity>.npy`, the per-mesh
+//! `<area>.json` index and its section of `manifest.json`.
+
+use std::path::Path;
+use std::process::Command;
+
+use anyhow::{Context, Result};
+use serde_json::json;
+
+use crate::inputs::{self, Source};
+use crate::npy;
+
+/// The reference areas, one Python script `xtask/py/refs_<area>.py` and one Rust module
+/// `xtask/src/validate/<area>.rs` each. Add a row when an area lands.
+pub const AREAS: &[&str] = &["core"];
+
+/// Options of `cargo xtask refs`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Only these areas (default: all).
+    #[arg(long = "area")]
+    pub areas: Vec<String>,
+    /// Only meshes whose name contains one of these strings (default: all).
+    #[arg(long = "mesh")]
+    pub meshes: Vec<String>,
+}
+
+/// Runs the task.
+pub fn run(args: &Args) -> Result<()> {
+    let root = crate::workspace_root();
+    let input_dir = root.join("target/refs-input");
+    let out_dir = root.join("testdata/reference");
+    std::fs::create_dir_all(&out_dir)?;
+    let mut listed = Vec::new();
+    for input in inputs::all()? {
+        if !args.meshes.is_empty() && !args.meshes.iter().any(|m| input.name.contains(m.as_str())) {
+            continue;
+        }
+        let mesh = match inputs::load(&input) {
+            Ok(m) => m,
+            Err(e) => {
+                eprintln!("skipping {}: {e:#}", input.name);
+                continue;
+            }
+        };
+        let dir = input_dir.join(&input.name);
+        export(&mesh, &dir)?;
+        let file = match &input.source {
+            Source::Procedural(_) => None,
+            Source::Dev(rel) => Some(inputs::dev_dir().join(rel)),
+        };
+        listed.push(json!({
+            "name": input.name,
+            "source": match &input.source {
+                Source::Procedural(_) => "procedural".to_owned(),
+                Source::Dev(rel) => format!("dev:{}", rel.display()),
+            },
+            "input": dir,
+            "file": file,
+        }));
+    }
+    let list = input_dir.join("meshes.json");
+    std::fs::write(&list, serde_json::to_string_pretty(&listed)?)?;
+    let py = crate::venv::python()?;
+    for area in AREAS {
+        if !args.areas.is_empty() && !args.areas.iter().any(|a| a == area) {
+            continue;
+        }
+        let script = root.join(format!("xtask/py/refs_{area}.py"));
+        eprintln!("running {}", script.display());
+        crate::venv::run(
+            Command::new(&py).arg(&script).arg("--meshes").arg(&list).arg("--out").arg(&out_dir),
+        )?;
+    }
+    Ok(())
+}
+
+/// Writes `V.npy` (n×3 f8) and `F.npy` (m×3 i8) of a mesh into `dir`.
+pub fn export(mesh: &meridian_mesh_core::TriMesh, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
+    let v: Vec<f64> = mesh.positions().iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+    let f: Vec<i64> = mesh.faces().iter().flat_map(|t| t.map(i64::from)).collect();
+    npy::write_f64(&dir.join("V.npy"), &[mesh.n_vertices(), 3], &v)?;
+    npy::write_i64(&dir.join("F.npy"), &[mesh.n_faces(), 3], &f)
+}
