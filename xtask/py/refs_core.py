@@ -41,9 +41,8 @@ def core(mesh, out):
     d.count("euler_characteristic", igl.euler_characteristic(F), peer="igl.euler_characteristic (referenced vertices)")
     used = np.unique(F)
     d.count("unreferenced_vertices", len(V) - len(used), peer="numpy")
-    labels = igl.vertex_components(F)
-    d.count("components", len(np.unique(labels[used])), peer="igl.vertex_components (referenced vertices)")
-    d.count("face_components", igl.facet_components(F)[0], peer="igl.facet_components (edge adjacency)")
+    # Meridian's components are face-connected through shared edges, as igl.facet_components.
+    d.count("components", igl.facet_components(F)[0], peer="igl.facet_components (edge adjacency)")
     boundary(d, V, F)
 
     d.per_element("face_areas", igl.doublearea(V, F) / 2, peer="igl.doublearea/2")
@@ -54,7 +53,11 @@ def core(mesh, out):
         ("angle", W.PER_VERTEX_NORMALS_WEIGHTING_TYPE_ANGLE),
         ("uniform", W.PER_VERTEX_NORMALS_WEIGHTING_TYPE_UNIFORM),
     ]:
-        d.per_element(f"vertex_normals_{tag}", igl.per_vertex_normals(V, F, w), peer=f"igl.per_vertex_normals({tag})")
+        N = igl.per_vertex_normals(V, F, w)
+        # igl leaves NaN on unreferenced vertices; Meridian's convention is the zero vector.
+        unref = np.setdiff1d(np.arange(len(V)), used)
+        N[unref] = 0.0
+        d.per_element(f"vertex_normals_{tag}", N, peer=f"igl.per_vertex_normals({tag}), unreferenced rows 0")
 
     t = trimesh.Trimesh(V, F, process=False)
     d.scalar("total_area", t.area, peer="trimesh.area")

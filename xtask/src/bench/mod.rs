@@ -6,6 +6,7 @@
 //! several runs after one warm-up, and ratios come from the same run.
 
 pub mod cases;
+pub mod criterion;
 pub mod data;
 mod report;
 
@@ -29,6 +30,9 @@ pub struct Args {
     /// Print the report instead of writing docs/benchmarks.md.
     #[arg(long)]
     pub dry_run: bool,
+    /// Also run our criterion benches (`benches/`) and list their medians.
+    #[arg(long)]
+    pub criterion: bool,
 }
 
 /// Options of the internal `bench-case` task.
@@ -149,7 +153,18 @@ pub fn run(args: &Args) -> Result<()> {
         }
         results.push(CaseResult { case, input, ours, peers });
     }
-    let md = report::markdown(&report::machine(), &data, args.runs, &results, &versions(&py));
+    let mut md = report::markdown(
+        &report::machine(),
+        &report::today(),
+        &data,
+        args.runs,
+        &results,
+        &versions(&py),
+    );
+    if args.criterion {
+        criterion::run_benches()?;
+        md.push_str(&report::criterion_table(&criterion::medians(&root.join("target/criterion"))?));
+    }
     if args.dry_run {
         print!("{md}");
     } else {

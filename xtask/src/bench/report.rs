@@ -31,7 +31,7 @@ pub fn machine() -> String {
 
 fn secs(m: &Result<Measured, String>) -> String {
     match m {
-        Ok(m) => m.median().map_or_else(|| "-".to_owned(), |t| format!("{:.3} s", t)),
+        Ok(m) => m.median().map_or_else(|| "-".to_owned(), fmt_time),
         Err(e) => format!(
             "n/a ({})",
             e.lines().next().unwrap_or_default().chars().take(60).collect::<String>()
@@ -49,6 +49,7 @@ fn rss(m: &Result<Measured, String>) -> String {
 /// The whole report.
 pub fn markdown(
     machine: &str,
+    date: &str,
     data: &BenchData,
     runs: usize,
     results: &[CaseResult],
@@ -59,7 +60,7 @@ pub fn markdown(
     let _ =
         writeln!(s, "Written by `cargo xtask bench` (do not edit by hand); rerun it to refresh.\n");
     let _ = writeln!(s, "- Machine: {machine}");
-    let _ = writeln!(s, "- Date: {}", today());
+    let _ = writeln!(s, "- Date: {date}");
     let _ = writeln!(s, "- Peers: {peers}");
     let _ = writeln!(
         s,
@@ -104,10 +105,72 @@ pub fn markdown(
     s
 }
 
-fn today() -> String {
+/// Current UTC date and time.
+pub fn today() -> String {
     std::process::Command::new("date")
         .args(["-u", "+%Y-%m-%d %H:%M UTC"])
         .output()
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
         .unwrap_or_default()
+}
+
+/// Medians of our criterion benches.
+pub fn criterion_table(medians: &[(String, f64)]) -> String {
+    let mut s = String::from(
+        "\n## Criterion benches (Meridian only, `cargo bench -p meridian-benches`)\n\n| bench | median |\n|---|---|\n",
+    );
+    for (id, t) in medians {
+        let _ = writeln!(s, "| {id} | {} |", fmt_time(*t));
+    }
+    s
+}
+
+fn fmt_time(t: f64) -> String {
+    if t >= 1.0 {
+        format!("{t:.3} s")
+    } else if t >= 1e-3 {
+        format!("{:.2} ms", t * 1e3)
+    } else {
+        format!("{:.1} µs", t * 1e6)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::cases::CASES;
+
+    #[test]
+    fn report_rows_give_ratio_peer_over_ours_and_name_missing_sides() {
+        let data = BenchData {
+            obj: "x.obj".into(),
+            ply: "x.ply".into(),
+            origin: "test mesh".into(),
+            n_vertices: 500_000,
+            n_faces: 1_000_000,
+        };
+        let m = |t: &[f64], k| Ok(Measured { times: t.to_vec(), peak_rss_kib: Some(k) });
+        let results = vec![
+            CaseResult {
+                case: &CASES[0],
+                input: "x.obj".into(),
+                ours: Err("not in Meridian yet".into()),
+                peers: vec![("trimesh", m(&[2.0, 3.0, 1.0], 2048))],
+            },
+            CaseResult {
+                case: &CASES[2],
+                input: "x.ply".into(),
+                ours: m(&[0.5, 0.4, 0.6], 102_400),
+                peers: vec![("trimesh", m(&[2.0, 2.2, 1.8], 204_800))],
+            },
+        ];
+        insta::assert_snapshot!(markdown(
+            "2 cores (test CPU), 1.0 GiB RAM",
+            "2026-01-01",
+            &data,
+            3,
+            &results,
+            "trimesh 1"
+        ));
+    }
 }
