@@ -76,7 +76,28 @@ pub fn run(args: &Args) -> Result<()> {
             Command::new(&py).arg(&script).arg("--meshes").arg(&list).arg("--out").arg(&out_dir),
         )?;
     }
+    let bytes = dir_size(&out_dir);
+    eprintln!("{}: {:.1} MB (budget {BUDGET_MB} MB)", out_dir.display(), bytes as f64 / 1e6);
+    if bytes as f64 > BUDGET_MB * 1e6 {
+        eprintln!(
+            "warning: the reference dumps exceed their budget; lower the full-storage thresholds in refs_common.py"
+        );
+    }
     Ok(())
+}
+
+/// Size budget of `testdata/reference/`, megabytes.
+pub const BUDGET_MB: f64 = 40.0;
+
+/// Total size of the files under `dir`.
+pub fn dir_size(dir: &Path) -> u64 {
+    let Ok(rd) = std::fs::read_dir(dir) else { return 0 };
+    rd.flatten()
+        .map(|e| {
+            let p = e.path();
+            if p.is_dir() { dir_size(&p) } else { e.metadata().map_or(0, |m| m.len()) }
+        })
+        .sum()
 }
 
 /// Writes `V.npy` (n×3 f8) and `F.npy` (m×3 i8) of a mesh into `dir`.
