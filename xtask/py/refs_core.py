@@ -51,7 +51,6 @@ def core(mesh, out):
     for tag, w in [
         ("area", W.PER_VERTEX_NORMALS_WEIGHTING_TYPE_AREA),
         ("angle", W.PER_VERTEX_NORMALS_WEIGHTING_TYPE_ANGLE),
-        ("uniform", W.PER_VERTEX_NORMALS_WEIGHTING_TYPE_UNIFORM),
     ]:
         N = igl.per_vertex_normals(V, F, w)
         # igl leaves NaN on unreferenced vertices; Meridian's convention is the zero vector.

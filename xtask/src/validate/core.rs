@@ -27,6 +27,6 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     ctx.compare_scalar("total_area", case, geometry::total_area(m), AREA);
     // Pending on main (topology/geometry helpers): euler_characteristic, unreferenced_vertices,
     // components, face_components, boundary_loops, boundary_loop_sizes, boundary_loop_lengths,
-    // vertex_normals_{area,angle,uniform}, volume. Their references are listed as UNCHECKED.
+    // vertex_normals_{area,angle}, volume. Their references are listed as UNCHECKED.
     Ok(())
 }
