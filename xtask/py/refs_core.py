@@ -60,7 +60,14 @@ def core(mesh, out):
 
     t = trimesh.Trimesh(V, F, process=False)
     d.scalar("total_area", t.area, peer="trimesh.area")
-    d.scalar("volume", t.volume, peer="trimesh.volume (signed)")
+    if t.is_watertight:
+        d.scalar("volume", t.volume, peer="trimesh.volume (signed)")
+    else:
+        # On open meshes trimesh integrates about another point; Meridian's (and libigl's
+        # convention) is the origin as apex: Σ a·(b×c)/6.
+        a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+        vol = np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0
+        d.scalar("volume", vol, peer="numpy Σ a·(b×c)/6 about the origin (open mesh)")
     if mesh.file is not None:
         loader_facts(d, mesh.file)
     d.close()

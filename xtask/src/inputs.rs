@@ -33,7 +33,17 @@ pub struct Input {
 pub const PROCEDURAL: &[(&str, Generator)] = &[
     ("icosphere3", || shapes::icosphere(3)),
     ("icosphere6", || shapes::icosphere(6)),
+    ("icosphere4_noisy", || {
+        shapes::add_noise(&shapes::icosphere(4)?, 0.01, shapes::NoiseDirection::Isotropic, 7)
+    }),
     ("torus_48x24", || shapes::torus(1.0, 0.3, 48, 24)),
+    ("uv_sphere_32x16", || shapes::uv_sphere(32, 16)),
+    ("cylinder_32x8", || shapes::cylinder(0.5, 2.0, 32, 8)),
+    ("disk_8x32", || shapes::disk(1.0, 8, 32)),
+    ("grid_20x10", || shapes::grid(20, 10)),
+    ("cube", shapes::cube),
+    ("pants_32x6", || shapes::pants(32, 6, 0.5)),
+    ("double_torus_32x6", || shapes::double_torus(32, 6, 0.3)),
 ];
 
 /// Mesh file extensions looked for in the dev folder.

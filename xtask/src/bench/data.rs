@@ -8,29 +8,11 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use meridian_mesh_core::nalgebra::Point3;
-use meridian_mesh_core::{Edges, TriMesh, shapes};
+use meridian_mesh_core::{TriMesh, shapes};
 
 /// Splits every triangle into four at its edge midpoints.
-///
-/// Interim: to be replaced by `meridian_mesh_core::subdivide` when it lands.
 pub fn midpoint_subdivide(mesh: &TriMesh) -> Result<TriMesh> {
-    let edges: &Edges = mesh.edges();
-    let nv = mesh.n_vertices();
-    let p = mesh.positions();
-    let mut pos = p.to_vec();
-    pos.extend(edges.vertices().iter().map(|&[a, b]| nalgebra_mid(p[a as usize], p[b as usize])));
-    let mut faces = Vec::with_capacity(mesh.n_faces() * 4);
-    for (t, fe) in mesh.faces().iter().zip(edges.face_edges()) {
-        let [bc, ca, ab] = fe.map(|e| (nv + e as usize) as u32);
-        let [a, b, c] = *t;
-        faces.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-    }
-    Ok(TriMesh::new(pos, faces)?)
-}
-
-fn nalgebra_mid(a: Point3<f64>, b: Point3<f64>) -> Point3<f64> {
-    Point3::from((a.coords + b.coords) * 0.5)
+    Ok(meridian_mesh_core::subdivide::midpoint(mesh)?)
 }
 
 /// The generated benchmark inputs.
