@@ -62,13 +62,23 @@ pub const CASES: &[Case] = &[
         peers: &[TRIMESH_LOAD, IGL_LOAD],
     },
     Case {
-        name: "topology",
+        name: "topology_edges",
         what: "unique edges + face adjacency (ours: Edges::build)",
         input: Input::Ply1M,
-        ours: Some(topology),
-        peers: &[Peer { label: "trimesh", script: "bench_core.py", case: "topology_trimesh" }],
+        ours: Some(topology_edges),
+        peers: &[TRIMESH_TOPOLOGY],
+    },
+    Case {
+        name: "topology_full",
+        what: "ours: TriMesh::new + topology() (edges, components, loops, manifold/orientation checks)",
+        input: Input::Ply1M,
+        ours: Some(topology_full),
+        peers: &[TRIMESH_TOPOLOGY],
     },
 ];
+
+const TRIMESH_TOPOLOGY: Peer =
+    Peer { label: "trimesh", script: "bench_core.py", case: "topology_trimesh" };
 
 /// Loads the case input for a setup. Until Meridian's reader lands, the input is regenerated
 /// in memory (the same mesh the file holds, up to f32 rounding).
@@ -80,7 +90,18 @@ fn input_mesh(_path: &Path) -> Result<meridian_mesh_core::TriMesh> {
     super::data::midpoint_subdivide(&base)
 }
 
-fn topology(path: &Path) -> Result<Timed> {
+fn topology_full(path: &Path) -> Result<Timed> {
+    let mesh = input_mesh(path)?;
+    let (v, f) = (mesh.positions().to_vec(), mesh.faces().to_vec());
+    Ok(Box::new(move || {
+        // A fresh mesh each run: the topology is cached per connectivity.
+        let m = meridian_mesh_core::TriMesh::new(v.clone(), f.clone())?;
+        std::hint::black_box(m.topology());
+        Ok(())
+    }))
+}
+
+fn topology_edges(path: &Path) -> Result<Timed> {
     let mesh = input_mesh(path)?;
     Ok(Box::new(move || {
         let e = Edges::build(mesh.faces(), mesh.n_vertices());

@@ -158,7 +158,7 @@ mod tests {
                 peers: vec![("trimesh", m(&[2.0, 3.0, 1.0], 2048))],
             },
             CaseResult {
-                case: &CASES[2],
+                case: &CASES[2], // topology_edges
                 input: "x.ply".into(),
                 ours: m(&[0.5, 0.4, 0.6], 102_400),
                 peers: vec![("trimesh", m(&[2.0, 2.2, 1.8], 204_800))],
