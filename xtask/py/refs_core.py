@@ -14,7 +14,7 @@ import refs_common as rc
 def loader_facts(d, path):
     """Vertex/face counts as trimesh reads the original file, for the loader check."""
     try:
-        t = trimesh.load(path, process=False, force="mesh")
+        t = trimesh.load(path, process=False, force="mesh", skip_materials=True)
         nv, nf = len(t.vertices), len(t.faces)
     except Exception as e:  # a peer that cannot read the file has no answer
         print(f"  trimesh cannot load {path}: {e}")

@@ -109,26 +109,7 @@ pub fn load(input: &Input) -> Result<TriMesh> {
 
 /// Reads a mesh file with Meridian's reader.
 pub fn read_mesh_file(path: &Path) -> Result<TriMesh> {
-    // Meridian's file readers (`meridian_mesh_core::io::read`) have not landed on main yet.
-    Err(anyhow::Error::new(ReaderPending).context(format!("{}", path.display())))
-}
-
-/// Marks the interim state in which Meridian has no mesh file reader yet: such meshes are
-/// reported as PENDING rather than failing.
-#[derive(Debug)]
-pub struct ReaderPending;
-
-impl std::fmt::Display for ReaderPending {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Meridian has no mesh file reader yet (io::read pending)")
-    }
-}
-
-impl std::error::Error for ReaderPending {}
-
-/// Whether an error is [`ReaderPending`].
-pub fn reader_pending(e: &anyhow::Error) -> bool {
-    e.downcast_ref::<ReaderPending>().is_some()
+    Ok(meridian_mesh_core::io::read(path)?)
 }
 
 #[cfg(test)]

@@ -51,14 +51,14 @@ pub const CASES: &[Case] = &[
         name: "load_obj",
         what: "read OBJ → V, F",
         input: Input::Obj1M,
-        ours: None,
+        ours: Some(load),
         peers: &[TRIMESH_LOAD, IGL_LOAD],
     },
     Case {
         name: "load_ply",
         what: "read binary PLY → V, F",
         input: Input::Ply1M,
-        ours: None,
+        ours: Some(load),
         peers: &[TRIMESH_LOAD, IGL_LOAD],
     },
     Case {
@@ -80,14 +80,16 @@ pub const CASES: &[Case] = &[
 const TRIMESH_TOPOLOGY: Peer =
     Peer { label: "trimesh", script: "bench_core.py", case: "topology_trimesh" };
 
-/// Loads the case input for a setup. Until Meridian's reader lands, the input is regenerated
-/// in memory (the same mesh the file holds, up to f32 rounding).
-fn input_mesh(_path: &Path) -> Result<meridian_mesh_core::TriMesh> {
-    let base = match crate::inputs::read_mesh_file(&crate::inputs::dev_dir().join("igea.ply")) {
-        Ok(m) => m,
-        Err(_) => meridian_mesh_core::shapes::icosphere(7)?,
-    };
-    super::data::midpoint_subdivide(&base)
+fn input_mesh(path: &Path) -> Result<meridian_mesh_core::TriMesh> {
+    Ok(meridian_mesh_core::io::read(path)?)
+}
+
+fn load(path: &Path) -> Result<Timed> {
+    let path = path.to_path_buf();
+    Ok(Box::new(move || {
+        std::hint::black_box(meridian_mesh_core::io::read(&path)?);
+        Ok(())
+    }))
 }
 
 fn topology_full(path: &Path) -> Result<Timed> {

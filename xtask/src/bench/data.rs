@@ -2,7 +2,7 @@
 //!
 //! The ~1M-face mesh is the dev mesh `igea.ply` (268k faces) split once by midpoint subdivision
 //! (1.07M faces), written as ASCII OBJ and binary little-endian PLY with `float` positions (both
-//! files hold the same f32-rounded numbers). Until Meridian can read igea, an icosphere stands in.
+//! files hold the same f32-rounded numbers).
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -54,7 +54,8 @@ pub fn million_faces() -> Result<BenchData> {
     Ok(BenchData { obj, ply, origin: origin.to_owned(), n_vertices, n_faces })
 }
 
-/// ASCII OBJ of the f32-rounded positions. Interim: `meridian_mesh_core::io::write` later.
+/// ASCII OBJ of the f32-rounded positions (written here rather than by `io::write` so that the
+/// OBJ and the PLY hold the same f32 numbers).
 pub fn write_obj(mesh: &TriMesh, path: &Path) -> Result<()> {
     let mut w = std::io::BufWriter::new(
         std::fs::File::create(path).with_context(|| format!("{}", path.display()))?,

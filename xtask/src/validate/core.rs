@@ -40,8 +40,10 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     lengths.sort_by(f64::total_cmp);
     ctx.compare_array("boundary_loop_lengths", case, &lengths, AREA);
     if case.file.is_some() {
-        // trimesh reads the original file; the counts must match our reader's.
+        // trimesh reads the original file; the counts must match our reader's. (Its OBJ loader
+        // keeps only referenced vertices, so there the reference has referenced counts only.)
         ctx.compare_count("loader_vertices", case, m.n_vertices() as i64);
+        ctx.compare_count("loader_referenced_vertices", case, t.n_referenced_vertices() as i64);
         ctx.compare_count("loader_faces", case, m.n_faces() as i64);
     }
     ctx.compare_per_element("face_areas", case, &geometry::face_areas(m)[..], AREA);

@@ -252,7 +252,6 @@ fn load_case(name: &str, source: &str) -> Result<(TriMesh, Option<PathBuf>), (St
     }
     match inputs::read_mesh_file(&path) {
         Ok(m) => Ok((m, Some(path))),
-        Err(e) if inputs::reader_pending(&e) => Err((Status::Pending, format!("{e:#}"))),
         Err(e) => Err((Status::Error, format!("{e:#}"))),
     }
 }
@@ -296,11 +295,12 @@ pub fn run(args: &Args) -> Result<bool> {
     // Dev meshes on disk that have no references at all.
     for input in inputs::all()?.into_iter().filter(|i| wanted(&i.name)) {
         if !manifest.meshes.contains_key(&input.name) {
-            let status = match inputs::load(&input) {
-                Err(e) if inputs::reader_pending(&e) => Status::Pending,
-                _ => Status::Missing,
-            };
-            ctx.note(&input.name, "(mesh)", status, "no references: run `cargo xtask refs`");
+            ctx.note(
+                &input.name,
+                "(mesh)",
+                Status::Missing,
+                "no references: run `cargo xtask refs`",
+            );
         }
     }
     let out = report::render(ctx.rows(), args.problems);

@@ -21,8 +21,6 @@ pub enum Status {
     NoPeer,
     /// A reference that no area compares yet.
     Unchecked,
-    /// Meridian cannot read mesh files yet (interim, until io lands).
-    Pending,
 }
 
 impl Status {
@@ -40,7 +38,6 @@ impl Status {
             Self::Missing => "MISSING",
             Self::NoPeer => "NO-PEER",
             Self::Unchecked => "UNCHECKED",
-            Self::Pending => "PENDING",
         }
     }
 }
@@ -144,7 +141,6 @@ pub fn render(rows: &[Row], problems_only: bool) -> String {
         Status::Absent,
         Status::NoPeer,
         Status::Unchecked,
-        Status::Pending,
     ];
     let summary: Vec<String> = all
         .iter()
