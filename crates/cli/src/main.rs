@@ -23,12 +23,18 @@ struct Cli {
 enum Command {
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
+    /// Sample points on a surface: uniform by area or blue noise.
+    Sample(cmd::sample::Args),
+    /// Closest points and (signed) distances from query points to a mesh.
+    Distance(cmd::distance::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(args) => cmd::demo::run(&args),
+        Command::Sample(args) => cmd::sample::run(&args),
+        Command::Distance(args) => cmd::distance::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

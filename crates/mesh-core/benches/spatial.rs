@@ -26,21 +26,8 @@ fn data_dir() -> PathBuf {
 }
 
 fn armadillo() -> TriMesh {
-    let path = data_dir().join("armadillo.obj");
-    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-    match tobj::load_obj(&path, &opts) {
-        Ok((models, _)) => {
-            let m = &models[0].mesh;
-            let pos = m
-                .positions
-                .chunks(3)
-                .map(|c| Point3::new(c[0] as f64, c[1] as f64, c[2] as f64))
-                .collect();
-            let faces = m.indices.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-            TriMesh::new(pos, faces).unwrap()
-        }
-        Err(_) => shapes::icosphere(6).unwrap(),
-    }
+    meridian_mesh_core::io::read(data_dir().join("armadillo.obj"))
+        .unwrap_or_else(|_| shapes::icosphere(6).unwrap())
 }
 
 fn bbox(mesh: &TriMesh) -> (Point3<f64>, Point3<f64>) {
