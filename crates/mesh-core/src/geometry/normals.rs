@@ -16,10 +16,15 @@ pub enum NormalWeighting {
     Angle,
 }
 
+/// Relative size, against the sum of the weights, below which a weighted normal sum counts as
+/// cancelled.
+const CANCELLATION: f64 = 1e-10;
+
 /// Unit vertex normals: the weighted sum of the unit normals of the incident faces, normalised,
 /// exactly as libigl's `per_vertex_normals` (checked against libigl 2.6.3 to 2e-16 on a noisy
 /// icosphere for all three weightings; zero-area faces contribute nothing; a vertex whose
-/// sum vanishes, e.g. an unreferenced one, gets the zero vector).
+/// sum vanishes, e.g. an unreferenced one, or cancels to rounding noise relative to the sum of
+/// its weights, e.g. the pinch of two sheets, gets the zero vector).
 ///
 /// Each vertex sums its faces in increasing face order, so the result is the same for any thread
 /// count.
@@ -49,24 +54,29 @@ pub fn vertex_normals(mesh: &TriMesh, weighting: NormalWeighting) -> Vec<Vector3
         .into_par_iter()
         .map(|v| {
             let mut sum = Vector3::zeros();
+            let mut total = 0.0;
             for &c in vf.corners_of(v) {
                 let (f, k) = (c as usize / 3, c as usize % 3);
                 let (unit, area) = per_face[f];
                 if area == 0.0 {
                     continue;
                 }
-                sum += match weighting {
-                    NormalWeighting::Uniform => unit,
-                    NormalWeighting::Area => unit * area,
+                let weight = match weighting {
+                    NormalWeighting::Uniform => 1.0,
+                    NormalWeighting::Area => area,
                     NormalWeighting::Angle => {
                         let p = mesh.triangle(f);
                         let (u, w) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
-                        unit * u.cross(&w).norm().atan2(u.dot(&w))
+                        u.cross(&w).norm().atan2(u.dot(&w))
                     }
                 };
+                sum += unit * weight;
+                total += weight;
             }
+            // A sum that cancels to rounding noise (two sheets meeting at a pinch, opposite
+            // faces) has no direction: normalising the noise would invent one.
             let len = sum.norm();
-            if len > 0.0 { sum / len } else { sum }
+            if len > CANCELLATION * total { sum / len } else { Vector3::zeros() }
         })
         .collect()
 }
