@@ -11,3 +11,5 @@
 //! ```
 
 pub use meridian_mesh_core as mesh_core;
+#[cfg(feature = "operators")]
+pub use meridian_operators as operators;

@@ -1,0 +1,116 @@
+//! The one error type of `meridian-operators`.
+
+use meridian_mesh_core::MeshError;
+
+/// Everything that can go wrong when building an operator or solving a system.
+///
+/// Messages are lowercase and name the offending elements so that the CLI can print one line.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum OperatorsError {
+    /// Zero-area (or numerically zero-area) triangles: their cotangents or gradients are
+    /// infinite. Remove them, take the opt-in [`crate::laplacian::Degenerate::Skip`], or use
+    /// [`crate::laplacian::intrinsic_delaunay_laplacian`], which has no negative weights and
+    /// tolerates needles (but not zero-length edges).
+    #[error(
+        "{} degenerate (zero-area) face(s), first: {:?}; remove them, opt into Degenerate::Skip, or use the intrinsic Delaunay Laplacian",
+        faces.len(),
+        &faces[..faces.len().min(8)]
+    )]
+    DegenerateFaces {
+        /// Offending face indices, increasing.
+        faces: Vec<usize>,
+    },
+    /// The operator needs edge-manifold input; these edges have more than two faces.
+    #[error(
+        "the mesh is not edge-manifold: {} edge(s) have more than two faces (first: {:?})",
+        edges.len(),
+        edges.first()
+    )]
+    NotEdgeManifold {
+        /// Offending edges as vertex pairs `[a < b]`.
+        edges: Vec<[u32; 2]>,
+    },
+    /// The two faces of an edge traverse it in the same direction (inconsistent orientation or a
+    /// non-orientable mesh), which the operator cannot handle.
+    #[error(
+        "the mesh is not consistently oriented: {} edge(s) are traversed twice in the same direction (first: {:?})",
+        edges.len(),
+        edges.first()
+    )]
+    NotOriented {
+        /// Offending edges as vertex pairs `[a < b]`.
+        edges: Vec<[u32; 2]>,
+    },
+    /// The Cholesky factorisation met a non-positive pivot: the matrix is not (numerically)
+    /// positive definite (indefinite, negative definite or singular).
+    #[error("the matrix is not positive definite (non-positive pivot at elimination step {pivot})")]
+    NotPositiveDefinite {
+        /// Elimination step (in the fill-reducing order) of the failing pivot.
+        pivot: usize,
+    },
+    /// The system is singular: a zero pivot or a non-finite solution.
+    #[error("the system is singular: {reason}")]
+    Singular {
+        /// What revealed it.
+        reason: String,
+    },
+    /// Array or matrix dimensions do not match.
+    #[error("dimension mismatch for {what}: expected {expected}, got {got}")]
+    DimensionMismatch {
+        /// What was checked.
+        what: &'static str,
+        /// Expected size.
+        expected: usize,
+        /// Actual size.
+        got: usize,
+    },
+    /// An index (vertex, row) is out of range or repeated.
+    #[error("invalid index {index} for {what} (size {len})")]
+    InvalidIndex {
+        /// What was indexed.
+        what: &'static str,
+        /// The bad index.
+        index: usize,
+        /// Valid range size.
+        len: usize,
+    },
+    /// An input value is NaN or infinite.
+    #[error("non-finite value in {what}")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+    },
+    /// An iterative procedure did not converge.
+    #[error("{what} did not converge after {iterations} iterations")]
+    NoConvergence {
+        /// Which procedure.
+        what: &'static str,
+        /// Iterations performed.
+        iterations: usize,
+    },
+    /// An argument is out of its valid range.
+    #[error("invalid argument: {0}")]
+    InvalidArgument(String),
+    /// The matrix has more non-zeros than `u32` indices can address.
+    #[error("{nnz} non-zeros do not fit in u32 sparse indices")]
+    TooLarge {
+        /// The non-zero count.
+        nnz: usize,
+    },
+    /// faer ran out of memory or overflowed its index type.
+    #[error("sparse linear algebra failed: {0:?}")]
+    Resource(faer::sparse::FaerError),
+    /// A mesh-level error.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+}
+
+impl From<faer::sparse::FaerError> for OperatorsError {
+    fn from(e: faer::sparse::FaerError) -> Self {
+        Self::Resource(e)
+    }
+}
+
+/// Shorthand for `Result<T, OperatorsError>`.
+pub type Result<T, E = OperatorsError> = std::result::Result<T, E>;

@@ -1,0 +1,72 @@
+//! The sparse solver layer: the only place in Meridian that calls faer's sparse factorisations.
+//!
+//! - [`SpdSolver`]: sparse Cholesky `LLᵀ` for symmetric positive-definite systems. The symbolic
+//!   analysis (AMD ordering, elimination tree, supernodes) is done once and shared behind an
+//!   [`std::sync::Arc`] ([`SpdSymbolic`]); [`SpdSolver::refactor`] recomputes only the numeric
+//!   factor for new values on the same pattern, into buffers allocated once. Solves take `n × k`
+//!   right-hand sides and run with `Par::Seq`: faer's supernodal multi-column solve under rayon
+//!   was 14–25× slower on the reference machine (see the workspace dependency notes); parallelise
+//!   over independent solves instead.
+//! - [`LuSolver`]: sparse LU for square systems that are not SPD.
+//! - [`MinQuadWithFixed`]: libigl's `min_quad_with_fixed`, `min ½xᵀAx + xᵀb` with fixed values
+//!   on chosen rows and optional linear equalities, factored once.
+//! - [`closest_rotation`]: the rotation nearest a 3 × 3 matrix (ARAP, ICP).
+//!
+//! Failures are typed ([`crate::OperatorsError::NotPositiveDefinite`],
+//! [`crate::OperatorsError::Singular`]); a solve never returns NaN or infinity.
+
+mod lu;
+mod ops;
+mod quadratic;
+mod rotation;
+mod spd;
+
+pub use lu::LuSolver;
+pub use ops::{add_scaled, submatrix};
+pub use quadratic::MinQuadWithFixed;
+pub use rotation::closest_rotation;
+pub use spd::{SpdSolver, SpdSymbolic};
+
+use faer::{MatMut, MatRef};
+
+use crate::error::{OperatorsError, Result};
+
+pub(crate) fn check_finite_mat(what: &'static str, m: MatRef<'_, f64>) -> Result<()> {
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            if !m[(i, j)].is_finite() {
+                return Err(OperatorsError::NonFinite { what });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Turns a non-finite solution into a typed error.
+pub(crate) fn check_solution(x: MatMut<'_, f64>) -> Result<()> {
+    let x = x.as_ref();
+    for j in 0..x.ncols() {
+        for i in 0..x.nrows() {
+            if !x[(i, j)].is_finite() {
+                return Err(OperatorsError::Singular {
+                    reason: format!("the solution is not finite (row {i}, column {j})"),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn check_square(a: &crate::SparseMatrix) -> Result<()> {
+    if a.nrows() != a.ncols() {
+        return Err(OperatorsError::DimensionMismatch {
+            what: "square matrix columns",
+            expected: a.nrows(),
+            got: a.ncols(),
+        });
+    }
+    if a.val().iter().any(|v| !v.is_finite()) {
+        return Err(OperatorsError::NonFinite { what: "matrix values" });
+    }
+    Ok(())
+}

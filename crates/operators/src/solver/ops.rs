@@ -1,0 +1,92 @@
+//! Small sparse-matrix operations the solvers need.
+
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+
+use crate::error::{OperatorsError, Result};
+use crate::pattern::SparseMatrix;
+
+/// `a + s·b` on the union of both patterns (identical patterns give that pattern back, so the
+/// result can be refactored with an [`super::SpdSymbolic`] of either).
+///
+/// ```
+/// use meridian_operators::{laplacian::cotan_laplacian, mass, solver::add_scaled};
+/// let s = meridian_mesh_core::shapes::icosphere(1)?;
+/// let a = add_scaled(&mass::mass_matrix(&s, mass::MassKind::Voronoi)?, &cotan_laplacian(&s)?, -0.5)?;
+/// assert_eq!(a.compute_nnz(), cotan_laplacian(&s)?.compute_nnz());
+/// # Ok::<(), meridian_operators::OperatorsError>(())
+/// ```
+///
+/// # Errors
+/// [`OperatorsError::DimensionMismatch`] when the shapes differ.
+pub fn add_scaled(a: &SparseMatrix, b: &SparseMatrix, s: f64) -> Result<SparseMatrix> {
+    if a.nrows() != b.nrows() || a.ncols() != b.ncols() {
+        return Err(OperatorsError::DimensionMismatch {
+            what: "matrix sum shapes (rows·cols)",
+            expected: a.nrows() * a.ncols(),
+            got: b.nrows() * b.ncols(),
+        });
+    }
+    let (ncols, nrows) = (a.ncols(), a.nrows());
+    let mut col_ptr = Vec::with_capacity(ncols + 1);
+    let mut rows = Vec::with_capacity(a.compute_nnz() + b.compute_nnz());
+    let mut vals = Vec::with_capacity(rows.capacity());
+    col_ptr.push(0u32);
+    for j in 0..ncols {
+        let (ra, va) = (a.row_idx_of_col_raw(j), a.val_of_col(j));
+        let (rb, vb) = (b.row_idx_of_col_raw(j), b.val_of_col(j));
+        let (mut p, mut q) = (0, 0);
+        while p < ra.len() || q < rb.len() {
+            let ia = ra.get(p).map_or(u32::MAX, |&i| i);
+            let ib = rb.get(q).map_or(u32::MAX, |&i| i);
+            if ia == ib {
+                rows.push(ia);
+                vals.push(va[p] + s * vb[q]);
+                p += 1;
+                q += 1;
+            } else if ia < ib {
+                rows.push(ia);
+                vals.push(va[p]);
+                p += 1;
+            } else {
+                rows.push(ib);
+                vals.push(s * vb[q]);
+                q += 1;
+            }
+        }
+        if rows.len() >= u32::MAX as usize {
+            return Err(OperatorsError::TooLarge { nnz: rows.len() });
+        }
+        col_ptr.push(rows.len() as u32);
+    }
+    let symbolic = SymbolicSparseColMat::new_checked(nrows, ncols, col_ptr, None, rows);
+    Ok(SparseColMat::new(symbolic, vals))
+}
+
+/// The submatrix of `a` on the rows and columns mapped by `row_map` / `col_map`
+/// (`map[i] = Some(new index)` keeps old index `i`); maps must be increasing on kept indices.
+pub fn submatrix(
+    a: &SparseMatrix,
+    row_map: &[Option<u32>],
+    col_map: &[Option<u32>],
+    nrows: usize,
+    ncols: usize,
+) -> SparseMatrix {
+    let mut col_ptr = vec![0u32];
+    let mut rows = Vec::new();
+    let mut vals = Vec::new();
+    for (j, m) in col_map.iter().enumerate() {
+        if m.is_none() {
+            continue;
+        }
+        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+            if let Some(r) = row_map[i as usize] {
+                rows.push(r);
+                vals.push(v);
+            }
+        }
+        col_ptr.push(rows.len() as u32);
+    }
+    debug_assert_eq!(col_ptr.len(), ncols + 1);
+    let symbolic = SymbolicSparseColMat::new_checked(nrows, ncols, col_ptr, None, rows);
+    SparseColMat::new(symbolic, vals)
+}

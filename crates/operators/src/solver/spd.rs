@@ -1,0 +1,219 @@
+//! Sparse Cholesky with a shared symbolic analysis and cheap refactorisation.
+
+use std::sync::{Arc, Mutex};
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltError;
+use faer::sparse::SymbolicSparseColMat;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, factorize_symbolic_cholesky,
+};
+use faer::{Conj, Mat, MatMut, MatRef, Par, Side};
+
+use super::{check_solution, check_square};
+use crate::error::{OperatorsError, Result};
+use crate::pattern::SparseMatrix;
+
+/// A symbolic Cholesky analysis of one sparsity pattern, cheap to clone and share across threads
+/// and solvers.
+#[derive(Clone, Debug)]
+pub struct SpdSymbolic {
+    inner: Arc<SymbolicCholesky<u32>>,
+    pattern: Arc<SymbolicSparseColMat<u32>>,
+}
+
+impl SpdSymbolic {
+    /// Analyses the pattern of `a` (AMD ordering; supernodal or simplicial chosen by faer). Only
+    /// the lower triangle is read.
+    ///
+    /// # Errors
+    /// [`OperatorsError::DimensionMismatch`] for a non-square matrix,
+    /// [`OperatorsError::Resource`] on allocation failure.
+    pub fn new(a: &SparseMatrix) -> Result<Self> {
+        check_square(a)?;
+        let inner = factorize_symbolic_cholesky(
+            a.symbolic(),
+            Side::Lower,
+            Default::default(),
+            CholeskySymbolicParams::default(),
+        )?;
+        Ok(Self { inner: Arc::new(inner), pattern: Arc::new(a.symbolic().to_owned()?) })
+    }
+
+    /// Matrix size.
+    pub fn n(&self) -> usize {
+        self.inner.nrows()
+    }
+
+    /// Non-zeros of the Cholesky factor.
+    pub fn factor_nnz(&self) -> usize {
+        self.inner.len_val()
+    }
+
+    fn matches(&self, a: &SparseMatrix) -> bool {
+        let s = a.symbolic();
+        s.nrows() == self.pattern.nrows()
+            && s.col_ptr() == self.pattern.col_ptr()
+            && s.row_idx() == self.pattern.row_idx()
+    }
+}
+
+/// A numeric sparse Cholesky factorisation `A = LLᵀ` of a symmetric positive-definite matrix.
+///
+/// `Send + Sync`: solves take `&self` and may run from several threads at once.
+///
+/// ```
+/// use meridian_operators::{laplacian::cotan_laplacian, mass, solver::{add_scaled, SpdSolver}};
+/// use faer::Mat;
+/// let s = meridian_mesh_core::shapes::icosphere(2)?;
+/// let (l, m) = (cotan_laplacian(&s)?, mass::full_mass_matrix(&s)?);
+/// let mut solver = SpdSolver::new(&add_scaled(&m, &l, -0.1)?)?;
+/// let b = Mat::<f64>::from_fn(s.n_vertices(), 3, |i, j| (i + j) as f64);
+/// let x = solver.solve(b.as_ref())?;
+/// // New values, same pattern: numeric refactorisation only.
+/// solver.refactor(&add_scaled(&m, &l, -0.2)?)?;
+/// let y = solver.solve(b.as_ref())?;
+/// assert!((x[(0, 0)] - y[(0, 0)]).abs() > 0.0);
+/// # Ok::<(), meridian_operators::OperatorsError>(())
+/// ```
+pub struct SpdSolver {
+    symbolic: SpdSymbolic,
+    l_values: Vec<f64>,
+    factor_mem: MemBuffer,
+    /// Scratch of the last solve, reused when not contended.
+    solve_mem: Mutex<Option<(usize, MemBuffer)>>,
+}
+
+impl std::fmt::Debug for SpdSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SpdSolver")
+            .field("n", &self.symbolic.n())
+            .field("factor_nnz", &self.l_values.len())
+            .finish()
+    }
+}
+
+impl SpdSolver {
+    /// Analyses and factors `a` (lower triangle read).
+    ///
+    /// # Errors
+    /// [`OperatorsError::NotPositiveDefinite`] (indefinite, negative definite or singular),
+    /// [`OperatorsError::NonFinite`], [`OperatorsError::DimensionMismatch`],
+    /// [`OperatorsError::Resource`].
+    pub fn new(a: &SparseMatrix) -> Result<Self> {
+        let symbolic = SpdSymbolic::new(a)?;
+        Self::with_symbolic(&symbolic, a)
+    }
+
+    /// Factors `a` with an existing analysis of its pattern.
+    ///
+    /// # Errors
+    /// As [`SpdSolver::new`], plus [`OperatorsError::InvalidArgument`] when the pattern differs.
+    pub fn with_symbolic(symbolic: &SpdSymbolic, a: &SparseMatrix) -> Result<Self> {
+        let req = symbolic.inner.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        let factor_mem = MemBuffer::try_new(req)
+            .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
+        let mut solver = Self {
+            symbolic: symbolic.clone(),
+            l_values: vec![0.0; symbolic.inner.len_val()],
+            factor_mem,
+            solve_mem: Mutex::new(None),
+        };
+        solver.refactor(a)?;
+        Ok(solver)
+    }
+
+    /// Recomputes the numeric factor for new values on the analysed pattern, reusing every
+    /// buffer (no symbolic work, no allocation).
+    ///
+    /// # Errors
+    /// [`OperatorsError::InvalidArgument`] when the pattern differs from the analysed one;
+    /// [`OperatorsError::NotPositiveDefinite`]; [`OperatorsError::NonFinite`]. After an error
+    /// the solver must be refactored before the next solve.
+    pub fn refactor(&mut self, a: &SparseMatrix) -> Result<()> {
+        check_square(a)?;
+        if !self.symbolic.matches(a) {
+            return Err(OperatorsError::InvalidArgument(
+                "refactor needs the pattern the solver was analysed with".into(),
+            ));
+        }
+        let stack = MemStack::new(&mut self.factor_mem);
+        let res = self.symbolic.inner.factorize_numeric_llt::<f64>(
+            &mut self.l_values,
+            a.as_ref(),
+            Side::Lower,
+            Default::default(),
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        match res {
+            Ok(_) => Ok(()),
+            Err(LltError::NonPositivePivot { index }) => {
+                // Poison the factor so that a solve after a failed refactor cannot return
+                // garbage silently.
+                self.l_values.iter_mut().for_each(|v| *v = f64::NAN);
+                Err(OperatorsError::NotPositiveDefinite { pivot: index })
+            }
+        }
+    }
+
+    /// The shared symbolic analysis.
+    pub fn symbolic(&self) -> &SpdSymbolic {
+        &self.symbolic
+    }
+
+    /// Matrix size.
+    pub fn n(&self) -> usize {
+        self.symbolic.n()
+    }
+
+    /// Solves `A X = B` in place for `k` right-hand sides (`B` is `n × k`), sequentially.
+    ///
+    /// # Errors
+    /// [`OperatorsError::DimensionMismatch`], [`OperatorsError::NonFinite`] for a non-finite
+    /// right-hand side, [`OperatorsError::Singular`] if the solution is not finite.
+    pub fn solve_in_place(&self, mut rhs: MatMut<'_, f64>) -> Result<()> {
+        if rhs.nrows() != self.n() {
+            return Err(OperatorsError::DimensionMismatch {
+                what: "right-hand side rows",
+                expected: self.n(),
+                got: rhs.nrows(),
+            });
+        }
+        super::check_finite_mat("right-hand side", rhs.as_ref())?;
+        let k = rhs.ncols();
+        let llt = LltRef::<'_, u32, f64>::new(&self.symbolic.inner, &self.l_values);
+        let run = |mem: &mut MemBuffer, rhs: MatMut<'_, f64>| {
+            llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(mem));
+        };
+        let req = || self.symbolic.inner.solve_in_place_scratch::<f64>(k, Par::Seq);
+        let alloc = || {
+            MemBuffer::try_new(req())
+                .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))
+        };
+        match self.solve_mem.try_lock() {
+            Ok(mut guard) => {
+                if !matches!(&*guard, Some((kk, _)) if *kk >= k) {
+                    *guard = Some((k, alloc()?));
+                }
+                if let Some((_, mem)) = guard.as_mut() {
+                    run(mem, rhs.as_mut());
+                }
+            }
+            // Another thread is solving: use private scratch rather than wait.
+            Err(_) => run(&mut alloc()?, rhs.as_mut()),
+        }
+        check_solution(rhs)
+    }
+
+    /// Solves `A X = B`, returning `X`.
+    ///
+    /// # Errors
+    /// As [`SpdSolver::solve_in_place`].
+    pub fn solve(&self, rhs: MatRef<'_, f64>) -> Result<Mat<f64>> {
+        let mut x = rhs.to_owned();
+        self.solve_in_place(x.as_mut())?;
+        Ok(x)
+    }
+}
