@@ -23,12 +23,15 @@ struct Cli {
 enum Command {
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
+    /// Per-vertex curvatures: `gaussian mean k1 k2` (integrated angle defect, mean, principal).
+    Curvature(cmd::curvature::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(args) => cmd::demo::run(&args),
+        Command::Curvature(args) => cmd::curvature::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");
