@@ -26,7 +26,7 @@ pub(crate) use write::write;
 pub use write::{PlyWriteOptions, write_ply};
 
 /// Largest up-front reservation taken from a header count (elements beyond it grow the arrays).
-const MAX_RESERVE: usize = 1 << 24;
+const MAX_RESERVE: usize = 1 << 22;
 
 /// Where a vertex property goes.
 #[derive(Clone, Copy, PartialEq)]
@@ -110,7 +110,7 @@ impl VertexSink {
         })
     }
 
-    #[inline]
+    #[inline(always)]
     fn push(&mut self, vals: &[f64; 16]) {
         let mut p = [0.0; 3];
         let mut n = [0.0; 3];
@@ -369,7 +369,26 @@ fn read_faces<R: Read>(
     {
         let big = header.encoding == Encoding::BigEndian;
         let (cs, is) = (count.size(), item.size());
+        let tri = cs + 3 * is;
+        let integer_items = !matches!(item, Scalar::F32 | Scalar::F64);
         for _ in 0..el.count {
+            // Triangles in one step: read a whole triangle record, keep it when its count is 3.
+            if !sink.strips && integer_items && src.has(tri)? {
+                let b = src.take(tri, "")?;
+                if count.decode(b, big) == 3.0 {
+                    let t = [
+                        item.decode_int(&b[cs..], big),
+                        item.decode_int(&b[cs + is..], big),
+                        item.decode_int(&b[cs + 2 * is..], big),
+                    ];
+                    if t.iter().all(|&i| i >= 0 && (i as usize) < n_vertices) {
+                        sink.faces.push([t[0] as u32, t[1] as u32, t[2] as u32]);
+                        sink.n_records += 1;
+                        continue;
+                    }
+                }
+                src.unread(tri);
+            }
             let off = src.offset();
             let c = count.decode(src.take(cs, "a face's vertex count")?, big);
             let n = list_len(c)
