@@ -123,9 +123,10 @@ class Dump:
             e["file"] = self._save(f"{name}.npy", a[idx])
         self.q[name] = e
 
-    def sparse(self, name, m, peer):
+    def sparse(self, name, m, peer, full_max_faces=None):
         """A sparse matrix (scipy): COO triplets (nnz×3 f8: row, col, value) in full for small
-        meshes; else the triplets of a seeded sample of rows, plus nnz and the Frobenius norm."""
+        meshes; else the triplets of a seeded sample of rows, plus nnz and the Frobenius norm.
+        `full_max_faces` lowers the full-storage threshold for a bulky matrix (e.g. 3F × V)."""
         import scipy.sparse as sp
 
         m = sp.csr_matrix(m)
@@ -137,7 +138,8 @@ class Dump:
             "frobenius": float(sp.linalg.norm(m)),
             "peer": peer,
         }
-        if self.sparse_full:
+        full = self.sparse_full if full_max_faces is None else len(self.mesh.F) <= full_max_faces
+        if full:
             rows = np.arange(m.shape[0])
             e["form"] = "full"
         else:

@@ -17,15 +17,15 @@ use crate::error::{OperatorsError, Result};
 use crate::laplacian::Degenerate;
 use crate::pattern::SparseMatrix;
 
+/// Per-face gradients of the three hat functions (`[f][k]` for corner `k`), and the face areas.
+pub type HatGradients = (Vec<[Vector3<f64>; 3]>, Vec<f64>);
+
 /// Gradients of the three hat functions of every face, and the face areas.
 ///
 /// # Errors
 /// [`OperatorsError::DegenerateFaces`] under [`Degenerate::Error`]; with [`Degenerate::Skip`]
 /// degenerate faces get zero gradients.
-pub fn hat_gradients(
-    mesh: &TriMesh,
-    degenerate: Degenerate,
-) -> Result<(Vec<[Vector3<f64>; 3]>, Vec<f64>)> {
+pub fn hat_gradients(mesh: &TriMesh, degenerate: Degenerate) -> Result<HatGradients> {
     let pos = mesh.positions();
     let per: Vec<Option<([Vector3<f64>; 3], f64)>> = mesh
         .faces()
@@ -106,6 +106,7 @@ pub fn gradient_matrix_with(mesh: &TriMesh, degenerate: Degenerate) -> Result<Sp
     for v in 0..nv {
         let cs = &corners[count[v] as usize..count[v + 1] as usize];
         let mut s = col_ptr[v] as usize;
+        #[allow(clippy::needless_range_loop)] // d is also the row block
         for d in 0..3 {
             for &c in cs {
                 let (f, k) = (c as usize / 3, c as usize % 3);

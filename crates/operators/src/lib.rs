@@ -39,6 +39,9 @@
 //! # Ok::<(), meridian_operators::OperatorsError>(())
 //! ```
 
+// `!(x > tol)` is deliberate throughout: it is true for NaN, which must count as degenerate.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod curvature;
 pub mod dec;
 pub mod error;

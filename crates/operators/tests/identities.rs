@@ -1,5 +1,8 @@
 //! Identities of the operators on random meshes (perturbed icospheres, tori and open grids).
 
+// Helpers outside #[test] functions unwrap too: a failure there is a test failure.
+#![allow(clippy::unwrap_used)]
+
 use faer::prelude::Solve;
 use faer::{Col, Mat};
 use meridian_mesh_core::{TriMesh, nalgebra::Point3, shapes};

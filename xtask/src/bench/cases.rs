@@ -75,7 +75,44 @@ pub const CASES: &[Case] = &[
         ours: Some(topology_full),
         peers: &[TRIMESH_TOPOLOGY],
     },
+    Case {
+        name: "cotan_mass",
+        what: "cotangent Laplacian + Voronoi mass matrix",
+        input: Input::Ply1M,
+        ours: Some(cotan_mass),
+        peers: &[Peer { label: "libigl", script: "bench_operators.py", case: "cotan_mass_igl" }],
+    },
+    Case {
+        name: "intrinsic_delaunay",
+        what: "intrinsic Delaunay Laplacian + mass (robust_laplacian, mollify_factor=0)",
+        input: Input::Ply1M,
+        ours: Some(intrinsic_delaunay),
+        peers: &[Peer {
+            label: "robust_laplacian",
+            script: "bench_operators.py",
+            case: "intrinsic_robust",
+        }],
+    },
+    Case {
+        name: "heat_factor_solve",
+        what: "factor + solve (M − tL) x = b (ours: SpdSolver::new + solve)",
+        input: Input::Ply1M,
+        ours: Some(heat_factor_solve),
+        peers: &[HEAT_SPSOLVE, HEAT_IGL],
+    },
+    Case {
+        name: "heat_refactor_solve",
+        what: "numeric refactor of new values on the same pattern + solve (peers: full solve)",
+        input: Input::Ply1M,
+        ours: Some(heat_refactor_solve),
+        peers: &[HEAT_SPSOLVE, HEAT_IGL],
+    },
 ];
+
+const HEAT_SPSOLVE: Peer =
+    Peer { label: "scipy", script: "bench_operators.py", case: "heat_spsolve" };
+const HEAT_IGL: Peer =
+    Peer { label: "libigl min_quad_with_fixed", script: "bench_operators.py", case: "heat_igl" };
 
 const TRIMESH_TOPOLOGY: Peer =
     Peer { label: "trimesh", script: "bench_core.py", case: "topology_trimesh" };
@@ -108,6 +145,69 @@ fn topology_edges(path: &Path) -> Result<Timed> {
     Ok(Box::new(move || {
         let e = Edges::build(mesh.faces(), mesh.n_vertices());
         std::hint::black_box(&e);
+        Ok(())
+    }))
+}
+
+fn cotan_mass(path: &Path) -> Result<Timed> {
+    use meridian_operators::{laplacian, mass};
+    let mesh = input_mesh(path)?;
+    Ok(Box::new(move || {
+        let p = laplacian::CotanParams { degenerate: laplacian::Degenerate::Skip };
+        std::hint::black_box(laplacian::cotan_laplacian_with(&mesh, &p)?);
+        std::hint::black_box(mass::mass_matrix(&mesh, mass::MassKind::Voronoi)?);
+        Ok(())
+    }))
+}
+
+fn intrinsic_delaunay(path: &Path) -> Result<Timed> {
+    let mesh = input_mesh(path)?;
+    Ok(Box::new(move || {
+        std::hint::black_box(meridian_operators::laplacian::intrinsic_delaunay_laplacian(&mesh)?);
+        Ok(())
+    }))
+}
+
+/// `A = M − tL` (Voronoi mass, t = mean edge length²) and `b = e_0`, as the peers build them.
+fn heat_system(
+    mesh: &meridian_mesh_core::TriMesh,
+    scale: f64,
+) -> Result<(meridian_operators::SparseMatrix, faer::Mat<f64>)> {
+    use meridian_operators::{laplacian, mass, solver};
+    let p = laplacian::CotanParams { degenerate: laplacian::Degenerate::Skip };
+    let l = laplacian::cotan_laplacian_with(mesh, &p)?;
+    let m = mass::mass_matrix(mesh, mass::MassKind::Voronoi)?;
+    let pos = mesh.positions();
+    let ev = mesh.edges().vertices();
+    let mean: f64 =
+        ev.iter().map(|&[a, b]| (pos[b as usize] - pos[a as usize]).norm()).sum::<f64>()
+            / ev.len().max(1) as f64;
+    let a = solver::add_scaled(&m, &l, -scale * mean * mean)?;
+    let mut b = faer::Mat::<f64>::zeros(mesh.n_vertices(), 1);
+    b[(0, 0)] = 1.0;
+    Ok((a, b))
+}
+
+fn heat_factor_solve(path: &Path) -> Result<Timed> {
+    let mesh = input_mesh(path)?;
+    let (a, b) = heat_system(&mesh, 1.0)?;
+    Ok(Box::new(move || {
+        let s = meridian_operators::solver::SpdSolver::new(&a)?;
+        std::hint::black_box(s.solve(b.as_ref())?);
+        Ok(())
+    }))
+}
+
+fn heat_refactor_solve(path: &Path) -> Result<Timed> {
+    let mesh = input_mesh(path)?;
+    let (a, b) = heat_system(&mesh, 1.0)?;
+    let (a2, _) = heat_system(&mesh, 2.0)?;
+    let mut s = meridian_operators::solver::SpdSolver::new(&a)?;
+    let mut flip = false;
+    Ok(Box::new(move || {
+        flip = !flip;
+        s.refactor(if flip { &a2 } else { &a })?;
+        std::hint::black_box(s.solve(b.as_ref())?);
         Ok(())
     }))
 }

@@ -177,7 +177,7 @@ pub fn run(args: &Args) -> Result<()> {
 
 fn versions(py: &Path) -> String {
     let out = Command::new(py)
-        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy']))"])
+        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian']))"])
         .output();
     out.map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned()).unwrap_or_default()
 }

@@ -11,6 +11,7 @@
 
 pub mod compare;
 mod core;
+mod operators;
 pub mod reference;
 pub mod report;
 
@@ -31,7 +32,8 @@ use crate::inputs;
 pub type AreaFn = fn(&mut Ctx, &MeshCase) -> Result<()>;
 
 /// Every area, in report order. Add a row when an area lands (and `refs::AREAS` on the dump side).
-pub const AREAS: &[(&str, AreaFn)] = &[("core", core::validate)];
+pub const AREAS: &[(&str, AreaFn)] =
+    &[("core", core::validate), ("operators", operators::validate)];
 
 /// One mesh under validation: Meridian's mesh and its references.
 pub struct MeshCase {

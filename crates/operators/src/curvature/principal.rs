@@ -1,23 +1,28 @@
-//! Principal curvatures and directions by local quadric fitting.
+//! Principal curvatures and directions by local quadric fitting, as libigl 2.6.3's
+//! `principal_curvature` (its defaults: `radius = 5`, `useKring = true`).
 //!
 //! For every vertex `p`: gather its `rings`-ring neighbourhood (breadth-first over edges, `p`
-//! included), take the normal `n` = the normalised sum of the unit area-weighted vertex normals
-//! over that neighbourhood, a tangent frame `(x, y, n)` with `x` towards the first neighbour
-//! (smallest index), fit `z = a x² + b xy + c y² + d x + e y` by least squares to the
-//! neighbours' local coordinates, and take the eigen-decomposition of the second fundamental form
-//! over the first at the origin. This follows libigl's `principal_curvature` (k-ring search,
-//! radius 5, "projection plane" normal); libigl computes that normal in single precision, so
-//! the two agree to about 1e-6 relative, not to rounding. The tangent-frame choice does not
-//! matter: the fit is equivariant under rotations of the frame.
+//! included); keep only the vertices whose unit vertex normal (area-weighted, libigl's default)
+//! makes an acute angle with `p`'s, if at least 6 remain and some were dropped (libigl's
+//! "projection plane check"); take `p`'s own unit normal `n` ("local mode"), a tangent frame
+//! `(x, y, n)` with `x` towards the first neighbour (smallest index), fit
+//! `z = a x² + b xy + c y² + d x + e y` by least squares to the neighbours' local coordinates,
+//! and take the eigen-decomposition of the Weingarten matrix of that graph at the origin.
+//!
+//! Differences from libigl, all within rounding on well-posed fits: the least squares is a
+//! Householder QR of the (rescaled) design matrix where libigl uses a Jacobi SVD; a rank-deficient
+//! fit (all neighbours on a conic through `p`) makes the vertex bad here, where libigl returns the
+//! minimum-norm solution. The tangent-frame choice does not matter: the fit is equivariant under
+//! rotations of the frame.
 //!
 //! Conventions: `k1 ≥ k2`, positive curvature where the surface bends away from the outward
 //! normal (a sphere of radius `r` gives `k1 = k2 = 1/r`). Vertices whose neighbourhood has fewer
-//! than 6 vertices or whose fit is singular are listed in
+//! than 6 vertices, whose normal vanishes or whose fit is singular are listed in
 //! [`PrincipalCurvatures::bad_vertices`] and get zero curvatures and directions.
 
 use meridian_mesh_core::{
     TriMesh,
-    nalgebra::{Matrix2, Matrix5, Vector3, Vector5},
+    nalgebra::{Matrix2, Vector3},
 };
 use rayon::prelude::*;
 
@@ -109,32 +114,38 @@ pub fn principal_curvatures(
     let fits: Vec<Option<Fit>> = (0..n)
         .into_par_iter()
         .map_init(
-            || (vec![u32::MAX; n], Vec::<u32>::new(), Vec::<(u32, u32)>::new()),
-            |(stamp, ring, queue), v| {
+            || Scratch { stamp: vec![u32::MAX; n], ..Scratch::default() },
+            |sc, v| {
                 // Breadth-first k-ring; `stamp` marks visits by the current vertex id, so it is
                 // never cleared.
-                ring.clear();
-                queue.clear();
-                queue.push((v as u32, 0));
-                stamp[v] = v as u32;
+                sc.ring.clear();
+                sc.queue.clear();
+                sc.queue.push((v as u32, 0));
+                sc.stamp[v] = v as u32;
                 let mut head = 0;
-                while head < queue.len() {
-                    let (x, dist) = queue[head];
+                while head < sc.queue.len() {
+                    let (x, dist) = sc.queue[head];
                     head += 1;
-                    ring.push(x);
+                    sc.ring.push(x);
                     if dist < params.rings {
                         for &y in &adj[off[x as usize] as usize..off[x as usize + 1] as usize] {
-                            if stamp[y as usize] != v as u32 {
-                                stamp[y as usize] = v as u32;
-                                queue.push((y, dist + 1));
+                            if sc.stamp[y as usize] != v as u32 {
+                                sc.stamp[y as usize] = v as u32;
+                                sc.queue.push((y, dist + 1));
                             }
                         }
                     }
                 }
-                if ring.len() < 6 || off[v] == off[v + 1] {
+                if sc.ring.len() < 6 || off[v] == off[v + 1] {
                     return None;
                 }
-                fit_vertex(v, ring, pos, &normals, adj[off[v] as usize])
+                // libigl's projection-plane check, against the vertex's own normal.
+                let nv = normals[v];
+                let kept = sc.ring.iter().filter(|&&x| normals[x as usize].dot(&nv) > 0.0).count();
+                if kept >= 6 && kept < sc.ring.len() {
+                    sc.ring.retain(|&x| normals[x as usize].dot(&nv) > 0.0);
+                }
+                fit_vertex(v, sc, pos, &normals, adj[off[v] as usize])
             },
         )
         .collect();
@@ -159,41 +170,93 @@ pub fn principal_curvatures(
     Ok(out)
 }
 
+/// Per-thread buffers of [`principal_curvatures`].
+#[derive(Default)]
+struct Scratch {
+    stamp: Vec<u32>,
+    ring: Vec<u32>,
+    queue: Vec<(u32, u32)>,
+    /// Design matrix, column-major `ring.len() × 5`, and right-hand side.
+    a: Vec<f64>,
+    b: Vec<f64>,
+}
+
+/// Least squares `min |A x − b|` for a column-major `m × 5` `A` by Householder QR, in place.
+/// `None` when a column is (numerically) dependent on the previous ones.
+fn least_squares_5(a: &mut [f64], b: &mut [f64], m: usize) -> Option<[f64; 5]> {
+    let sq = |c: &[f64]| c.iter().map(|x| x * x).sum::<f64>();
+    let norm0 = a.chunks(m).map(sq).fold(0.0, f64::max).sqrt();
+    let mut diag = [0.0; 5];
+    for j in 0..5 {
+        let (col, rest) = a[j * m..].split_at_mut(m);
+        let alpha = sq(&col[j..]).sqrt();
+        if !(alpha > 1e-12 * norm0) {
+            return None;
+        }
+        let r = if col[j] > 0.0 { -alpha } else { alpha };
+        // Householder vector v = col[j..] − r e_j, stored in place; H = I − 2 v vᵀ / vᵀv.
+        col[j] -= r;
+        let v = &col[j..];
+        let vtv = sq(v);
+        diag[j] = r;
+        let apply = |c: &mut [f64]| {
+            let t = 2.0 * v.iter().zip(&c[j..]).map(|(x, y)| x * y).sum::<f64>() / vtv;
+            for (ci, vi) in c[j..].iter_mut().zip(v) {
+                *ci -= t * vi;
+            }
+        };
+        for c in rest.chunks_mut(m) {
+            apply(c);
+        }
+        apply(b);
+    }
+    // Back substitution with R: its diagonal in `diag`, the rest above the columns' diagonal.
+    let mut x = [0.0; 5];
+    for j in (0..5).rev() {
+        let s: f64 = (j + 1..5).map(|k| a[k * m + j] * x[k]).sum();
+        x[j] = (b[j] - s) / diag[j];
+    }
+    Some(x)
+}
+
 fn fit_vertex(
     v: usize,
-    ring: &[u32],
+    sc: &mut Scratch,
     pos: &[meridian_mesh_core::nalgebra::Point3<f64>],
     normals: &[Vector3<f64>],
     first_neighbour: u32,
 ) -> Option<Fit> {
     let p = pos[v];
-    let nsum: Vector3<f64> = ring.iter().map(|&x| normals[x as usize]).sum();
-    let nz = nsum.try_normalize(0.0)?;
+    let nz = normals[v].try_normalize(0.0)?;
     let to_first = pos[first_neighbour as usize] - p;
     let xa = (to_first - nz * to_first.dot(&nz)).try_normalize(0.0)?;
     let ya = nz.cross(&xa).normalize();
-    // Local coordinates scaled to unit size: the normal equations stay well conditioned.
-    let local: Vec<Vector3<f64>> = ring
+    let m = sc.ring.len();
+    // Local coordinates scaled to unit size: the fit stays well conditioned.
+    let scale = sc
+        .ring
         .iter()
         .map(|&x| {
             let d = pos[x as usize] - p;
-            Vector3::new(d.dot(&xa), d.dot(&ya), d.dot(&nz))
+            d.dot(&xa).hypot(d.dot(&ya))
         })
-        .collect();
-    let scale = local.iter().map(|q| q.x.hypot(q.y)).fold(0.0, f64::max);
+        .fold(0.0, f64::max);
     if !(scale > 0.0) {
         return None;
     }
     let s = 1.0 / scale;
-    let mut ata = Matrix5::<f64>::zeros();
-    let mut atb = Vector5::<f64>::zeros();
-    for q in &local {
-        let (u, w, z) = (q.x * s, q.y * s, q.z * s);
-        let row = Vector5::new(u * u, u * w, w * w, u, w);
-        ata += row * row.transpose();
-        atb += row * z;
+    sc.a.clear();
+    sc.a.resize(5 * m, 0.0);
+    sc.b.clear();
+    for (i, &x) in sc.ring.iter().enumerate() {
+        let d = pos[x as usize] - p;
+        let (u, w, z) = (d.dot(&xa) * s, d.dot(&ya) * s, d.dot(&nz) * s);
+        for (j, val) in [u * u, u * w, w * w, u, w].into_iter().enumerate() {
+            sc.a[j * m + i] = val;
+        }
+        sc.b.push(z);
     }
-    let sol = ata.cholesky()?.solve(&atb);
+    let sol = least_squares_5(&mut sc.a, &mut sc.b, m)?;
     // Undo the scaling: quadratic coefficients scale by s, linear ones are scale-free.
     let (a, b, c, d, e) = (sol[0] * s, sol[1] * s, sol[2] * s, sol[3], sol[4]);
     if ![a, b, c, d, e].iter().all(|x| x.is_finite()) {

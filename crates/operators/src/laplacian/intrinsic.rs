@@ -4,11 +4,16 @@
 //! triangulation of it changes) until every interior edge is Delaunay, `cot α + cot β ≥ 0`
 //! (Bobenko and Springborn 2007; Fisher et al. 2007). The cotangent Laplacian of that
 //! triangulation has non-negative weights on every interior edge, hence a maximum principle on
-//! closed meshes, even on the needles of real scans. A boundary edge has one face and cannot be
-//! flipped: opposite an obtuse angle it keeps a negative weight, as in libigl and
-//! `robust_laplacian`. This equals libigl's `intrinsic_delaunay_cotmatrix` and, on
-//! edge-manifold meshes, `robust_laplacian.mesh_laplacian(V, F, mollify_factor=0)` up to the
-//! sign (theirs is positive semi-definite).
+//! closed meshes, even on the needles of real scans.
+//!
+//! Boundaries are handled as `robust_laplacian` (Sharp and Crane 2020) does: on a mesh with
+//! boundary the flips run on its tufted cover, two copies of the mesh with opposite orientations
+//! glued along the boundary edges, so that a boundary edge opposite an obtuse angle can be
+//! flipped too (towards the mirrored apex); the result is half the cover's Laplacian and mass.
+//! Closed meshes are flipped on one sheet (the cover would be two identical, disjoint copies).
+//! This equals `robust_laplacian.mesh_laplacian(V, F, mollify_factor=0)` on edge-manifold,
+//! oriented meshes up to the sign (theirs is positive semi-definite); libigl's
+//! `intrinsic_delaunay_cotmatrix` keeps boundary edges unflipped and differs there.
 //!
 //! Requirements: edge-manifold (every edge has one or two faces) and consistently oriented
 //! input, else [`OperatorsError::NotEdgeManifold`] / [`OperatorsError::NotOriented`]
@@ -22,9 +27,11 @@ use rayon::prelude::*;
 use crate::error::{OperatorsError, Result};
 use crate::pattern::{SparseMatrix, VertexPattern};
 
-/// An edge is flipped when `cot α + cot β` is below minus this: exact ties (cocircular quads,
-/// weight zero either way) are left alone, so the result does not depend on rounding there.
-const DELAUNAY_TOLERANCE: f64 = 1e-12;
+/// An edge is flipped when its weight `½(cot α + cot β)` is below minus this (geometry-central's
+/// and `robust_laplacian`'s threshold): near-ties (nearly cocircular quads, e.g. a regular grid
+/// whose coordinates were rounded to a few decimals) are left alone, so the result does not
+/// depend on rounding there. Weights may thus be as negative as `−1e-6`.
+const DELAUNAY_TOLERANCE: f64 = 1e-6;
 
 /// No side marker for boundary edges.
 const NONE: u32 = u32::MAX;
@@ -36,9 +43,11 @@ pub struct IntrinsicDelaunay {
     pub laplacian: SparseMatrix,
     /// Barycentric lumped mass of the intrinsic triangles (a third of incident intrinsic areas).
     pub mass: Vec<f64>,
-    /// Number of edge flips performed.
+    /// Number of edge flips performed (on both sheets of the tufted cover for a mesh with
+    /// boundary).
     pub n_flips: usize,
-    /// The intrinsic triangles (vertex indices; may differ from the input faces).
+    /// The intrinsic triangles (vertex indices; may differ from the input faces). For a mesh
+    /// with boundary, the `2F` triangles of the tufted cover (see the module docs).
     pub faces: Vec<[u32; 3]>,
     /// Intrinsic lengths, `[f][k]` opposite corner `k`.
     pub lengths: Vec<[f64; 3]>,
@@ -80,6 +89,8 @@ struct Triangulation {
     face_edges: Vec<[u32; 3]>,
     /// Packed `3f + k` sides of every edge; the second is [`NONE`] on the boundary.
     sides: Vec<[u32; 2]>,
+    /// Whether this is the tufted cover (two sheets: weights and areas count twice).
+    cover: bool,
 }
 
 impl Triangulation {
@@ -131,7 +142,48 @@ impl Triangulation {
         if !zero.is_empty() {
             return Err(OperatorsError::DegenerateFaces { faces: zero });
         }
-        Ok(Self { faces, lengths, face_edges: fe, sides })
+        let mut tri = Self { faces, lengths, face_edges: fe, sides, cover: false };
+        if tri.sides.iter().any(|s| s[1] == NONE) {
+            tri.make_tufted_cover();
+        }
+        Ok(tri)
+    }
+
+    /// Appends a reversed copy of every face; interior edges get a copy of their own on the back
+    /// sheet, boundary edges glue a face to its own mirror image.
+    fn make_tufted_cover(&mut self) {
+        let nf = self.faces.len();
+        let ne = self.sides.len();
+        // Back copy of each edge: a new edge for interior ones, the edge itself on the boundary.
+        let mut back = vec![0u32; ne];
+        let mut next = ne as u32;
+        for (e, s) in self.sides.iter().enumerate() {
+            if s[1] == NONE {
+                back[e] = e as u32;
+            } else {
+                back[e] = next;
+                next += 1;
+            }
+        }
+        self.cover = true;
+        self.sides.resize(next as usize, [NONE; 2]);
+        let pack = |f: usize, k: usize| (3 * f + k) as u32;
+        for f in 0..nf {
+            let [a, b, c] = self.faces[f];
+            let [l0, l1, l2] = self.lengths[f];
+            let [e0, e1, e2] = self.face_edges[f];
+            // [a, c, b]: corner 0 keeps its opposite edge, corners 1 and 2 swap theirs.
+            let fe = [back[e0 as usize], back[e2 as usize], back[e1 as usize]];
+            let g = nf + f;
+            self.faces.push([a, c, b]);
+            self.lengths.push([l0, l2, l1]);
+            self.face_edges.push(fe);
+            for (k, &e) in fe.iter().enumerate() {
+                let s = &mut self.sides[e as usize];
+                let slot = if s[0] == NONE { 0 } else { 1 };
+                s[slot] = pack(g, k);
+            }
+        }
     }
 
     fn cot_sum(&self, e: usize) -> f64 {
@@ -191,24 +243,28 @@ impl Triangulation {
 
     fn make_delaunay(&mut self) -> Result<usize> {
         let n_edges = self.sides.len();
-        let mut stack: Vec<u32> = (0..n_edges as u32).rev().collect();
+        // First in, first out from edge order, as geometry-central: near-ties inside the
+        // tolerance can then resolve the same way.
+        let mut stack: std::collections::VecDeque<u32> = (0..n_edges as u32).collect();
         let mut queued = vec![true; n_edges];
         let mut flips = 0usize;
         // Flip algorithms terminate in exact arithmetic; this guard turns a rounding cycle into
         // an error instead of a hang.
         let max_flips = 100 * n_edges + 1000;
-        while let Some(e) = stack.pop() {
+        while let Some(e) = stack.pop_front() {
             let e = e as usize;
             queued[e] = false;
-            if self.sides[e][1] == NONE {
+            let [s0, s1] = self.sides[e];
+            // Boundary edges (none in a cover) and edges with both sides in one face cannot be
+            // flipped.
+            if s1 == NONE || s0 / 3 == s1 / 3 {
                 continue;
             }
-            let s = self.cot_sum(e);
-            if s < -DELAUNAY_TOLERANCE {
+            if 0.5 * self.cot_sum(e) < -DELAUNAY_TOLERANCE {
                 for q in self.flip(e) {
                     if !queued[q as usize] {
                         queued[q as usize] = true;
-                        stack.push(q);
+                        stack.push_back(q);
                     }
                 }
                 flips += 1;
@@ -268,13 +324,15 @@ pub fn intrinsic_delaunay_laplacian(mesh: &TriMesh) -> Result<IntrinsicDelaunay>
     let mut unique: Vec<[u32; 2]> = pairs.iter().copied().filter(|p| p[0] != p[1]).collect();
     unique.par_sort_unstable();
     unique.dedup();
+    // Half cotangents; a quarter on the cover, whose two sheets both count.
+    let half = if tri.cover { 0.25 } else { 0.5 };
     let weight: Vec<f64> = (0..n_edges)
         .into_par_iter()
         .map(|e| {
             tri.sides[e]
                 .iter()
                 .filter(|&&s| s != NONE)
-                .map(|&s| 0.5 * per_face[s as usize / 3].0[s as usize % 3])
+                .map(|&s| half * per_face[s as usize / 3].0[s as usize % 3])
                 .sum()
         })
         .collect();
@@ -292,9 +350,10 @@ pub fn intrinsic_delaunay_laplacian(mesh: &TriMesh) -> Result<IntrinsicDelaunay>
     let laplacian = pattern.assemble_zero_row_sums(&off);
 
     let mut mass = vec![0.0; n];
+    let third = if tri.cover { 1.0 / 24.0 } else { 1.0 / 12.0 };
     for (t, (_, four_area)) in tri.faces.iter().zip(&per_face) {
         for &v in t {
-            mass[v as usize] += four_area / 12.0;
+            mass[v as usize] += four_area * third;
         }
     }
     Ok(IntrinsicDelaunay { laplacian, mass, n_flips, faces: tri.faces, lengths: tri.lengths })
@@ -319,7 +378,8 @@ mod tests {
         )
         .unwrap();
         let idt = intrinsic_delaunay_laplacian(&m).unwrap();
-        assert_eq!(idt.n_flips, 1);
+        // One flip on each sheet of the tufted cover (the quad has a boundary).
+        assert_eq!(idt.n_flips, 2);
         let l = idt.laplacian.to_dense();
         assert_eq!(l[(0, 2)], 0.0);
         assert!(l[(1, 3)] > 0.0);

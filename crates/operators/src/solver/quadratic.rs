@@ -23,7 +23,7 @@ use crate::pattern::SparseMatrix;
 
 enum Factor {
     Spd(SpdSolver),
-    Lu(LuSolver),
+    Lu(Box<LuSolver>),
 }
 
 /// A factored fixed-value quadratic problem (see the module docs).
@@ -123,7 +123,7 @@ impl MinQuadWithFixed {
                 let kkt = SparseMatrix::try_new_from_triplets(nu + m, nu + m, &t).map_err(|e| {
                     OperatorsError::InvalidArgument(format!("KKT assembly failed: {e:?}"))
                 })?;
-                (Factor::Lu(LuSolver::new(&kkt)?), Some(aeq_k), m)
+                (Factor::Lu(Box::new(LuSolver::new(&kkt)?)), Some(aeq_k), m)
             }
         };
         Ok(Self { n, known: known.to_vec(), unknown, a_uk, aeq_k, n_eq, factor })
