@@ -1,0 +1,259 @@
+//! The exact generalized winding number (Jacobson, Kavan and Sorkine-Hornung 2013).
+//!
+//! `w(q) = Σ_t Ω_t(q) / 4π`, the signed solid angles of all triangles over the full sphere: `1`
+//! inside and `0` outside a closed, outward-oriented mesh, and a smooth, harmonic measure of
+//! "insideness" elsewhere (½ across a hole's plane, 2 inside two overlapping shells).
+//!
+//! **Hierarchical evaluation, still exact.** A node of a bounding-volume hierarchy owns a patch
+//! `P` of triangles with boundary `∂P` (its edges used an unequal number of times in each
+//! direction). Close `P` with the fan `C` from one boundary vertex `p0` over the reversed boundary
+//! edges: `P ∪ C` is closed and lies in the node's box (the box is convex and holds every vertex),
+//! so for a query outside the box `w(P) + w(C) = 0`, i.e.
+//! `w(P) = Σ_{(i→j) ∈ ∂P} Ω(p0, v_i, v_j) / 4π`. A patch without boundary contributes nothing.
+//! This is an identity, not an approximation: results match the triangle-by-triangle sum to
+//! rounding. Each node uses whichever of its cap or its triangles is shorter.
+
+use meridian_mesh_core::TriMesh;
+use nalgebra::Point3;
+
+use crate::bvh::{Bvh, MAX_DEPTH, Node, triangle_boxes};
+use crate::error::{InsideOutsideError, Result};
+use crate::query::map_queries;
+use crate::solid_angle::{TriangleSoa, half_solid_angle};
+
+/// Triangles per leaf of the exact hierarchy.
+const LEAF_SIZE: usize = 8;
+
+/// How a node contributes to a query outside its (slightly enlarged) box.
+#[derive(Clone, Copy, Debug)]
+enum Far {
+    /// The patch is closed: nothing.
+    Zero,
+    /// The fan from `p0` over cap edges `start..end`.
+    Cap { p0: [f64; 3], start: u32, end: u32 },
+    /// The cap would be longer than the patch: sum the triangles.
+    Triangles,
+}
+
+/// The exact generalized winding number of a triangle mesh, precomputed for many queries.
+///
+/// Build once (`O(F log F)`), then evaluate from any thread. Works on any triangle soup: open,
+/// non-manifold, self-intersecting or with several components.
+///
+/// A query exactly on a triangle gets that triangle's contribution `0`, the mean of the two
+/// one-sided limits `±2π`: on a closed mesh the value there is `½`.
+///
+/// ```
+/// use meridian_inside_outside::WindingNumber;
+/// use nalgebra::Point3;
+/// let sphere = meridian_mesh_core::shapes::icosphere(2)?;
+/// let wn = WindingNumber::new(&sphere)?;
+/// let w = wn.evaluate(&[Point3::new(0.1, 0.2, 0.0), Point3::new(2.0, 0.0, 0.0)])?;
+/// assert!((w[0] - 1.0).abs() < 1e-12 && w[1].abs() < 1e-12);
+/// # Ok::<(), meridian_inside_outside::InsideOutsideError>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct WindingNumber {
+    nodes: Vec<Node>,
+    far: Vec<Far>,
+    tris: TriangleSoa,
+    /// Cap edge endpoints: `cap[0..3]` the start, `cap[3..6]` the end, structure of arrays.
+    cap: [Vec<f64>; 6],
+    /// Queries this close to a box count as inside it (the cap identity needs strict exclusion).
+    margin: f64,
+}
+
+impl WindingNumber {
+    /// Builds the hierarchy and the boundary caps of `mesh`.
+    ///
+    /// # Errors
+    /// [`InsideOutsideError::Empty`] when the mesh has no faces.
+    pub fn new(mesh: &TriMesh) -> Result<Self> {
+        Self::from_parts(mesh.positions(), mesh.faces())
+    }
+
+    /// As [`WindingNumber::new`], from raw arrays (indices must be valid).
+    pub(crate) fn from_parts(positions: &[Point3<f64>], faces: &[[u32; 3]]) -> Result<Self> {
+        if faces.is_empty() {
+            return Err(InsideOutsideError::Empty { what: "the mesh has no faces" });
+        }
+        let (lo, hi, cen) = triangle_boxes(positions, faces);
+        let bvh = Bvh::build(&lo, &hi, &cen, LEAF_SIZE);
+        let tris = TriangleSoa::gather(positions, faces, &bvh.order);
+        let root = &bvh.nodes[0];
+        let diag = (0..3).map(|d| (root.hi[d] - root.lo[d]).powi(2)).sum::<f64>().sqrt();
+        let mut wn = WindingNumber {
+            nodes: Vec::new(),
+            far: vec![Far::Zero; bvh.nodes.len()],
+            tris,
+            cap: Default::default(),
+            margin: 1e-9 * diag.max(f64::MIN_POSITIVE),
+        };
+        wn.build_caps(&bvh, positions, faces, 0);
+        wn.nodes = bvh.nodes;
+        Ok(wn)
+    }
+
+    /// Post-order: the node's directed boundary edges, with its cap decided and stored.
+    fn build_caps(
+        &mut self,
+        bvh: &Bvh,
+        positions: &[Point3<f64>],
+        faces: &[[u32; 3]],
+        index: usize,
+    ) -> Vec<[u32; 2]> {
+        let node = bvh.nodes[index];
+        let edges = if node.is_leaf() {
+            let mut e = Vec::with_capacity(3 * (node.end - node.start) as usize);
+            for &f in &bvh.order[node.start as usize..node.end as usize] {
+                let [a, b, c] = faces[f as usize];
+                e.extend_from_slice(&[[a, b], [b, c], [c, a]]);
+            }
+            cancel_opposite(e)
+        } else {
+            let mut e = self.build_caps(bvh, positions, faces, index + 1);
+            e.extend(self.build_caps(bvh, positions, faces, node.right as usize));
+            cancel_opposite(e)
+        };
+        self.far[index] = match edges.first() {
+            None => Far::Zero,
+            Some(&[p0, _]) => {
+                // Edges through p0 span degenerate fan triangles: leave them out.
+                let useful = edges.iter().filter(|e| e[0] != p0 && e[1] != p0);
+                if useful.clone().count() < (node.end - node.start) as usize {
+                    let start = self.cap[0].len() as u32;
+                    for e in useful {
+                        let (a, b) = (positions[e[0] as usize], positions[e[1] as usize]);
+                        for d in 0..3 {
+                            self.cap[d].push(a[d]);
+                            self.cap[3 + d].push(b[d]);
+                        }
+                    }
+                    let p = positions[p0 as usize];
+                    Far::Cap { p0: [p.x, p.y, p.z], start, end: self.cap[0].len() as u32 }
+                } else {
+                    Far::Triangles
+                }
+            }
+        };
+        edges
+    }
+
+    /// The winding number at `q`, without input checks (a NaN coordinate gives NaN or garbage).
+    pub fn at(&self, q: Point3<f64>) -> f64 {
+        self.eval([q.x, q.y, q.z])
+    }
+
+    /// The winding number at every query, in parallel (the same bits for any thread count).
+    ///
+    /// # Errors
+    /// [`InsideOutsideError::NonFiniteQuery`] for a NaN or infinite coordinate.
+    pub fn evaluate(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
+        map_queries(queries, |q| self.eval(q))
+    }
+
+    #[inline]
+    fn eval(&self, q: [f64; 3]) -> f64 {
+        let mut stack = [0u32; MAX_DEPTH + 1];
+        let mut top = 0;
+        let mut index = 0usize;
+        let mut sum = 0.0;
+        loop {
+            let node = &self.nodes[index];
+            let next = if node.excludes(q, self.margin) {
+                sum += match self.far[index] {
+                    Far::Zero => 0.0,
+                    Far::Cap { p0, start, end } => {
+                        self.cap_sum(p0, start as usize, end as usize, q)
+                    }
+                    Far::Triangles => {
+                        self.tris.sum_half_angles(node.start as usize, node.end as usize, q)
+                    }
+                };
+                None
+            } else if node.is_leaf() {
+                sum += self.tris.sum_half_angles(node.start as usize, node.end as usize, q);
+                None
+            } else {
+                stack[top] = node.right;
+                top += 1;
+                Some(index + 1)
+            };
+            index = match next {
+                Some(i) => i,
+                None if top > 0 => {
+                    top -= 1;
+                    stack[top] as usize
+                }
+                None => break,
+            };
+        }
+        sum / std::f64::consts::TAU
+    }
+
+    #[inline]
+    fn cap_sum(&self, p0: [f64; 3], start: usize, end: usize, q: [f64; 3]) -> f64 {
+        let a = [p0[0] - q[0], p0[1] - q[1], p0[2] - q[2]];
+        let [ax, ay, az, bx, by, bz] = &self.cap;
+        let (ax, ay, az) = (&ax[start..end], &ay[start..end], &az[start..end]);
+        let (bx, by, bz) = (&bx[start..end], &by[start..end], &bz[start..end]);
+        let mut sum = 0.0;
+        for i in 0..ax.len() {
+            sum += half_solid_angle(
+                a,
+                [ax[i] - q[0], ay[i] - q[1], az[i] - q[2]],
+                [bx[i] - q[0], by[i] - q[1], bz[i] - q[2]],
+            );
+        }
+        sum
+    }
+
+    /// Number of triangles.
+    pub fn n_faces(&self) -> usize {
+        self.tris.len()
+    }
+}
+
+/// Directed edges with opposite pairs cancelled: what remains is the boundary of the patch, an
+/// edge used `k` more times as `i→j` than as `j→i` appearing `k` times as `i→j`. Sorted, so the
+/// result (and every cap) is deterministic.
+fn cancel_opposite(edges: Vec<[u32; 2]>) -> Vec<[u32; 2]> {
+    let mut keyed: Vec<(u32, u32, i32)> =
+        edges.into_iter().map(|[a, b]| if a < b { (a, b, 1) } else { (b, a, -1) }).collect();
+    keyed.sort_unstable();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < keyed.len() {
+        let (a, b, _) = keyed[i];
+        let mut net = 0;
+        while i < keyed.len() && keyed[i].0 == a && keyed[i].1 == b {
+            net += keyed[i].2;
+            i += 1;
+        }
+        let e = if net > 0 { [a, b] } else { [b, a] };
+        for _ in 0..net.unsigned_abs() {
+            out.push(e);
+        }
+    }
+    out
+}
+
+/// The exact winding number of `mesh` at each query, triangle by triangle (`O(F)` per query, in
+/// parallel over queries). The reference the hierarchical [`WindingNumber`] is checked against;
+/// prefer that one for more than a few queries.
+///
+/// # Errors
+/// As [`WindingNumber::evaluate`].
+pub fn winding_number_direct(mesh: &TriMesh, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
+    let order: Vec<u32> = (0..mesh.n_faces() as u32).collect();
+    let tris = TriangleSoa::gather(mesh.positions(), mesh.faces(), &order);
+    map_queries(queries, |q| tris.sum_half_angles(0, tris.len(), q) / std::f64::consts::TAU)
+}
+
+/// One-off exact winding number of `mesh` at `queries` (builds a [`WindingNumber`]).
+///
+/// # Errors
+/// As [`WindingNumber::new`] and [`WindingNumber::evaluate`].
+pub fn winding_number(mesh: &TriMesh, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
+    WindingNumber::new(mesh)?.evaluate(queries)
+}

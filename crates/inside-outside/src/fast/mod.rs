@@ -1,0 +1,313 @@
+//! The fast winding number (Barill, Dickson, Schmidt, Levin and Jacobson 2018).
+//!
+//! A bounding-volume hierarchy over the elements (triangles, or oriented points with areas) holds
+//! a multipole expansion of order 0, 1 or 2 per node ([`expansion`](self) docs give the terms and
+//! the error bound). A query uses a node's expansion when it is farther than `β ρ` from the node's
+//! centre (`ρ` the radius of the node's ball), else descends; leaves are summed exactly (solid
+//! angles of triangles, dipoles of points). Larger `β` is slower and more accurate; libigl's
+//! default is `β = 2` with order 2, ours too.
+
+mod expansion;
+mod points;
+
+use std::f64::consts::{PI, TAU};
+
+use meridian_mesh_core::TriMesh;
+use nalgebra::Point3;
+use rayon::prelude::*;
+
+use crate::bvh::{Bvh, MAX_DEPTH, triangle_boxes};
+use crate::error::{InsideOutsideError, Result};
+use crate::query::{check_queries, map_queries};
+use crate::solid_angle::TriangleSoa;
+use expansion::{Element, Expansion, expand};
+pub use points::OrientedPoints;
+
+/// Order of the per-node expansion.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ExpansionOrder {
+    /// Monopole of the normals: `N·R/r³`.
+    Zeroth,
+    /// Adds the dipole moment `M`.
+    First,
+    /// Adds the quadrupole moment `S` (Barill et al.'s and libigl's default).
+    #[default]
+    Second,
+}
+
+impl ExpansionOrder {
+    fn degree(self) -> usize {
+        match self {
+            Self::Zeroth => 0,
+            Self::First => 1,
+            Self::Second => 2,
+        }
+    }
+}
+
+/// Parameters of [`FastWindingNumber`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct FastParams {
+    /// Accuracy parameter `β > 1`: a node's expansion is used beyond `β ρ` of its centre.
+    /// Default `2` (libigl's).
+    pub beta: f64,
+    /// Expansion order. Default [`ExpansionOrder::Second`].
+    pub order: ExpansionOrder,
+    /// Elements per leaf. Default `8`.
+    pub leaf_size: usize,
+}
+
+impl Default for FastParams {
+    fn default() -> Self {
+        Self { beta: 2.0, order: ExpansionOrder::Second, leaf_size: 8 }
+    }
+}
+
+/// Exact near-field elements of the leaves, in hierarchy order.
+#[derive(Clone, Debug)]
+enum Near {
+    Triangles(TriangleSoa),
+    /// `p[0..3]` positions, `p[3..6]` area-weighted normals.
+    Points([Vec<f64>; 6]),
+}
+
+/// The fast winding number of a triangle mesh or an oriented point cloud.
+///
+/// ```
+/// use meridian_inside_outside::{FastParams, FastWindingNumber};
+/// use nalgebra::Point3;
+/// let torus = meridian_mesh_core::shapes::torus(1.0, 0.3, 48, 24)?;
+/// let fwn = FastWindingNumber::new(&torus, &FastParams::default())?;
+/// let (w, bound) = fwn.value_and_bound(Point3::new(1.0, 0.0, 0.0));
+/// assert!((w - 1.0).abs() <= bound + 1e-9 && (w - 1.0).abs() < 0.05);
+/// assert!(fwn.at(Point3::origin()).abs() < 0.05); // the hole
+/// # Ok::<(), meridian_inside_outside::InsideOutsideError>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct FastWindingNumber {
+    nodes: Vec<Expansion>,
+    near: Near,
+    order: ExpansionOrder,
+}
+
+fn check_params(p: &FastParams) -> Result<()> {
+    if !(p.beta.is_finite() && p.beta > 1.0) {
+        return Err(InsideOutsideError::InvalidParameter(format!(
+            "beta must be finite and greater than 1, got {}",
+            p.beta
+        )));
+    }
+    if p.leaf_size == 0 {
+        return Err(InsideOutsideError::InvalidParameter("leaf_size must be at least 1".into()));
+    }
+    Ok(())
+}
+
+impl FastWindingNumber {
+    /// Builds the hierarchy and the expansions of a triangle mesh.
+    ///
+    /// # Errors
+    /// [`InsideOutsideError::Empty`] without faces, [`InsideOutsideError::InvalidParameter`] for
+    /// `β ≤ 1` or a zero leaf size.
+    pub fn new(mesh: &TriMesh, params: &FastParams) -> Result<Self> {
+        check_params(params)?;
+        if mesh.n_faces() == 0 {
+            return Err(InsideOutsideError::Empty { what: "the mesh has no faces" });
+        }
+        let (lo, hi, cen) = triangle_boxes(mesh.positions(), mesh.faces());
+        let bvh = Bvh::build(&lo, &hi, &cen, params.leaf_size);
+        let tris = TriangleSoa::gather(mesh.positions(), mesh.faces(), &bvh.order);
+        // Per-triangle data in hierarchy order: area, unit normal, centroid, covariance/area.
+        let data: Vec<([[f64; 3]; 3], f64, [f64; 3], [f64; 3], [f64; 6])> = (0..tris.len())
+            .map(|i| {
+                let v = [tris.corner(i, 0), tris.corner(i, 1), tris.corner(i, 2)];
+                let e1 = [v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]];
+                let e2 = [v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2]];
+                let cr = [
+                    e1[1] * e2[2] - e1[2] * e2[1],
+                    e1[2] * e2[0] - e1[0] * e2[2],
+                    e1[0] * e2[1] - e1[1] * e2[0],
+                ];
+                let len = (cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]).sqrt();
+                let n = if len > 0.0 { cr.map(|x| x / len) } else { [0.0; 3] };
+                let c = [0, 1, 2].map(|d| (v[0][d] + v[1][d] + v[2][d]) / 3.0);
+                let mut cov = [0.0; 6];
+                for p in &v {
+                    let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+                    let q = [
+                        d[0] * d[0],
+                        d[1] * d[1],
+                        d[2] * d[2],
+                        d[0] * d[1],
+                        d[0] * d[2],
+                        d[1] * d[2],
+                    ];
+                    for k in 0..6 {
+                        cov[k] += q[k] / 12.0;
+                    }
+                }
+                (v, 0.5 * len, n, c, cov)
+            })
+            .collect();
+        let nodes = expansions(&bvh, params.beta, |s, e| {
+            data[s..e].iter().map(|(v, a, n, c, cov)| Element {
+                area: *a,
+                normal: *n,
+                centroid: *c,
+                cov: *cov,
+                corners: v,
+            })
+        });
+        Ok(Self { nodes, near: Near::Triangles(tris), order: params.order })
+    }
+
+    /// Builds the hierarchy and the expansions of an oriented point cloud.
+    ///
+    /// # Errors
+    /// [`InsideOutsideError::InvalidParameter`] for `β ≤ 1` or a zero leaf size.
+    pub fn from_points(points: &OrientedPoints, params: &FastParams) -> Result<Self> {
+        check_params(params)?;
+        let pos: Vec<[f64; 3]> = points.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
+        let bvh = Bvh::build(&pos, &pos, &pos, params.leaf_size);
+        let mut soa: [Vec<f64>; 6] = Default::default();
+        let mut data = Vec::with_capacity(pos.len());
+        for &i in &bvh.order {
+            let i = i as usize;
+            let (p, n, a) = (pos[i], points.normals()[i], points.areas()[i]);
+            for d in 0..3 {
+                soa[d].push(p[d]);
+                soa[3 + d].push(a * n[d]);
+            }
+            data.push(([p], a, [n.x, n.y, n.z]));
+        }
+        let nodes = expansions(&bvh, params.beta, |s, e| {
+            data[s..e].iter().map(|(p, a, n)| Element {
+                area: *a,
+                normal: *n,
+                centroid: p[0],
+                cov: [0.0; 6],
+                corners: p,
+            })
+        });
+        Ok(Self { nodes, near: Near::Points(soa), order: params.order })
+    }
+
+    /// The fast winding number at `q`, without input checks.
+    pub fn at(&self, q: Point3<f64>) -> f64 {
+        let q = [q.x, q.y, q.z];
+        match self.order {
+            ExpansionOrder::Zeroth => self.eval::<0, false>(q).0,
+            ExpansionOrder::First => self.eval::<1, false>(q).0,
+            ExpansionOrder::Second => self.eval::<2, false>(q).0,
+        }
+    }
+
+    /// The fast winding number at `q` and a bound on its distance from the exact one (the sum of
+    /// the truncation bounds of the expansions used; leaves are exact).
+    pub fn value_and_bound(&self, q: Point3<f64>) -> (f64, f64) {
+        let q = [q.x, q.y, q.z];
+        match self.order {
+            ExpansionOrder::Zeroth => self.eval::<0, true>(q),
+            ExpansionOrder::First => self.eval::<1, true>(q),
+            ExpansionOrder::Second => self.eval::<2, true>(q),
+        }
+    }
+
+    /// The fast winding number at every query, in parallel (the same bits for any thread count).
+    ///
+    /// # Errors
+    /// [`InsideOutsideError::NonFiniteQuery`] for a NaN or infinite coordinate.
+    pub fn evaluate(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
+        match self.order {
+            ExpansionOrder::Zeroth => map_queries(queries, |q| self.eval::<0, false>(q).0),
+            ExpansionOrder::First => map_queries(queries, |q| self.eval::<1, false>(q).0),
+            ExpansionOrder::Second => map_queries(queries, |q| self.eval::<2, false>(q).0),
+        }
+    }
+
+    /// Values and error bounds at every query, in parallel.
+    ///
+    /// # Errors
+    /// As [`FastWindingNumber::evaluate`].
+    pub fn evaluate_with_bounds(&self, queries: &[Point3<f64>]) -> Result<Vec<(f64, f64)>> {
+        check_queries(queries)?;
+        Ok(queries.par_iter().map(|&q| self.value_and_bound(q)).collect())
+    }
+
+    #[inline]
+    fn eval<const P: usize, const BOUND: bool>(&self, q: [f64; 3]) -> (f64, f64) {
+        let mut stack = [0u32; MAX_DEPTH + 1];
+        let mut top = 0;
+        let mut index = 0usize;
+        let (mut far, mut near, mut bound) = (0.0, 0.0, 0.0);
+        loop {
+            let node = &self.nodes[index];
+            let r = [node.c[0] - q[0], node.c[1] - q[1], node.c[2] - q[2]];
+            let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+            let descend = if r2 > node.far2 {
+                far += node.far::<P>(r, r2);
+                if BOUND {
+                    bound += node.bound(self.order.degree(), r2.sqrt());
+                }
+                false
+            } else if node.right == 0 {
+                near += self.near_sum(node.start as usize, node.end as usize, q);
+                false
+            } else {
+                true
+            };
+            index = if descend {
+                stack[top] = node.right;
+                top += 1;
+                index + 1
+            } else if top > 0 {
+                top -= 1;
+                stack[top] as usize
+            } else {
+                break;
+            };
+        }
+        (far / (4.0 * PI) + near, bound)
+    }
+
+    /// Exact winding number of the elements `start..end`.
+    #[inline]
+    fn near_sum(&self, start: usize, end: usize, q: [f64; 3]) -> f64 {
+        match &self.near {
+            Near::Triangles(t) => t.sum_half_angles(start, end, q) / TAU,
+            Near::Points([x, y, z, nx, ny, nz]) => {
+                let (x, y, z) = (&x[start..end], &y[start..end], &z[start..end]);
+                let (nx, ny, nz) = (&nx[start..end], &ny[start..end], &nz[start..end]);
+                let mut s = 0.0;
+                for i in 0..x.len() {
+                    let d = [x[i] - q[0], y[i] - q[1], z[i] - q[2]];
+                    let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    if d2 > 0.0 {
+                        s += (nx[i] * d[0] + ny[i] * d[1] + nz[i] * d[2]) / (d2 * d2.sqrt());
+                    }
+                }
+                s / (4.0 * PI)
+            }
+        }
+    }
+}
+
+/// One expansion per node, in parallel over nodes (each from its own element range).
+fn expansions<'a, I, F>(bvh: &Bvh, beta: f64, elements: F) -> Vec<Expansion>
+where
+    I: Iterator<Item = Element<'a>>,
+    F: Fn(usize, usize) -> I + Sync,
+{
+    bvh.nodes
+        .par_iter()
+        .map(|n| {
+            let (s, e) = (n.start as usize, n.end as usize);
+            let centre = [0, 1, 2].map(|d| 0.5 * (n.lo[d] + n.hi[d]));
+            let mut x = expand(|| elements(s, e), centre, beta);
+            x.start = n.start;
+            x.end = n.end;
+            x.right = n.right;
+            x
+        })
+        .collect()
+}

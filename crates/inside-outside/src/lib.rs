@@ -1,0 +1,44 @@
+//! # meridian-inside-outside
+//!
+//! Is this point inside the shape? Four answers, from the cheapest to the most robust:
+//!
+//! - the **generalized winding number** ([`WindingNumber`], Jacobson et al. 2013): the sum of the
+//!   signed solid angles of all triangles over `4π`, exact, evaluated through a hierarchy of
+//!   boundary caps; `1` inside and `0` outside a closed mesh, and a graceful, harmonic value on
+//!   meshes with holes, overlaps or non-manifold parts;
+//! - the **fast winding number** ([`FastWindingNumber`], Barill et al. 2018): the same field from
+//!   multipole (dipole) expansions of order 0, 1 or 2 per hierarchy node, with a per-query error
+//!   bound and accuracy parameter `β`; for triangle meshes and for oriented point clouds with
+//!   per-point areas ([`point_areas`] estimates them when there are none).
+//!
+//! Conventions: counter-clockwise faces seen from outside (outward normals), so the winding number
+//! is positive inside. A query exactly on the surface gets the mean of the two one-sided limits
+//! (`½` on a closed mesh) from the exact winding number. Every batch evaluation runs in parallel
+//! over queries and gives the same bits for any thread count.
+//!
+//! ```
+//! use meridian_inside_outside::{FastParams, FastWindingNumber, WindingNumber};
+//! use nalgebra::Point3;
+//! let sphere = meridian_mesh_core::shapes::icosphere(3)?;
+//! let queries = [Point3::new(0.0, 0.0, 0.5), Point3::new(0.0, 3.0, 0.0)];
+//! let exact = WindingNumber::new(&sphere)?.evaluate(&queries)?;
+//! let fast = FastWindingNumber::new(&sphere, &FastParams::default())?.evaluate(&queries)?;
+//! assert!((exact[0] - 1.0).abs() < 1e-12 && exact[1].abs() < 1e-12);
+//! assert!((fast[0] - exact[0]).abs() < 1e-2 && (fast[1] - exact[1]).abs() < 1e-2);
+//! # Ok::<(), meridian_inside_outside::InsideOutsideError>(())
+//! ```
+
+mod bvh;
+pub mod error;
+pub mod exact;
+pub mod fast;
+mod knn;
+pub mod point_areas;
+mod query;
+pub mod solid_angle;
+
+pub use error::{InsideOutsideError, Result};
+pub use exact::{WindingNumber, winding_number, winding_number_direct};
+pub use fast::{ExpansionOrder, FastParams, FastWindingNumber, OrientedPoints};
+pub use point_areas::point_areas;
+pub use solid_angle::solid_angle;
