@@ -16,18 +16,95 @@ pub(crate) fn check_queries(queries: &[Point3<f64>]) -> Result<()> {
 /// Queries per rayon task: large enough to amortise scheduling, small enough to balance.
 const QUERY_CHUNK: usize = 256;
 
+/// Below this many queries they are evaluated in input order; above, in Morton order.
+const SORT_FROM: usize = 4096;
+
 /// `f` at every query, in parallel; each value depends on its query only, so the output is the
-/// same for any thread count.
+/// same for any thread count. Large batches are evaluated in Morton (Z-curve) order, so that
+/// consecutive queries walk the same part of a hierarchy and find it in cache.
 pub(crate) fn map_queries<F>(queries: &[Point3<f64>], f: F) -> Result<Vec<f64>>
 where
     F: Fn([f64; 3]) -> f64 + Sync,
 {
     check_queries(queries)?;
+    if queries.len() < SORT_FROM {
+        let mut out = vec![0.0; queries.len()];
+        out.par_chunks_mut(QUERY_CHUNK).zip(queries.par_chunks(QUERY_CHUNK)).for_each(|(o, q)| {
+            for (o, q) in o.iter_mut().zip(q) {
+                *o = f([q.x, q.y, q.z]);
+            }
+        });
+        return Ok(out);
+    }
+    let order = morton_order(queries);
+    let sorted: Vec<f64> = order
+        .par_chunks(QUERY_CHUNK)
+        .flat_map_iter(|c| {
+            c.iter().map(|&i| {
+                let q = &queries[i as usize];
+                f([q.x, q.y, q.z])
+            })
+        })
+        .collect();
     let mut out = vec![0.0; queries.len()];
-    out.par_chunks_mut(QUERY_CHUNK).zip(queries.par_chunks(QUERY_CHUNK)).for_each(|(o, q)| {
-        for (o, q) in o.iter_mut().zip(q) {
-            *o = f([q.x, q.y, q.z]);
-        }
-    });
+    for (&i, v) in order.iter().zip(sorted) {
+        out[i as usize] = v;
+    }
     Ok(out)
+}
+
+/// Query indices sorted by the Morton code of their cell in a 2²¹-per-axis grid over their box
+/// (ties by index: a total order, so the same for any thread count).
+pub(crate) fn morton_order(queries: &[Point3<f64>]) -> Vec<u32> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for q in queries {
+        for d in 0..3 {
+            lo[d] = lo[d].min(q[d]);
+            hi[d] = hi[d].max(q[d]);
+        }
+    }
+    let scale = [0, 1, 2].map(|d| if hi[d] > lo[d] { 2097151.0 / (hi[d] - lo[d]) } else { 0.0 });
+    let mut keyed: Vec<(u64, u32)> = queries
+        .par_iter()
+        .enumerate()
+        .map(|(i, q)| {
+            let c = [0, 1, 2].map(|d| (((q[d] - lo[d]) * scale[d]) as u64).min(2097151));
+            (spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2, i as u32)
+        })
+        .collect();
+    keyed.par_sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
+}
+
+/// The 21 low bits of `x`, two zero bits between each.
+fn spread(mut x: u64) -> u64 {
+    x &= 0x1f_ffff;
+    x = (x | x << 32) & 0x001f_0000_0000_ffff;
+    x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+    x = (x | x << 2) & 0x1249_2492_4924_9249;
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_interleaves() {
+        assert_eq!(spread(0b11), 0b1001);
+        assert_eq!(spread(0x1f_ffff).count_ones(), 21);
+    }
+
+    #[test]
+    fn sorted_evaluation_keeps_input_order() {
+        let q: Vec<Point3<f64>> =
+            (0..10_000).map(|i| Point3::new((i * 7919 % 10007) as f64, i as f64, 0.5)).collect();
+        let out = map_queries(&q, |p| p[0] + 1e-6 * p[1]).expect("finite");
+        for (o, p) in out.iter().zip(&q) {
+            assert_eq!(*o, p.x + 1e-6 * p.y);
+        }
+    }
 }

@@ -20,7 +20,7 @@ use crate::bvh::{Bvh, MAX_DEPTH, triangle_boxes};
 use crate::error::{InsideOutsideError, Result};
 use crate::query::{check_queries, map_queries};
 use crate::solid_angle::TriangleSoa;
-use expansion::{Element, Expansion, expand};
+use expansion::{Element, Expansion, Hot, expand};
 pub use points::OrientedPoints;
 
 /// Order of the per-node expansion.
@@ -85,6 +85,7 @@ enum Near {
 /// ```
 #[derive(Clone, Debug)]
 pub struct FastWindingNumber {
+    hot: Vec<Hot>,
     nodes: Vec<Expansion>,
     near: Near,
     order: ExpansionOrder,
@@ -118,7 +119,7 @@ impl FastWindingNumber {
         let bvh = Bvh::build(&lo, &hi, &cen, params.leaf_size);
         let tris = TriangleSoa::gather(mesh.positions(), mesh.faces(), &bvh.order);
         // Per-triangle data in hierarchy order: area, unit normal, centroid, covariance/area.
-        let data: Vec<([[f64; 3]; 3], f64, [f64; 3], [f64; 3], [f64; 6])> = (0..tris.len())
+        let data: Vec<(f64, [f64; 3], [f64; 3], [f64; 6])> = (0..tris.len())
             .map(|i| {
                 let v = [tris.corner(i, 0), tris.corner(i, 1), tris.corner(i, 2)];
                 let e1 = [v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]];
@@ -146,19 +147,18 @@ impl FastWindingNumber {
                         cov[k] += q[k] / 12.0;
                     }
                 }
-                (v, 0.5 * len, n, c, cov)
+                (0.5 * len, n, c, cov)
             })
             .collect();
-        let nodes = expansions(&bvh, params.beta, |s, e| {
-            data[s..e].iter().map(|(v, a, n, c, cov)| Element {
-                area: *a,
-                normal: *n,
-                centroid: *c,
-                cov: *cov,
-                corners: v,
+        let (hot, nodes) = expansions(&bvh, params.beta, |s, e| {
+            data[s..e].iter().map(|&(area, normal, centroid, cov)| Element {
+                area,
+                normal,
+                centroid,
+                cov,
             })
         });
-        Ok(Self { nodes, near: Near::Triangles(tris), order: params.order })
+        Ok(Self { hot, nodes, near: Near::Triangles(tris), order: params.order })
     }
 
     /// Builds the hierarchy and the expansions of an oriented point cloud.
@@ -178,18 +178,17 @@ impl FastWindingNumber {
                 soa[d].push(p[d]);
                 soa[3 + d].push(a * n[d]);
             }
-            data.push(([p], a, [n.x, n.y, n.z]));
+            data.push((p, a, [n.x, n.y, n.z]));
         }
-        let nodes = expansions(&bvh, params.beta, |s, e| {
-            data[s..e].iter().map(|(p, a, n)| Element {
-                area: *a,
-                normal: *n,
-                centroid: p[0],
+        let (hot, nodes) = expansions(&bvh, params.beta, |s, e| {
+            data[s..e].iter().map(|&(centroid, area, normal)| Element {
+                area,
+                normal,
+                centroid,
                 cov: [0.0; 6],
-                corners: p,
             })
         });
-        Ok(Self { nodes, near: Near::Points(soa), order: params.order })
+        Ok(Self { hot, nodes, near: Near::Points(soa), order: params.order })
     }
 
     /// The fast winding number at `q`, without input checks.
@@ -241,13 +240,14 @@ impl FastWindingNumber {
         let mut index = 0usize;
         let (mut far, mut near, mut bound) = (0.0, 0.0, 0.0);
         loop {
-            let node = &self.nodes[index];
+            let node = &self.hot[index];
             let r = [node.c[0] - q[0], node.c[1] - q[1], node.c[2] - q[2]];
             let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
             let descend = if r2 > node.far2 {
-                far += node.far::<P>(r, r2);
+                let x = &self.nodes[index];
+                far += x.far::<P>(r, r2);
                 if BOUND {
-                    bound += node.bound(self.order.degree(), r2.sqrt());
+                    bound += x.bound(self.order.degree(), r2.sqrt());
                 }
                 false
             } else if node.right == 0 {
@@ -293,21 +293,98 @@ impl FastWindingNumber {
 }
 
 /// One expansion per node, in parallel over nodes (each from its own element range).
-fn expansions<'a, I, F>(bvh: &Bvh, beta: f64, elements: F) -> Vec<Expansion>
+fn expansions<I, F>(bvh: &Bvh, beta: f64, elements: F) -> (Vec<Hot>, Vec<Expansion>)
 where
-    I: Iterator<Item = Element<'a>>,
+    I: Iterator<Item = Element>,
     F: Fn(usize, usize) -> I + Sync,
 {
     bvh.nodes
         .par_iter()
         .map(|n| {
             let (s, e) = (n.start as usize, n.end as usize);
-            let centre = [0, 1, 2].map(|d| 0.5 * (n.lo[d] + n.hi[d]));
-            let mut x = expand(|| elements(s, e), centre, beta);
-            x.start = n.start;
-            x.end = n.end;
-            x.right = n.right;
-            x
+            let (mut hot, x) = expand(|| elements(s, e), n.lo, n.hi, beta);
+            hot.start = n.start;
+            hot.end = n.end;
+            hot.right = n.right;
+            (hot, x)
         })
-        .collect()
+        .unzip()
+}
+
+#[cfg(test)]
+mod stats {
+    use super::*;
+
+    impl FastWindingNumber {
+        fn counts(&self, q: [f64; 3]) -> (usize, usize, usize) {
+            let (mut far, mut near, mut visited) = (0, 0, 0);
+            let mut stack = vec![0usize];
+            while let Some(i) = stack.pop() {
+                visited += 1;
+                let n = &self.hot[i];
+                let r = [n.c[0] - q[0], n.c[1] - q[1], n.c[2] - q[2]];
+                if r[0] * r[0] + r[1] * r[1] + r[2] * r[2] > n.far2 {
+                    far += 1;
+                } else if n.right == 0 {
+                    near += (n.end - n.start) as usize;
+                } else {
+                    stack.push(n.right as usize);
+                    stack.push(i + 1);
+                }
+            }
+            (far, near, visited)
+        }
+    }
+
+    #[test]
+    #[ignore = "statistics on a dev mesh"]
+    fn armadillo_counts() {
+        let path = std::env::var("MERIDIAN_DATA").unwrap_or_default() + "/armadillo.obj";
+        let (models, _) =
+            tobj::load_obj(&path, &tobj::LoadOptions { triangulate: true, ..Default::default() })
+                .expect("obj");
+        let m = &models[0].mesh;
+        let pos: Vec<Point3<f64>> = m
+            .positions
+            .chunks(3)
+            .map(|c| Point3::new(c[0] as f64, c[1] as f64, c[2] as f64))
+            .collect();
+        let faces: Vec<[u32; 3]> = m.indices.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let mesh = TriMesh::new(pos.clone(), faces).expect("mesh");
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in &pos {
+            for d in 0..3 {
+                lo[d] = lo[d].min(p[d]);
+                hi[d] = hi[d].max(p[d]);
+            }
+        }
+        for (beta, leaf) in [(2.0, 8), (2.0, 16), (2.0, 4), (2.5, 8), (3.0, 8)] {
+            let f = FastWindingNumber::new(
+                &mesh,
+                &FastParams { beta, leaf_size: leaf, ..Default::default() },
+            )
+            .expect("f");
+            let (mut a, mut b, mut c) = (0, 0, 0);
+            let mut s = 12345u64;
+            let n = 2000;
+            for _ in 0..n {
+                let q = [0, 1, 2].map(|d| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    lo[d] + (hi[d] - lo[d]) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+                });
+                let (x, y, z) = f.counts(q);
+                a += x;
+                b += y;
+                c += z;
+            }
+            eprintln!(
+                "beta {beta} leaf {leaf}: far {} near tris {} visited {} nodes {}",
+                a / n,
+                b / n,
+                c / n,
+                f.hot.len()
+            );
+        }
+    }
 }

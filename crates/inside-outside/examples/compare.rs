@@ -1,0 +1,72 @@
+//! Dumps winding numbers for a cross-check against libigl (used by the validation script):
+//! `compare MESH.obj QUERIES.f64 OUT_PREFIX [CLOUD.f64]` reads N×3 little-endian f64 queries,
+//! writes `OUT_PREFIX.exact.f64`, `OUT_PREFIX.fast.f64` (and `.cloud.f64` for a cloud of rows
+//! `x y z nx ny nz area`) and prints timings.
+#![allow(clippy::print_stdout)]
+
+use std::time::Instant;
+
+use meridian_inside_outside::{FastParams, FastWindingNumber, OrientedPoints, WindingNumber};
+use meridian_mesh_core::TriMesh;
+use nalgebra::{Point3, Vector3};
+
+fn read_f64(path: &str) -> Vec<f64> {
+    let bytes = std::fs::read(path).expect("read");
+    bytes.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes"))).collect()
+}
+
+fn write_f64(path: &str, v: &[f64]) {
+    let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
+    std::fs::write(path, bytes).expect("write");
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let (models, _) =
+        tobj::load_obj(&args[1], &tobj::LoadOptions { triangulate: true, ..Default::default() })
+            .expect("obj");
+    let m = &models[0].mesh;
+    let pos: Vec<Point3<f64>> =
+        m.positions.chunks(3).map(|c| Point3::new(c[0] as f64, c[1] as f64, c[2] as f64)).collect();
+    let faces: Vec<[u32; 3]> = m.indices.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let mesh = TriMesh::new(pos, faces).expect("mesh");
+    let q: Vec<Point3<f64>> =
+        read_f64(&args[2]).chunks(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
+    let threads = rayon::current_num_threads();
+    let t = Instant::now();
+    let wn = WindingNumber::new(&mesh).expect("wn");
+    let build = t.elapsed().as_secs_f64();
+    let w = wn.evaluate(&q).expect("eval");
+    let total = t.elapsed().as_secs_f64();
+    println!(
+        "exact: {} faces, {} queries, {threads} threads: build {build:.3}s total {total:.3}s = {:.0} q/s",
+        mesh.n_faces(),
+        q.len(),
+        q.len() as f64 / total
+    );
+    write_f64(&format!("{}.exact.f64", args[3]), &w);
+    let t = Instant::now();
+    let f = FastWindingNumber::new(&mesh, &FastParams::default()).expect("fast");
+    let build = t.elapsed().as_secs_f64();
+    let w = f.evaluate(&q).expect("eval");
+    let total = t.elapsed().as_secs_f64();
+    println!("fast: build {build:.3}s total {total:.3}s = {:.0} q/s", q.len() as f64 / total);
+    write_f64(&format!("{}.fast.f64", args[3]), &w);
+    if let Some(cloud) = args.get(4) {
+        let c = read_f64(cloud);
+        let p = c.chunks(7).map(|r| Point3::new(r[0], r[1], r[2])).collect();
+        let n = c.chunks(7).map(|r| Vector3::new(r[3], r[4], r[5])).collect();
+        let a = c.chunks(7).map(|r| r[6]).collect();
+        let t = Instant::now();
+        let pts = OrientedPoints::new(p, Some(n), Some(a)).expect("cloud");
+        let f = FastWindingNumber::from_points(&pts, &FastParams::default()).expect("fast");
+        let w = f.evaluate(&q).expect("eval");
+        println!("cloud: total {:.3}s", t.elapsed().as_secs_f64());
+        write_f64(&format!("{}.cloud.f64", args[3]), &w);
+        let est = OrientedPoints::new(pts.positions().to_vec(), Some(pts.normals().to_vec()), None)
+            .expect("est");
+        let f = FastWindingNumber::from_points(&est, &FastParams::default()).expect("fast");
+        write_f64(&format!("{}.cloudest.f64", args[3]), &f.evaluate(&q).expect("eval"));
+        write_f64(&format!("{}.areas.f64", args[3]), est.areas());
+    }
+}
