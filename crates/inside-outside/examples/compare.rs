@@ -33,39 +33,47 @@ fn main() {
     let q: Vec<Point3<f64>> =
         read_f64(&args[2]).chunks(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
     let threads = rayon::current_num_threads();
-    let t = Instant::now();
-    let wn = WindingNumber::new(&mesh).expect("wn");
-    let build = t.elapsed().as_secs_f64();
-    let w = wn.evaluate(&q).expect("eval");
-    let total = t.elapsed().as_secs_f64();
-    println!(
-        "exact: {} faces, {} queries, {threads} threads: build {build:.3}s total {total:.3}s = {:.0} q/s",
-        mesh.n_faces(),
-        q.len(),
-        q.len() as f64 / total
-    );
-    write_f64(&format!("{}.exact.f64", args[3]), &w);
-    let t = Instant::now();
-    let f = FastWindingNumber::new(&mesh, &FastParams::default()).expect("fast");
-    let build = t.elapsed().as_secs_f64();
-    let w = f.evaluate(&q).expect("eval");
-    let total = t.elapsed().as_secs_f64();
-    println!("fast: build {build:.3}s total {total:.3}s = {:.0} q/s", q.len() as f64 / total);
-    write_f64(&format!("{}.fast.f64", args[3]), &w);
-    if let Some(cloud) = args.get(4) {
+    // ONLY=exact|fast|cloud runs one method (for CPU-time measurements with `time`).
+    let only = std::env::var("ONLY").unwrap_or_default();
+    let beta: f64 = std::env::var("BETA").ok().and_then(|b| b.parse().ok()).unwrap_or(2.0);
+    let params = FastParams { beta, ..Default::default() };
+    if only.is_empty() || only == "exact" {
+        let t = Instant::now();
+        let wn = WindingNumber::new(&mesh).expect("wn");
+        let build = t.elapsed().as_secs_f64();
+        let w = wn.evaluate(&q).expect("eval");
+        let total = t.elapsed().as_secs_f64();
+        println!(
+            "exact: {} faces, {} queries, {threads} threads: build {build:.3}s total {total:.3}s = {:.0} q/s",
+            mesh.n_faces(),
+            q.len(),
+            q.len() as f64 / total
+        );
+        write_f64(&format!("{}.exact.f64", args[3]), &w);
+    }
+    if only.is_empty() || only == "fast" {
+        let t = Instant::now();
+        let f = FastWindingNumber::new(&mesh, &params.clone()).expect("fast");
+        let build = t.elapsed().as_secs_f64();
+        let w = f.evaluate(&q).expect("eval");
+        let total = t.elapsed().as_secs_f64();
+        println!("fast: build {build:.3}s total {total:.3}s = {:.0} q/s", q.len() as f64 / total);
+        write_f64(&format!("{}.fast.f64", args[3]), &w);
+    }
+    if let (Some(cloud), true) = (args.get(4), only.is_empty() || only == "cloud") {
         let c = read_f64(cloud);
         let p = c.chunks(7).map(|r| Point3::new(r[0], r[1], r[2])).collect();
         let n = c.chunks(7).map(|r| Vector3::new(r[3], r[4], r[5])).collect();
         let a = c.chunks(7).map(|r| r[6]).collect();
         let t = Instant::now();
         let pts = OrientedPoints::new(p, Some(n), Some(a)).expect("cloud");
-        let f = FastWindingNumber::from_points(&pts, &FastParams::default()).expect("fast");
+        let f = FastWindingNumber::from_points(&pts, &params.clone()).expect("fast");
         let w = f.evaluate(&q).expect("eval");
         println!("cloud: total {:.3}s", t.elapsed().as_secs_f64());
         write_f64(&format!("{}.cloud.f64", args[3]), &w);
         let est = OrientedPoints::new(pts.positions().to_vec(), Some(pts.normals().to_vec()), None)
             .expect("est");
-        let f = FastWindingNumber::from_points(&est, &FastParams::default()).expect("fast");
+        let f = FastWindingNumber::from_points(&est, &params.clone()).expect("fast");
         write_f64(&format!("{}.cloudest.f64", args[3]), &f.evaluate(&q).expect("eval"));
         write_f64(&format!("{}.areas.f64", args[3]), est.areas());
     }

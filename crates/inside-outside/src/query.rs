@@ -53,6 +53,54 @@ where
     Ok(out)
 }
 
+/// Queries per block of [`map_blocks`].
+pub(crate) const BLOCK: usize = 16;
+
+/// `f` over blocks of up to [`BLOCK`] queries (consecutive in Morton order for large batches),
+/// writing one value per query. Blocks are fixed slices of a total order, so the output is the
+/// same for any thread count.
+pub(crate) fn map_blocks<F>(queries: &[Point3<f64>], f: F) -> Result<Vec<f64>>
+where
+    F: Fn(&[[f64; 3]], &mut [f64]) + Sync,
+{
+    check_queries(queries)?;
+    let order: Vec<u32> = if queries.len() < SORT_FROM {
+        (0..queries.len() as u32).collect()
+    } else {
+        morton_order(queries)
+    };
+    let mut sorted = vec![0.0; queries.len()];
+    sorted.par_chunks_mut(QUERY_CHUNK).zip(order.par_chunks(QUERY_CHUNK)).for_each(|(o, idx)| {
+        let mut q = [[0.0; 3]; BLOCK];
+        for (o, idx) in o.chunks_mut(BLOCK).zip(idx.chunks(BLOCK)) {
+            for (q, &i) in q.iter_mut().zip(idx) {
+                let p = &queries[i as usize];
+                *q = [p.x, p.y, p.z];
+            }
+            f(&q[..idx.len()], o);
+        }
+    });
+    let mut out = vec![0.0; queries.len()];
+    for (&i, v) in order.iter().zip(sorted) {
+        out[i as usize] = v;
+    }
+    Ok(out)
+}
+
+/// Box of a block of queries.
+#[inline]
+pub(crate) fn block_box(q: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in q {
+        for d in 0..3 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+    }
+    (lo, hi)
+}
+
 /// Query indices sorted by the Morton code of their cell in a 2²¹-per-axis grid over their box
 /// (ties by index: a total order, so the same for any thread count).
 pub(crate) fn morton_order(queries: &[Point3<f64>]) -> Vec<u32> {

@@ -164,3 +164,13 @@ proptest! {
         prop_assert!((h[0] - d[0]).abs() < 1e-11);
     }
 }
+
+#[test]
+fn batched_evaluation_equals_single_queries_bit_for_bit() {
+    // Large enough for Morton-ordered blocks.
+    let mesh = shapes::torus(1.0, 0.3, 40, 20).expect("torus");
+    let wn = WindingNumber::new(&mesh).expect("wn");
+    let q = random_points(20_000, -1.5, 1.5, 6);
+    let w = wn.evaluate(&q).expect("eval");
+    assert!(q.iter().zip(&w).all(|(q, w)| wn.at(*q).to_bits() == w.to_bits()));
+}

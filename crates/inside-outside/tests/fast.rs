@@ -122,3 +122,15 @@ proptest! {
         prop_assert!((w - exact).abs() <= b + 1e-12, "{} vs {}, bound {}", w, exact, b);
     }
 }
+
+#[test]
+fn batched_evaluation_equals_single_queries_bit_for_bit() {
+    let mesh = shapes::torus(1.0, 0.3, 40, 20).expect("torus");
+    let q = random_points(20_000, -1.5, 1.5, 13);
+    for order in [ExpansionOrder::Zeroth, ExpansionOrder::Second] {
+        let f =
+            FastWindingNumber::new(&mesh, &FastParams { order, ..Default::default() }).expect("f");
+        let w = f.evaluate(&q).expect("eval");
+        assert!(q.iter().zip(&w).all(|(q, w)| f.at(*q).to_bits() == w.to_bits()));
+    }
+}

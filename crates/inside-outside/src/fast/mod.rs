@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::bvh::{Bvh, MAX_DEPTH, triangle_boxes};
 use crate::error::{InsideOutsideError, Result};
-use crate::query::{check_queries, map_queries};
+use crate::query::{BLOCK, block_box, check_queries, map_blocks};
 use crate::solid_angle::TriangleSoa;
 use expansion::{Element, Expansion, Hot, expand};
 pub use points::OrientedPoints;
@@ -218,9 +218,9 @@ impl FastWindingNumber {
     /// [`InsideOutsideError::NonFiniteQuery`] for a NaN or infinite coordinate.
     pub fn evaluate(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
         match self.order {
-            ExpansionOrder::Zeroth => map_queries(queries, |q| self.eval::<0, false>(q).0),
-            ExpansionOrder::First => map_queries(queries, |q| self.eval::<1, false>(q).0),
-            ExpansionOrder::Second => map_queries(queries, |q| self.eval::<2, false>(q).0),
+            ExpansionOrder::Zeroth => map_blocks(queries, |q, o| self.eval_block::<0>(q, o)),
+            ExpansionOrder::First => map_blocks(queries, |q, o| self.eval_block::<1>(q, o)),
+            ExpansionOrder::Second => map_blocks(queries, |q, o| self.eval_block::<2>(q, o)),
         }
     }
 
@@ -235,23 +235,36 @@ impl FastWindingNumber {
 
     #[inline]
     fn eval<const P: usize, const BOUND: bool>(&self, q: [f64; 3]) -> (f64, f64) {
+        let mut acc = [0.0; 3];
+        self.eval_from::<P, BOUND>(0, q, &mut acc);
+        (acc[0] / (4.0 * PI) + acc[1], acc[2])
+    }
+
+    /// Adds the subtree of `root` to `acc = [4π × far field, near field, bound]`, in depth-first
+    /// order.
+    #[inline]
+    fn eval_from<const P: usize, const BOUND: bool>(
+        &self,
+        root: usize,
+        q: [f64; 3],
+        acc: &mut [f64; 3],
+    ) {
         let mut stack = [0u32; MAX_DEPTH + 1];
         let mut top = 0;
-        let mut index = 0usize;
-        let (mut far, mut near, mut bound) = (0.0, 0.0, 0.0);
+        let mut index = root;
         loop {
             let node = &self.hot[index];
             let r = [node.c[0] - q[0], node.c[1] - q[1], node.c[2] - q[2]];
             let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
             let descend = if r2 > node.far2 {
                 let x = &self.nodes[index];
-                far += x.far::<P>(r, r2);
+                acc[0] += x.far::<P>(r, r2);
                 if BOUND {
-                    bound += x.bound(self.order.degree(), r2.sqrt());
+                    acc[2] += x.bound(self.order.degree(), r2.sqrt());
                 }
                 false
             } else if node.right == 0 {
-                near += self.near_sum(node.start as usize, node.end as usize, q);
+                acc[1] += self.near_sum(node.start as usize, node.end as usize, q);
                 false
             } else {
                 true
@@ -267,7 +280,70 @@ impl FastWindingNumber {
                 break;
             };
         }
-        (far / (4.0 * PI) + near, bound)
+    }
+
+    /// A block of nearby queries walks the tree once: a node far from the block's whole box is
+    /// expanded for every query in a tight loop, a node near all of it is opened for all, and only
+    /// the mixed case falls back to one walk per query. Distances to the box bound the per-query
+    /// distances in floating point too (rounding is monotone), so every query takes the same
+    /// decisions, in the same order, as [`Self::eval`]: the same bits.
+    fn eval_block<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+        let n = qs.len();
+        let (lo, hi) = block_box(qs);
+        let mut acc = [[0.0; 3]; BLOCK];
+        let mut stack = [0u32; MAX_DEPTH + 1];
+        let mut top = 0;
+        let mut index = 0usize;
+        loop {
+            let node = &self.hot[index];
+            let (mut dmin2, mut dmax2) = (0.0, 0.0);
+            for d in 0..3 {
+                let (a, b) = (node.c[d] - lo[d], node.c[d] - hi[d]);
+                let gap = if b > 0.0 {
+                    b
+                } else if a < 0.0 {
+                    -a
+                } else {
+                    0.0
+                };
+                let span = a.abs().max(b.abs());
+                dmin2 += gap * gap;
+                dmax2 += span * span;
+            }
+            let descend = if dmin2 > node.far2 {
+                let x = &self.nodes[index];
+                for (q, acc) in qs.iter().zip(&mut acc[..n]) {
+                    let r = [node.c[0] - q[0], node.c[1] - q[1], node.c[2] - q[2]];
+                    acc[0] += x.far::<P>(r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+                }
+                false
+            } else if dmax2 > node.far2 {
+                for (q, acc) in qs.iter().zip(&mut acc[..n]) {
+                    self.eval_from::<P, false>(index, *q, acc);
+                }
+                false
+            } else if node.right == 0 {
+                for (q, acc) in qs.iter().zip(&mut acc[..n]) {
+                    acc[1] += self.near_sum(node.start as usize, node.end as usize, *q);
+                }
+                false
+            } else {
+                true
+            };
+            index = if descend {
+                stack[top] = node.right;
+                top += 1;
+                index + 1
+            } else if top > 0 {
+                top -= 1;
+                stack[top] as usize
+            } else {
+                break;
+            };
+        }
+        for (o, a) in out.iter_mut().zip(&acc[..n]) {
+            *o = a[0] / (4.0 * PI) + a[1];
+        }
     }
 
     /// Exact winding number of the elements `start..end`.
