@@ -289,8 +289,18 @@ impl FastWindingNumber {
     /// decisions, in the same order, as [`Self::eval`]: the same bits.
     fn eval_block<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
         let n = qs.len();
+        if n == 0 {
+            return;
+        }
         let (lo, hi) = block_box(qs);
         let mut acc = [[0.0; 3]; BLOCK];
+        // Lanes past `n` repeat the last query; their results are dropped.
+        let (mut qx, mut qy, mut qz) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+        for i in 0..BLOCK {
+            let q = qs[i.min(n - 1)];
+            (qx[i], qy[i], qz[i]) = (q[0], q[1], q[2]);
+        }
+        let mut far = [0.0; BLOCK];
         let mut stack = [0u32; MAX_DEPTH + 1];
         let mut top = 0;
         let mut index = 0usize;
@@ -311,15 +321,19 @@ impl FastWindingNumber {
                 dmax2 += span * span;
             }
             let descend = if dmin2 > node.far2 {
+                // Full-width loop over structure-of-arrays lanes: vectorises.
                 let x = &self.nodes[index];
-                for (q, acc) in qs.iter().zip(&mut acc[..n]) {
-                    let r = [node.c[0] - q[0], node.c[1] - q[1], node.c[2] - q[2]];
-                    acc[0] += x.far::<P>(r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+                for i in 0..BLOCK {
+                    let r = [node.c[0] - qx[i], node.c[1] - qy[i], node.c[2] - qz[i]];
+                    far[i] += x.far::<P>(r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
                 }
                 false
             } else if dmax2 > node.far2 {
-                for (q, acc) in qs.iter().zip(&mut acc[..n]) {
+                for ((q, acc), f) in qs.iter().zip(&mut acc[..n]).zip(&mut far) {
+                    // The per-query walk continues this query's far-field sum in order.
+                    acc[0] = *f;
                     self.eval_from::<P, false>(index, *q, acc);
+                    *f = acc[0];
                 }
                 false
             } else if node.right == 0 {
@@ -341,8 +355,8 @@ impl FastWindingNumber {
                 break;
             };
         }
-        for (o, a) in out.iter_mut().zip(&acc[..n]) {
-            *o = a[0] / (4.0 * PI) + a[1];
+        for ((o, a), f) in out.iter_mut().zip(&acc[..n]).zip(&far) {
+            *o = f / (4.0 * PI) + a[1];
         }
     }
 
