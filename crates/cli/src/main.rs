@@ -23,12 +23,15 @@ struct Cli {
 enum Command {
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
+    /// Inside/outside classification of points or a grid (winding numbers).
+    Inside(cmd::inside::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(args) => cmd::demo::run(&args),
+        Command::Inside(args) => cmd::inside::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

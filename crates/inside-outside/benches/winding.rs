@@ -16,18 +16,8 @@ fn mesh() -> TriMesh {
     let dir = std::env::var_os("MERIDIAN_DATA").map(PathBuf::from).unwrap_or_else(|| {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes")
     });
-    let opts = tobj::LoadOptions { triangulate: true, ..Default::default() };
-    match tobj::load_obj(dir.join("armadillo.obj"), &opts) {
-        Ok((models, _)) => {
-            let m = &models[0].mesh;
-            let pos = m
-                .positions
-                .chunks(3)
-                .map(|c| Point3::new(c[0] as f64, c[1] as f64, c[2] as f64))
-                .collect();
-            let faces = m.indices.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-            TriMesh::new(pos, faces).expect("armadillo")
-        }
+    match meridian_mesh_core::io::read(dir.join("armadillo.obj")) {
+        Ok(m) => m,
         Err(_) => shapes::torus(1.0, 0.3, 400, 108).expect("torus"),
     }
 }

@@ -7,7 +7,6 @@
 use std::time::Instant;
 
 use meridian_inside_outside::{FastParams, FastWindingNumber, OrientedPoints, WindingNumber};
-use meridian_mesh_core::TriMesh;
 use nalgebra::{Point3, Vector3};
 
 fn read_f64(path: &str) -> Vec<f64> {
@@ -22,14 +21,7 @@ fn write_f64(path: &str, v: &[f64]) {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let (models, _) =
-        tobj::load_obj(&args[1], &tobj::LoadOptions { triangulate: true, ..Default::default() })
-            .expect("obj");
-    let m = &models[0].mesh;
-    let pos: Vec<Point3<f64>> =
-        m.positions.chunks(3).map(|c| Point3::new(c[0] as f64, c[1] as f64, c[2] as f64)).collect();
-    let faces: Vec<[u32; 3]> = m.indices.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-    let mesh = TriMesh::new(pos, faces).expect("mesh");
+    let mesh = meridian_mesh_core::io::read(&args[1]).expect("mesh");
     let q: Vec<Point3<f64>> =
         read_f64(&args[2]).chunks(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
     let threads = rayon::current_num_threads();

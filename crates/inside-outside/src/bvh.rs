@@ -123,11 +123,14 @@ struct Input<'a> {
     leaf_size: usize,
 }
 
+/// Lower corners, upper corners and centroids.
+pub(crate) type TriangleBoxes = (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>);
+
 /// Boxes and centroids of triangles, for [`Bvh::build`].
 pub(crate) fn triangle_boxes(
     positions: &[nalgebra::Point3<f64>],
     faces: &[[u32; 3]],
-) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>) {
+) -> TriangleBoxes {
     let mut lo = Vec::with_capacity(faces.len());
     let mut hi = Vec::with_capacity(faces.len());
     let mut cen = Vec::with_capacity(faces.len());

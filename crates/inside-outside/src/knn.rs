@@ -30,7 +30,7 @@ impl Grid {
         let box_area = 2.0 * (e[0] * e[1] + e[1] * e[2] + e[0] * e[2]);
         let diag = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
         let mut h = 2.0 * (box_area / pos.len() as f64).sqrt();
-        if !(h > 0.0) {
+        if h.is_nan() || h <= 0.0 {
             // Collinear or coincident points.
             h = if diag > 0.0 { diag / pos.len() as f64 } else { 1.0 };
         }

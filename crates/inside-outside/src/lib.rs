@@ -35,6 +35,7 @@ pub mod fast;
 mod knn;
 pub mod point_areas;
 mod query;
+pub mod segment;
 pub mod solid_angle;
 
 pub use error::{InsideOutsideError, Result};

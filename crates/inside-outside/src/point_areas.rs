@@ -72,7 +72,7 @@ pub fn point_areas(
 
 fn voronoi_area(pos: &[Point3<f64>], i: usize, n: &Vector3<f64>, nb: &[(f64, u32)]) -> f64 {
     let len = n.norm();
-    if !(len > 0.0) || nb.is_empty() {
+    if len.is_nan() || len <= 0.0 || nb.is_empty() {
         return 0.0;
     }
     let n = n / len;

@@ -11,3 +11,7 @@
 //! ```
 
 pub use meridian_mesh_core as mesh_core;
+
+/// Inside-outside queries: winding numbers and segmentation (feature `inside-outside`).
+#[cfg(feature = "inside-outside")]
+pub use meridian_inside_outside as inside_outside;

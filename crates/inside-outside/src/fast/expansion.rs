@@ -22,6 +22,9 @@
 //! (the k-th derivative of `1/|x|` has multilinear norm `k!/|x|^(k+1)`, by Banach's theorem on
 //! symmetric forms and `|P_k| ≤ 1` for Legendre polynomials).
 
+// Index loops mirror the tensor notation of the formulas above.
+#![allow(clippy::needless_range_loop)]
+
 use std::f64::consts::PI;
 
 /// What the traversal reads at every node: centre, threshold and links (48 bytes).

@@ -23,6 +23,9 @@ use crate::solid_angle::TriangleSoa;
 use expansion::{Element, Expansion, Hot, expand};
 pub use points::OrientedPoints;
 
+/// Area, unit normal, centroid and covariance per unit area of one triangle.
+type TriangleMoments = (f64, [f64; 3], [f64; 3], [f64; 6]);
+
 /// Order of the per-node expansion.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ExpansionOrder {
@@ -119,7 +122,7 @@ impl FastWindingNumber {
         let bvh = Bvh::build(&lo, &hi, &cen, params.leaf_size);
         let tris = TriangleSoa::gather(mesh.positions(), mesh.faces(), &bvh.order);
         // Per-triangle data in hierarchy order: area, unit normal, centroid, covariance/area.
-        let data: Vec<(f64, [f64; 3], [f64; 3], [f64; 6])> = (0..tris.len())
+        let data: Vec<TriangleMoments> = (0..tris.len())
             .map(|i| {
                 let v = [tris.corner(i, 0), tris.corner(i, 1), tris.corner(i, 2)];
                 let e1 = [v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]];
@@ -430,17 +433,8 @@ mod stats {
     #[ignore = "statistics on a dev mesh"]
     fn armadillo_counts() {
         let path = std::env::var("MERIDIAN_DATA").unwrap_or_default() + "/armadillo.obj";
-        let (models, _) =
-            tobj::load_obj(&path, &tobj::LoadOptions { triangulate: true, ..Default::default() })
-                .expect("obj");
-        let m = &models[0].mesh;
-        let pos: Vec<Point3<f64>> = m
-            .positions
-            .chunks(3)
-            .map(|c| Point3::new(c[0] as f64, c[1] as f64, c[2] as f64))
-            .collect();
-        let faces: Vec<[u32; 3]> = m.indices.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-        let mesh = TriMesh::new(pos.clone(), faces).expect("mesh");
+        let mesh = meridian_mesh_core::io::read(&path).expect("armadillo");
+        let pos = mesh.positions().to_vec();
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         for p in &pos {
