@@ -7,6 +7,7 @@
 
 mod cmd;
 mod error;
+mod report;
 
 use clap::{Parser, Subcommand};
 
@@ -21,17 +22,29 @@ struct Cli {
 /// One variant per subcommand; each lives in `cmd/<name>.rs` with its `Args` and `run`.
 #[derive(Subcommand)]
 enum Command {
+    /// Print counts, topology and measures of a mesh file.
+    Info(cmd::info::Args),
+    /// Convert a mesh between formats (by extension).
+    Convert(cmd::convert::Args),
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
-    /// Inside/outside classification of points or a grid (winding numbers).
+    /// Inside/outside classification of points or a grid (winding numbers, rays).
     Inside(cmd::inside::Args),
+    /// Sample points on a surface: uniform by area or blue noise.
+    Sample(cmd::sample::Args),
+    /// Closest points and (signed) distances from query points to a mesh.
+    Distance(cmd::distance::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Info(args) => cmd::info::run(&args),
+        Command::Convert(args) => cmd::convert::run(&args),
         Command::Demo(args) => cmd::demo::run(&args),
         Command::Inside(args) => cmd::inside::run(&args),
+        Command::Sample(args) => cmd::sample::run(&args),
+        Command::Distance(args) => cmd::distance::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

@@ -52,6 +52,23 @@ fn main() {
         println!("fast: build {build:.3}s total {total:.3}s = {:.0} q/s", q.len() as f64 / total);
         write_f64(&format!("{}.fast.f64", args[3]), &w);
     }
+    if only == "rays" {
+        let t = Instant::now();
+        let rt = meridian_inside_outside::rays::RayTest::new(
+            &mesh,
+            &meridian_inside_outside::rays::RayParams::default(),
+        )
+        .expect("rays");
+        let v = rt.votes(&q).expect("votes");
+        let total = t.elapsed().as_secs_f64();
+        println!("rays (9): total {total:.3}s = {:.0} q/s", q.len() as f64 / total);
+        write_f64(&format!("{}.rays.f64", args[3]), &v);
+        let t = Instant::now();
+        let p = rt.parities(&q).expect("parity");
+        let total = t.elapsed().as_secs_f64();
+        println!("parity: {total:.3}s = {:.0} q/s", q.len() as f64 / total);
+        write_f64(&format!("{}.parity.f64", args[3]), &p);
+    }
     if let (Some(cloud), true) = (args.get(4), only.is_empty() || only == "cloud") {
         let c = read_f64(cloud);
         let p = c.chunks(7).map(|r| Point3::new(r[0], r[1], r[2])).collect();

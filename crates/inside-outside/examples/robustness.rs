@@ -8,10 +8,11 @@
 use std::path::PathBuf;
 
 use meridian_inside_outside::FastParams;
+use meridian_inside_outside::rays::RayParams;
 use meridian_inside_outside::segment::{Grid, Method, segment_points};
 use meridian_mesh_core::TriMesh;
-use rand::seq::SliceRandom;
 use rand::SeedableRng;
+use rand::seq::SliceRandom;
 use rand_pcg::Pcg64;
 
 fn punch(mesh: &TriMesh, fraction: f64, seed: u64) -> TriMesh {
@@ -28,11 +29,19 @@ fn punch(mesh: &TriMesh, fraction: f64, seed: u64) -> TriMesh {
 
 fn main() {
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(40);
-    let dir = std::env::var_os("MERIDIAN_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"));
-    let methods = [("gwn", Method::Gwn), ("fast", Method::Fast(FastParams::default()))];
-    println!("| mesh | removed | {} |", methods.iter().map(|m| m.0).collect::<Vec<_>>().join(" | "));
+    let dir = std::env::var_os("MERIDIAN_DATA").map(PathBuf::from).unwrap_or_else(|| {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes")
+    });
+    let methods = [
+        ("gwn", Method::Gwn),
+        ("fast", Method::Fast(FastParams::default())),
+        ("parity", Method::Parity),
+        ("rays (9)", Method::Rays(RayParams::default())),
+    ];
+    println!(
+        "| mesh | removed | {} |",
+        methods.iter().map(|m| m.0).collect::<Vec<_>>().join(" | ")
+    );
     println!("|---|---|{}", "---|".repeat(methods.len()));
     for name in ["spot.obj", "fandisk.off", "3holes.off", "fertility.off", "armadillo.obj"] {
         let mesh = meridian_mesh_core::io::read(dir.join(name)).expect("mesh");

@@ -1,7 +1,8 @@
 //! Segmentation: inside/outside labels, with the field they come from, for a batch of query
 //! points or a regular grid (a voxelisation).
 //!
-//! A point is inside when its value is at least ½: the winding number (exact or fast) crosses ½
+//! A point is inside when its value (winding number, ray parity or fraction of odd rays) is at
+//! least ½: the winding number (exact or fast) crosses ½
 //! at the surface of a closed mesh and stays near ½ across holes, so open meshes segment
 //! gracefully (a hole is bridged by the harmonic field rather than leaking the inside out).
 
@@ -11,6 +12,7 @@ use nalgebra::{Point3, Vector3};
 use crate::error::{InsideOutsideError, Result};
 use crate::exact::WindingNumber;
 use crate::fast::{FastParams, FastWindingNumber};
+use crate::rays::{RayParams, RayTest};
 
 /// How the field is computed.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -21,6 +23,10 @@ pub enum Method {
     Gwn,
     /// The fast winding number with these parameters.
     Fast(FastParams),
+    /// Ray parity (one ray).
+    Parity,
+    /// Multi-ray voting.
+    Rays(RayParams),
 }
 
 /// The field and its labels, one per query.
@@ -138,6 +144,8 @@ pub fn segment_points(
     let values = match method {
         Method::Gwn => WindingNumber::new(mesh)?.evaluate(queries)?,
         Method::Fast(p) => FastWindingNumber::new(mesh, p)?.evaluate(queries)?,
+        Method::Parity => RayTest::new(mesh, &RayParams { rays: 1, seed: 0 })?.parities(queries)?,
+        Method::Rays(p) => RayTest::new(mesh, p)?.votes(queries)?,
     };
     Ok(Segmentation::from_values(values))
 }

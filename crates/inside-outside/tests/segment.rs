@@ -40,7 +40,8 @@ fn a_holed_sphere_segments_like_the_closed_one() {
         }
         assert!(checked > 2000 && wrong == 0, "{method:?}: {wrong} of {checked} wrong");
         // Across the hole the field passes smoothly through ½ (no jump to 0 or 1).
-        let top = segment_points(&m, &[nalgebra::Point3::new(0.0, 0.0, 0.97)], &method).expect("top");
+        let top =
+            segment_points(&m, &[nalgebra::Point3::new(0.0, 0.0, 0.97)], &method).expect("top");
         assert!((top.values[0] - 0.5).abs() < 0.35, "{}", top.values[0]);
     }
 }

@@ -1,12 +1,14 @@
 //! `meridian inside MESH --points FILE | --grid N [--method gwn|fast|parity|rays] --out FILE`:
 //! inside/outside classification; one row per query, `value inside`.
 //!
-//! `value` is the winding number (gwn, fast); `inside` is 1 when `value ≥ ½`. With `--grid N`
+//! `value` is the winding number (gwn, fast), the fraction of odd rays (rays) or the parity
+//! (parity, 0/1); `inside` is 1 when `value ≥ ½`. With `--grid N`
 //! the rows run over the N³ grid of the mesh's bounding box enlarged by 5% of its largest extent
 //! on every side, x fastest, and the grid's origin and spacing are printed.
 
 use std::path::{Path, PathBuf};
 
+use meridian_inside_outside::rays::RayParams;
 use meridian_inside_outside::segment::{Grid, Method, Segmentation, segment_points};
 use meridian_inside_outside::{FastParams, InsideOutsideError};
 use meridian_mesh_core::MeshError;
@@ -21,9 +23,9 @@ pub enum MethodArg {
     Gwn,
     /// Fast winding number (β = 2, order 2).
     Fast,
-    /// Ray parity (needs the spatial layer; not available yet).
+    /// Ray parity (one ray, watertight crossings).
     Parity,
-    /// Multi-ray voting (needs the spatial layer; not available yet).
+    /// Multi-ray voting (9 seeded rays).
     Rays,
 }
 
@@ -61,13 +63,8 @@ pub fn run(args: &Args) -> CliResult {
     let method = match args.method {
         MethodArg::Gwn => Method::Gwn,
         MethodArg::Fast => Method::Fast(FastParams::default()),
-        MethodArg::Parity | MethodArg::Rays => {
-            return Err(MeshError::InvalidArgument(format!(
-                "--method {:?}: ray methods are not available in this build yet; use gwn or fast",
-                args.method
-            ))
-            .into());
-        }
+        MethodArg::Parity => Method::Parity,
+        MethodArg::Rays => Method::Rays(RayParams::default()),
     };
     let (queries, source) = match (&args.points, args.grid) {
         (Some(p), _) => (io::points::read_points(p)?.points, p.as_path()),

@@ -1,4 +1,8 @@
 //! One module per subcommand.
 
+pub mod convert;
 pub mod demo;
+pub mod distance;
+pub mod info;
 pub mod inside;
+pub mod sample;
