@@ -30,6 +30,8 @@ enum Command {
     Demo(cmd::demo::Args),
     /// Per-vertex curvatures: `gaussian mean k1 k2` (integrated angle defect, mean, principal).
     Curvature(cmd::curvature::Args),
+    /// Inside/outside classification of points or a grid (winding numbers, rays).
+    Inside(cmd::inside::Args),
     /// Sample points on a surface: uniform by area or blue noise.
     Sample(cmd::sample::Args),
     /// Closest points and (signed) distances from query points to a mesh.
@@ -43,6 +45,7 @@ fn main() {
         Command::Convert(args) => cmd::convert::run(&args),
         Command::Demo(args) => cmd::demo::run(&args),
         Command::Curvature(args) => cmd::curvature::run(&args),
+        Command::Inside(args) => cmd::inside::run(&args),
         Command::Sample(args) => cmd::sample::run(&args),
         Command::Distance(args) => cmd::distance::run(&args),
     };

@@ -11,5 +11,11 @@
 //! ```
 
 pub use meridian_mesh_core as mesh_core;
+
+/// Laplacians, mass matrices, DEC, curvature and the sparse solver layer (feature `operators`).
 #[cfg(feature = "operators")]
 pub use meridian_operators as operators;
+
+/// Inside-outside queries: winding numbers and segmentation (feature `inside-outside`).
+#[cfg(feature = "inside-outside")]
+pub use meridian_inside_outside as inside_outside;
