@@ -11,3 +11,7 @@
 //! ```
 
 pub use meridian_mesh_core as mesh_core;
+
+/// Geodesic distances (feature `geodesics`).
+#[cfg(feature = "geodesics")]
+pub use meridian_geodesics as geodesics;

@@ -1,0 +1,321 @@
+//! The window propagation loop: a binary heap of windows and pseudo-source vertices keyed by their
+//! smallest distance, with lazy deletion (stale entries are recognised by a generation stamp or a
+//! changed vertex distance and skipped when popped).
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use crate::surface::{NONE, Surface};
+
+use super::window::{Pool, REL_EPS, Window};
+
+/// A heap entry: a window (`vertex == false`) or a vertex acting as a pseudo-source.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    key: f64,
+    id: u32,
+    generation: u32,
+    vertex: bool,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Entry {
+    // Reversed: `BinaryHeap` is a max-heap and we want the smallest key first; ties by id keep
+    // the order (and so the result) deterministic.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .key
+            .total_cmp(&self.key)
+            .then(other.vertex.cmp(&self.vertex))
+            .then(other.id.cmp(&self.id))
+    }
+}
+
+/// Mutable state of one propagation.
+pub(crate) struct Propagation<'a> {
+    pub surf: &'a Surface,
+    pub pool: Pool,
+    pub dist: Vec<f64>,
+    pub nearest: Vec<u32>,
+    /// The distance at which each vertex last spread as a pseudo-source.
+    spread_at: Vec<f64>,
+    heap: BinaryHeap<Entry>,
+    cutoff: f64,
+}
+
+impl<'a> Propagation<'a> {
+    pub fn new(surf: &'a Surface, n_vertices: usize, cutoff: f64) -> Self {
+        Self {
+            surf,
+            pool: Pool::new(surf.edge_len.len()),
+            dist: vec![f64::INFINITY; n_vertices],
+            nearest: vec![NONE; n_vertices],
+            spread_at: vec![f64::INFINITY; n_vertices],
+            heap: BinaryHeap::new(),
+            cutoff,
+        }
+    }
+
+    /// A source (or pseudo-source) at vertex `v` at distance `d`, spreading whatever its type.
+    pub fn seed_vertex(&mut self, v: u32, d: f64, source: u32) {
+        if d < self.dist[v as usize] {
+            self.dist[v as usize] = d;
+            self.nearest[v as usize] = source;
+        }
+        self.heap.push(Entry { key: d, id: v, generation: 0, vertex: true });
+    }
+
+    /// A source at a point of face `f` with barycentric coordinates `bary`.
+    pub fn seed_face_point(&mut self, f: u32, bary: [f64; 3], source: u32) {
+        let t = self.surf.faces[f as usize];
+        for k in 0..3 {
+            let u = self.surf.unfold(f, k);
+            // 2D corner positions in the frame of the edge opposite corner k.
+            let corner = |v: u32| {
+                if v == u.a {
+                    (0.0, 0.0)
+                } else if v == u.b {
+                    (u.len, 0.0)
+                } else {
+                    (u.px, u.py)
+                }
+            };
+            let (mut x, mut y) = (0.0, 0.0);
+            for i in 0..3 {
+                let (cx, cy) = corner(t[i]);
+                x += bary[i] * cx;
+                y += bary[i] * cy;
+            }
+            let w = Window {
+                b0: 0.0,
+                b1: u.len,
+                sx: x,
+                sy: y.max(0.0),
+                sigma: 0.0,
+                edge: self.surf.face_edges[f as usize][k],
+                from_face: f,
+                next: NONE,
+                generation: 0,
+                source,
+                alive: true,
+                propagated: false,
+            };
+            self.add(w);
+        }
+    }
+
+    /// Runs the propagation until the heap is empty or the cutoff is reached.
+    pub fn run(&mut self) {
+        while let Some(en) = self.heap.pop() {
+            if en.key > self.cutoff {
+                break;
+            }
+            if en.vertex {
+                // Spread again only for a material improvement over the last spread; the entry
+                // with the current distance may be any of those queued for this vertex.
+                let (d, last) = (self.dist[en.id as usize], self.spread_at[en.id as usize]);
+                if d < last - 1e-13 * d {
+                    self.spread_at[en.id as usize] = d;
+                    self.spread_from_vertex(en.id);
+                }
+                continue;
+            }
+            if !self.pool.current(en.id, en.generation) {
+                continue;
+            }
+            let w = self.pool.w[en.id as usize];
+            if w.propagated {
+                continue;
+            }
+            // The window may have been trimmed since it was queued: requeue at its new key.
+            let key = w.min_dist();
+            if key > en.key + 1e-12 * key.abs() {
+                self.heap.push(Entry { key, ..en });
+                continue;
+            }
+            self.pool.w[en.id as usize].propagated = true;
+            let surf = self.surf;
+            for &g in surf.faces_of_edge(w.edge) {
+                if g != w.from_face {
+                    self.propagate_into(&w, g);
+                }
+            }
+        }
+    }
+
+    fn spread_from_vertex(&mut self, v: u32) {
+        let d = self.dist[v as usize];
+        let source = self.nearest[v as usize];
+        let surf = self.surf;
+        for &f in surf.faces_of_vertex(v) {
+            let t = surf.faces[f as usize];
+            let k = t.iter().position(|&x| x == v).unwrap_or(0);
+            let u = surf.unfold(f, k);
+            self.add(Window {
+                b0: 0.0,
+                b1: u.len,
+                sx: u.px,
+                sy: u.py,
+                sigma: d,
+                edge: surf.face_edges[f as usize][k],
+                from_face: f,
+                next: NONE,
+                generation: 0,
+                source,
+                alive: true,
+                propagated: false,
+            });
+        }
+    }
+
+    /// Unfolds face `g` across the window's edge and creates the windows its visible part casts on
+    /// the two other edges of `g`.
+    fn propagate_into(&mut self, w: &Window, g: u32) {
+        let surf = self.surf;
+        let u = surf.unfold(g, surf.slot(g, w.edge));
+        let s = (w.sx, -w.sy);
+        let a = (0.0, 0.0);
+        let b = (u.len, 0.0);
+        let c = (u.px, u.py);
+        let (mut ac, mut bc) = (None, None);
+        if w.sy <= REL_EPS * u.len {
+            // Pseudo-source on the edge's line: it sees all of `g` only from inside the window.
+            if w.b0 < w.sx && w.sx < w.b1 {
+                ac = Some((a, c));
+                bc = Some((b, c));
+            }
+        } else {
+            // Where the ray from s through c crosses the edge: it splits what each side sees.
+            let x2 = w.sx + (u.px - w.sx) * w.sy / (u.py + w.sy);
+            if x2 > w.b0 {
+                let start = if w.b0 <= 0.0 { a } else { hit(s, (w.b0, 0.0), a, c) };
+                let end = if x2 <= w.b1 { c } else { hit(s, (w.b1, 0.0), a, c) };
+                ac = Some((start, end));
+            }
+            if x2 < w.b1 {
+                let start = if w.b1 >= u.len { b } else { hit(s, (w.b1, 0.0), b, c) };
+                let end = if x2 >= w.b0 { c } else { hit(s, (w.b0, 0.0), b, c) };
+                bc = Some((start, end));
+            }
+        }
+        if let Some((p, q)) = ac {
+            self.cast(w, g, u.e_ac, (u.a, a), (u.c, c), p, q, s);
+        }
+        if let Some((p, q)) = bc {
+            self.cast(w, g, u.e_bc, (u.b, b), (u.c, c), p, q, s);
+        }
+    }
+
+    /// Creates the window on edge `e` (ends `v0` at `p0`, `v1` at `p1` in the unfolded plane)
+    /// covering the segment `[p, q]` seen from the pseudo-source `s`.
+    #[allow(clippy::too_many_arguments)]
+    fn cast(
+        &mut self,
+        w: &Window,
+        g: u32,
+        e: u32,
+        (v0, p0): (u32, (f64, f64)),
+        (v1, p1): (u32, (f64, f64)),
+        p: (f64, f64),
+        q: (f64, f64),
+        s: (f64, f64),
+    ) {
+        let len = self.surf.edge_len[e as usize];
+        let (o, other) = if v0 < v1 { (p0, p1) } else { (p1, p0) };
+        let dir = ((other.0 - o.0) / len, (other.1 - o.1) / len);
+        let along = |x: (f64, f64)| (x.0 - o.0) * dir.0 + (x.1 - o.1) * dir.1;
+        let snap = |x: f64| {
+            if x <= REL_EPS * len {
+                0.0
+            } else if x >= len * (1.0 - REL_EPS) {
+                len
+            } else {
+                x
+            }
+        };
+        let (x0, x1) = (snap(along(p)), snap(along(q)));
+        let (b0, b1) = if x0 <= x1 { (x0, x1) } else { (x1, x0) };
+        let rs = (s.0 - o.0, s.1 - o.1);
+        let sx = rs.0 * dir.0 + rs.1 * dir.1;
+        let sy = (dir.0 * rs.1 - dir.1 * rs.0).abs();
+        self.add(Window {
+            b0,
+            b1,
+            sx,
+            sy,
+            sigma: w.sigma,
+            edge: e,
+            from_face: g,
+            next: NONE,
+            generation: 0,
+            source: w.source,
+            alive: true,
+            propagated: false,
+        });
+    }
+
+    /// Updates the end vertices the window reaches, prunes it when a vertex already gives a shorter
+    /// path everywhere on it, inserts it and queues the pieces that survive.
+    fn add(&mut self, w: Window) {
+        if w.min_dist() > self.cutoff {
+            return;
+        }
+        let e = w.edge as usize;
+        let len = self.surf.edge_len[e];
+        let [va, vb] = self.surf.edge_vertices[e];
+        if w.b0 <= 0.0 {
+            self.touch(va, w.dist(0.0), w.source);
+        }
+        if w.b1 >= len {
+            self.touch(vb, w.dist(len), w.source);
+        }
+        if w.b1 - w.b0 <= REL_EPS * len {
+            return;
+        }
+        // The window's distance has slope at most 1 along the edge, so a path through an end
+        // vertex that wins at the window's far end wins on the whole window (Surazhsky et al. §4.2).
+        let tol = 1e-12 * (w.sigma + len);
+        if self.dist[va as usize] + w.b1 < w.dist(w.b1) - tol
+            || self.dist[vb as usize] + (len - w.b0) < w.dist(w.b0) - tol
+        {
+            return;
+        }
+        self.pool.insert(w, len);
+        for i in 0..self.pool.fresh.len() {
+            let id = self.pool.fresh[i];
+            let nw = &self.pool.w[id as usize];
+            self.heap.push(Entry { key: nw.min_dist(), id, generation: nw.generation, vertex: false });
+        }
+    }
+
+    fn touch(&mut self, v: u32, d: f64, source: u32) {
+        let old = self.dist[v as usize];
+        if d < old {
+            self.dist[v as usize] = d;
+            self.nearest[v as usize] = source;
+            if self.surf.saddle[v as usize] {
+                self.heap.push(Entry { key: d, id: v, generation: 0, vertex: true });
+            }
+        }
+    }
+}
+
+/// Where the line from `s` through `b` crosses the segment `p → q` (clamped to the segment).
+#[inline]
+fn hit(s: (f64, f64), b: (f64, f64), p: (f64, f64), q: (f64, f64)) -> (f64, f64) {
+    let d = (b.0 - s.0, b.1 - s.1);
+    let cross = |x: (f64, f64), y: (f64, f64)| x.0 * y.1 - x.1 * y.0;
+    let den = cross(d, (q.0 - p.0, q.1 - p.1));
+    let t = if den.abs() > 0.0 { (cross(d, (s.0 - p.0, s.1 - p.1)) / den).clamp(0.0, 1.0) } else { 1.0 };
+    (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1))
+}

@@ -1,0 +1,33 @@
+//! # meridian-geodesics
+//!
+//! Geodesic distances on triangle meshes:
+//! - [`exact`]: exact polyhedral distances and shortest paths by window propagation (MMP in the
+//!   form of Surazhsky et al. 2005), from any number of vertex, edge or face-point sources, with an
+//!   optional cutoff;
+//! - [`dijkstra`]: shortest paths along edges (an upper bound, the cheapest baseline);
+//! - [`fmm`]: fast marching on triangles (Kimmel & Sethian 1998), first-order accurate.
+//!
+//! Unreachable vertices (another connected component, beyond a cutoff) get `f64::INFINITY`.
+//!
+//! ```
+//! use meridian_geodesics::{exact_distance, dijkstra_distance};
+//! let mesh = meridian_mesh_core::shapes::icosphere(2)?;
+//! let exact = exact_distance(&mesh, &[0])?;
+//! let graph = dijkstra_distance(&mesh, &[0])?;
+//! // Paths along edges are never shorter than geodesics.
+//! assert!(exact.iter().zip(&graph).all(|(e, g)| *e <= g + 1e-12));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod dijkstra;
+pub mod error;
+pub mod exact;
+pub mod fmm;
+pub mod point;
+mod surface;
+
+pub use dijkstra::dijkstra_distance;
+pub use error::{GeodesicsError, Result};
+pub use exact::{ExactField, ExactGeodesics, ExactParams, exact_distance};
+pub use fmm::fmm_distance;
+pub use point::SurfacePoint;
