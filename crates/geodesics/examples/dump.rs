@@ -83,7 +83,7 @@ fn main() {
             let ex = ExactGeodesics::new(&mesh).unwrap();
             let t1 = Instant::now();
             let f = ex.propagate(&[SurfacePoint::Vertex(src)], &ExactParams::default()).unwrap();
-            eprintln!("propagate {:.3}s, {} windows", t1.elapsed().as_secs_f64(), f.n_windows());
+            eprintln!("propagate {:.3}s, {} windows; {}", t1.elapsed().as_secs_f64(), f.n_windows(), f.debug_stats());
             f.into_distances()
         }
         "fmm" => fmm_distance(&mesh, &[src]).unwrap(),

@@ -52,8 +52,11 @@ pub(crate) struct Surface {
     /// Vertices through which shortest geodesics may pass: boundary, non-manifold or with a total
     /// angle of at least 2π (saddles and flat vertices).
     pub saddle: Vec<bool>,
-    /// True when every face has a positive area.
+    /// The first face of zero area, if any.
     pub degenerate_face: Option<usize>,
+    /// Per face corner `3f + k`: the corner's position `(px, py)` with the face laid flat on the
+    /// opposite edge (see [`Surface::unfold`]), precomputed since every propagation step needs it.
+    apex: Vec<(f64, f64)>,
 }
 
 impl Surface {
@@ -100,7 +103,23 @@ impl Surface {
                 }
             }
         }
+        let apex = (0..faces.len() * 3)
+            .map(|i| {
+                let (f, k) = (i / 3, i % 3);
+                let e = face_edges[f][k] as usize;
+                let b = edge_vertices[e][1];
+                let t = faces[f];
+                let slot_b = if t[(k + 1) % 3] == b { (k + 1) % 3 } else { (k + 2) % 3 };
+                let slot_a = 3 - k - slot_b;
+                let len = edge_len[e];
+                let lac = edge_len[face_edges[f][slot_b] as usize];
+                let lbc = edge_len[face_edges[f][slot_a] as usize];
+                let px = (len * len + lac * lac - lbc * lbc) / (2.0 * len);
+                (px, (lac * lac - px * px).max(0.0).sqrt())
+            })
+            .collect();
         Self {
+            apex,
             faces,
             face_edges,
             edge_vertices,
@@ -173,9 +192,7 @@ impl Surface {
         let slot_a = 3 - k - slot_b;
         let (e_ac, e_bc) = (fe[slot_b], fe[slot_a]);
         let len = self.edge_len[e as usize];
-        let (lac, lbc) = (self.edge_len[e_ac as usize], self.edge_len[e_bc as usize]);
-        let px = (len * len + lac * lac - lbc * lbc) / (2.0 * len);
-        let py = (lac * lac - px * px).max(0.0).sqrt();
+        let (px, py) = self.apex[f as usize * 3 + k];
         Unfolded { len, a, b, c, px, py, e_ac, e_bc }
     }
 }

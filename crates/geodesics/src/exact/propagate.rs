@@ -2,44 +2,13 @@
 //! smallest distance, with lazy deletion (stale entries are recognised by a generation stamp or a
 //! changed vertex distance and skipped when popped).
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use crate::surface::{NONE, Surface};
 
+use super::queue::RadixHeap;
 use super::window::{Pool, REL_EPS, Window};
 
-/// A heap entry: a window (`vertex == false`) or a vertex acting as a pseudo-source.
-#[derive(Clone, Copy, Debug)]
-struct Entry {
-    key: f64,
-    id: u32,
-    generation: u32,
-    vertex: bool,
-}
-
-impl PartialEq for Entry {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Entry {
-    // Reversed: `BinaryHeap` is a max-heap and we want the smallest key first; ties by id keep
-    // the order (and so the result) deterministic.
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .key
-            .total_cmp(&self.key)
-            .then(other.vertex.cmp(&self.vertex))
-            .then(other.id.cmp(&self.id))
-    }
-}
+/// Queue tags: a window id, or a vertex with the top bit set.
+const VERTEX_BIT: u32 = 1 << 31;
 
 /// Mutable state of one propagation.
 pub(crate) struct Propagation<'a> {
@@ -49,7 +18,7 @@ pub(crate) struct Propagation<'a> {
     pub nearest: Vec<u32>,
     /// The distance at which each vertex last spread as a pseudo-source.
     spread_at: Vec<f64>,
-    heap: BinaryHeap<Entry>,
+    heap: RadixHeap,
     cutoff: f64,
 }
 
@@ -61,7 +30,7 @@ impl<'a> Propagation<'a> {
             dist: vec![f64::INFINITY; n_vertices],
             nearest: vec![NONE; n_vertices],
             spread_at: vec![f64::INFINITY; n_vertices],
-            heap: BinaryHeap::new(),
+            heap: RadixHeap::new(),
             cutoff,
         }
     }
@@ -72,7 +41,7 @@ impl<'a> Propagation<'a> {
             self.dist[v as usize] = d;
             self.nearest[v as usize] = source;
         }
-        self.heap.push(Entry { key: d, id: v, generation: 0, vertex: true });
+        self.heap.push(d, v | VERTEX_BIT, 0);
     }
 
     /// A source at a point of face `f` with barycentric coordinates `bary`.
@@ -116,34 +85,36 @@ impl<'a> Propagation<'a> {
 
     /// Runs the propagation until the heap is empty or the cutoff is reached.
     pub fn run(&mut self) {
-        while let Some(en) = self.heap.pop() {
-            if en.key > self.cutoff {
+        while let Some((popped, tag, generation)) = self.heap.pop() {
+            if popped > self.cutoff {
                 break;
             }
-            if en.vertex {
+            if tag & VERTEX_BIT != 0 {
                 // Spread again only for a material improvement over the last spread; the entry
                 // with the current distance may be any of those queued for this vertex.
-                let (d, last) = (self.dist[en.id as usize], self.spread_at[en.id as usize]);
+                let v = tag & !VERTEX_BIT;
+                let (d, last) = (self.dist[v as usize], self.spread_at[v as usize]);
                 if d < last - 1e-13 * d {
-                    self.spread_at[en.id as usize] = d;
-                    self.spread_from_vertex(en.id);
+                    self.spread_at[v as usize] = d;
+                    self.spread_from_vertex(v);
                 }
                 continue;
             }
-            if !self.pool.current(en.id, en.generation) {
+            let id = tag;
+            if !self.pool.current(id, generation) {
                 continue;
             }
-            let w = self.pool.w[en.id as usize];
+            let w = self.pool.w[id as usize];
             if w.propagated {
                 continue;
             }
             // The window may have been trimmed since it was queued: requeue at its new key.
             let key = w.min_dist();
-            if key > en.key + 1e-12 * key.abs() {
-                self.heap.push(Entry { key, ..en });
+            if key > popped + 1e-12 * key {
+                self.heap.push(key, id, generation);
                 continue;
             }
-            self.pool.w[en.id as usize].propagated = true;
+            self.pool.w[id as usize].propagated = true;
             let surf = self.surf;
             for &g in surf.faces_of_edge(w.edge) {
                 if g != w.from_face {
@@ -294,7 +265,7 @@ impl<'a> Propagation<'a> {
         for i in 0..self.pool.fresh.len() {
             let id = self.pool.fresh[i];
             let nw = &self.pool.w[id as usize];
-            self.heap.push(Entry { key: nw.min_dist(), id, generation: nw.generation, vertex: false });
+            self.heap.push(nw.min_dist(), id, nw.generation);
         }
     }
 
@@ -304,7 +275,7 @@ impl<'a> Propagation<'a> {
             self.dist[v as usize] = d;
             self.nearest[v as usize] = source;
             if self.surf.saddle[v as usize] {
-                self.heap.push(Entry { key: d, id: v, generation: 0, vertex: true });
+                self.heap.push(d, v | VERTEX_BIT, 0);
             }
         }
     }

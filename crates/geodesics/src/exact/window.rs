@@ -35,7 +35,10 @@ impl Window {
     /// Distance at position `x` of the edge (valid for `x` in `[b0, b1]`).
     #[inline]
     pub fn dist(&self, x: f64) -> f64 {
-        self.sigma + (x - self.sx).hypot(self.sy)
+        let dx = x - self.sx;
+        // Plain sqrt: `hypot`'s overflow care costs several times more and distances are far
+        // from overflow.
+        self.sigma + (dx * dx + self.sy * self.sy).sqrt()
     }
 
     /// Smallest distance over the window: the queue key.
@@ -106,14 +109,23 @@ impl Pool {
 
     /// Inserts `w` into its edge of length `len`, keeping at every point the smaller distance.
     /// Leaves in [`Pool::fresh`] every new window piece that must be propagated.
+    ///
+    /// Only the run of windows overlapping `w` is visited and relinked, so an insertion costs
+    /// the size of that run, not of the edge's whole list.
     pub fn insert(&mut self, w: Window, len: f64) {
         let eps = REL_EPS * len;
         self.fresh.clear();
         self.wins.clear();
         self.wins.push((w.b0, w.b1));
         self.order.clear();
+        // `prev`: last window ending before `w` starts (its `next` is where the run is spliced).
+        let mut prev = NONE;
         let mut id = self.head[w.edge as usize];
-        while id != NONE {
+        while id != NONE && self.w[id as usize].b1 <= w.b0 + eps {
+            prev = id;
+            id = self.w[id as usize].next;
+        }
+        while id != NONE && self.w[id as usize].b0 < w.b1 - eps {
             let next = self.w[id as usize].next;
             self.order.push(id);
             let u = self.w[id as usize];
@@ -160,7 +172,7 @@ impl Pool {
                 self.fresh.push(nid);
             }
         }
-        self.relink(w.edge);
+        self.splice(w.edge, prev, id);
         self.free.append(&mut self.dead);
     }
 
@@ -186,16 +198,21 @@ impl Pool {
         }
     }
 
-    fn relink(&mut self, e: u32) {
+    /// Links the windows of `order` (sorted here) between `prev` (or the head) and `after`.
+    fn splice(&mut self, e: u32, prev: u32, after: u32) {
         let mut order = std::mem::take(&mut self.order);
         order.retain(|&id| self.w[id as usize].alive);
         order.sort_by(|&x, &y| self.w[x as usize].b0.total_cmp(&self.w[y as usize].b0));
-        let mut head = NONE;
+        let mut link = after;
         for &id in order.iter().rev() {
-            self.w[id as usize].next = head;
-            head = id;
+            self.w[id as usize].next = link;
+            link = id;
         }
-        self.head[e as usize] = head;
+        if prev == NONE {
+            self.head[e as usize] = link;
+        } else {
+            self.w[prev as usize].next = link;
+        }
         self.order = order;
     }
 
