@@ -2,7 +2,9 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use meridian_geodesics::{ExactGeodesics, ExactParams, SurfacePoint, dijkstra_distance, fmm_distance};
+use meridian_geodesics::{
+    ExactGeodesics, ExactParams, SurfacePoint, dijkstra_distance, fmm_distance,
+};
 use meridian_mesh_core::shapes::icosphere;
 
 fn bench(c: &mut Criterion) {

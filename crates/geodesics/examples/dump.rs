@@ -9,7 +9,9 @@
 use std::io::Write;
 use std::time::Instant;
 
-use meridian_geodesics::{ExactGeodesics, ExactParams, SurfacePoint, dijkstra_distance, fmm_distance};
+use meridian_geodesics::{
+    ExactGeodesics, ExactParams, SurfacePoint, dijkstra_distance, fmm_distance,
+};
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::Point3;
 
@@ -25,7 +27,8 @@ fn read(path: &str) -> TriMesh {
         }
     };
     if path.ends_with(".off") {
-        let mut tok = text.lines().filter(|l| !l.starts_with('#')).flat_map(|l| l.split_whitespace());
+        let mut tok =
+            text.lines().filter(|l| !l.starts_with('#')).flat_map(|l| l.split_whitespace());
         tok.next();
         let nv: usize = tok.next().unwrap().parse().unwrap();
         let nf: usize = tok.next().unwrap().parse().unwrap();
@@ -83,7 +86,7 @@ fn main() {
             let ex = ExactGeodesics::new(&mesh).unwrap();
             let t1 = Instant::now();
             let f = ex.propagate(&[SurfacePoint::Vertex(src)], &ExactParams::default()).unwrap();
-            eprintln!("propagate {:.3}s, {} windows; {}", t1.elapsed().as_secs_f64(), f.n_windows(), f.debug_stats());
+            eprintln!("propagate {:.3}s, {} windows", t1.elapsed().as_secs_f64(), f.n_windows());
             f.into_distances()
         }
         "fmm" => fmm_distance(&mesh, &[src]).unwrap(),

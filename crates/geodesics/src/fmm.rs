@@ -54,9 +54,8 @@ pub fn fmm_distance(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>> {
     let surf = Surface::new(mesh);
     surf.require_nondegenerate()?;
     // Per face corner (3f + k), the stencils that update it.
-    let stencils: Vec<[Option<Stencil>; 2]> = (0..surf.faces.len() * 3)
-        .map(|i| corner_stencils(&surf, (i / 3) as u32, i % 3))
-        .collect();
+    let stencils: Vec<[Option<Stencil>; 2]> =
+        (0..surf.faces.len() * 3).map(|i| corner_stencils(&surf, (i / 3) as u32, i % 3)).collect();
 
     let mut dist = vec![f64::INFINITY; n];
     let mut alive = vec![false; n];
@@ -122,7 +121,8 @@ fn solve(st: &Stencil, dp: f64, dq: f64) -> Option<f64> {
 }
 
 fn stencil(p: u32, q: u32, pp: (f64, f64), qq: (f64, f64)) -> Option<Stencil> {
-    let (a, b, d) = (pp.0 * pp.0 + pp.1 * pp.1, pp.0 * qq.0 + pp.1 * qq.1, qq.0 * qq.0 + qq.1 * qq.1);
+    let (a, b, d) =
+        (pp.0 * pp.0 + pp.1 * pp.1, pp.0 * qq.0 + pp.1 * qq.1, qq.0 * qq.0 + qq.1 * qq.1);
     let det = a * d - b * b;
     (det > 0.0).then(|| Stencil { p, q, ginv: (d / det, -b / det, a / det) })
 }

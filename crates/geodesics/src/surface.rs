@@ -77,10 +77,14 @@ impl Surface {
             ef_off.push(ef.len() as u32);
         }
         let faces = mesh.faces().to_vec();
-        let (vf_off, vf) = csr(nv, faces.iter().enumerate().flat_map(|(f, t)| t.map(|v| (v, f as u32))));
+        let (vf_off, vf) =
+            csr(nv, faces.iter().enumerate().flat_map(|(f, t)| t.map(|v| (v, f as u32))));
         let (ve_off, ve) = csr(
             nv,
-            edge_vertices.iter().enumerate().flat_map(|(e, &[a, b])| [(a, e as u32), (b, e as u32)]),
+            edge_vertices
+                .iter()
+                .enumerate()
+                .flat_map(|(e, &[a, b])| [(a, e as u32), (b, e as u32)]),
         );
         let mut angle = vec![0.0f64; nv];
         let mut degenerate_face = None;
@@ -88,7 +92,10 @@ impl Surface {
         for (f, t) in faces.iter().enumerate() {
             let l = face_edges[f].map(|e| edge_len[e as usize]);
             let area2 = double_area(l);
-            if !(area2 > 1e-14 * (l[0] * l[0] + l[1] * l[1] + l[2] * l[2])) {
+            // NaN-safe: a NaN area counts as degenerate.
+            if area2.partial_cmp(&(1e-14 * (l[0] * l[0] + l[1] * l[1] + l[2] * l[2])))
+                != Some(std::cmp::Ordering::Greater)
+            {
                 degenerate_face.get_or_insert(f);
             }
             for k in 0..3 {
@@ -96,9 +103,9 @@ impl Surface {
             }
         }
         let mut saddle: Vec<bool> = angle.iter().map(|&a| a >= TAU - 1e-9).collect();
-        for e in 0..edge_vertices.len() {
+        for (e, ends) in edge_vertices.iter().enumerate() {
             if edges.valence(e) != 2 {
-                for v in edge_vertices[e] {
+                for &v in ends {
                     saddle[v as usize] = true;
                 }
             }

@@ -161,7 +161,18 @@ impl ExactGeodesics {
                 let [a, b] = self.surf.edge_vertices[edge as usize];
                 let f = self.surf.faces_of_edge(edge)[0];
                 let tri = self.surf.faces[f as usize];
-                (f, tri.map(|v| if v == a { 1.0 - t } else if v == b { t } else { 0.0 }))
+                (
+                    f,
+                    tri.map(|v| {
+                        if v == a {
+                            1.0 - t
+                        } else if v == b {
+                            t
+                        } else {
+                            0.0
+                        }
+                    }),
+                )
             }
         };
         let s: f64 = bary.iter().map(|b| b.max(0.0)).sum();
@@ -215,22 +226,5 @@ impl ExactField {
     /// Number of windows alive at the end (a measure of the work and memory used).
     pub fn n_windows(&self) -> usize {
         self.pool.w.iter().filter(|w| w.alive).count()
-    }
-}
-
-#[doc(hidden)]
-impl ExactField {
-    /// Debug statistics: histogram of windows per edge and of relative window lengths.
-    pub fn debug_stats(&self) -> String {
-        let mut per_edge = vec![0usize; self.surf.edge_len.len()];
-        let mut short = [0usize; 6];
-        for w in self.pool.w.iter().filter(|w| w.alive) {
-            per_edge[w.edge as usize] += 1;
-            let r = (w.b1 - w.b0) / self.surf.edge_len[w.edge as usize];
-            let k = if r > 1e-1 { 0 } else if r > 1e-2 { 1 } else if r > 1e-4 { 2 } else if r > 1e-6 { 3 } else if r > 1e-9 { 4 } else { 5 };
-            short[k] += 1;
-        }
-        let max = per_edge.iter().max().copied().unwrap_or(0);
-        format!("max per edge {max}, rel lengths >1e-1,>1e-2,>1e-4,>1e-6,>1e-9,rest: {short:?}")
     }
 }

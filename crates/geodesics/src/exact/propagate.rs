@@ -287,6 +287,10 @@ fn hit(s: (f64, f64), b: (f64, f64), p: (f64, f64), q: (f64, f64)) -> (f64, f64)
     let d = (b.0 - s.0, b.1 - s.1);
     let cross = |x: (f64, f64), y: (f64, f64)| x.0 * y.1 - x.1 * y.0;
     let den = cross(d, (q.0 - p.0, q.1 - p.1));
-    let t = if den.abs() > 0.0 { (cross(d, (s.0 - p.0, s.1 - p.1)) / den).clamp(0.0, 1.0) } else { 1.0 };
+    let t = if den.abs() > 0.0 {
+        (cross(d, (s.0 - p.0, s.1 - p.1)) / den).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
     (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1))
 }

@@ -27,10 +27,8 @@ impl ExactField {
     /// # Errors
     /// Out-of-range points, as for sources.
     pub fn distance_at(&self, p: &SurfacePoint) -> Result<f64> {
-        let exact = super::ExactGeodesics {
-            surf: self.surf.clone(),
-            positions: self.positions.clone(),
-        };
+        let exact =
+            super::ExactGeodesics { surf: self.surf.clone(), positions: self.positions.clone() };
         exact.check_point(p)?;
         Ok(match exact.normalise(p) {
             SurfacePoint::Vertex(v) => self.dist[v as usize],
@@ -48,10 +46,8 @@ impl ExactField {
     /// # Errors
     /// [`GeodesicsError::Unreachable`] when no source reaches the target; out-of-range points.
     pub fn path(&self, target: &SurfacePoint) -> Result<Vec<SurfacePoint>> {
-        let exact = super::ExactGeodesics {
-            surf: self.surf.clone(),
-            positions: self.positions.clone(),
-        };
+        let exact =
+            super::ExactGeodesics { surf: self.surf.clone(), positions: self.positions.clone() };
         exact.check_point(target)?;
         let mut path = vec![*target];
         let mut step = match exact.normalise(target) {
