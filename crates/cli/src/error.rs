@@ -8,6 +8,15 @@ pub enum CliError {
     /// An error from the mesh layer (its message names the file and the place).
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    /// A geodesic computation failed on the mesh read from `path`.
+    #[error("{}: {source}", path.display())]
+    Geodesics {
+        /// The mesh file.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        #[source]
+        source: meridian_geodesics::GeodesicsError,
+    },
 }
 
 /// Shorthand for subcommand results.

@@ -23,12 +23,15 @@ struct Cli {
 enum Command {
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
+    /// Geodesic distance from source vertices (heat, exact, hybrid, dijkstra or fmm).
+    Geodesic(cmd::geodesic::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(args) => cmd::demo::run(&args),
+        Command::Geodesic(args) => cmd::geodesic::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

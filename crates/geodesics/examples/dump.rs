@@ -3,7 +3,6 @@
 //! `cargo run --release -p meridian-geodesics --example dump -- MESH METHOD SOURCE OUT [OFF]`
 //! where MESH is an `.off`/`.obj` file or `ico:N` (an icosphere), METHOD is `exact`, `fmm` or
 //! `dijkstra`, and OFF (optional) receives the mesh as read, for comparison with other tools.
-//! (A stop-gap reader until `meridian_mesh_core::io` lands; OBJ/OFF polygons are fanned.)
 #![allow(clippy::print_stdout, clippy::unwrap_used, missing_docs)]
 
 use std::io::Write;
@@ -13,57 +12,12 @@ use meridian_geodesics::{
     ExactGeodesics, ExactParams, SurfacePoint, dijkstra_distance, fmm_distance,
 };
 use meridian_mesh_core::TriMesh;
-use meridian_mesh_core::nalgebra::Point3;
 
 fn read(path: &str) -> TriMesh {
-    if let Some(n) = path.strip_prefix("ico:") {
-        return meridian_mesh_core::shapes::icosphere(n.parse().unwrap()).unwrap();
+    match path.strip_prefix("ico:") {
+        Some(n) => meridian_mesh_core::shapes::icosphere(n.parse().unwrap()).unwrap(),
+        None => meridian_mesh_core::io::read(path).unwrap(),
     }
-    let text = std::fs::read_to_string(path).unwrap();
-    let (mut p, mut f) = (Vec::new(), Vec::new());
-    let fan = |f: &mut Vec<[u32; 3]>, idx: &[u32]| {
-        for i in 1..idx.len() - 1 {
-            f.push([idx[0], idx[i], idx[i + 1]]);
-        }
-    };
-    if path.ends_with(".off") {
-        let mut tok =
-            text.lines().filter(|l| !l.starts_with('#')).flat_map(|l| l.split_whitespace());
-        tok.next();
-        let nv: usize = tok.next().unwrap().parse().unwrap();
-        let nf: usize = tok.next().unwrap().parse().unwrap();
-        tok.next();
-        for _ in 0..nv {
-            let c: Vec<f64> = (0..3).map(|_| tok.next().unwrap().parse().unwrap()).collect();
-            p.push(Point3::new(c[0], c[1], c[2]));
-        }
-        for _ in 0..nf {
-            let k: usize = tok.next().unwrap().parse().unwrap();
-            let idx: Vec<u32> = (0..k).map(|_| tok.next().unwrap().parse().unwrap()).collect();
-            fan(&mut f, &idx);
-        }
-    } else {
-        for l in text.lines() {
-            let mut it = l.split_whitespace();
-            match it.next() {
-                Some("v") => {
-                    let c: Vec<f64> = it.take(3).map(|x| x.parse().unwrap()).collect();
-                    p.push(Point3::new(c[0], c[1], c[2]));
-                }
-                Some("f") => {
-                    let idx: Vec<u32> = it
-                        .map(|x| {
-                            let i: i64 = x.split('/').next().unwrap().parse().unwrap();
-                            if i < 0 { (p.len() as i64 + i) as u32 } else { (i - 1) as u32 }
-                        })
-                        .collect();
-                    fan(&mut f, &idx);
-                }
-                _ => {}
-            }
-        }
-    }
-    TriMesh::new(p, f).unwrap()
 }
 
 fn main() {
