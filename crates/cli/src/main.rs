@@ -28,6 +28,8 @@ enum Command {
     Convert(cmd::convert::Args),
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
+    /// Per-vertex curvatures: `gaussian mean k1 k2` (integrated angle defect, mean, principal).
+    Curvature(cmd::curvature::Args),
     /// Sample points on a surface: uniform by area or blue noise.
     Sample(cmd::sample::Args),
     /// Closest points and (signed) distances from query points to a mesh.
@@ -40,6 +42,7 @@ fn main() {
         Command::Info(args) => cmd::info::run(&args),
         Command::Convert(args) => cmd::convert::run(&args),
         Command::Demo(args) => cmd::demo::run(&args),
+        Command::Curvature(args) => cmd::curvature::run(&args),
         Command::Sample(args) => cmd::sample::run(&args),
         Command::Distance(args) => cmd::distance::run(&args),
     };

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod convert;
+pub mod curvature;
 pub mod demo;
 pub mod distance;
 pub mod info;
