@@ -44,6 +44,20 @@ fn main() {
             f.into_distances()
         }
         "fmm" => fmm_distance(&mesh, &[src]).unwrap(),
+        "heat" | "heat-igl" => {
+            use meridian_geodesics::heat::{HeatParams, HeatSolver, MassKind};
+            let params = if args[2] == "heat" {
+                HeatParams { boundary: meridian_geodesics::Boundary::Neumann, ..Default::default() }
+            } else {
+                HeatParams { mass: MassKind::Voronoi, ..Default::default() }
+            };
+            let solver = HeatSolver::new(&mesh, &params).unwrap();
+            let t1 = Instant::now();
+            eprintln!("heat precompute {:.3}s", t1.duration_since(t0).as_secs_f64());
+            let d = solver.distance(&[SurfacePoint::Vertex(src)]).unwrap();
+            eprintln!("heat solve {:.3}s", t1.elapsed().as_secs_f64());
+            d
+        }
         "dijkstra" => dijkstra_distance(&mesh, &[src]).unwrap(),
         m => panic!("unknown method {m}"),
     };

@@ -59,6 +59,10 @@ pub enum GeodesicsError {
         /// Why it is invalid.
         reason: String,
     },
+    /// An operator or a factorisation failed (e.g. the intrinsic Delaunay Laplacian on
+    /// non-manifold input).
+    #[error(transparent)]
+    Operators(#[from] meridian_operators::OperatorsError),
     /// A path was asked for a point that no source reaches (another component, or beyond the cutoff).
     #[error("the target is unreachable from the sources")]
     Unreachable,

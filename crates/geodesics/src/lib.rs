@@ -23,6 +23,7 @@ pub mod dijkstra;
 pub mod error;
 pub mod exact;
 pub mod fmm;
+pub mod heat;
 pub mod point;
 mod surface;
 
@@ -30,4 +31,5 @@ pub use dijkstra::dijkstra_distance;
 pub use error::{GeodesicsError, Result};
 pub use exact::{ExactField, ExactGeodesics, ExactParams, exact_distance};
 pub use fmm::fmm_distance;
+pub use heat::{Boundary, HeatParams, HeatSolver, LaplacianKind, heat_distance};
 pub use point::SurfacePoint;

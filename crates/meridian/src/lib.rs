@@ -15,3 +15,5 @@ pub use meridian_mesh_core as mesh_core;
 /// Geodesic distances (feature `geodesics`).
 #[cfg(feature = "geodesics")]
 pub use meridian_geodesics as geodesics;
+#[cfg(feature = "operators")]
+pub use meridian_operators as operators;
