@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use meridian_geodesics::{
-    ExactGeodesics, ExactParams, GeodesicsError, SurfacePoint, dijkstra_distance, fmm_distance,
+    ExactGeodesics, ExactParams, GeodesicsError, HeatParams, HeatSolver, SurfacePoint,
+    dijkstra_distance, fmm_distance,
 };
 use meridian_mesh_core::io::{self, values::Column};
 
@@ -56,10 +57,17 @@ pub fn run(args: &Args) -> CliResult {
         }
         Method::Dijkstra => dijkstra_distance(&mesh, &args.source).map_err(in_file)?,
         Method::Fmm => fmm_distance(&mesh, &args.source).map_err(in_file)?,
-        Method::Heat | Method::Hybrid => {
+        Method::Heat => {
+            let sources: Vec<SurfacePoint> =
+                args.source.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
+            HeatSolver::new(&mesh, &HeatParams::default())
+                .and_then(|s| s.distance(&sources))
+                .map_err(in_file)?
+        }
+        Method::Hybrid => {
             return Err(in_file(GeodesicsError::InvalidParameter {
                 name: "method",
-                reason: "heat and hybrid are not built yet; use exact, fmm or dijkstra".into(),
+                reason: "the crease-aware hybrid is not built yet; use heat or exact".into(),
             }));
         }
     };

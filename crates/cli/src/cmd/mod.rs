@@ -3,7 +3,7 @@
 pub mod convert;
 pub mod curvature;
 pub mod demo;
-pub mod geodesic;
 pub mod distance;
+pub mod geodesic;
 pub mod info;
 pub mod sample;

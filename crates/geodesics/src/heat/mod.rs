@@ -27,10 +27,10 @@ mod frames;
 
 use faer::Mat;
 use meridian_mesh_core::TriMesh;
+use meridian_operators::OperatorsError;
 use meridian_operators::laplacian::{self, intrinsic_delaunay_laplacian};
 use meridian_operators::mass;
 use meridian_operators::solver::{SpdSolver, add_scaled, submatrix};
-use meridian_operators::OperatorsError;
 use rayon::prelude::*;
 
 pub use meridian_operators::mass::MassKind;
@@ -129,7 +129,7 @@ pub struct HeatSolver {
 fn op_err(e: OperatorsError) -> GeodesicsError {
     match e {
         OperatorsError::DegenerateFaces { faces } => {
-            GeodesicsError::DegenerateFace { face: faces.first().copied().unwrap_or(0) as usize }
+            GeodesicsError::DegenerateFace { face: faces.first().copied().unwrap_or(0) }
         }
         other => GeodesicsError::Operators(other),
     }
@@ -249,8 +249,9 @@ impl HeatSolver {
         // −L (positive semi-definite; definite once a vertex per component is pinned).
         let zero = mass::diagonal(&vec![0.0; n]);
         let neg_l = add_scaled(&zero, &l, -1.0).map_err(op_err)?;
-        let poisson = SpdSolver::new(&submatrix(&neg_l, &poisson_rows, &poisson_rows, n_poisson, n_poisson))
-            .map_err(op_err)?;
+        let poisson =
+            SpdSolver::new(&submatrix(&neg_l, &poisson_rows, &poisson_rows, n_poisson, n_poisson))
+                .map_err(op_err)?;
         Ok(Self {
             n_vertices: n,
             frames: Frames::new(&faces, &lengths),
@@ -296,14 +297,16 @@ impl HeatSolver {
         // (each column accumulates in face order: deterministic).
         let divs: Vec<Vec<f64>> = (0..k)
             .into_par_iter()
-            .map(|j| self.frames.divergence_of_unit_gradient(&self.faces, u.col(j), self.n_vertices))
+            .map(|j| {
+                self.frames.divergence_of_unit_gradient(&self.faces, u.col(j), self.n_vertices)
+            })
             .collect();
         let mut rhs = Mat::<f64>::zeros(self.n_poisson, k);
         for (j, div) in divs.iter().enumerate() {
-            for v in 0..self.n_vertices {
-                if let Some(r) = self.poisson_rows[v] {
+            for (row, dv) in self.poisson_rows.iter().zip(div) {
+                if let Some(r) = row {
                     // −L φ = −div X.
-                    rhs[(r as usize, j)] = -div[v];
+                    rhs[(*r as usize, j)] = -dv;
                 }
             }
         }
@@ -387,7 +390,9 @@ impl HeatSolver {
                 SurfacePoint::Edge { .. } => {
                     return Err(GeodesicsError::InvalidParameter {
                         name: "sources",
-                        reason: "edge points are not supported by the heat method; give a face point".into(),
+                        reason:
+                            "edge points are not supported by the heat method; give a face point"
+                                .into(),
                     });
                 }
             }
@@ -419,10 +424,10 @@ impl HeatSolver {
             sum[c] += w * phi[v as usize];
             wsum[c] += w;
         }
-        for v in 0..self.n_vertices {
+        for (v, p) in phi.iter_mut().enumerate() {
             if self.active[v].is_some() {
                 let c = self.component[v] as usize;
-                phi[v] = if wsum[c] > 0.0 { phi[v] - sum[c] / wsum[c] } else { f64::INFINITY };
+                *p = if wsum[c] > 0.0 { *p - sum[c] / wsum[c] } else { f64::INFINITY };
             }
         }
         phi
