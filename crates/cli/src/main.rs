@@ -28,6 +28,8 @@ enum Command {
     Convert(cmd::convert::Args),
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
+    /// Geodesic distance from source vertices (heat, exact, hybrid, dijkstra or fmm).
+    Geodesic(cmd::geodesic::Args),
     /// Per-vertex curvatures: `gaussian mean k1 k2` (integrated angle defect, mean, principal).
     Curvature(cmd::curvature::Args),
     /// Inside/outside classification of points or a grid (winding numbers, rays).
@@ -44,6 +46,7 @@ fn main() {
         Command::Info(args) => cmd::info::run(&args),
         Command::Convert(args) => cmd::convert::run(&args),
         Command::Demo(args) => cmd::demo::run(&args),
+        Command::Geodesic(args) => cmd::geodesic::run(&args),
         Command::Curvature(args) => cmd::curvature::run(&args),
         Command::Inside(args) => cmd::inside::run(&args),
         Command::Sample(args) => cmd::sample::run(&args),

@@ -1,8 +1,8 @@
 //! # meridian
 //!
 //! The umbrella crate: `mesh_core` is always there; every algorithm crate is re-exported behind a
-//! cargo feature of its name (`cargo add meridian --features geodesics`), or can be depended on
-//! alone (`meridian-geodesics`).
+//! cargo feature of its name (`cargo add meridian --features geodesics`, or `full` for all), or
+//! can be depended on alone (`meridian-geodesics`).
 //!
 //! ```
 //! let torus = meridian::mesh_core::shapes::torus(1.0, 0.3, 24, 12)?;
@@ -16,6 +16,10 @@ pub use meridian_mesh_core as mesh_core;
 #[cfg(feature = "operators")]
 pub use meridian_operators as operators;
 
-/// Inside-outside queries: winding numbers and segmentation (feature `inside-outside`).
+/// Inside-outside queries: ray parity, winding numbers and segmentation (feature `inside-outside`).
 #[cfg(feature = "inside-outside")]
 pub use meridian_inside_outside as inside_outside;
+
+/// Geodesic distances: exact (MMP), heat method, fast marching, Dijkstra (feature `geodesics`).
+#[cfg(feature = "geodesics")]
+pub use meridian_geodesics as geodesics;

@@ -4,6 +4,7 @@ pub mod convert;
 pub mod curvature;
 pub mod demo;
 pub mod distance;
+pub mod geodesic;
 pub mod info;
 pub mod inside;
 pub mod sample;

@@ -1,0 +1,482 @@
+//! The heat method (Crane, Weischedel & Wardetzky 2013, "Geodesics in heat").
+//!
+//! 1. Heat flow for a short time: `(M − tL) u = δ`, with `L` the cotangent Laplacian in libigl's
+//!    sign (negative semi-definite), `M` the lumped mass and `t = m·h²` (`h` the mean edge length,
+//!    `m` = [`HeatParams::time_factor`], 1 by default).
+//! 2. Normalised negative gradient per face: `X = −∇u / |∇u|`, computed after scaling `∇u` by
+//!    its largest component so that heat that underflowed to tiny values far from the source still
+//!    gives a unit direction (zero only where `∇u` is exactly zero).
+//! 3. Poisson: `L φ = ∇·X`, then `φ` is shifted so that the sources sit at zero (the mean over a
+//!    component's sources; one exact source gives `φ = 0` there).
+//!
+//! Boundaries: [`Boundary::Neumann`] (natural), [`Boundary::Dirichlet`] (`u = 0` on the boundary)
+//! or [`Boundary::Average`] of the two heat solutions, the paper's recommendation; the Poisson
+//! step is always Neumann. On closed meshes the three coincide.
+//!
+//! Both factorisations (heat and Poisson) happen once in [`HeatSolver::new`]; any number of source
+//! sets are then solved, several at once as one multi-column solve
+//! ([`HeatSolver::distances`]). Gradients and divergences are computed intrinsically, from edge
+//! lengths, so that the intrinsic Delaunay Laplacian ([`LaplacianKind::IntrinsicDelaunay`],
+//! Sharp & Crane 2020) uses its own triangulation throughout.
+//!
+//! Unreachable vertices (components without a source, unreferenced vertices) get `f64::INFINITY`.
+//! Non-manifold meshes work with the cotangent Laplacian; the intrinsic Delaunay one needs
+//! edge-manifold, oriented input.
+
+mod frames;
+
+use faer::Mat;
+use meridian_mesh_core::TriMesh;
+use meridian_operators::OperatorsError;
+use meridian_operators::laplacian::{self, intrinsic_delaunay_laplacian};
+use meridian_operators::mass;
+use meridian_operators::solver::{SpdSolver, add_scaled, submatrix};
+use rayon::prelude::*;
+
+pub use meridian_operators::mass::MassKind;
+
+use crate::error::{GeodesicsError, Result};
+use crate::point::SurfacePoint;
+
+use frames::Frames;
+
+/// Which Laplacian (and triangulation) the heat method runs on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LaplacianKind {
+    /// The cotangent Laplacian of the mesh itself.
+    #[default]
+    Cotan,
+    /// The cotangent Laplacian of the intrinsic Delaunay triangulation, robust on poor meshes
+    /// (its mass is the intrinsic barycentric one, whatever [`HeatParams::mass`] says).
+    IntrinsicDelaunay,
+}
+
+/// Boundary conditions of the heat flow.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Boundary {
+    /// Zero normal derivative (the natural condition).
+    Neumann,
+    /// Zero heat on the boundary.
+    Dirichlet,
+    /// The mean of the Neumann and Dirichlet solutions (Crane et al. §3.4).
+    #[default]
+    Average,
+}
+
+/// Settings of the heat method; `Default` is the paper's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeatParams {
+    /// `m` in `t = m·h²`, `h` the mean edge length. Must be positive.
+    pub time_factor: f64,
+    /// The Laplacian.
+    pub laplacian: LaplacianKind,
+    /// Boundary conditions of the heat flow.
+    pub boundary: Boundary,
+    /// Lumped mass (barycentric as potpourri3d/geometry-central; Voronoi as libigl).
+    pub mass: MassKind,
+}
+
+impl Default for HeatParams {
+    fn default() -> Self {
+        Self {
+            time_factor: 1.0,
+            laplacian: LaplacianKind::Cotan,
+            boundary: Boundary::Average,
+            mass: MassKind::Barycentric,
+        }
+    }
+}
+
+/// A factored heat method, reusable for any number of source sets from any thread.
+///
+/// ```
+/// use meridian_geodesics::{HeatParams, HeatSolver, SurfacePoint};
+/// let mesh = meridian_mesh_core::shapes::icosphere(3)?;
+/// let solver = HeatSolver::new(&mesh, &HeatParams::default())?;
+/// let d = solver.distance(&[SurfacePoint::Vertex(0)])?;
+/// assert_eq!(d[0], 0.0);
+/// let far = d.iter().cloned().fold(0.0, f64::max);
+/// assert!((far - std::f64::consts::PI).abs() < 0.05);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug)]
+pub struct HeatSolver {
+    n_vertices: usize,
+    faces: Vec<[u32; 3]>,
+    frames: Frames,
+    /// The time step used.
+    time: f64,
+    /// Vertex → row of the heat system (`None` for unreferenced vertices).
+    active: Vec<Option<u32>>,
+    n_active: usize,
+    heat: SpdSolver,
+    /// Heat with `u = 0` on the boundary: interior rows (of the active numbering) and solver.
+    dirichlet: Option<(Vec<Option<u32>>, usize, SpdSolver)>,
+    /// Poisson on the active vertices minus one pinned vertex per component.
+    poisson_rows: Vec<Option<u32>>,
+    n_poisson: usize,
+    poisson: SpdSolver,
+    /// Connected component of every active vertex.
+    component: Vec<u32>,
+    n_components: usize,
+    /// Heat with Dirichlet conditions only (no averaging).
+    dirichlet_only: bool,
+    /// The input mesh's faces: face-point sources refer to them (the intrinsic Delaunay
+    /// triangulation has other faces on the same vertices, so a point's corner weights carry over).
+    input_faces: Vec<[u32; 3]>,
+}
+
+fn op_err(e: OperatorsError) -> GeodesicsError {
+    match e {
+        OperatorsError::DegenerateFaces { faces } => {
+            GeodesicsError::DegenerateFace { face: faces.first().copied().unwrap_or(0) }
+        }
+        other => GeodesicsError::Operators(other),
+    }
+}
+
+impl HeatSolver {
+    /// Builds the operators and factors both systems.
+    ///
+    /// # Errors
+    /// [`GeodesicsError::InvalidParameter`] for a non-positive or non-finite time factor;
+    /// [`GeodesicsError::DegenerateFace`] with the cotangent Laplacian on a mesh with zero-area
+    /// faces (use [`LaplacianKind::IntrinsicDelaunay`]); [`GeodesicsError::Operators`] when the
+    /// intrinsic Delaunay Laplacian meets non-manifold input or a factorisation fails.
+    pub fn new(mesh: &TriMesh, params: &HeatParams) -> Result<Self> {
+        if !(params.time_factor > 0.0 && params.time_factor.is_finite()) {
+            return Err(GeodesicsError::InvalidParameter {
+                name: "time_factor",
+                reason: format!("must be positive and finite, got {}", params.time_factor),
+            });
+        }
+        let (l, m, faces, lengths) = match params.laplacian {
+            LaplacianKind::Cotan => {
+                let l = laplacian::cotan_laplacian(mesh).map_err(op_err)?;
+                let m = mass::vertex_areas(mesh, params.mass);
+                let pos = mesh.positions();
+                let lengths: Vec<[f64; 3]> = mesh
+                    .faces()
+                    .iter()
+                    .map(|t| {
+                        [0, 1, 2].map(|k| {
+                            (pos[t[(k + 1) % 3] as usize] - pos[t[(k + 2) % 3] as usize]).norm()
+                        })
+                    })
+                    .collect();
+                (l, m, mesh.faces().to_vec(), lengths)
+            }
+            LaplacianKind::IntrinsicDelaunay => {
+                let id = intrinsic_delaunay_laplacian(mesh).map_err(op_err)?;
+                (id.laplacian, id.mass, id.faces, id.lengths)
+            }
+        };
+        let n = mesh.n_vertices();
+        let edges = mesh.edges();
+        let pos = mesh.positions();
+        let h = edges
+            .vertices()
+            .iter()
+            .map(|&[a, b]| (pos[a as usize] - pos[b as usize]).norm())
+            .sum::<f64>()
+            / edges.len() as f64;
+        let time = params.time_factor * h * h;
+
+        let mut used = vec![false; n];
+        for t in &faces {
+            for &v in t {
+                used[v as usize] = true;
+            }
+        }
+        let (active, n_active) = numbering(&used);
+        let mdiag = mass::diagonal(&m);
+        let heat_full = add_scaled(&mdiag, &l, -time).map_err(op_err)?;
+        let heat_mat = submatrix(&heat_full, &active, &active, n_active, n_active);
+        let heat = SpdSolver::new(&heat_mat).map_err(op_err)?;
+
+        let boundary: Vec<bool> = {
+            let mut b = vec![false; n];
+            for e in edges.boundary() {
+                for v in edges.vertices()[e] {
+                    b[v as usize] = true;
+                }
+            }
+            b
+        };
+        let dirichlet = if params.boundary != Boundary::Neumann && boundary.iter().any(|&b| b) {
+            let keep: Vec<bool> = (0..n).map(|v| used[v] && !boundary[v]).collect();
+            let (rows, k) = numbering(&keep);
+            if k == 0 {
+                None
+            } else {
+                let mat = submatrix(&heat_full, &rows, &rows, k, k);
+                // Rows relative to the active numbering, for scattering.
+                let mut rel = vec![None; n_active];
+                for v in 0..n {
+                    if let (Some(a), Some(r)) = (active[v], rows[v]) {
+                        rel[a as usize] = Some(r);
+                    }
+                }
+                Some((rel, k, SpdSolver::new(&mat).map_err(op_err)?))
+            }
+        } else {
+            None
+        };
+
+        // Components (over the triangulation's edges) and one pinned vertex in each.
+        let mut uf: Vec<u32> = (0..n as u32).collect();
+        for t in &faces {
+            union(&mut uf, t[0], t[1]);
+            union(&mut uf, t[1], t[2]);
+        }
+        let mut comp_id = vec![u32::MAX; n];
+        let mut component = vec![0u32; n];
+        let mut n_components = 0usize;
+        let mut keep = used.clone();
+        for v in 0..n {
+            if !used[v] {
+                continue;
+            }
+            let r = find(&mut uf, v as u32) as usize;
+            if comp_id[r] == u32::MAX {
+                comp_id[r] = n_components as u32;
+                n_components += 1;
+                keep[v] = false; // the pin
+            }
+            component[v] = comp_id[r];
+        }
+        let (poisson_rows, n_poisson) = numbering(&keep);
+        // −L (positive semi-definite; definite once a vertex per component is pinned).
+        let zero = mass::diagonal(&vec![0.0; n]);
+        let neg_l = add_scaled(&zero, &l, -1.0).map_err(op_err)?;
+        let poisson =
+            SpdSolver::new(&submatrix(&neg_l, &poisson_rows, &poisson_rows, n_poisson, n_poisson))
+                .map_err(op_err)?;
+        Ok(Self {
+            n_vertices: n,
+            frames: Frames::new(&faces, &lengths),
+            faces,
+            time,
+            active,
+            n_active,
+            heat,
+            dirichlet,
+            poisson_rows,
+            n_poisson,
+            poisson,
+            component,
+            n_components,
+            dirichlet_only: params.boundary == Boundary::Dirichlet,
+            input_faces: mesh.faces().to_vec(),
+        })
+    }
+
+    /// The time step `t` used.
+    pub fn time_step(&self) -> f64 {
+        self.time
+    }
+
+    /// Distances from one source set.
+    ///
+    /// # Errors
+    /// [`GeodesicsError::EmptySources`], out-of-range or invalid source points.
+    pub fn distance(&self, sources: &[SurfacePoint]) -> Result<Vec<f64>> {
+        Ok(self.distances(&[sources])?.remove(0))
+    }
+
+    /// Distances from several source sets at once (one multi-column solve per system).
+    ///
+    /// # Errors
+    /// As [`HeatSolver::distance`], for any of the sets.
+    pub fn distances(&self, sets: &[&[SurfacePoint]]) -> Result<Vec<Vec<f64>>> {
+        let weights: Vec<Vec<(u32, f64)>> =
+            sets.iter().map(|s| self.source_weights(s)).collect::<Result<_>>()?;
+        let u = self.heat(&weights)?;
+        let k = sets.len();
+        // Divergence of the normalised field, one column per set, in parallel over columns
+        // (each column accumulates in face order: deterministic).
+        let divs: Vec<Vec<f64>> = (0..k)
+            .into_par_iter()
+            .map(|j| {
+                self.frames.divergence_of_unit_gradient(&self.faces, u.col(j), self.n_vertices)
+            })
+            .collect();
+        let mut rhs = Mat::<f64>::zeros(self.n_poisson, k);
+        for (j, div) in divs.iter().enumerate() {
+            for (row, dv) in self.poisson_rows.iter().zip(div) {
+                if let Some(r) = row {
+                    // −L φ = −div X.
+                    rhs[(*r as usize, j)] = -dv;
+                }
+            }
+        }
+        self.poisson.solve_in_place(rhs.as_mut()).map_err(op_err)?;
+        Ok((0..k).map(|j| self.shifted(&rhs, j, &weights[j])).collect())
+    }
+
+    /// The heat `u` (one column per source set, on every vertex; zero on unreferenced ones).
+    fn heat(&self, weights: &[Vec<(u32, f64)>]) -> Result<Mat<f64>> {
+        let k = weights.len();
+        let mut b = Mat::<f64>::zeros(self.n_active, k);
+        for (j, w) in weights.iter().enumerate() {
+            for &(v, x) in w {
+                if let Some(a) = self.active[v as usize] {
+                    b[(a as usize, j)] += x;
+                }
+            }
+        }
+        let mut un = b.clone();
+        self.heat.solve_in_place(un.as_mut()).map_err(op_err)?;
+        if let Some((rel, nd, solver)) = &self.dirichlet {
+            let mut bd = Mat::<f64>::zeros(*nd, k);
+            for (a, r) in rel.iter().enumerate() {
+                if let Some(r) = r {
+                    for j in 0..k {
+                        bd[(*r as usize, j)] = b[(a, j)];
+                    }
+                }
+            }
+            solver.solve_in_place(bd.as_mut()).map_err(op_err)?;
+            let dirichlet_only = self.dirichlet_only;
+            for (a, r) in rel.iter().enumerate() {
+                for j in 0..k {
+                    let ud = r.map_or(0.0, |r| bd[(r as usize, j)]);
+                    un[(a, j)] = if dirichlet_only { ud } else { 0.5 * (un[(a, j)] + ud) };
+                }
+            }
+        }
+        let mut u = Mat::<f64>::zeros(self.n_vertices, k);
+        for v in 0..self.n_vertices {
+            if let Some(a) = self.active[v] {
+                for j in 0..k {
+                    u[(v, j)] = un[(a as usize, j)];
+                }
+            }
+        }
+        Ok(u)
+    }
+
+    /// Validates a source set and turns it into vertex weights.
+    fn source_weights(&self, sources: &[SurfacePoint]) -> Result<Vec<(u32, f64)>> {
+        if sources.is_empty() {
+            return Err(GeodesicsError::EmptySources);
+        }
+        let mut w = Vec::with_capacity(sources.len() * 3);
+        for s in sources {
+            match *s {
+                SurfacePoint::Vertex(v) => {
+                    if v as usize >= self.n_vertices {
+                        return Err(GeodesicsError::SourceOutOfRange {
+                            index: v,
+                            n_vertices: self.n_vertices,
+                        });
+                    }
+                    if self.active[v as usize].is_none() {
+                        return Err(GeodesicsError::IsolatedSource { vertex: v });
+                    }
+                    w.push((v, 1.0));
+                }
+                SurfacePoint::Face { face, bary } => {
+                    let t = self.face_corners(face)?;
+                    let ok = bary.iter().all(|b| b.is_finite() && *b >= -1e-12)
+                        && (bary.iter().sum::<f64>() - 1.0).abs() < 1e-9;
+                    if !ok {
+                        return Err(GeodesicsError::InvalidBarycentric { face, bary });
+                    }
+                    for k in 0..3 {
+                        w.push((t[k], bary[k].max(0.0)));
+                    }
+                }
+                SurfacePoint::Edge { .. } => {
+                    return Err(GeodesicsError::InvalidParameter {
+                        name: "sources",
+                        reason:
+                            "edge points are not supported by the heat method; give a face point"
+                                .into(),
+                    });
+                }
+            }
+        }
+        Ok(w)
+    }
+
+    fn face_corners(&self, face: u32) -> Result<[u32; 3]> {
+        self.input_faces
+            .get(face as usize)
+            .copied()
+            .ok_or(GeodesicsError::FaceOutOfRange { index: face, n_faces: self.input_faces.len() })
+    }
+
+    /// Column `j` of the Poisson solution scattered to vertices and shifted so that, in every
+    /// component, the weighted mean over the sources is zero.
+    fn shifted(&self, sol: &Mat<f64>, j: usize, weights: &[(u32, f64)]) -> Vec<f64> {
+        let mut phi: Vec<f64> = (0..self.n_vertices)
+            .map(|v| match (self.active[v], self.poisson_rows[v]) {
+                (None, _) => f64::INFINITY,
+                (Some(_), Some(r)) => sol[(r as usize, j)],
+                (Some(_), None) => 0.0, // a pin
+            })
+            .collect();
+        let mut sum = vec![0.0; self.n_components];
+        let mut wsum = vec![0.0; self.n_components];
+        for &(v, w) in weights {
+            let c = self.component[v as usize] as usize;
+            sum[c] += w * phi[v as usize];
+            wsum[c] += w;
+        }
+        for (v, p) in phi.iter_mut().enumerate() {
+            if self.active[v].is_some() {
+                let c = self.component[v] as usize;
+                *p = if wsum[c] > 0.0 { *p - sum[c] / wsum[c] } else { f64::INFINITY };
+            }
+        }
+        phi
+    }
+}
+
+/// One-off heat distances from vertex sources with default settings.
+///
+/// # Errors
+/// As [`HeatSolver::new`] and [`HeatSolver::distance`].
+pub fn heat_distance(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>> {
+    let s: Vec<SurfacePoint> = sources.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
+    HeatSolver::new(mesh, &HeatParams::default())?.distance(&s)
+}
+
+fn numbering(keep: &[bool]) -> (Vec<Option<u32>>, usize) {
+    let mut k = 0u32;
+    let map = keep
+        .iter()
+        .map(|&b| {
+            b.then(|| {
+                k += 1;
+                k - 1
+            })
+        })
+        .collect();
+    (map, k as usize)
+}
+
+fn find(uf: &mut [u32], mut x: u32) -> u32 {
+    while uf[x as usize] != x {
+        uf[x as usize] = uf[uf[x as usize] as usize];
+        x = uf[x as usize];
+    }
+    x
+}
+
+fn union(uf: &mut [u32], a: u32, b: u32) {
+    let (ra, rb) = (find(uf, a), find(uf, b));
+    if ra != rb {
+        uf[ra.max(rb) as usize] = ra.min(rb);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn solver_is_send_and_sync() {
+        fn is<T: Send + Sync>() {}
+        is::<super::HeatSolver>();
+    }
+}
