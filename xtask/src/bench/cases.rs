@@ -13,6 +13,10 @@ pub enum Input {
     Obj1M,
     /// The ~1M-face binary PLY.
     Ply1M,
+    /// A file of the dev mesh folder.
+    Dev(&'static str),
+    /// No file: the case makes its own input (the name is what the report shows).
+    Synthetic(&'static str),
 }
 
 /// The timed work of our side, made by a setup that is not timed.
@@ -74,6 +78,34 @@ pub const CASES: &[Case] = &[
         input: Input::Ply1M,
         ours: Some(topology_full),
         peers: &[TRIMESH_TOPOLOGY],
+    },
+    Case {
+        name: "bvh_build",
+        what: "BVH over triangles (ours: binned SAH; libigl: igl.AABB.init)",
+        input: Input::Ply1M,
+        ours: Some(super::spatial::bvh_build),
+        peers: &[super::spatial::IGL_AABB_BUILD],
+    },
+    Case {
+        name: "closest_1m",
+        what: "1M closest points, tree prebuilt (libigl: AABB.squared_distance)",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::spatial::closest_1m),
+        peers: &[super::spatial::IGL_CLOSEST],
+    },
+    Case {
+        name: "rays_1m",
+        what: "1M first ray hits, tree/scene prebuilt (trimesh: embree engine via embreex)",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::spatial::rays_1m),
+        peers: &[super::spatial::TRIMESH_EMBREE],
+    },
+    Case {
+        name: "marching_cubes_256",
+        what: "marching cubes of a sampled torus field, 256³ points",
+        input: Input::Synthetic("torus 256³"),
+        ours: Some(super::spatial::marching_cubes_256),
+        peers: &[super::spatial::SKIMAGE_MC],
     },
 ];
 

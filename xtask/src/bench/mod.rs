@@ -9,6 +9,7 @@ pub mod cases;
 pub mod criterion;
 pub mod data;
 mod report;
+pub mod spatial;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -132,6 +133,8 @@ pub fn run(args: &Args) -> Result<()> {
         let input = match case.input {
             Input::Obj1M => data.obj.clone(),
             Input::Ply1M => data.ply.clone(),
+            Input::Dev(rel) => crate::inputs::dev_dir().join(rel),
+            Input::Synthetic(name) => PathBuf::from(name),
         };
         eprintln!("bench {}: {}", case.name, input.display());
         let ours = match case.ours {

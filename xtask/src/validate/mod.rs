@@ -13,6 +13,7 @@ pub mod compare;
 mod core;
 pub mod reference;
 pub mod report;
+pub mod spatial;
 
 use std::collections::BTreeSet;
 use std::path::PathBuf;
@@ -31,7 +32,7 @@ use crate::inputs;
 pub type AreaFn = fn(&mut Ctx, &MeshCase) -> Result<()>;
 
 /// Every area, in report order. Add a row when an area lands (and `refs::AREAS` on the dump side).
-pub const AREAS: &[(&str, AreaFn)] = &[("core", core::validate)];
+pub const AREAS: &[(&str, AreaFn)] = &[("core", core::validate), ("spatial", spatial::validate)];
 
 /// One mesh under validation: Meridian's mesh and its references.
 pub struct MeshCase {

@@ -154,9 +154,14 @@ pub struct Bvh {
     prims: Vec<u32>,
 }
 
-struct BuildInput<'a> {
-    bounds: &'a [Aabb],
-    centroids: &'a [[f64; 3]],
+/// A primitive during the build: its box, the point SAH bins, its index. The build partitions
+/// these records themselves (not indices into them), so every pass over a node's primitives reads
+/// memory in order instead of gathering from the whole mesh.
+#[derive(Clone, Copy)]
+struct PrimRef {
+    bounds: Aabb,
+    centroid: [f64; 3],
+    id: u32,
 }
 
 impl Bvh {
@@ -199,9 +204,14 @@ impl Bvh {
             !bounds.is_empty() && bounds.len() == centroids.len(),
             "Bvh::from_bounds: bad input"
         );
-        let mut prims: Vec<u32> = (0..bounds.len() as u32).collect();
-        let input = BuildInput { bounds, centroids };
-        let nodes = build_node(&input, &mut prims, 0);
+        let mut refs: Vec<PrimRef> = bounds
+            .par_iter()
+            .zip(centroids.par_iter())
+            .enumerate()
+            .map(|(i, (b, c))| PrimRef { bounds: *b, centroid: *c, id: i as u32 })
+            .collect();
+        let nodes = build_node(&mut refs, 0);
+        let prims = refs.iter().map(|r| r.id).collect();
         Bvh { nodes, prims }
     }
 
@@ -227,27 +237,27 @@ impl Bvh {
     }
 }
 
-/// Builds the subtree of `prims` (which start at `offset` in the full permutation) and returns
+/// Builds the subtree of `refs` (which start at `offset` in the full permutation) and returns
 /// its nodes, depth first.
-fn build_node(input: &BuildInput<'_>, prims: &mut [u32], offset: usize) -> Vec<Node> {
-    let mut out = Vec::with_capacity(2 * prims.len() / 3 + 1);
-    build_into(input, prims, offset, &mut out);
+fn build_node(refs: &mut [PrimRef], offset: usize) -> Vec<Node> {
+    let mut out = Vec::with_capacity(2 * refs.len() / 3 + 1);
+    build_into(refs, offset, &mut out);
     out
 }
 
-fn build_into(input: &BuildInput<'_>, prims: &mut [u32], offset: usize, out: &mut Vec<Node>) {
+fn build_into(refs: &mut [PrimRef], offset: usize, out: &mut Vec<Node>) {
     let mut bounds = Aabb::EMPTY;
     let mut cbounds = Aabb::EMPTY;
-    for &p in prims.iter() {
-        bounds.grow(&input.bounds[p as usize]);
-        cbounds.grow_point(&input.centroids[p as usize]);
+    for r in refs.iter() {
+        bounds.grow(&r.bounds);
+        cbounds.grow_point(&r.centroid);
     }
-    let n = prims.len();
+    let n = refs.len();
     let leaf = |out: &mut Vec<Node>| out.push(Node::new(&bounds, offset as u32, n as u32));
     if n <= 2 {
         return leaf(out);
     }
-    let mid = match sah_split(input, prims, &bounds, &cbounds) {
+    let mid = match sah_split(refs, &bounds, &cbounds) {
         Some(mid) => mid,
         None if n <= MAX_LEAF => return leaf(out),
         // Every centroid in one bin (coincident triangles) and too many for one leaf: split by
@@ -256,40 +266,42 @@ fn build_into(input: &BuildInput<'_>, prims: &mut [u32], offset: usize, out: &mu
     };
     let me = out.len();
     out.push(Node::new(&bounds, 0, 0));
-    let (lo, hi) = prims.split_at_mut(mid);
+    let (lo, hi) = refs.split_at_mut(mid);
     if n > PAR_THRESHOLD {
-        let (left, right) =
-            rayon::join(|| build_node(input, lo, offset), || build_node(input, hi, offset + mid));
+        let (left, right) = rayon::join(|| build_node(lo, offset), || build_node(hi, offset + mid));
         out[me].first = 1 + left.len() as u32;
         out.extend_from_slice(&left);
         out.extend_from_slice(&right);
     } else {
-        build_into(input, lo, offset, out);
+        build_into(lo, offset, out);
         out[me].first = (out.len() - me) as u32;
-        build_into(input, hi, offset + mid, out);
+        build_into(hi, offset + mid, out);
     }
 }
 
-/// Partitions `prims` by the cheapest binned SAH split and returns the split position, or `None`
-/// when a leaf is cheaper (or no split separates the centroids).
-fn sah_split(input: &BuildInput<'_>, prims: &mut [u32], bounds: &Aabb, cb: &Aabb) -> Option<usize> {
-    let n = prims.len();
+/// Partitions `refs` by the cheapest binned SAH split and returns the split position, or `None`
+/// when a leaf is cheaper (or no split separates the centroids). One pass bins all three axes.
+fn sah_split(refs: &mut [PrimRef], bounds: &Aabb, cb: &Aabb) -> Option<usize> {
+    let n = refs.len();
     // Cost model: traversal 1, intersection 1 per triangle, in units of the parent's area.
     let leaf_cost = n as f64;
+    let extent = [0, 1, 2].map(|a| cb.max[a] - cb.min[a]);
+    let scale = extent.map(|e| if e > 0.0 { BINS as f64 / e } else { 0.0 });
+    let mut bin_box = [[Aabb::EMPTY; BINS]; 3];
+    let mut bin_n = [[0usize; BINS]; 3];
+    for r in refs.iter() {
+        for axis in 0..3 {
+            let b = bin_of(r.centroid[axis], cb.min[axis], scale[axis]);
+            bin_box[axis][b].grow(&r.bounds);
+            bin_n[axis][b] += 1;
+        }
+    }
     let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bin boundary)
     for axis in 0..3 {
-        let extent = cb.max[axis] - cb.min[axis];
-        if extent <= 0.0 {
+        if extent[axis] <= 0.0 {
             continue;
         }
-        let scale = BINS as f64 / extent;
-        let mut bin_box = [Aabb::EMPTY; BINS];
-        let mut bin_n = [0usize; BINS];
-        for &p in prims.iter() {
-            let b = bin_of(input.centroids[p as usize][axis], cb.min[axis], scale);
-            bin_box[b].grow(&input.bounds[p as usize]);
-            bin_n[b] += 1;
-        }
+        let (bin_box, bin_n) = (&bin_box[axis], &bin_n[axis]);
         // Sweep from the right to get the area and count of every right part.
         let mut right_area = [0.0; BINS];
         let mut right_n = [0usize; BINS];
@@ -319,15 +331,15 @@ fn sah_split(input: &BuildInput<'_>, prims: &mut [u32], bounds: &Aabb, cb: &Aabb
     if cost >= leaf_cost && n <= MAX_LEAF {
         return None;
     }
-    let scale = BINS as f64 / (cb.max[axis] - cb.min[axis]);
+    let (min, sc) = (cb.min[axis], scale[axis]);
     let mut i = 0;
     let mut j = n;
     while i < j {
-        if bin_of(input.centroids[prims[i] as usize][axis], cb.min[axis], scale) < split {
+        if bin_of(refs[i].centroid[axis], min, sc) < split {
             i += 1;
         } else {
             j -= 1;
-            prims.swap(i, j);
+            refs.swap(i, j);
         }
     }
     Some(i)
