@@ -14,6 +14,7 @@ mod core;
 mod operators;
 pub mod reference;
 pub mod report;
+pub mod spatial;
 
 use std::collections::BTreeSet;
 use std::path::PathBuf;
@@ -34,6 +35,7 @@ pub type AreaFn = fn(&mut Ctx, &MeshCase) -> Result<()>;
 /// Every area, in report order. Add a row when an area lands (and `refs::AREAS` on the dump side).
 pub const AREAS: &[(&str, AreaFn)] =
     &[("core", core::validate), ("operators", operators::validate)];
+pub const AREAS: &[(&str, AreaFn)] = &[("core", core::validate), ("spatial", spatial::validate)];
 
 /// One mesh under validation: Meridian's mesh and its references.
 pub struct MeshCase {
