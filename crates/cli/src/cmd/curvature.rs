@@ -1,0 +1,57 @@
+//! `meridian curvature MESH --out FILE`: per-vertex curvatures.
+//!
+//! One row per vertex, columns `gaussian mean k1 k2`:
+//! - `gaussian`: the integrated Gaussian curvature, angle defect `2π − Σθ` (libigl's
+//!   `gaussian_curvature`), written as `0` on boundary and unreferenced vertices, where the
+//!   defect is not a curvature;
+//! - `mean`: pointwise mean curvature `±½|M⁻¹Lx|` (Voronoi mass, cotangent Laplacian), positive
+//!   for convex regions with outward normals;
+//! - `k1 ≥ k2`: principal curvatures by quadric fitting over 5-ring neighbourhoods (libigl's
+//!   `principal_curvature`); `0` where the fit is impossible.
+//!
+//! The format follows the extension (`.txt`, `.csv`, `.npy`, `.ply`, `.glb`); a `.glb` is
+//! coloured by the first column written there, the mean curvature.
+
+use std::path::PathBuf;
+
+use meridian_mesh_core::{
+    MeshError,
+    io::{self, values::Column},
+};
+use meridian_operators::curvature;
+
+use crate::error::CliResult;
+
+/// Arguments of `meridian curvature`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Input mesh (OBJ, PLY, OFF, STL, glTF).
+    pub mesh: PathBuf,
+    /// Output file; its extension chooses the format.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `meridian curvature`.
+pub fn run(args: &Args) -> CliResult {
+    let mesh = io::read(&args.mesh)?;
+    let named = |e: meridian_operators::OperatorsError| {
+        MeshError::InvalidArgument(format!("{}: {e}", args.mesh.display()))
+    };
+    let gaussian = curvature::gaussian_curvature(&mesh);
+    let mean = curvature::mean_curvature(&mesh).map_err(named)?;
+    let pc = curvature::principal_curvatures(&mesh, &Default::default()).map_err(named)?;
+    let is_glb = args.out.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
+    let mut columns = vec![
+        Column { name: "gaussian", values: &gaussian },
+        Column { name: "mean", values: &mean },
+        Column { name: "k1", values: &pc.k1 },
+        Column { name: "k2", values: &pc.k2 },
+    ];
+    if is_glb {
+        // The glTF writer colours by the first column: put the mean curvature first.
+        columns.swap(0, 1);
+    }
+    io::values::write_values(&args.out, &columns, Some(&mesh))?;
+    Ok(())
+}
