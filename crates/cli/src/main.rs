@@ -32,6 +32,8 @@ enum Command {
     Sample(cmd::sample::Args),
     /// Closest points and (signed) distances from query points to a mesh.
     Distance(cmd::distance::Args),
+    /// Flatten a disk-like mesh: UVs (Tutte, harmonic, mean-value, LSCM, spectral) and distortion.
+    Param(cmd::param::Args),
     /// Per-vertex curvatures: `gaussian mean k1 k2` (integrated angle defect, mean, principal).
     Curvature(cmd::curvature::Args),
 }
@@ -45,6 +47,7 @@ fn main() {
         Command::Sample(args) => cmd::sample::run(&args),
         Command::Distance(args) => cmd::distance::run(&args),
         Command::Curvature(args) => cmd::curvature::run(&args),
+        Command::Param(args) => cmd::param::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

@@ -13,3 +13,5 @@
 pub use meridian_mesh_core as mesh_core;
 #[cfg(feature = "operators")]
 pub use meridian_operators as operators;
+#[cfg(feature = "parameterization")]
+pub use meridian_parameterization as parameterization;

@@ -5,4 +5,5 @@ pub mod curvature;
 pub mod demo;
 pub mod distance;
 pub mod info;
+pub mod param;
 pub mod sample;

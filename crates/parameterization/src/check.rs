@@ -1,0 +1,71 @@
+//! Input checks shared by every method, and the boundary each component is flattened along.
+
+use meridian_mesh_core::TriMesh;
+
+use crate::error::{ParameterizationError, Result};
+
+/// One face-connected component with its (longest) boundary loop.
+#[derive(Clone, Debug)]
+pub(crate) struct Patch {
+    /// The longest boundary loop of the component (by edge length), in libigl's order.
+    pub boundary: Vec<u32>,
+}
+
+/// Checks that the mesh is a set of manifold disks-with-holes without unreferenced vertices,
+/// and returns one [`Patch`] per component.
+pub(crate) fn patches(mesh: &TriMesh) -> Result<Vec<Patch>> {
+    if mesh.n_faces() == 0 {
+        return Err(ParameterizationError::Empty);
+    }
+    let topo = mesh.topology();
+    if !topo.is_manifold() {
+        return Err(ParameterizationError::NotManifold {
+            n_edges: topo.non_manifold_edges().len(),
+            n_vertices: topo.non_manifold_vertices().len(),
+        });
+    }
+    if let Some(&first) = topo.unreferenced_vertices().first() {
+        return Err(ParameterizationError::UnreferencedVertices {
+            count: topo.unreferenced_vertices().len(),
+            first,
+        });
+    }
+    let n_comp = topo.components().len();
+    let vcomp = topo.components().vertex_component();
+    let mut seen = vec![u32::MAX; mesh.n_vertices()];
+    let mut best: Vec<Option<(f64, usize)>> = vec![None; n_comp];
+    let p = mesh.positions();
+    for (li, lp) in topo.boundary_loops().iter().enumerate() {
+        for &v in &lp.vertices {
+            if seen[v as usize] != u32::MAX {
+                return Err(ParameterizationError::BoundaryTouchesItself {
+                    boundary_loop: li,
+                    vertex: v,
+                });
+            }
+            seen[v as usize] = li as u32;
+        }
+        if !lp.closed {
+            return Err(ParameterizationError::BoundaryTouchesItself {
+                boundary_loop: li,
+                vertex: lp.vertices[lp.vertices.len() - 1],
+            });
+        }
+        let n = lp.vertices.len();
+        let len: f64 = (0..n)
+            .map(|i| (p[lp.vertices[(i + 1) % n] as usize] - p[lp.vertices[i] as usize]).norm())
+            .sum();
+        let Some(c) = vcomp[lp.vertices[0] as usize] else { continue };
+        let c = c as usize;
+        if best[c].is_none_or(|(l, _)| len > l) {
+            best[c] = Some((len, li));
+        }
+    }
+    best.iter()
+        .enumerate()
+        .map(|(c, b)| match b {
+            None => Err(ParameterizationError::Closed { component: c }),
+            Some((_, li)) => Ok(Patch { boundary: topo.boundary_loops()[*li].vertices.clone() }),
+        })
+        .collect()
+}

@@ -1,0 +1,183 @@
+//! Fixed-boundary maps (Tutte 1963, harmonic, Floater's mean-value 2003): the boundary goes onto
+//! a convex shape, every interior vertex is a weighted average of its neighbours.
+
+use faer::Mat;
+use faer::sparse::Triplet;
+use meridian_mesh_core::TriMesh;
+use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
+use meridian_operators::solver::{LuSolver, MinQuadWithFixed};
+use meridian_operators::{SparseMatrix, VertexPattern};
+
+use crate::boundary::{BoundaryShape, map_to_shape, shape_width};
+use crate::check::patches;
+use crate::error::{ParameterizationError, Result};
+
+/// Edge weights of a fixed-boundary map.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Weights {
+    /// Tutte's barycentric map: every edge weighs 1 (libigl's `harmonic(F, b, bc, 1)`).
+    Uniform,
+    /// Cotangent weights: the discrete harmonic map (libigl's `harmonic(V, F, b, bc, 1)`). Can be
+    /// negative on obtuse meshes, so the map can fold.
+    #[default]
+    Cotangent,
+    /// Floater's mean-value weights `(tan(α/2) + tan(β/2)) / |e|`: always positive, so the map
+    /// into a convex shape is a bijection; not symmetric (solved by LU).
+    MeanValue,
+}
+
+/// Maps every component's longest boundary loop onto `shape` by arc length (components side by
+/// side along u) and solves for the interior with `weights`. Other boundary loops (holes) are
+/// free.
+///
+/// ```
+/// use meridian_parameterization::{fixed_boundary, BoundaryShape, Weights};
+/// let disk = meridian_mesh_core::shapes::disk(1.0, 6, 24)?;
+/// let uv = fixed_boundary(&disk, Weights::Uniform, &BoundaryShape::Circle)?;
+/// assert_eq!(uv.len(), disk.n_vertices());
+/// # Ok::<(), meridian_parameterization::ParameterizationError>(())
+/// ```
+///
+/// # Errors
+/// [`ParameterizationError::Closed`], [`ParameterizationError::NotManifold`],
+/// [`ParameterizationError::BoundaryTouchesItself`],
+/// [`ParameterizationError::UnreferencedVertices`], [`ParameterizationError::NotConvex`],
+/// [`ParameterizationError::Operators`] for degenerate faces.
+pub fn fixed_boundary(
+    mesh: &TriMesh,
+    weights: Weights,
+    shape: &BoundaryShape,
+) -> Result<Vec<[f64; 2]>> {
+    let patches = patches(mesh)?;
+    let step = 1.5 * shape_width(shape);
+    let mut fixed = Vec::new();
+    for (c, p) in patches.iter().enumerate() {
+        let pos = map_to_shape(mesh, &p.boundary, shape)?;
+        let du = step * c as f64;
+        fixed.extend(p.boundary.iter().zip(pos).map(|(&v, q)| (v, [q[0] + du, q[1]])));
+    }
+    fixed_boundary_with(mesh, weights, &fixed)
+}
+
+/// The interior solve with given boundary positions `fixed` (vertex, uv): any vertex may be
+/// fixed. With [`Weights::Cotangent`] or [`Weights::MeanValue`] a flat mesh whose boundary is
+/// fixed at its own positions maps to itself (both reproduce linear functions).
+///
+/// # Errors
+/// [`ParameterizationError::InvalidPins`] for an out-of-range or repeated vertex or a
+/// non-finite position; [`ParameterizationError::Operators`] for degenerate faces or a singular
+/// system (a component with no fixed vertex).
+pub fn fixed_boundary_with(
+    mesh: &TriMesh,
+    weights: Weights,
+    fixed: &[(u32, [f64; 2])],
+) -> Result<Vec<[f64; 2]>> {
+    let n = mesh.n_vertices();
+    let mut is_fixed = vec![false; n];
+    for &(v, q) in fixed {
+        let vi = v as usize;
+        if vi >= n || is_fixed[vi] || !q.iter().all(|x| x.is_finite()) {
+            return Err(ParameterizationError::InvalidPins(format!(
+                "vertex {v} is out of range, repeated or has a non-finite position"
+            )));
+        }
+        is_fixed[vi] = true;
+    }
+    let known: Vec<u32> = fixed.iter().map(|f| f.0).collect();
+    let y = Mat::from_fn(fixed.len(), 2, |i, j| fixed[i].1[j]);
+    let x = match weights {
+        Weights::Uniform | Weights::Cotangent => {
+            let w = match weights {
+                Weights::Uniform => vec![-1.0; mesh.edges().len()],
+                _ => edge_cotan_weights(mesh, Degenerate::Error)?.iter().map(|w| -w).collect(),
+            };
+            let pattern = VertexPattern::new(n, mesh.edges().vertices())?;
+            // −L: positive semi-definite, definite on the free rows once every component has a
+            // fixed vertex.
+            let q = pattern.assemble_zero_row_sums(&w);
+            let solver = MinQuadWithFixed::new(&q, &known, None)?;
+            solver.solve(Mat::<f64>::zeros(n, 2).as_ref(), y.as_ref(), None)?
+        }
+        Weights::MeanValue => mean_value_solve(mesh, &is_fixed, fixed)?,
+    };
+    Ok((0..n).map(|i| [x[(i, 0)], x[(i, 1)]]).collect())
+}
+
+/// `tan(α/2)` of the angle between `a` and `b`, as `|a × b| / (|a||b| + a·b)`.
+fn half_tan(a: nalgebra::Vector3<f64>, b: nalgebra::Vector3<f64>) -> f64 {
+    a.cross(&b).norm() / (a.norm() * b.norm() + a.dot(&b))
+}
+
+fn mean_value_solve(
+    mesh: &TriMesh,
+    is_fixed: &[bool],
+    fixed: &[(u32, [f64; 2])],
+) -> Result<Mat<f64>> {
+    let n = mesh.n_vertices();
+    let mut local = vec![u32::MAX; n];
+    let mut free = Vec::new();
+    for v in 0..n {
+        if !is_fixed[v] {
+            local[v] = free.len() as u32;
+            free.push(v);
+        }
+    }
+    let mut value = vec![[0.0; 2]; n];
+    for &(v, q) in fixed {
+        value[v as usize] = q;
+    }
+    let p = mesh.positions();
+    let mut t = Vec::with_capacity(mesh.n_faces() * 9);
+    let mut rhs = Mat::<f64>::zeros(free.len(), 2);
+    let mut degenerate = Vec::new();
+    for (f, tri) in mesh.faces().iter().enumerate() {
+        for k in 0..3 {
+            let i = tri[k] as usize;
+            if is_fixed[i] {
+                continue;
+            }
+            let (j1, j2) = (tri[(k + 1) % 3] as usize, tri[(k + 2) % 3] as usize);
+            let (e1, e2) = (p[j1] - p[i], p[j2] - p[i]);
+            let h = half_tan(e1, e2);
+            let r = local[i];
+            for (j, e) in [(j1, e1), (j2, e2)] {
+                let w = h / e.norm();
+                if !w.is_finite() {
+                    degenerate.push(f);
+                    continue;
+                }
+                t.push(Triplet::new(r, r, w));
+                if is_fixed[j] {
+                    rhs[(r as usize, 0)] += w * value[j][0];
+                    rhs[(r as usize, 1)] += w * value[j][1];
+                } else {
+                    t.push(Triplet::new(r, local[j], -w));
+                }
+            }
+        }
+    }
+    if !degenerate.is_empty() {
+        degenerate.dedup();
+        return Err(
+            meridian_operators::OperatorsError::DegenerateFaces { faces: degenerate }.into()
+        );
+    }
+    let m = free.len();
+    let mut x = Mat::<f64>::zeros(n, 2);
+    for &(v, q) in fixed {
+        x[(v as usize, 0)] = q[0];
+        x[(v as usize, 1)] = q[1];
+    }
+    if m > 0 {
+        let a = SparseMatrix::try_new_from_triplets(m, m, &t).map_err(|e| {
+            meridian_operators::OperatorsError::InvalidArgument(format!("assembly failed: {e:?}"))
+        })?;
+        let lu = LuSolver::new(&a)?;
+        let sol = lu.solve(rhs.as_ref())?;
+        for (r, &v) in free.iter().enumerate() {
+            x[(v, 0)] = sol[(r, 0)];
+            x[(v, 1)] = sol[(r, 1)];
+        }
+    }
+    Ok(x)
+}
