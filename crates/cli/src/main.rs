@@ -28,14 +28,14 @@ enum Command {
     Convert(cmd::convert::Args),
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
+    /// Per-vertex curvatures: `gaussian mean k1 k2` (integrated angle defect, mean, principal).
+    Curvature(cmd::curvature::Args),
     /// Sample points on a surface: uniform by area or blue noise.
     Sample(cmd::sample::Args),
     /// Closest points and (signed) distances from query points to a mesh.
     Distance(cmd::distance::Args),
     /// Flatten a disk-like mesh: UVs (Tutte, harmonic, mean-value, LSCM, spectral) and distortion.
     Param(cmd::param::Args),
-    /// Per-vertex curvatures: `gaussian mean k1 k2` (integrated angle defect, mean, principal).
-    Curvature(cmd::curvature::Args),
 }
 
 fn main() {
@@ -44,9 +44,9 @@ fn main() {
         Command::Info(args) => cmd::info::run(&args),
         Command::Convert(args) => cmd::convert::run(&args),
         Command::Demo(args) => cmd::demo::run(&args),
+        Command::Curvature(args) => cmd::curvature::run(&args),
         Command::Sample(args) => cmd::sample::run(&args),
         Command::Distance(args) => cmd::distance::run(&args),
-        Command::Curvature(args) => cmd::curvature::run(&args),
         Command::Param(args) => cmd::param::run(&args),
     };
     if let Err(e) = result {
