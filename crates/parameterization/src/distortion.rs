@@ -104,7 +104,7 @@ pub fn face_distortion(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Vec<FaceDistor
             let q = (0.5 * (j00 + j11)).hypot(0.5 * (j10 - j01));
             let r = (0.5 * (j00 - j11)).hypot(0.5 * (j10 + j01));
             let (s1, s2) = (q + r, q - r);
-            if !(s2 > 0.0) || !s1.is_finite() {
+            if s2.is_nan() || s2 <= 0.0 || !s1.is_finite() {
                 return FaceDistortion {
                     angle: f64::INFINITY,
                     area: f64::INFINITY,

@@ -83,7 +83,7 @@ pub fn spectral_conformal(mesh: &TriMesh) -> Result<Vec<[f64; 2]>> {
     let mut lambda_prev = f64::INFINITY;
     for it in 0..MAX_ITERATIONS {
         let nb = bnorm(&x);
-        if !(nb > 0.0) {
+        if nb.is_nan() || nb <= 0.0 {
             return Err(ParameterizationError::NoConvergence(it));
         }
         let bx = Mat::from_fn(2 * n, 1, |i, _| bm[i] * x[(i, 0)] / nb);
