@@ -38,6 +38,8 @@ enum Command {
     Sample(cmd::sample::Args),
     /// Closest points and (signed) distances from query points to a mesh.
     Distance(cmd::distance::Args),
+    /// Flatten a disk-like mesh: UVs (Tutte, harmonic, mean-value, LSCM, spectral) and distortion.
+    Param(cmd::param::Args),
 }
 
 fn main() {
@@ -51,6 +53,7 @@ fn main() {
         Command::Inside(args) => cmd::inside::run(&args),
         Command::Sample(args) => cmd::sample::run(&args),
         Command::Distance(args) => cmd::distance::run(&args),
+        Command::Param(args) => cmd::param::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

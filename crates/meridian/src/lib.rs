@@ -23,3 +23,7 @@ pub use meridian_inside_outside as inside_outside;
 /// Geodesic distances: exact (MMP), heat method, fast marching, Dijkstra (feature `geodesics`).
 #[cfg(feature = "geodesics")]
 pub use meridian_geodesics as geodesics;
+
+/// Parameterization: Tutte, harmonic, mean-value, LSCM, spectral conformal (feature `parameterization`).
+#[cfg(feature = "parameterization")]
+pub use meridian_parameterization as parameterization;

@@ -7,4 +7,5 @@ pub mod distance;
 pub mod geodesic;
 pub mod info;
 pub mod inside;
+pub mod param;
 pub mod sample;
