@@ -16,8 +16,7 @@ use crate::npy;
 
 /// The reference areas, one Python script `xtask/py/refs_<area>.py` and one Rust module
 /// `xtask/src/validate/<area>.rs` each. Add a row when an area lands.
-pub const AREAS: &[&str] = &["core", "operators"];
-pub const AREAS: &[&str] = &["core", "spatial"];
+pub const AREAS: &[&str] = &["core", "operators", "spatial"];
 
 /// Options of `cargo xtask refs`.
 #[derive(clap::Args, Debug)]

@@ -110,6 +110,8 @@ pub const CASES: &[Case] = &[
         input: Input::Ply1M,
         ours: Some(heat_refactor_solve),
         peers: &[HEAT_SPSOLVE, HEAT_IGL],
+    },
+    Case {
         name: "bvh_build",
         what: "BVH over triangles (ours: binned SAH; libigl: igl.AABB.init)",
         input: Input::Ply1M,

@@ -34,8 +34,7 @@ pub type AreaFn = fn(&mut Ctx, &MeshCase) -> Result<()>;
 
 /// Every area, in report order. Add a row when an area lands (and `refs::AREAS` on the dump side).
 pub const AREAS: &[(&str, AreaFn)] =
-    &[("core", core::validate), ("operators", operators::validate)];
-pub const AREAS: &[(&str, AreaFn)] = &[("core", core::validate), ("spatial", spatial::validate)];
+    &[("core", core::validate), ("operators", operators::validate), ("spatial", spatial::validate)];
 
 /// One mesh under validation: Meridian's mesh and its references.
 pub struct MeshCase {
