@@ -22,6 +22,8 @@ import refs_common as rc
 DEGENERATE_RATIO = 1e-12
 # The fixed rows of the quadratic problem: every STEP-th vertex (plus unreferenced ones).
 MQWF_STEP = 50
+# libigl factors the equality-constrained problem densely in the constraint row: small meshes only.
+MQWF_MAX_FACES = 10_000
 # The gradient (3F × V, 6 entries per row) is kept whole only on the smallest meshes.
 GRAD_FULL_MAX_FACES = 2_500
 
@@ -67,7 +69,7 @@ def operators(mesh, out):
     d.per_element("principal_k2", PV2, peer="igl.principal_curvature PV2 (radius 5, k-ring)")
     d.count("principal_bad_vertices", len(badv), peer="igl.principal_curvature bad_vertices")
 
-    if not bad.any():
+    if not bad.any() and len(F) <= MQWF_MAX_FACES:
         # min ½xᵀAx + xᵀB, A = M_bary − L (SPD), B = x-coordinates, x fixed to the
         # y-coordinates on every 50th vertex and on unreferenced vertices (zero rows of A).
         used = np.zeros(n, dtype=bool)

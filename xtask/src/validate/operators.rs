@@ -54,7 +54,9 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
         ctx.compare_per_element("mass_voronoi", case, &vor[..], PER_VERTEX);
         let g = gradient::gradient_matrix(m)?;
         ctx.compare_sparse("grad", case, &triplets(&g), shape(&g), MATRIX);
-        quadratic(ctx, case, &l, &bary)?;
+        if case.refs.quantities.contains_key("min_quad_with_fixed") {
+            quadratic(ctx, case, &l, &bary)?;
+        }
     }
     principal(ctx, case)?;
     intrinsic(ctx, case, name)?;
