@@ -19,6 +19,14 @@ pub enum CliError {
         #[source]
         source: meridian_geodesics::GeodesicsError,
     },
+    /// A step of `meridian demo` failed.
+    #[error("demo step `{step}`: {message}")]
+    Demo {
+        /// The step.
+        step: &'static str,
+        /// What went wrong.
+        message: String,
+    },
     /// Creating an output folder or file failed.
     #[error("{}: {source}", path.display())]
     Io {
@@ -34,6 +42,11 @@ pub enum CliError {
 }
 
 impl CliError {
+    /// Wraps an algorithm error raised in a demo step.
+    pub fn demo<E: std::fmt::Display>(step: &'static str) -> impl FnOnce(E) -> Self {
+        move |e| Self::Demo { step, message: e.to_string() }
+    }
+
     /// Wraps a serde_json error.
     pub fn json(e: serde_json::Error) -> Self {
         Self::Json(e.to_string())

@@ -35,6 +35,8 @@ pub fn run(args: &Args) -> CliResult {
     std::fs::create_dir_all(&args.out).map_err(CliError::io(&args.out))?;
     println!("meridian demo -> {}", args.out.display());
     topology_step(&args.out)?;
+    geodesic_step(&args.out)?;
+    parameterization_step()?;
     Ok(())
 }
 
@@ -72,6 +74,57 @@ fn topology_step(out: &Path) -> CliResult {
             if r.closed { "yes" } else { "no" },
             ok,
             formats.len()
+        );
+    }
+    Ok(())
+}
+
+/// Step 2: geodesic distances from one vertex of an icosphere by every method, against the exact
+/// polyhedral distance; the heat distances are written as a coloured GLB.
+fn geodesic_step(out: &Path) -> CliResult {
+    use meridian_geodesics::{dijkstra_distance, exact_distance, fmm_distance, heat_distance};
+    println!("\n== geodesics (icosphere(4), source vertex 0) ==");
+    let sphere = shapes::icosphere(4)?;
+    let err = CliError::demo("geodesics");
+    let exact = exact_distance(&sphere, &[0]).map_err(err)?;
+    let methods: [(&str, fn(&TriMesh, &[u32]) -> meridian_geodesics::Result<Vec<f64>>); 3] =
+        [("heat", heat_distance), ("fast marching", fmm_distance), ("dijkstra", dijkstra_distance)];
+    let max = exact.iter().copied().fold(0.0, f64::max);
+    println!("{:<14} {:>16} {:>16}", "method", "mean |d-exact|/max", "max |d-exact|/max");
+    for (name, f) in methods {
+        let d = f(&sphere, &[0]).map_err(CliError::demo("geodesics"))?;
+        let errs: Vec<f64> = d.iter().zip(&exact).map(|(a, b)| (a - b).abs() / max).collect();
+        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+        let worst = errs.iter().copied().fold(0.0, f64::max);
+        println!("{name:<14} {mean:>16.3e} {worst:>16.3e}");
+        if name == "heat" {
+            let path = out.join("geodesic-heat.glb");
+            let bytes = io::write_glb(&sphere, Some(&d))?;
+            std::fs::write(&path, bytes).map_err(CliError::io(&path))?;
+        }
+    }
+    Ok(())
+}
+
+/// Step 3: a bent grid (a disk-like half cylinder) flattened by every parameterization method.
+fn parameterization_step() -> CliResult {
+    use meridian_parameterization::{Method, demo};
+    println!("\n== parameterization (16x16 grid bent into a half cylinder) ==");
+    println!(
+        "{:<10} {:>8} {:>12} {:>12} {:>10}",
+        "method", "flipped", "angle mean", "area mean", "stretch L2"
+    );
+    for (name, m) in [
+        ("tutte", Method::Tutte),
+        ("harmonic", Method::Harmonic),
+        ("mvc", Method::MeanValue),
+        ("lscm", Method::Lscm),
+        ("scp", Method::Spectral),
+    ] {
+        let s = demo(m).map_err(CliError::demo("parameterization"))?;
+        println!(
+            "{name:<10} {:>8} {:>12.3e} {:>12.3e} {:>10.4}",
+            s.flipped, s.angle_mean, s.area_mean, s.stretch_l2
         );
     }
     Ok(())
