@@ -11,3 +11,7 @@
 //! ```
 
 pub use meridian_mesh_core as mesh_core;
+
+/// Surface fairing and smoothing (feature `fairing`).
+#[cfg(feature = "fairing")]
+pub use meridian_fairing as fairing;

@@ -1,0 +1,46 @@
+//! # meridian-fairing
+//!
+//! Surface fairing: ironing the folds, slivers and noise out of a triangle mesh, and measuring how
+//! well it worked.
+//!
+//! - [`energy`] and [`descent`]: **energy fairing by gradient descent** on a weighted sum of a
+//!   membrane (spring) term, a bending (Laplacian) term and an angle term that pulls triangles
+//!   towards equilateral, with exact gradients, a fixed step or an Armijo line search, and the
+//!   energy of each term recorded per iteration;
+//! - [`quality`]: triangle quality (angles, aspect ratios), enclosed volume, RMS and Hausdorff
+//!   distances to a reference surface;
+//! - [`noise`]: seeded Gaussian noise on procedural shapes, and [`demo`], the fairing step of
+//!   `meridian demo`.
+//!
+//! Conventions: libigl's Laplacian sign (the cotangent matrix `L` is negative semi-definite),
+//! barycentric vertex areas, angles in radians inside the energies and in degrees in reports.
+//!
+//! ```
+//! use meridian_fairing::{descent::{fair_energy, EnergyFairingParams}, energy::TermWeights, noise, quality};
+//! let clean = meridian_mesh_core::shapes::icosphere(3)?;
+//! let noisy = noise::gaussian_noise(&clean, 0.01, 7)?;
+//! let params = EnergyFairingParams {
+//!     weights: TermWeights { membrane: 1.0, bending: 0.0, angle: 0.1 },
+//!     ..Default::default()
+//! };
+//! let faired = fair_energy(&noisy, &params)?;
+//! // The line search never lets the energy grow.
+//! assert!(faired.history.windows(2).all(|w| w[1].total <= w[0].total));
+//! // Triangles come out closer to equilateral.
+//! let (before, after) = (quality::triangle_quality(&noisy), quality::triangle_quality(&faired.mesh));
+//! assert!(after.mean_angle_deviation < before.mean_angle_deviation);
+//! // How far the vertices went from the clean sphere's.
+//! let d = quality::vertex_distances(&faired.mesh, &clean)?;
+//! assert!(d.rms.is_finite());
+//! # Ok::<(), meridian_fairing::FairingError>(())
+//! ```
+
+pub mod descent;
+pub mod energy;
+pub mod error;
+mod geom;
+pub mod noise;
+pub mod quality;
+mod topology;
+
+pub use error::{FairingError, Result};
