@@ -69,6 +69,13 @@ pub enum FairingError {
         /// Iteration at which it happened.
         iteration: usize,
     },
+    /// A computed vertex position is not finite (e.g. an explicit step far beyond its stability
+    /// limit); the mesh is not returned rather than returned with NaN.
+    #[error("vertex {vertex} got a non-finite position; lower the step")]
+    NonFinitePosition {
+        /// First offending vertex.
+        vertex: usize,
+    },
     /// A sparse factorisation failed (the system is singular or not positive definite).
     #[error("the linear solve failed: {0}")]
     Solver(String),

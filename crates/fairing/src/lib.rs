@@ -41,6 +41,7 @@ pub mod error;
 mod geom;
 pub mod noise;
 pub mod quality;
+pub mod smoothing;
 mod topology;
 
 pub use error::{FairingError, Result};

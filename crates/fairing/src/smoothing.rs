@@ -1,0 +1,275 @@
+//! Explicit smoothing baselines: Laplacian (umbrella) smoothing and Taubin λ|μ smoothing.
+//!
+//! Both move each vertex towards the average of its edge neighbours, `x ← x + λ (A x − x)` with
+//! `A` the row-normalised adjacency (uniform weights), as trimesh's `filter_laplacian` (explicit
+//! integration) and `filter_taubin` do. Taubin alternates a shrinking pass (`+λ`) with an
+//! inflating one (`−ν`), which cancels the shrinkage of plain Laplacian smoothing to first order.
+//!
+//! Neighbours are those of the undirected edges, so on a closed mesh `A` is exactly trimesh's
+//! operator; on a mesh with boundary trimesh only counts the outgoing half-edges of each vertex
+//! (an asymmetric neighbourhood at boundary vertices), and the results differ there.
+
+use meridian_mesh_core::TriMesh;
+use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
+
+use crate::descent::Boundary;
+use crate::energy::coords;
+use crate::error::{FairingError, Result};
+use crate::quality::volume;
+use crate::topology::Corners;
+
+/// How the enclosed volume is restored after each pass.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VolumeRescale {
+    /// No rescaling.
+    #[default]
+    Off,
+    /// Scale every position by `(V₀ / V)^⅓` about the origin (trimesh's `volume_constraint`).
+    AboutOrigin,
+    /// Scale by the same factor about the vertex centroid (independent of where the mesh sits).
+    AboutCentroid,
+}
+
+/// Parameters of [`laplacian_smoothing`]; the defaults are trimesh's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaplacianSmoothingParams {
+    /// Step towards the neighbour average, in (0, 1] for stability.
+    pub lambda: f64,
+    /// Number of passes.
+    pub iterations: usize,
+    /// Volume restoration after each pass.
+    pub volume: VolumeRescale,
+    /// Whether boundary vertices move (trimesh moves them).
+    pub boundary: Boundary,
+}
+
+impl Default for LaplacianSmoothingParams {
+    fn default() -> Self {
+        Self {
+            lambda: 0.5,
+            iterations: 10,
+            volume: VolumeRescale::AboutOrigin,
+            boundary: Boundary::Free,
+        }
+    }
+}
+
+/// Parameters of [`taubin_smoothing`]; the defaults are trimesh's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaubinParams {
+    /// Shrinking step, applied on even passes.
+    pub lambda: f64,
+    /// Inflating step (positive; subtracted), applied on odd passes.
+    pub nu: f64,
+    /// Number of passes, each either a λ or a ν pass (trimesh's count).
+    pub iterations: usize,
+    /// Whether boundary vertices move (trimesh moves them).
+    pub boundary: Boundary,
+}
+
+impl Default for TaubinParams {
+    fn default() -> Self {
+        Self { lambda: 0.5, nu: 0.5, iterations: 10, boundary: Boundary::Free }
+    }
+}
+
+/// Explicit umbrella smoothing with optional volume restoration.
+///
+/// ```
+/// use meridian_fairing::smoothing::{laplacian_smoothing, LaplacianSmoothingParams};
+/// let s = meridian_fairing::noise::gaussian_noise(&meridian_mesh_core::shapes::icosphere(3)?, 0.01, 1)?;
+/// let out = laplacian_smoothing(&s, &LaplacianSmoothingParams::default())?;
+/// let v = meridian_fairing::quality::volume(&out);
+/// assert!((v - meridian_fairing::quality::volume(&s)).abs() < 1e-9 * v);
+/// # Ok::<(), meridian_fairing::FairingError>(())
+/// ```
+///
+/// # Errors
+/// [`FairingError::InvalidParameter`] for a non-finite λ, [`FairingError::Degenerate`] when volume
+/// restoration is asked for and the volume is zero or changes sign.
+pub fn laplacian_smoothing(mesh: &TriMesh, params: &LaplacianSmoothingParams) -> Result<TriMesh> {
+    finite("lambda", params.lambda)?;
+    let umbrella = Umbrella::new(mesh, params.boundary);
+    let v0 = volume(mesh);
+    if params.volume != VolumeRescale::Off && (v0 == 0.0 || !v0.is_finite()) {
+        return Err(FairingError::Degenerate {
+            what: "zero enclosed volume, nothing to preserve".into(),
+        });
+    }
+    let mut x = coords(mesh);
+    let mut next = x.clone();
+    for _ in 0..params.iterations {
+        umbrella.step(&x, params.lambda, &mut next);
+        std::mem::swap(&mut x, &mut next);
+        rescale(mesh, &mut x, v0, params.volume)?;
+    }
+    to_mesh(mesh, x)
+}
+
+/// Taubin λ|μ smoothing (μ = −ν).
+///
+/// ```
+/// use meridian_fairing::smoothing::{taubin_smoothing, TaubinParams};
+/// let s = meridian_mesh_core::shapes::icosphere(3)?;
+/// let out = taubin_smoothing(&s, &TaubinParams { lambda: 0.5, nu: 0.53, iterations: 20, ..Default::default() })?;
+/// // Little shrinkage on a clean sphere.
+/// let v = meridian_fairing::quality::volume(&out) / meridian_fairing::quality::volume(&s);
+/// assert!((v - 1.0).abs() < 0.01);
+/// # Ok::<(), meridian_fairing::FairingError>(())
+/// ```
+///
+/// # Errors
+/// [`FairingError::InvalidParameter`] for a non-finite λ or ν.
+pub fn taubin_smoothing(mesh: &TriMesh, params: &TaubinParams) -> Result<TriMesh> {
+    finite("lambda", params.lambda)?;
+    finite("nu", params.nu)?;
+    let umbrella = Umbrella::new(mesh, params.boundary);
+    let mut x = coords(mesh);
+    let mut next = x.clone();
+    for i in 0..params.iterations {
+        let step = if i % 2 == 0 { params.lambda } else { -params.nu };
+        umbrella.step(&x, step, &mut next);
+        std::mem::swap(&mut x, &mut next);
+    }
+    to_mesh(mesh, x)
+}
+
+/// Vertex neighbourhoods (CSR, sorted) and which vertices move.
+pub(crate) struct Umbrella {
+    offsets: Vec<u32>,
+    neighbours: Vec<u32>,
+    moving: Vec<bool>,
+}
+
+impl Umbrella {
+    pub(crate) fn new(mesh: &TriMesh, boundary: Boundary) -> Self {
+        let n = mesh.n_vertices();
+        let edges = mesh.edges().vertices();
+        let mut offsets = vec![0u32; n + 1];
+        for &[a, b] in edges {
+            offsets[a as usize + 1] += 1;
+            offsets[b as usize + 1] += 1;
+        }
+        for i in 0..n {
+            offsets[i + 1] += offsets[i];
+        }
+        let mut fill = offsets.clone();
+        let mut neighbours = vec![0u32; 2 * edges.len()];
+        for &[a, b] in edges {
+            neighbours[fill[a as usize] as usize] = b;
+            fill[a as usize] += 1;
+            neighbours[fill[b as usize] as usize] = a;
+            fill[b as usize] += 1;
+        }
+        for v in 0..n {
+            neighbours[offsets[v] as usize..offsets[v + 1] as usize].sort_unstable();
+        }
+        let corners = Corners::new(mesh);
+        let moving =
+            (0..n).map(|v| !(boundary == Boundary::Fixed && corners.boundary[v])).collect();
+        Self { offsets, neighbours, moving }
+    }
+
+    /// `out = x + t (A x − x)` at moving vertices with neighbours, `x` elsewhere.
+    pub(crate) fn step(&self, x: &[Vector3<f64>], t: f64, out: &mut [Vector3<f64>]) {
+        out.par_iter_mut().enumerate().for_each(|(v, o)| {
+            let nb = &self.neighbours[self.offsets[v] as usize..self.offsets[v + 1] as usize];
+            if nb.is_empty() || !self.moving[v] {
+                *o = x[v];
+                return;
+            }
+            let mut s = Vector3::zeros();
+            for &j in nb {
+                s += x[j as usize];
+            }
+            let avg = s / nb.len() as f64;
+            *o = x[v] + t * (avg - x[v]);
+        });
+    }
+}
+
+fn rescale(mesh: &TriMesh, x: &mut [Vector3<f64>], v0: f64, how: VolumeRescale) -> Result<()> {
+    if how == VolumeRescale::Off {
+        return Ok(());
+    }
+    let m = mesh.with_positions(x.iter().map(|p| Point3::from(*p)).collect())?;
+    let v = volume(&m);
+    let ratio = v0 / v;
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return Err(FairingError::Degenerate {
+            what: format!("the enclosed volume went from {v0:e} to {v:e}; cannot rescale"),
+        });
+    }
+    let s = ratio.cbrt();
+    let c = match how {
+        VolumeRescale::AboutCentroid => x.iter().sum::<Vector3<f64>>() / x.len() as f64,
+        _ => Vector3::zeros(),
+    };
+    x.par_iter_mut().for_each(|p| *p = c + s * (*p - c));
+    Ok(())
+}
+
+fn finite(name: &str, v: f64) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(FairingError::InvalidParameter(format!("{name} must be finite, got {v}")))
+    }
+}
+
+pub(crate) fn to_mesh(mesh: &TriMesh, x: Vec<Vector3<f64>>) -> Result<TriMesh> {
+    if let Some(vertex) = x.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err(FairingError::NonFinitePosition { vertex });
+    }
+    Ok(mesh.with_positions(x.into_iter().map(Point3::from).collect())?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use meridian_mesh_core::shapes;
+
+    #[test]
+    fn centroid_rescaling_is_translation_invariant_and_keeps_volume() {
+        let s = crate::noise::gaussian_noise(&shapes::icosphere(2).unwrap(), 0.01, 3).unwrap();
+        let shift = Vector3::new(5.0, -2.0, 1.0);
+        let moved = s.with_positions(s.positions().iter().map(|p| p + shift).collect()).unwrap();
+        let p =
+            LaplacianSmoothingParams { volume: VolumeRescale::AboutCentroid, ..Default::default() };
+        let (a, b) =
+            (laplacian_smoothing(&s, &p).unwrap(), laplacian_smoothing(&moved, &p).unwrap());
+        for (x, y) in a.positions().iter().zip(b.positions()) {
+            assert!((x + shift - y).norm() < 1e-12);
+        }
+        assert!((volume(&a) - volume(&s)).abs() < 1e-12 * volume(&s));
+    }
+
+    #[test]
+    fn fixed_boundary_and_bad_parameters() {
+        let s = shapes::icosphere(2).unwrap();
+        let faces: Vec<[u32; 3]> = s.faces().iter().copied().filter(|t| !t.contains(&0)).collect();
+        let open = TriMesh::new(s.positions().to_vec(), faces).unwrap();
+        let p = TaubinParams { boundary: Boundary::Fixed, ..Default::default() };
+        let out = taubin_smoothing(&open, &p).unwrap();
+        let corners = Corners::new(&open);
+        for v in 0..open.n_vertices() {
+            if corners.boundary[v] {
+                assert_eq!(out.positions()[v], open.positions()[v]);
+            }
+        }
+        assert!(matches!(
+            taubin_smoothing(&open, &TaubinParams { nu: f64::NAN, ..Default::default() }),
+            Err(FairingError::InvalidParameter(_))
+        ));
+        // Far beyond the stability limit: an error, not NaN.
+        let wild = LaplacianSmoothingParams {
+            lambda: 1e300,
+            iterations: 50,
+            volume: VolumeRescale::Off,
+            ..Default::default()
+        };
+        let noisy = crate::noise::gaussian_noise(&s, 0.01, 1).unwrap();
+        assert!(laplacian_smoothing(&noisy, &wild).is_err());
+    }
+}
