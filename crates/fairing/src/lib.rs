@@ -35,10 +35,12 @@
 //! # Ok::<(), meridian_fairing::FairingError>(())
 //! ```
 
+pub mod demo;
 pub mod descent;
 pub mod energy;
 pub mod error;
 mod geom;
+pub mod method;
 pub mod noise;
 pub mod quality;
 pub mod smoothing;

@@ -1,0 +1,68 @@
+//! One entry point for every fairing method, as the CLI and the demo choose them.
+
+use meridian_mesh_core::TriMesh;
+
+use crate::descent::{EnergyFairingParams, EnergyRecord, StopReason, fair_energy_with};
+use crate::error::Result;
+use crate::smoothing::{
+    LaplacianSmoothingParams, TaubinParams, laplacian_smoothing, taubin_smoothing,
+};
+
+/// A fairing method with its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// Energy fairing by gradient descent ([`crate::descent`]).
+    Energy(EnergyFairingParams),
+    /// Explicit umbrella smoothing ([`crate::smoothing::laplacian_smoothing`]).
+    Laplacian(LaplacianSmoothingParams),
+    /// Taubin λ|μ smoothing ([`crate::smoothing::taubin_smoothing`]).
+    Taubin(TaubinParams),
+}
+
+/// Output of [`fair`].
+#[derive(Clone, Debug)]
+pub struct Faired {
+    /// The faired mesh.
+    pub mesh: TriMesh,
+    /// Energy history (energy fairing only).
+    pub history: Option<Vec<EnergyRecord>>,
+    /// Why the iteration stopped (energy fairing only).
+    pub stop: Option<StopReason>,
+}
+
+/// Runs `method` on `mesh`.
+///
+/// ```
+/// use meridian_fairing::{method::{fair, Method}, smoothing::TaubinParams};
+/// let s = meridian_mesh_core::shapes::icosphere(2)?;
+/// let out = fair(&s, &Method::Taubin(TaubinParams::default()))?;
+/// assert_eq!(out.mesh.n_vertices(), s.n_vertices());
+/// # Ok::<(), meridian_fairing::FairingError>(())
+/// ```
+///
+/// # Errors
+/// Those of the method.
+pub fn fair(mesh: &TriMesh, method: &Method) -> Result<Faired> {
+    fair_with(mesh, method, |_| {})
+}
+
+/// [`fair`] with an observer called after every energy-fairing iteration.
+///
+/// # Errors
+/// Those of the method.
+pub fn fair_with(
+    mesh: &TriMesh,
+    method: &Method,
+    observe: impl FnMut(&EnergyRecord),
+) -> Result<Faired> {
+    Ok(match method {
+        Method::Energy(p) => {
+            let out = fair_energy_with(mesh, p, observe)?;
+            Faired { mesh: out.mesh, history: Some(out.history), stop: Some(out.stop) }
+        }
+        Method::Laplacian(p) => {
+            Faired { mesh: laplacian_smoothing(mesh, p)?, history: None, stop: None }
+        }
+        Method::Taubin(p) => Faired { mesh: taubin_smoothing(mesh, p)?, history: None, stop: None },
+    })
+}
