@@ -35,14 +35,18 @@
 //! # Ok::<(), meridian_fairing::FairingError>(())
 //! ```
 
+pub mod bilaplacian;
 pub mod demo;
 pub mod descent;
 pub mod energy;
 pub mod error;
 mod geom;
+pub mod implicit;
 pub mod method;
 pub mod noise;
+mod ops_local;
 pub mod quality;
+pub mod signal;
 pub mod smoothing;
 mod topology;
 

@@ -102,7 +102,7 @@ pub fn laplacian_smoothing(mesh: &TriMesh, params: &LaplacianSmoothingParams) ->
     for _ in 0..params.iterations {
         umbrella.step(&x, params.lambda, &mut next);
         std::mem::swap(&mut x, &mut next);
-        rescale(mesh, &mut x, v0, params.volume)?;
+        rescale_positions(mesh, &mut x, v0, params.volume)?;
     }
     to_mesh(mesh, x)
 }
@@ -189,7 +189,13 @@ impl Umbrella {
     }
 }
 
-fn rescale(mesh: &TriMesh, x: &mut [Vector3<f64>], v0: f64, how: VolumeRescale) -> Result<()> {
+/// Rescales `x` to the volume `v0` (no-op when `how` is `Off`).
+pub(crate) fn rescale_positions(
+    mesh: &TriMesh,
+    x: &mut [Vector3<f64>],
+    v0: f64,
+    how: VolumeRescale,
+) -> Result<()> {
     if how == VolumeRescale::Off {
         return Ok(());
     }

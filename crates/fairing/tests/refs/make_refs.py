@@ -45,5 +45,34 @@ def smoothing_refs():
         json.dump(out, f)
 
 
+def implicit_refs():
+    """One backward-Euler step (M - lam L) x' = M x with igl.cotmatrix / igl.massmatrix and
+    scipy's spsolve, for both mass types; plus trimesh's implicit umbrella step."""
+    import igl
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import spsolve
+
+    out = {}
+    for name, m in meshes().items():
+        v, f = np.asarray(m.vertices, dtype=np.float64), np.asarray(m.faces, dtype=np.int64)
+        entry = {"vertices": v.tolist(), "faces": f.tolist()}
+        L = igl.cotmatrix(v, f)
+        h = np.mean(np.linalg.norm(v[m.edges_unique[:, 0]] - v[m.edges_unique[:, 1]], axis=1))
+        lam = 1.0 * h * h
+        entry["lambda"] = lam
+        for kind, t in (("barycentric", igl.MASSMATRIX_TYPE_BARYCENTRIC), ("voronoi", igl.MASSMATRIX_TYPE_VORONOI)):
+            M = igl.massmatrix(v, f, t)
+            A = (M - lam * L).tocsc()
+            entry["step_" + kind] = spsolve(A, M @ v).tolist()
+        a = m.copy()
+        trimesh.smoothing.filter_laplacian(a, lamb=0.5, iterations=3, implicit_time_integration=True,
+                                           volume_constraint=False)
+        entry["trimesh_implicit"] = a.vertices.tolist()
+        out[name] = entry
+    with open(os.path.join(HERE, "igl_implicit.json"), "w") as f:
+        json.dump(out, f)
+
+
 if __name__ == "__main__":
     smoothing_refs()
+    implicit_refs()
