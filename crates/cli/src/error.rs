@@ -19,6 +19,15 @@ pub enum CliError {
         #[source]
         source: std::io::Error,
     },
+    /// Fairing failed (the message names the input file and the problem).
+    #[error("{}: {source}", path.display())]
+    Fairing {
+        /// The input file.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: meridian_fairing::FairingError,
+    },
     /// Serialising a report failed (not expected for our plain data).
     #[error("could not serialise the report: {0}")]
     Json(String),

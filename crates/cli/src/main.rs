@@ -26,6 +26,8 @@ enum Command {
     Info(cmd::info::Args),
     /// Convert a mesh between formats (by extension).
     Convert(cmd::convert::Args),
+    /// Fair a mesh (energy descent, implicit fairing, Taubin or Laplacian smoothing).
+    Fair(cmd::fair::Args),
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
 }
@@ -35,6 +37,7 @@ fn main() {
     let result = match cli.command {
         Command::Info(args) => cmd::info::run(&args),
         Command::Convert(args) => cmd::convert::run(&args),
+        Command::Fair(args) => cmd::fair::run(&args),
         Command::Demo(args) => cmd::demo::run(&args),
     };
     if let Err(e) = result {

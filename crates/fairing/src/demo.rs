@@ -6,12 +6,13 @@ use meridian_mesh_core::{TriMesh, shapes};
 use crate::descent::{EnergyFairingParams, StopCriteria};
 use crate::energy::{Laplacian, TermWeights};
 use crate::error::Result;
+use crate::implicit::{ImplicitParams, TimeStep};
 use crate::method::{Method, fair};
 use crate::noise::gaussian_noise;
 use crate::quality::{
     AnalyticSurface, Distances, TriangleQuality, analytic_distances, triangle_quality, volume,
 };
-use crate::smoothing::{LaplacianSmoothingParams, TaubinParams};
+use crate::smoothing::{LaplacianSmoothingParams, TaubinParams, VolumeRescale};
 
 /// One shape × method result.
 #[derive(Clone, Debug, PartialEq)]
@@ -60,6 +61,15 @@ pub fn demo_methods() -> Vec<(&'static str, Method)> {
         (
             "energy: membrane+bending+angle",
             energy(TermWeights { membrane: 0.01, bending: 1.0, angle: 0.1 }, 50),
+        ),
+        (
+            "implicit (λ = h², 3 steps, volume kept)",
+            Method::Implicit(ImplicitParams {
+                time: TimeStep::EdgeScaled(1.0),
+                iterations: 3,
+                volume: VolumeRescale::AboutCentroid,
+                ..Default::default()
+            }),
         ),
         ("laplacian (trimesh defaults)", Method::Laplacian(LaplacianSmoothingParams::default())),
         (

@@ -4,6 +4,7 @@ use meridian_mesh_core::TriMesh;
 
 use crate::descent::{EnergyFairingParams, EnergyRecord, StopReason, fair_energy_with};
 use crate::error::Result;
+use crate::implicit::{ImplicitParams, implicit_fairing};
 use crate::smoothing::{
     LaplacianSmoothingParams, TaubinParams, laplacian_smoothing, taubin_smoothing,
 };
@@ -13,6 +14,8 @@ use crate::smoothing::{
 pub enum Method {
     /// Energy fairing by gradient descent ([`crate::descent`]).
     Energy(EnergyFairingParams),
+    /// Implicit fairing ([`crate::implicit`]).
+    Implicit(ImplicitParams),
     /// Explicit umbrella smoothing ([`crate::smoothing::laplacian_smoothing`]).
     Laplacian(LaplacianSmoothingParams),
     /// Taubin λ|μ smoothing ([`crate::smoothing::taubin_smoothing`]).
@@ -59,6 +62,9 @@ pub fn fair_with(
         Method::Energy(p) => {
             let out = fair_energy_with(mesh, p, observe)?;
             Faired { mesh: out.mesh, history: Some(out.history), stop: Some(out.stop) }
+        }
+        Method::Implicit(p) => {
+            Faired { mesh: implicit_fairing(mesh, p)?, history: None, stop: None }
         }
         Method::Laplacian(p) => {
             Faired { mesh: laplacian_smoothing(mesh, p)?, history: None, stop: None }

@@ -2,4 +2,5 @@
 
 pub mod convert;
 pub mod demo;
+pub mod fair;
 pub mod info;
