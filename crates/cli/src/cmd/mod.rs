@@ -2,5 +2,7 @@
 
 pub mod convert;
 pub mod demo;
+pub mod distance;
 pub mod fair;
 pub mod info;
+pub mod sample;
