@@ -19,7 +19,11 @@ use std::hint::black_box;
 
 fn bench_implicit(c: &mut Criterion) {
     let mesh = gaussian_noise(&shapes::icosphere(8).expect("icosphere"), 0.001, 1).expect("noise");
-    let params = ImplicitParams { time: TimeStep::EdgeScaled(1.0), boundary: Boundary::Free, ..Default::default() };
+    let params = ImplicitParams {
+        time: TimeStep::EdgeScaled(1.0),
+        boundary: Boundary::Free,
+        ..Default::default()
+    };
     let mut g = c.benchmark_group("implicit_step_1.3M_faces");
     g.sample_size(10);
     g.bench_function("assemble_factor_solve", |b| {
@@ -33,7 +37,8 @@ fn bench_energy(c: &mut Criterion) {
     let mut g = c.benchmark_group("energy_iteration");
     g.sample_size(10);
     for sub in [5u32, 6, 7] {
-        let mesh = gaussian_noise(&shapes::icosphere(sub).expect("icosphere"), 0.001, 1).expect("noise");
+        let mesh =
+            gaussian_noise(&shapes::icosphere(sub).expect("icosphere"), 0.001, 1).expect("noise");
         g.throughput(Throughput::Elements(mesh.n_vertices() as u64));
         g.bench_function(format!("all_terms_{}_vertices", mesh.n_vertices()), |b| {
             b.iter(|| {

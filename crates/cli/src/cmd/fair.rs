@@ -117,7 +117,12 @@ pub fn run(args: &Args) -> CliResult {
     let progress = std::io::stderr().is_terminal() && total >= 20;
     let out = fair_with(&mesh, &method, |r| {
         if progress {
-            eprint!("\r[{:<30}] {}/{total}  E = {:.6e}", bar(r.iteration, total), r.iteration, r.total);
+            eprint!(
+                "\r[{:<30}] {}/{total}  E = {:.6e}",
+                bar(r.iteration, total),
+                r.iteration,
+                r.total
+            );
         }
     })
     .map_err(fail)?;
@@ -126,7 +131,13 @@ pub fn run(args: &Args) -> CliResult {
     }
     io::write(&args.output, &out.mesh)?;
 
-    println!("{}: {} vertices, {} faces, method {:?}", args.input.display(), mesh.n_vertices(), mesh.n_faces(), args.method);
+    println!(
+        "{}: {} vertices, {} faces, method {:?}",
+        args.input.display(),
+        mesh.n_vertices(),
+        mesh.n_faces(),
+        args.method
+    );
     let (qb, qa) = (quality::triangle_quality(&mesh), quality::triangle_quality(&out.mesh));
     println!("{:<28} {:>12} {:>12}", "", "before", "after");
     row("mean |angle - 60| (deg)", qb.mean_angle_deviation, qa.mean_angle_deviation);
@@ -137,8 +148,8 @@ pub fn run(args: &Args) -> CliResult {
     degenerate(&qb, &qa);
     let (vb, va) = (quality::volume(&mesh), quality::volume(&out.mesh));
     row("volume", vb, va);
-    let db = quality::vertex_distances(&mesh, &reference).map_err(fail)?;
-    let da = quality::vertex_distances(&out.mesh, &reference).map_err(fail)?;
+    let db = quality::surface_distances(&mesh, &reference).map_err(fail)?;
+    let da = quality::surface_distances(&out.mesh, &reference).map_err(fail)?;
     row("RMS distance to reference", db.rms, da.rms);
     row("Hausdorff to reference", db.hausdorff, da.hausdorff);
     if vb != 0.0 {
@@ -149,11 +160,20 @@ pub fn run(args: &Args) -> CliResult {
     }
     if args.history {
         if let Some(h) = &out.history {
-            println!("{:>6} {:>14} {:>14} {:>14} {:>14} {:>12} {:>12}", "iter", "membrane", "bending", "angle", "total", "|grad|", "step");
+            println!(
+                "{:>6} {:>14} {:>14} {:>14} {:>14} {:>12} {:>12}",
+                "iter", "membrane", "bending", "angle", "total", "|grad|", "step"
+            );
             for r in h {
                 println!(
                     "{:>6} {:>14.6e} {:>14.6e} {:>14.6e} {:>14.6e} {:>12.4e} {:>12.4e}",
-                    r.iteration, r.energies.membrane, r.energies.bending, r.energies.angle, r.total, r.gradient_norm, r.step
+                    r.iteration,
+                    r.energies.membrane,
+                    r.energies.bending,
+                    r.energies.angle,
+                    r.total,
+                    r.gradient_norm,
+                    r.step
                 );
             }
         }
@@ -177,18 +197,33 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
     let _ = mesh;
     Ok(match args.method {
         MethodArg::Energy => Method::Energy(EnergyFairingParams {
-            weights: TermWeights { membrane: args.membrane, bending: args.bending, angle: args.angle },
+            weights: TermWeights {
+                membrane: args.membrane,
+                bending: args.bending,
+                angle: args.angle,
+            },
             laplacian,
-            linearisation: if args.frozen { Linearisation::Frozen } else { Linearisation::Differentiated },
+            linearisation: if args.frozen {
+                Linearisation::Frozen
+            } else {
+                Linearisation::Differentiated
+            },
             step: args.step.map_or(StepRule::default(), StepRule::Fixed),
-            stop: StopCriteria { max_iterations: args.iterations.unwrap_or(100), ..Default::default() },
+            stop: StopCriteria {
+                max_iterations: args.iterations.unwrap_or(100),
+                ..Default::default()
+            },
             boundary: boundary(Boundary::Fixed),
         }),
         MethodArg::Implicit => Method::Implicit(ImplicitParams {
             time: TimeStep::EdgeScaled(args.lambda.unwrap_or(1.0)),
             iterations: args.iterations.unwrap_or(1),
             laplacian,
-            update: if args.reassemble { OperatorUpdate::Reassembled } else { OperatorUpdate::Frozen },
+            update: if args.reassemble {
+                OperatorUpdate::Reassembled
+            } else {
+                OperatorUpdate::Frozen
+            },
             volume,
             boundary: boundary(Boundary::Fixed),
             ..Default::default()
@@ -202,7 +237,11 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
         MethodArg::Laplacian => Method::Laplacian(LaplacianSmoothingParams {
             lambda: args.lambda.unwrap_or(0.5),
             iterations: args.iterations.unwrap_or(10),
-            volume: if args.keep_volume { VolumeRescale::AboutCentroid } else { VolumeRescale::Off },
+            volume: if args.keep_volume {
+                VolumeRescale::AboutCentroid
+            } else {
+                VolumeRescale::Off
+            },
             boundary: boundary(Boundary::Free),
         }),
     })

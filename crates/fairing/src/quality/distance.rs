@@ -1,7 +1,8 @@
 //! Distances between a mesh and a reference surface.
 
 use meridian_mesh_core::TriMesh;
-use nalgebra::Vector3;
+use meridian_mesh_core::spatial::MeshBvh;
+use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
 use super::grid::PointGrid;
@@ -47,6 +48,37 @@ pub fn vertex_distances(mesh: &TriMesh, reference: &TriMesh) -> Result<Distances
     Ok(summarise(&d_ab, back))
 }
 
+/// Point-to-surface distances: from every referenced vertex of `mesh` to the closest point of
+/// the triangles of `reference` (through the spatial layer's BVH), and from the vertices of
+/// `reference` to the surface of `mesh` for the symmetric Hausdorff distance (vertex-sampled in
+/// both directions, so `hausdorff` is a lower bound that is tight for meshes of similar density).
+///
+/// ```
+/// let s = meridian_mesh_core::shapes::icosphere(3)?;
+/// let big = s.with_positions(s.positions().iter().map(|p| p * 1.1).collect())?;
+/// let d = meridian_fairing::quality::surface_distances(&big, &s)?;
+/// assert!((d.max - 0.1).abs() < 1e-12);
+/// # Ok::<(), meridian_fairing::FairingError>(())
+/// ```
+///
+/// # Errors
+/// Those of the spatial queries (none for valid meshes).
+pub fn surface_distances(mesh: &TriMesh, reference: &TriMesh) -> Result<Distances> {
+    let to_points =
+        |m: &TriMesh| -> Vec<Point3<f64>> { referenced(m).into_iter().map(Point3::from).collect() };
+    let d_ab: Vec<f64> = MeshBvh::new(reference)
+        .closest_points(&to_points(mesh))?
+        .iter()
+        .map(|c| c.distance_squared.sqrt())
+        .collect();
+    let back = MeshBvh::new(mesh)
+        .closest_points(&to_points(reference))?
+        .iter()
+        .map(|c| c.distance_squared.sqrt())
+        .fold(0.0, f64::max);
+    Ok(summarise(&d_ab, back))
+}
+
 /// Statistics of one-sided distances `d` and the maximum of the reverse direction.
 pub(crate) fn summarise(d: &[f64], back_max: f64) -> Distances {
     let n = d.len().max(1) as f64;
@@ -80,5 +112,18 @@ mod tests {
         let d = vertex_distances(&big, &s).unwrap();
         assert!((d.rms - 0.1).abs() < 1e-12 && (d.max - 0.1).abs() < 1e-12);
         assert!((d.hausdorff - 0.1).abs() < 1e-12 && (d.mean - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn surface_distances_are_below_vertex_distances() {
+        // Vertices of a finer sphere lie between the coarse sphere's vertices: surface distances
+        // see the flat triangles, vertex distances the far vertices.
+        let coarse = meridian_mesh_core::shapes::icosphere(2).unwrap();
+        let fine = meridian_mesh_core::shapes::icosphere(4).unwrap();
+        let s = surface_distances(&fine, &coarse).unwrap();
+        let v = vertex_distances(&fine, &coarse).unwrap();
+        assert!(s.rms < 0.5 * v.rms && s.max > 0.0);
+        // The fine vertices sit outside the coarse facets by at most the sagitta.
+        assert!(s.max < 0.02);
     }
 }

@@ -6,5 +6,5 @@ mod grid;
 mod triangles;
 
 pub use analytic::{AnalyticSurface, analytic_distances};
-pub use distance::{Distances, vertex_distances};
+pub use distance::{Distances, surface_distances, vertex_distances};
 pub use triangles::{TriangleQuality, triangle_quality, volume};
