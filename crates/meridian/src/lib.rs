@@ -24,6 +24,10 @@ pub use meridian_inside_outside as inside_outside;
 #[cfg(feature = "geodesics")]
 pub use meridian_geodesics as geodesics;
 
+/// Fairing and smoothing of surfaces and signals (feature `fairing`).
+#[cfg(feature = "fairing")]
+pub use meridian_fairing as fairing;
+
 /// Parameterization: Tutte, harmonic, mean-value, LSCM, spectral conformal (feature `parameterization`).
 #[cfg(feature = "parameterization")]
 pub use meridian_parameterization as parameterization;
