@@ -35,6 +35,7 @@ pub fn run(args: &Args) -> CliResult {
     std::fs::create_dir_all(&args.out).map_err(CliError::io(&args.out))?;
     println!("meridian demo -> {}", args.out.display());
     topology_step(&args.out)?;
+    fairing_step()?;
     geodesic_step(&args.out)?;
     parameterization_step()?;
     Ok(())
@@ -125,6 +126,28 @@ fn parameterization_step() -> CliResult {
         println!(
             "{name:<10} {:>8} {:>12.3e} {:>12.3e} {:>10.4}",
             s.flipped, s.angle_mean, s.area_mean, s.stretch_l2
+        );
+    }
+    Ok(())
+}
+
+/// Step 2: built-in shapes noised along normals (σ = 1% of the bounding-box diagonal, seed 7),
+/// faired by every method, measured against the clean analytic surface.
+fn fairing_step() -> CliResult {
+    println!("\n== fairing (noise σ = 1% of the bbox diagonal, seed 7) ==");
+    println!(
+        "{:<9} {:<32} {:>10} {:>10} {:>12} {:>12}",
+        "shape", "method", "rms before", "rms after", "|θ-60°| bef", "|θ-60°| aft"
+    );
+    for r in meridian_fairing::demo::fairing_demo(0.01, 7).map_err(CliError::demo("fairing"))? {
+        println!(
+            "{:<9} {:<32} {:>10.5} {:>10.5} {:>12.2} {:>12.2}",
+            r.shape,
+            r.method,
+            r.before.rms,
+            r.after.rms,
+            r.quality_before.mean_angle_deviation,
+            r.quality_after.mean_angle_deviation
         );
     }
     Ok(())
