@@ -88,7 +88,8 @@ fn geodesic_step(out: &Path) -> CliResult {
     let sphere = shapes::icosphere(4)?;
     let err = CliError::demo("geodesics");
     let exact = exact_distance(&sphere, &[0]).map_err(err)?;
-    let methods: [(&str, fn(&TriMesh, &[u32]) -> meridian_geodesics::Result<Vec<f64>>); 3] =
+    type DistanceFn = fn(&TriMesh, &[u32]) -> meridian_geodesics::Result<Vec<f64>>;
+    let methods: [(&str, DistanceFn); 3] =
         [("heat", heat_distance), ("fast marching", fmm_distance), ("dijkstra", dijkstra_distance)];
     let max = exact.iter().copied().fold(0.0, f64::max);
     println!("{:<14} {:>16} {:>16}", "method", "mean |d-exact|/max", "max |d-exact|/max");
