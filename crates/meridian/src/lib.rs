@@ -11,3 +11,7 @@
 //! ```
 
 pub use meridian_mesh_core as mesh_core;
+
+/// Rigid registration (ICP): the `registration` feature.
+#[cfg(feature = "registration")]
+pub use meridian_registration as registration;

@@ -1,0 +1,274 @@
+//! The ICP loop: correspond, reject, weight, solve, repeat; then an honest report.
+//!
+//! Every iteration: (1) move the source points by the current estimate; (2) find each one's
+//! nearest target point within the maximum correspondence distance (in parallel, in input
+//! order); (3) trim the worst fraction by distance; (4) weight the rest by the robust kernel of
+//! their residual (the distance for point-to-point, `|(x − q)·n|` for point-to-plane); (5) solve
+//! the closed-form step ([`crate::rigid`]) and compose it onto the estimate. Converged when one
+//! step rotates and translates by less than the tolerances. The report is measured once more at
+//! the final estimate, so `rmse` and `fitness` describe the returned transform.
+
+use meridian_mesh_core::nalgebra::{Isometry3, Point3};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::{RegistrationError, Result};
+use crate::options::{IcpOptions, Method};
+use crate::reduce::reduce_in_order;
+use crate::rigid::{Centroids, CrossCovariance, Degeneracy, PlaneSystem, kabsch};
+use crate::source::Source;
+use crate::target::{Pair, Target};
+
+/// The outcome of a registration.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Registration {
+    /// The motion mapping the source onto the target: `x′ = T·x`.
+    #[serde(skip)]
+    pub transform: Isometry3<f64>,
+    /// Whether a step fell below the tolerances before the iteration cap.
+    pub converged: bool,
+    /// Iterations run.
+    pub iterations: usize,
+    /// Root mean square distance of the kept pairs at the final transform.
+    pub rmse: f64,
+    /// Fraction of source points with a target point within the maximum correspondence distance.
+    pub fitness: f64,
+    /// Pairs kept (after the distance limit and trimming) at the final transform.
+    pub inliers: usize,
+    /// Conditioning of the point-to-plane normal matrix at the final pairs (`None` when the
+    /// target has no normals).
+    pub degeneracy: Option<Degeneracy>,
+}
+
+impl Registration {
+    /// Whether sliding was detected (see [`Degeneracy`]).
+    pub fn degenerate(&self) -> bool {
+        self.degeneracy.is_some_and(|d| d.degenerate)
+    }
+}
+
+/// Registers `source` onto `target`.
+///
+/// # Errors
+/// [`RegistrationError::InvalidOption`]; [`RegistrationError::MissingNormals`] for
+/// point-to-plane onto a cloud without normals when estimation is disabled;
+/// [`RegistrationError::NoCorrespondences`] when no pair is within the distance limit.
+pub fn register(source: &Source, target: &Target, options: &IcpOptions) -> Result<Registration> {
+    options.validate()?;
+    let mut estimated;
+    let target = if !target.has_normals() && options.estimate_normals {
+        estimated = target.clone();
+        estimated.estimate_normals(options.normal_neighbours, options.orientation)?;
+        &estimated
+    } else {
+        target
+    };
+    if options.method == Method::PointToPlane && !target.has_normals() {
+        return Err(RegistrationError::MissingNormals);
+    }
+    let scale = target.diagonal();
+    let mut t = options.initial;
+    let mut pairs: Vec<Option<Pair>> = vec![None; source.len()];
+    let mut moved: Vec<Point3<f64>> = vec![Point3::origin(); source.len()];
+    let mut converged = false;
+    let mut iterations = 0;
+    while iterations < options.max_iterations {
+        let pts = source.points(iterations, options.seed);
+        correspond(&pts, &t, target, options, &mut moved, &mut pairs);
+        let threshold = trim_threshold(&pairs, options.trim_fraction)
+            .ok_or(RegistrationError::NoCorrespondences { iteration: iterations })?;
+        let step = solve_step(&moved, &pairs, threshold, options, scale)
+            .ok_or(RegistrationError::NoCorrespondences { iteration: iterations })?;
+        t = step * t;
+        iterations += 1;
+        if step.rotation.angle() <= options.rotation_tolerance
+            && step.translation.vector.norm() <= options.translation_tolerance * scale
+        {
+            converged = true;
+            break;
+        }
+    }
+    let pts = source.points(iterations, options.seed);
+    correspond(&pts, &t, target, options, &mut moved, &mut pairs);
+    let threshold = trim_threshold(&pairs, options.trim_fraction)
+        .ok_or(RegistrationError::NoCorrespondences { iteration: iterations })?;
+    Ok(report(t, converged, iterations, &moved, &pairs, threshold, options, target, scale))
+}
+
+/// Moves the points by `t` and finds their pairs (in parallel, in order, into reused buffers).
+fn correspond(
+    pts: &[Point3<f64>],
+    t: &Isometry3<f64>,
+    target: &Target,
+    options: &IcpOptions,
+    moved: &mut Vec<Point3<f64>>,
+    pairs: &mut Vec<Option<Pair>>,
+) {
+    moved.resize(pts.len(), Point3::origin());
+    pairs.resize(pts.len(), None);
+    let dmax = options.max_correspondence_distance;
+    moved.par_iter_mut().zip(pairs.par_iter_mut()).zip(pts.par_iter()).for_each(|((m, p), x)| {
+        *m = t * x;
+        *p = target.nearest(m, dmax);
+    });
+}
+
+/// The largest squared distance kept after trimming; `None` when there is no pair.
+fn trim_threshold(pairs: &[Option<Pair>], trim: f64) -> Option<f64> {
+    let mut d2: Vec<f64> = pairs.iter().flatten().map(|p| p.d2).collect();
+    if d2.is_empty() {
+        return None;
+    }
+    if trim == 0.0 {
+        return Some(f64::INFINITY);
+    }
+    let keep = (((1.0 - trim) * d2.len() as f64).ceil() as usize).clamp(1, d2.len());
+    let (_, kth, _) = d2.select_nth_unstable_by(keep - 1, f64::total_cmp);
+    Some(*kth)
+}
+
+/// Pair `i` if kept, with its residual magnitude.
+#[inline]
+fn kept(
+    moved: &[Point3<f64>],
+    pairs: &[Option<Pair>],
+    i: usize,
+    threshold: f64,
+    method: Method,
+) -> Option<(Pair, f64)> {
+    let p = pairs[i]?;
+    if p.d2 > threshold {
+        return None;
+    }
+    let r = match method {
+        Method::PointToPoint => p.d2.sqrt(),
+        Method::PointToPlane => (moved[i] - p.q).dot(&p.n).abs(),
+    };
+    Some((p, r))
+}
+
+fn solve_step(
+    moved: &[Point3<f64>],
+    pairs: &[Option<Pair>],
+    threshold: f64,
+    o: &IcpOptions,
+    scale: f64,
+) -> Option<Isometry3<f64>> {
+    let n = moved.len();
+    match o.method {
+        Method::PointToPoint => {
+            let c: Centroids = reduce_in_order(n, |acc: &mut Centroids, i| {
+                if let Some((p, r)) = kept(moved, pairs, i, threshold, o.method) {
+                    let w = o.kernel.weight(r);
+                    acc.weight += w;
+                    acc.x += moved[i].coords * w;
+                    acc.q += p.q.coords * w;
+                }
+            });
+            if !(c.weight > 0.0) {
+                return None;
+            }
+            let (xm, qm) = (c.x / c.weight, c.q / c.weight);
+            let h: CrossCovariance = reduce_in_order(n, |acc: &mut CrossCovariance, i| {
+                if let Some((p, r)) = kept(moved, pairs, i, threshold, o.method) {
+                    let w = o.kernel.weight(r);
+                    acc.0 += (moved[i].coords - xm) * ((p.q.coords - qm) * w).transpose();
+                }
+            });
+            kabsch(&c, &h)
+        }
+        Method::PointToPlane => {
+            let centre = centroid_of_kept(moved, pairs, threshold, o)?;
+            let sys = plane_system(moved, pairs, threshold, o, &centre, scale, true);
+            sys.solve(&centre, scale, o.degeneracy_threshold).map(|(t, _)| t)
+        }
+    }
+}
+
+fn centroid_of_kept(
+    moved: &[Point3<f64>],
+    pairs: &[Option<Pair>],
+    threshold: f64,
+    o: &IcpOptions,
+) -> Option<Point3<f64>> {
+    let c: Centroids = reduce_in_order(moved.len(), |acc: &mut Centroids, i| {
+        if kept(moved, pairs, i, threshold, o.method).is_some() {
+            acc.weight += 1.0;
+            acc.x += moved[i].coords;
+        }
+    });
+    (c.weight > 0.0).then(|| Point3::from(c.x / c.weight))
+}
+
+#[allow(clippy::too_many_arguments, reason = "internal helper of two call sites")]
+fn plane_system(
+    moved: &[Point3<f64>],
+    pairs: &[Option<Pair>],
+    threshold: f64,
+    o: &IcpOptions,
+    centre: &Point3<f64>,
+    scale: f64,
+    weighted: bool,
+) -> PlaneSystem {
+    reduce_in_order(moved.len(), |acc: &mut PlaneSystem, i| {
+        if let Some((p, _)) = kept(moved, pairs, i, threshold, o.method) {
+            let r = (moved[i] - p.q).dot(&p.n).abs();
+            let w = if weighted { o.kernel.weight(r) } else { 1.0 };
+            acc.add(&moved[i], &p.q, &p.n, w, centre, scale);
+        }
+    })
+}
+
+#[allow(clippy::too_many_arguments, reason = "internal helper of one call site")]
+fn report(
+    t: Isometry3<f64>,
+    converged: bool,
+    iterations: usize,
+    moved: &[Point3<f64>],
+    pairs: &[Option<Pair>],
+    threshold: f64,
+    o: &IcpOptions,
+    target: &Target,
+    scale: f64,
+) -> Registration {
+    #[derive(Default)]
+    struct Stats {
+        matched: usize,
+        kept: usize,
+        d2: f64,
+    }
+    impl crate::reduce::Accumulate for Stats {
+        fn merge(&mut self, o: &Self) {
+            self.matched += o.matched;
+            self.kept += o.kept;
+            self.d2 += o.d2;
+        }
+    }
+    let s: Stats = reduce_in_order(moved.len(), |acc: &mut Stats, i| {
+        if let Some(p) = pairs[i] {
+            acc.matched += 1;
+            if p.d2 <= threshold {
+                acc.kept += 1;
+                acc.d2 += p.d2;
+            }
+        }
+    });
+    let degeneracy = if target.has_normals() {
+        centroid_of_kept(moved, pairs, threshold, o).and_then(|c| {
+            plane_system(moved, pairs, threshold, o, &c, scale, false)
+                .solve(&c, scale, o.degeneracy_threshold)
+                .map(|(_, d)| d)
+        })
+    } else {
+        None
+    };
+    Registration {
+        transform: t,
+        converged,
+        iterations,
+        rmse: if s.kept > 0 { (s.d2 / s.kept as f64).sqrt() } else { f64::NAN },
+        fitness: s.matched as f64 / moved.len().max(1) as f64,
+        inliers: s.kept,
+        degeneracy,
+    }
+}

@@ -1,0 +1,136 @@
+//! What the source is moved onto: a mesh (closest points on its triangles through a BVH, face
+//! normals) or a point cloud (nearest points through a kd-tree, given or estimated normals).
+
+use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::geometry::face_normals;
+use meridian_mesh_core::nalgebra::{Point3, Vector3};
+use meridian_mesh_core::spatial::{KdTree, MeshBvh};
+
+use crate::check::check_points;
+use crate::error::{RegistrationError, Result, Role};
+use crate::normals::{Orientation, estimate_normals};
+
+/// A correspondence: the target point nearest to a source point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pair {
+    /// The target point.
+    pub q: Point3<f64>,
+    /// The target normal there (zero when unknown).
+    pub n: Vector3<f64>,
+    /// Squared distance from the source point.
+    pub d2: f64,
+}
+
+#[derive(Clone, Debug)]
+enum Kind {
+    Mesh { bvh: MeshBvh, normals: Vec<Vector3<f64>> },
+    Cloud { tree: KdTree, points: Vec<Point3<f64>>, normals: Option<Vec<Vector3<f64>>> },
+}
+
+/// A registration target, built once and reused across registrations.
+#[derive(Clone, Debug)]
+pub struct Target {
+    kind: Kind,
+    diagonal: f64,
+    centroid: Point3<f64>,
+}
+
+impl Target {
+    /// A mesh target: closest points on its triangles, face normals.
+    ///
+    /// # Errors
+    /// [`RegistrationError::Empty`], [`RegistrationError::TooFewPoints`],
+    /// [`RegistrationError::NonFinite`], [`RegistrationError::Collinear`].
+    pub fn mesh(mesh: &TriMesh) -> Result<Self> {
+        if mesh.n_faces() == 0 {
+            return Err(RegistrationError::Empty(Role::Target));
+        }
+        let (diagonal, centroid) = check_points(mesh.positions(), Role::Target)?;
+        Ok(Self {
+            kind: Kind::Mesh { bvh: MeshBvh::new(mesh), normals: face_normals(mesh) },
+            diagonal,
+            centroid,
+        })
+    }
+
+    /// A point-cloud target with optional normals (one per point, need not be unit).
+    ///
+    /// # Errors
+    /// As [`Target::mesh`]; [`RegistrationError::NormalCount`]; non-finite normals.
+    pub fn cloud(points: Vec<Point3<f64>>, normals: Option<Vec<Vector3<f64>>>) -> Result<Self> {
+        let (diagonal, centroid) = check_points(&points, Role::Target)?;
+        let normals = match normals {
+            Some(n) if n.len() != points.len() => {
+                return Err(RegistrationError::NormalCount {
+                    role: Role::Target,
+                    points: points.len(),
+                    normals: n.len(),
+                });
+            }
+            Some(n) => {
+                if let Some(index) = n.iter().position(|v| !v.iter().all(|x| x.is_finite())) {
+                    return Err(RegistrationError::NonFinite { role: Role::Target, index });
+                }
+                Some(
+                    n.iter().map(|v| v.try_normalize(0.0).unwrap_or_else(Vector3::zeros)).collect(),
+                )
+            }
+            None => None,
+        };
+        let tree = KdTree::new(&points)?;
+        Ok(Self { kind: Kind::Cloud { tree, points, normals }, diagonal, centroid })
+    }
+
+    /// Estimates normals of a cloud target that has none (PCA of `k` neighbours, see
+    /// [`crate::normals`]); a mesh target or a cloud with normals is left unchanged.
+    ///
+    /// # Errors
+    /// Those of the kd-tree.
+    pub fn estimate_normals(&mut self, k: usize, orientation: Orientation) -> Result<()> {
+        if let Kind::Cloud { tree, points, normals } = &mut self.kind {
+            if normals.is_none() {
+                *normals = Some(estimate_normals(points, tree, k, orientation)?);
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether correspondences carry normals.
+    pub fn has_normals(&self) -> bool {
+        match &self.kind {
+            Kind::Mesh { .. } => true,
+            Kind::Cloud { normals, .. } => normals.is_some(),
+        }
+    }
+
+    /// Diagonal of the bounding box.
+    pub fn diagonal(&self) -> f64 {
+        self.diagonal
+    }
+
+    /// Centroid of the points (vertices of a mesh).
+    pub fn centroid(&self) -> Point3<f64> {
+        self.centroid
+    }
+
+    /// The nearest target point to `x` within `max_distance` (`None` also for a non-finite `x`).
+    #[inline]
+    pub fn nearest(&self, x: &Point3<f64>, max_distance: f64) -> Option<Pair> {
+        match &self.kind {
+            Kind::Mesh { bvh, normals } => {
+                let c = bvh.closest_point_within(x, max_distance).ok()??;
+                Some(Pair { q: c.point, n: normals[c.face as usize], d2: c.distance_squared })
+            }
+            Kind::Cloud { tree, points, normals } => {
+                let nn = tree.nearest(x, 1).ok()?;
+                let nb = nn.first()?;
+                if nb.distance_squared > max_distance * max_distance {
+                    return None;
+                }
+                let i = nb.index as usize;
+                let n = normals.as_ref().map_or_else(Vector3::zeros, |n| n[i]);
+                Some(Pair { q: points[i], n, d2: nb.distance_squared })
+            }
+        }
+    }
+}
