@@ -28,6 +28,10 @@ enum Command {
     Convert(cmd::convert::Args),
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),
+    /// Sample points on a surface: uniform by area or blue noise.
+    Sample(cmd::sample::Args),
+    /// Closest points and (signed) distances from query points to a mesh.
+    Distance(cmd::distance::Args),
 }
 
 fn main() {
@@ -36,6 +40,8 @@ fn main() {
         Command::Info(args) => cmd::info::run(&args),
         Command::Convert(args) => cmd::convert::run(&args),
         Command::Demo(args) => cmd::demo::run(&args),
+        Command::Sample(args) => cmd::sample::run(&args),
+        Command::Distance(args) => cmd::distance::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

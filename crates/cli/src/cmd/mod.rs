@@ -2,4 +2,6 @@
 
 pub mod convert;
 pub mod demo;
+pub mod distance;
 pub mod info;
+pub mod sample;
