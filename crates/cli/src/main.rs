@@ -32,6 +32,8 @@ enum Command {
     Sample(cmd::sample::Args),
     /// Closest points and (signed) distances from query points to a mesh.
     Distance(cmd::distance::Args),
+    /// Rigidly register a source mesh or point set onto a target (ICP).
+    Register(cmd::register::Args),
 }
 
 fn main() {
@@ -42,6 +44,7 @@ fn main() {
         Command::Demo(args) => cmd::demo::run(&args),
         Command::Sample(args) => cmd::sample::run(&args),
         Command::Distance(args) => cmd::distance::run(&args),
+        Command::Register(args) => cmd::register::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

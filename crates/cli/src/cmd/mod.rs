@@ -4,4 +4,5 @@ pub mod convert;
 pub mod demo;
 pub mod distance;
 pub mod info;
+pub mod register;
 pub mod sample;
