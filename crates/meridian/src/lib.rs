@@ -11,6 +11,8 @@
 //! ```
 
 pub use meridian_mesh_core as mesh_core;
+#[cfg(feature = "operators")]
+pub use meridian_operators as operators;
 
 /// Rigid registration (ICP): the `registration` feature.
 #[cfg(feature = "registration")]
