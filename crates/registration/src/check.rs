@@ -4,6 +4,12 @@ use meridian_mesh_core::nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
 use crate::error::{RegistrationError, Result, Role};
 
+/// `x > 0`, false for NaN (named, so that `!positive(x)` reads as "not positive, or NaN").
+#[inline]
+pub(crate) fn positive(x: f64) -> bool {
+    x > 0.0
+}
+
 /// Checks that `points` has at least 3 finite, non-collinear points; returns the bounding-box
 /// diagonal and the centroid.
 pub(crate) fn check_points(points: &[Point3<f64>], role: Role) -> Result<(f64, Point3<f64>)> {
@@ -34,7 +40,7 @@ pub(crate) fn check_points(points: &[Point3<f64>], role: Role) -> Result<(f64, P
     let mut e: Vec<f64> = SymmetricEigen::new(cov).eigenvalues.iter().copied().collect();
     e.sort_by(f64::total_cmp);
     // Collinear (or coincident): the middle principal variance vanishes next to the largest.
-    if !(diagonal > 0.0) || e[1] <= 1e-20 * e[2] {
+    if !crate::check::positive(diagonal) || e[1] <= 1e-20 * e[2] {
         return Err(RegistrationError::Collinear(role));
     }
     Ok((diagonal, centroid))

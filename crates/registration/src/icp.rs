@@ -165,7 +165,7 @@ fn solve_step(
                     acc.q += p.q.coords * w;
                 }
             });
-            if !(c.weight > 0.0) {
+            if !crate::check::positive(c.weight) {
                 return None;
             }
             let (xm, qm) = (c.x / c.weight, c.q / c.weight);

@@ -52,7 +52,7 @@ pub fn estimate_normals(
                 let d = points[nb.index as usize].coords - mean;
                 cov += d * d.transpose();
             }
-            if !(cov.trace() > 0.0) {
+            if !crate::check::positive(cov.trace()) {
                 return Vector3::zeros();
             }
             let eig = SymmetricEigen::new(cov);

@@ -114,7 +114,7 @@ impl IcpOptions {
     /// [`RegistrationError::InvalidOption`] naming the option.
     pub fn validate(&self) -> Result<()> {
         let bad = |m: String| Err(RegistrationError::InvalidOption(m));
-        if !(self.max_correspondence_distance > 0.0) {
+        if !crate::check::positive(self.max_correspondence_distance) {
             return bad(format!(
                 "max_correspondence_distance must be > 0, got {}",
                 self.max_correspondence_distance

@@ -22,7 +22,8 @@ use serde::Serialize;
 use crate::reduce::Accumulate;
 
 /// The rotation nearest to `m` in the Frobenius norm (`U·diag(1, 1, ±1)·Vᵀ` from the SVD
-/// `m = U Σ Vᵀ`, the sign making the determinant +1). `None` for a non-finite matrix.
+/// `m = U Σ Vᵀ`, the sign making the determinant +1): `meridian_operators`' closest-rotation
+/// helper, shared with ARAP. `None` for a non-finite matrix or a failed SVD.
 ///
 /// ```
 /// use meridian_registration::rigid::closest_rotation;
@@ -33,18 +34,7 @@ use crate::reduce::Accumulate;
 /// assert!(back.angle_to(&r) < 1e-8);
 /// ```
 pub fn closest_rotation(m: &Matrix3<f64>) -> Option<Rotation3<f64>> {
-    if !m.iter().all(|x| x.is_finite()) {
-        return None;
-    }
-    let svd = m.svd(true, true);
-    let (u, v_t) = (svd.u?, svd.v_t?);
-    let mut d = Matrix3::identity();
-    if (u * v_t).determinant() < 0.0 {
-        // Flip the direction of the smallest singular value: the least-cost reflection fix.
-        let k = svd.singular_values.imin();
-        d[(k, k)] = -1.0;
-    }
-    Some(Rotation3::from_matrix_unchecked(u * d * v_t))
+    meridian_operators::solver::closest_rotation(m).ok()
 }
 
 /// Weighted first and second moments of point pairs `(x, q)`, accumulated in two passes:
@@ -81,7 +71,7 @@ impl Accumulate for CrossCovariance {
 /// The rigid motion `T` minimising `Σ w |T x − q|²` from the centroids and the cross-covariance
 /// about them. `None` when the weights sum to zero or the input is not finite.
 pub fn kabsch(c: &Centroids, h: &CrossCovariance) -> Option<Isometry3<f64>> {
-    if !(c.weight > 0.0) {
+    if !crate::check::positive(c.weight) {
         return None;
     }
     let xm = c.x / c.weight;
@@ -158,7 +148,7 @@ impl PlaneSystem {
         s: f64,
         threshold: f64,
     ) -> Option<(Isometry3<f64>, Degeneracy)> {
-        if !(self.weight > 0.0) {
+        if !crate::check::positive(self.weight) {
             return None;
         }
         let m = self.symmetric() / self.weight;
@@ -167,7 +157,7 @@ impl PlaneSystem {
         }
         let eig = SymmetricEigen::new(m);
         let lmax = eig.eigenvalues.max();
-        if !(lmax > 0.0) {
+        if !crate::check::positive(lmax) {
             return None;
         }
         let g = self.g / self.weight;
