@@ -42,6 +42,8 @@ enum Command {
     Distance(cmd::distance::Args),
     /// Flatten a disk-like mesh: UVs (Tutte, harmonic, mean-value, LSCM, spectral) and distortion.
     Param(cmd::param::Args),
+    /// Rigidly register a source mesh or point set onto a target (ICP).
+    Register(cmd::register::Args),
 }
 
 fn main() {
@@ -57,6 +59,7 @@ fn main() {
         Command::Sample(args) => cmd::sample::run(&args),
         Command::Distance(args) => cmd::distance::run(&args),
         Command::Param(args) => cmd::param::run(&args),
+        Command::Register(args) => cmd::register::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

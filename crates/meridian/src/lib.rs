@@ -28,6 +28,10 @@ pub use meridian_geodesics as geodesics;
 #[cfg(feature = "fairing")]
 pub use meridian_fairing as fairing;
 
+/// Rigid registration: ICP point-to-point and point-to-plane (feature `registration`).
+#[cfg(feature = "registration")]
+pub use meridian_registration as registration;
+
 /// Parameterization: Tutte, harmonic, mean-value, LSCM, spectral conformal (feature `parameterization`).
 #[cfg(feature = "parameterization")]
 pub use meridian_parameterization as parameterization;

@@ -9,4 +9,5 @@ pub mod geodesic;
 pub mod info;
 pub mod inside;
 pub mod param;
+pub mod register;
 pub mod sample;
