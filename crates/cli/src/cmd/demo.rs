@@ -38,6 +38,7 @@ pub fn run(args: &Args) -> CliResult {
     fairing_step()?;
     geodesic_step(&args.out)?;
     parameterization_step()?;
+    registration_step()?;
     Ok(())
 }
 
@@ -149,6 +150,27 @@ fn fairing_step() -> CliResult {
             r.after.rms,
             r.quality_before.mean_angle_deviation,
             r.quality_after.mean_angle_deviation
+        );
+    }
+    Ok(())
+}
+
+/// Step 5: a built-in asymmetric shape moved by a known motion (25°, 10% shift) and registered
+/// back by ICP; the error of the recovered motion.
+fn registration_step() -> CliResult {
+    use meridian_registration::{Method, demo::known_motion};
+    println!("\n== registration (known motion: 25 degrees, 10% of the diagonal) ==");
+    println!(
+        "{:<16} {:>10} {:>14} {:>16}",
+        "method", "iterations", "rotation err°", "translation err"
+    );
+    for (name, m) in
+        [("point-to-point", Method::PointToPoint), ("point-to-plane", Method::PointToPlane)]
+    {
+        let r = known_motion(m, 7).map_err(CliError::demo("registration"))?;
+        println!(
+            "{name:<16} {:>10} {:>14.2e} {:>16.2e}",
+            r.registration.iterations, r.rotation_error_degrees, r.translation_error
         );
     }
     Ok(())
