@@ -235,6 +235,9 @@ pub struct Args {
     /// Print only the rows that are not PASS.
     #[arg(long)]
     pub problems: bool,
+    /// Only these areas (`core`, `operators`, `spatial`, ...); all when none is given.
+    #[arg(long = "area")]
+    pub areas: Vec<String>,
 }
 
 /// Loads the mesh of a manifest entry; `Err(status, note)` when it cannot be had.
@@ -288,7 +291,9 @@ pub fn run(args: &Args) -> Result<bool> {
         }
         let case =
             MeshCase { name: name.clone(), mesh, file, refs: MeshRefs::load(&root.join(name))? };
-        for (area, validate) in AREAS {
+        for (area, validate) in
+            AREAS.iter().filter(|(a, _)| args.areas.is_empty() || args.areas.iter().any(|w| w == a))
+        {
             if let Err(e) = validate(&mut ctx, &case) {
                 ctx.note(name, &format!("({area})"), Status::Error, &format!("{e:#}"));
             }
