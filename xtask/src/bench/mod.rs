@@ -8,6 +8,7 @@
 pub mod cases;
 pub mod criterion;
 pub mod data;
+pub mod record;
 mod report;
 pub mod spatial;
 
@@ -28,9 +29,12 @@ pub struct Args {
     /// Only cases whose name contains one of these strings.
     #[arg(long = "case")]
     pub cases: Vec<String>,
-    /// Print the report instead of writing docs/benchmarks.md.
+    /// Print the report instead of writing docs/benchmarks.md (and keep docs/bench/ as it is).
     #[arg(long)]
     pub dry_run: bool,
+    /// Run nothing: re-render docs/benchmarks.md from the stored records in docs/bench/.
+    #[arg(long)]
+    pub render: bool,
     /// Also run our criterion benches (`benches/`) and list their medians.
     #[arg(long)]
     pub criterion: bool,
@@ -107,75 +111,88 @@ fn parse_child(mut cmd: Command) -> Result<Measured> {
     serde_json::from_str(last).with_context(|| format!("{cmd:?} printed no result JSON"))
 }
 
-/// One measured case: ours and each peer (`Err` text when a side did not run).
-pub struct CaseResult {
-    /// The case.
-    pub case: &'static cases::Case,
-    /// Input file.
-    pub input: PathBuf,
-    /// Ours.
-    pub ours: Result<Measured, String>,
-    /// (peer label, measurement).
-    pub peers: Vec<(&'static str, Result<Measured, String>)>,
-}
-
-/// Runs the benchmark and writes the report.
+/// Runs the benchmark, stores one record per case in `docs/bench/<case>.json` and re-renders
+/// `docs/benchmarks.md` from every stored record, so a run of a few cases (`--case`) keeps the
+/// rows of the others (each row says when it was measured).
 pub fn run(args: &Args) -> Result<()> {
     let root = crate::workspace_root();
-    let data = data::million_faces()?;
-    let py = crate::venv::python()?;
-    let exe = std::env::current_exe()?;
-    let mut results = Vec::new();
-    for case in CASES
-        .iter()
-        .filter(|c| args.cases.is_empty() || args.cases.iter().any(|n| c.name.contains(n.as_str())))
-    {
-        let input = match case.input {
-            Input::Obj1M => data.obj.clone(),
-            Input::Ply1M => data.ply.clone(),
-            Input::Dev(rel) => crate::inputs::dev_dir().join(rel),
-            Input::Synthetic(name) => PathBuf::from(name),
-        };
-        eprintln!("bench {}: {}", case.name, input.display());
-        let ours = match case.ours {
-            None => Err("not in Meridian yet".to_owned()),
-            Some(_) => {
-                let mut cmd = Command::new(&exe);
-                cmd.arg("bench-case").arg(case.name).arg(&input).arg(args.runs.to_string());
-                parse_child(cmd).map_err(|e| format!("{e:#}"))
+    let dir = root.join("docs/bench");
+    if !args.render {
+        let data = data::million_faces()?;
+        let py = crate::venv::python()?;
+        let exe = std::env::current_exe()?;
+        let peers_versions = versions(&py);
+        for case in CASES.iter().filter(|c| {
+            args.cases.is_empty() || args.cases.iter().any(|n| c.name.contains(n.as_str()))
+        }) {
+            let input = match case.input {
+                Input::Obj1M => data.obj.clone(),
+                Input::Ply1M => data.ply.clone(),
+                Input::Dev(rel) => crate::inputs::dev_dir().join(rel),
+                Input::Synthetic(name) => PathBuf::from(name),
+            };
+            eprintln!("bench {}: {}", case.name, input.display());
+            let load = record::load_average();
+            let ours = match case.ours {
+                None => Err("not in Meridian yet".to_owned()),
+                Some(_) => {
+                    let mut cmd = Command::new(&exe);
+                    cmd.arg("bench-case").arg(case.name).arg(&input).arg(args.runs.to_string());
+                    parse_child(cmd).map_err(|e| format!("{e:#}"))
+                }
+            };
+            let mut peers = Vec::new();
+            for p in case.peers {
+                let mut cmd = Command::new(&py);
+                cmd.arg(root.join("xtask/py").join(p.script))
+                    .arg(p.case)
+                    .arg(&input)
+                    .arg(args.runs.to_string());
+                peers.push(record::PeerRecord {
+                    label: p.label.to_owned(),
+                    result: parse_child(cmd).map_err(|e| format!("{e:#}")).into(),
+                });
             }
-        };
-        let mut peers = Vec::new();
-        for p in case.peers {
-            let mut cmd = Command::new(&py);
-            cmd.arg(root.join("xtask/py").join(p.script))
-                .arg(p.case)
-                .arg(&input)
-                .arg(args.runs.to_string());
-            peers.push((p.label, parse_child(cmd).map_err(|e| format!("{e:#}"))));
+            let rec = record::Record {
+                case: case.name.to_owned(),
+                what: case.what.to_owned(),
+                input: input_label(&input, &data),
+                measured: format!("{} (load {load})", report::today()),
+                machine: report::machine(),
+                runs: args.runs,
+                peer_versions: peers_versions.clone(),
+                ours: ours.into(),
+                peers,
+            };
+            if args.dry_run {
+                print!("{}", report::markdown(&[rec]));
+            } else {
+                rec.store(&dir)?;
+            }
         }
-        results.push(CaseResult { case, input, ours, peers });
+        if args.dry_run {
+            return Ok(());
+        }
     }
-    let mut md = report::markdown(
-        &report::machine(),
-        &report::today(),
-        &data,
-        args.runs,
-        &results,
-        &versions(&py),
-    );
+    let mut md = report::markdown(&record::load_all(&dir, CASES)?);
     if args.criterion {
         criterion::run_benches()?;
         md.push_str(&report::criterion_table(&criterion::medians(&root.join("target/criterion"))?));
     }
-    if args.dry_run {
-        print!("{md}");
-    } else {
-        let out = root.join("docs/benchmarks.md");
-        std::fs::write(&out, md)?;
-        eprintln!("wrote {}", out.display());
-    }
+    let out = root.join("docs/benchmarks.md");
+    std::fs::write(&out, md)?;
+    eprintln!("wrote {}", out.display());
     Ok(())
+}
+
+/// File name of a case's input, with the size of the generated million-face mesh.
+fn input_label(input: &Path, data: &data::BenchData) -> String {
+    let file = input.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+    if *input == data.obj || *input == data.ply {
+        format!("{file} ({} faces, {})", data.n_faces, data.origin)
+    } else {
+        file
+    }
 }
 
 fn versions(py: &Path) -> String {

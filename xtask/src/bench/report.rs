@@ -2,8 +2,8 @@
 
 use std::fmt::Write as _;
 
-use super::data::BenchData;
-use super::{CaseResult, Measured};
+use super::Measured;
+use super::record::{Outcome, Record};
 
 /// Machine facts: cores, CPU model, memory.
 pub fn machine() -> String {
@@ -29,76 +29,72 @@ pub fn machine() -> String {
     format!("{cores} cores ({cpu}), {mem} RAM")
 }
 
-fn secs(m: &Result<Measured, String>) -> String {
+fn secs(m: &Outcome) -> String {
     match m {
-        Ok(m) => m.median().map_or_else(|| "-".to_owned(), fmt_time),
-        Err(e) => format!(
+        Outcome::Ok(m) => m.median().map_or_else(|| "-".to_owned(), fmt_time),
+        Outcome::Err(e) => format!(
             "n/a ({})",
             e.lines().next().unwrap_or_default().chars().take(60).collect::<String>()
         ),
     }
 }
 
-fn rss(m: &Result<Measured, String>) -> String {
-    match m {
-        Ok(Measured { peak_rss_kib: Some(k), .. }) => format!("{:.0} MiB", *k as f64 / 1024.0),
+fn rss(m: &Outcome) -> String {
+    match m.measured() {
+        Some(Measured { peak_rss_kib: Some(k), .. }) => format!("{:.0} MiB", *k as f64 / 1024.0),
         _ => "-".to_owned(),
     }
 }
 
-/// The whole report.
-pub fn markdown(
-    machine: &str,
-    date: &str,
-    data: &BenchData,
-    runs: usize,
-    results: &[CaseResult],
-    peers: &str,
-) -> String {
+/// The whole report, one row per (case, peer) of the stored records.
+pub fn markdown(records: &[Record]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# Benchmarks\n");
-    let _ =
-        writeln!(s, "Written by `cargo xtask bench` (do not edit by hand); rerun it to refresh.\n");
-    let _ = writeln!(s, "- Machine: {machine}");
-    let _ = writeln!(s, "- Date: {date}");
-    let _ = writeln!(s, "- Peers: {peers}");
     let _ = writeln!(
         s,
-        "- Input: {} — {} vertices, {} faces; in-memory size (f64 positions, u32 faces) {:.0} MiB",
-        data.origin,
-        data.n_vertices,
-        data.n_faces,
-        (data.n_vertices * 24 + data.n_faces * 12) as f64 / 1048576.0
+        "Written by `cargo xtask bench` from the records in `docs/bench/` (do not edit by hand); \
+         `cargo xtask bench --case NAME` re-measures a case, `--render` only rewrites this file.\n"
+    );
+    let mut machines: Vec<&str> = records.iter().map(|r| r.machine.as_str()).collect();
+    machines.sort_unstable();
+    machines.dedup();
+    let _ = writeln!(s, "- Machine: {}", machines.join("; "));
+    let mut versions: Vec<&str> = records.iter().map(|r| r.peer_versions.as_str()).collect();
+    versions.sort_unstable();
+    versions.dedup();
+    let _ = writeln!(s, "- Peers: {}", versions.join("; "));
+    let _ = writeln!(
+        s,
+        "- Method: each side of each case runs in its own process: one warm-up, then the median of the \
+         stated number of runs; peak memory is that process's peak RSS (it includes the setup, e.g. \
+         loading the input). Ratio = peer time / our time from the same run (> 1: we are faster). The \
+         machine is shared and noisy: each row gives the time and the load average of its run.\n"
     );
     let _ = writeln!(
         s,
-        "- Method: each side of each case runs in its own process: one warm-up, then the median of {runs} runs; \
-         peak memory is that process's peak RSS (it includes the setup, e.g. loading the input for `topology`). \
-         Ratio = peer time / our time from the same run (> 1: we are faster). The machine is shared and noisy.\n"
+        "| case | what | input | Meridian | peak RSS | peer | peer time | peer peak RSS | ratio peer/ours | runs | measured |"
     );
-    let _ = writeln!(
-        s,
-        "| case | what | input | Meridian | peak RSS | peer | peer time | peer peak RSS | ratio peer/ours |"
-    );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
-    for r in results {
-        let file =
-            r.input.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-        let ours_t = r.ours.as_ref().ok().and_then(Measured::median);
-        for (label, m) in &r.peers {
-            let ratio = match (ours_t, m.as_ref().ok().and_then(Measured::median)) {
-                (Some(o), Some(p)) if o > 0.0 => format!("{:.2}×", p / o),
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in records {
+        let ours_t = r.ours.measured().and_then(Measured::median);
+        for p in &r.peers {
+            let ratio = match (ours_t, p.result.measured().and_then(Measured::median)) {
+                (Some(o), Some(t)) if o > 0.0 => format!("{:.2}×", t / o),
                 _ => "-".to_owned(),
             };
             let _ = writeln!(
                 s,
-                "| {} | {} | {file} | {} | {} | {label} | {} | {} | {ratio} |",
-                r.case.name,
-                r.case.what,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {ratio} | {} | {} |",
+                r.case,
+                r.what,
+                r.input,
                 secs(&r.ours),
                 rss(&r.ours),
-                secs(m),
-                rss(m)
+                p.label,
+                secs(&p.result),
+                rss(&p.result),
+                r.runs,
+                r.measured
             );
         }
     }
@@ -138,39 +134,34 @@ fn fmt_time(t: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bench::cases::CASES;
+    use crate::bench::record::PeerRecord;
 
     #[test]
     fn report_rows_give_ratio_peer_over_ours_and_name_missing_sides() {
-        let data = BenchData {
-            obj: "x.obj".into(),
-            ply: "x.ply".into(),
-            origin: "test mesh".into(),
-            n_vertices: 500_000,
-            n_faces: 1_000_000,
+        let m = |t: &[f64], k| Outcome::Ok(Measured { times: t.to_vec(), peak_rss_kib: Some(k) });
+        let rec = |case: &str, ours, peers: Vec<PeerRecord>| Record {
+            case: case.into(),
+            what: "test".into(),
+            input: "x.ply (test mesh, 1000000 faces)".into(),
+            measured: "2026-01-01 00:00 UTC (load 0.50)".into(),
+            machine: "2 cores (test CPU), 1.0 GiB RAM".into(),
+            runs: 3,
+            peer_versions: "trimesh 1".into(),
+            ours,
+            peers,
         };
-        let m = |t: &[f64], k| Ok(Measured { times: t.to_vec(), peak_rss_kib: Some(k) });
-        let results = vec![
-            CaseResult {
-                case: &CASES[0],
-                input: "x.obj".into(),
-                ours: Err("not in Meridian yet".into()),
-                peers: vec![("trimesh", m(&[2.0, 3.0, 1.0], 2048))],
-            },
-            CaseResult {
-                case: &CASES[2], // topology_edges
-                input: "x.ply".into(),
-                ours: m(&[0.5, 0.4, 0.6], 102_400),
-                peers: vec![("trimesh", m(&[2.0, 2.2, 1.8], 204_800))],
-            },
+        let records = vec![
+            rec(
+                "load_obj",
+                Outcome::Err("not in Meridian yet".into()),
+                vec![PeerRecord { label: "trimesh".into(), result: m(&[2.0, 3.0, 1.0], 2048) }],
+            ),
+            rec(
+                "topology_edges",
+                m(&[0.5, 0.4, 0.6], 102_400),
+                vec![PeerRecord { label: "trimesh".into(), result: m(&[2.0, 2.2, 1.8], 204_800) }],
+            ),
         ];
-        insta::assert_snapshot!(markdown(
-            "2 cores (test CPU), 1.0 GiB RAM",
-            "2026-01-01",
-            &data,
-            3,
-            &results,
-            "trimesh 1"
-        ));
+        insta::assert_snapshot!(markdown(&records));
     }
 }
