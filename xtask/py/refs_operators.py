@@ -93,8 +93,16 @@ def operators(mesh, out):
         import robust_laplacian
 
         Lr, Mr = robust_laplacian.mesh_laplacian(np.asarray(V, dtype=np.float64), F, mollify_factor=0.0)
-        d.sparse("robust_laplacian", -Lr, peer="−robust_laplacian.mesh_laplacian(mollify_factor=0)")
-        d.per_element("robust_laplacian_mass", Mr.diagonal(), peer="robust_laplacian.mesh_laplacian mass")
+        # robust_laplacian regularises unreferenced vertices (1 on the diagonal, a tiny mass);
+        # Meridian, like libigl, gives them a zero row and zero mass: zero them here.
+        used = np.zeros(len(V), dtype=bool)
+        used[F.ravel()] = True
+        keep = sp.diags(used.astype(np.float64))
+        Lr = (keep @ Lr @ keep).tocsc()
+        Lr.eliminate_zeros()
+        Mr = sp.diags(Mr.diagonal() * used)
+        d.sparse("robust_laplacian", -Lr, peer="−robust_laplacian.mesh_laplacian(mollify_factor=0), unreferenced vertices zeroed")
+        d.per_element("robust_laplacian_mass", Mr.diagonal(), peer="robust_laplacian.mesh_laplacian mass, unreferenced vertices zeroed")
     d.close()
 
 

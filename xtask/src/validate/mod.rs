@@ -56,6 +56,23 @@ pub struct Ctx {
 }
 
 impl Ctx {
+    /// Sets the note of the latest row of `(mesh, quantity)` when it has none.
+    pub fn annotate(&mut self, mesh: &str, quantity: &str, note: &str) {
+        if let Some(row) = self
+            .rows
+            .iter_mut()
+            .rev()
+            .find(|r| r.mesh == mesh && r.quantity == quantity && r.note.is_empty())
+        {
+            row.note = note.to_owned();
+        }
+    }
+
+    /// Drops the rows after the first `n` (to redo a comparison under another tolerance).
+    pub fn truncate(&mut self, n: usize) {
+        self.rows.truncate(n);
+    }
+
     /// The rows so far.
     pub fn rows(&self) -> &[Row] {
         &self.rows
@@ -140,6 +157,49 @@ impl Ctx {
         })();
         match outcome {
             Ok(o) => self.push(mesh, quantity, form, Ok(o), tol),
+            Err(e) => self.note(&mesh.name, quantity, Status::Error, &format!("{e:#}")),
+        }
+    }
+
+    /// Compares a per-element quantity (width 1, full or sampled) on the elements where `keep`
+    /// is true; the note says how many were left out and `why`.
+    pub fn compare_per_element_where(
+        &mut self,
+        quantity: &str,
+        mesh: &MeshCase,
+        ours: &[f64],
+        keep: &[bool],
+        why: &str,
+        tol: Tol,
+    ) {
+        let Some(q) = self.reference(mesh, quantity) else { return };
+        let Quantity::PerElement { n, width: 1, form, file, index_file, .. } = q else {
+            return self.wrong_kind(mesh, quantity, q);
+        };
+        let outcome = (|| -> Result<(Outcome, usize)> {
+            let values = mesh.refs.array(file)?;
+            let rows: Vec<usize> = match index_file {
+                Some(ix) => mesh.refs.array(ix)?.data.iter().map(|&i| i as usize).collect(),
+                None => (0..*n).collect(),
+            };
+            if ours.len() != *n || keep.len() != *n || values.data.len() != rows.len() {
+                return Ok((compare::per_element(ours, *n, 1, Some(&rows), &values.data), 0));
+            }
+            let kept: Vec<usize> =
+                (0..rows.len()).filter(|&j| keep.get(rows[j]) == Some(&true)).collect();
+            let a: Vec<f64> = kept.iter().map(|&j| ours[rows[j]]).collect();
+            let r: Vec<f64> = kept.iter().map(|&j| values.data[j]).collect();
+            Ok((compare::per_element(&a[..], a.len(), 1, None, &r), rows.len() - kept.len()))
+        })();
+        match outcome {
+            Ok((o, left_out)) => {
+                self.push(mesh, quantity, form, Ok(o), tol);
+                if let Some(row) =
+                    self.rows.last_mut().filter(|r| r.note.is_empty() && left_out > 0)
+                {
+                    row.note = format!("{left_out} left out: {why}");
+                }
+            }
             Err(e) => self.note(&mesh.name, quantity, Status::Error, &format!("{e:#}")),
         }
     }

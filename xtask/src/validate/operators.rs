@@ -24,6 +24,17 @@ const SOLVE: Tol = Tol::rel(1e-9);
 /// differ by the fit's condition number times rounding, which reaches ~1e-7 of the largest
 /// curvature on nearly flat or nearly rank-deficient neighbourhoods (scans, CAD panels).
 const PRINCIPAL: Tol = Tol::rel(1e-6);
+/// The intrinsic Delaunay triangulation is not unique where a quad is cocircular to within the
+/// flip tolerance (|weight| ≤ 1e-6, `IntrinsicDelaunay::near_ties`): geometry-central's edge order
+/// (robust_laplacian) and ours may keep different diagonals there. The Laplacian then differs by
+/// about that tolerance and the barycentric mass by the area split of the two diagonals (3.5e-3 of
+/// the largest vertex area on `cup.obj`).
+const TIED_L: Tol = Tol::rel(1e-5);
+const TIED_MASS: Tol = Tol::rel(1e-2);
+/// Vertices whose neighbourhood holds a normal perpendicular to theirs up to rounding (the exact
+/// right-angle creases of `fandisk.off`) keep or drop that neighbour on the last bit of the
+/// normals, in libigl as here: their curvatures are not comparable and are left out (counted).
+const PLANE_CHECK_MARGIN: f64 = 1e-12;
 
 fn triplets(m: &SparseMatrix) -> Vec<(usize, usize, f64)> {
     m.triplet_iter().map(|e| (e.row, e.col, *e.val)).collect()
@@ -99,9 +110,14 @@ fn quadratic(ctx: &mut Ctx, case: &MeshCase, l: &SparseMatrix, bary: &[f64]) -> 
 
 fn principal(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     let pc = curvature::principal_curvatures(&case.mesh, &Default::default())?;
-    ctx.compare_per_element("principal_k1", case, &pc.k1[..], PRINCIPAL);
-    ctx.compare_per_element("principal_k2", case, &pc.k2[..], PRINCIPAL);
-    ctx.compare_count("principal_bad_vertices", case, pc.bad_vertices.len() as i64);
+    let keep: Vec<bool> = pc.plane_check_margin.iter().map(|&m| m >= PLANE_CHECK_MARGIN).collect();
+    let why = "projection-plane check decided by rounding (|n·n_p| < 1e-12)";
+    ctx.compare_per_element_where("principal_k1", case, &pc.k1, &keep, why, PRINCIPAL);
+    ctx.compare_per_element_where("principal_k2", case, &pc.k2, &keep, why, PRINCIPAL);
+    // A vertex whose normal vanishes (the apex of `hourglass_ico`) is bad here; libigl fits it in
+    // whatever frame rounding gives: compare the count on the comparable vertices only.
+    let bad = pc.bad_vertices.iter().filter(|&&v| keep[v as usize]).count();
+    ctx.compare_count("principal_bad_vertices", case, bad as i64);
     Ok(())
 }
 
@@ -110,8 +126,24 @@ fn intrinsic(ctx: &mut Ctx, case: &MeshCase, name: &str) -> Result<()> {
         Ok(idt) => {
             ctx.compare_count("idt_rejected", case, 0);
             let l = &idt.laplacian;
-            ctx.compare_sparse("robust_laplacian", case, &triplets(l), shape(l), MATRIX);
-            ctx.compare_per_element("robust_laplacian_mass", case, &idt.mass[..], PER_VERTEX);
+            let compare = |ctx: &mut Ctx, (lt, mt): (Tol, Tol)| {
+                ctx.compare_sparse("robust_laplacian", case, &triplets(l), shape(l), lt);
+                ctx.compare_per_element("robust_laplacian_mass", case, &idt.mass[..], mt);
+            };
+            let first = ctx.rows().len();
+            compare(ctx, (MATRIX, PER_VERTEX));
+            let failed = ctx.rows()[first..].iter().any(|r| r.status == Status::Fail);
+            if failed && idt.near_ties > 0 {
+                ctx.truncate(first);
+                compare(ctx, (TIED_L, TIED_MASS));
+                let note = format!(
+                    "{} near-tie edges (|w| ≤ 1e-6): tie tolerance, fails at 1e-10",
+                    idt.near_ties
+                );
+                for q in ["robust_laplacian", "robust_laplacian_mass"] {
+                    ctx.annotate(name, q, &note);
+                }
+            }
         }
         Err(OperatorsError::NotEdgeManifold { .. } | OperatorsError::NotOriented { .. }) => {
             ctx.compare_count("idt_rejected", case, 1);

@@ -55,6 +55,12 @@ pub struct PrincipalCurvatures {
     pub d2: Vec<Vector3<f64>>,
     /// Vertices where the fit was not possible (too few neighbours, singular fit).
     pub bad_vertices: Vec<u32>,
+    /// Per vertex `p`, the smallest `|n_x · n_p|` over the other vertices `x` of its
+    /// neighbourhood (unit normals; 1 when there are none). The projection-plane check keeps `x` when `n_x · n_p > 0`, so a
+    /// margin near rounding (≲ 1e-12, e.g. across the exact right-angle creases of CAD meshes)
+    /// means the neighbourhood, and hence the curvatures, are decided by the last bits of the
+    /// normals: another implementation may keep a different set and get a different answer.
+    pub plane_check_margin: Vec<f64>,
 }
 
 /// Sorted neighbour lists in CSR form.
@@ -111,7 +117,7 @@ pub fn principal_curvatures(
     let normals = vertex_normals(mesh);
     let pos = mesh.positions();
     let n = mesh.n_vertices();
-    let fits: Vec<Option<Fit>> = (0..n)
+    let fits: Vec<(Option<Fit>, f64)> = (0..n)
         .into_par_iter()
         .map_init(
             || Scratch { stamp: vec![u32::MAX; n], ..Scratch::default() },
@@ -136,16 +142,22 @@ pub fn principal_curvatures(
                         }
                     }
                 }
+                let nv = normals[v];
+                let margin = sc
+                    .ring
+                    .iter()
+                    .filter(|&&x| x as usize != v)
+                    .map(|&x| normals[x as usize].dot(&nv).abs())
+                    .fold(1.0, f64::min);
                 if sc.ring.len() < 6 || off[v] == off[v + 1] {
-                    return None;
+                    return (None, margin);
                 }
                 // libigl's projection-plane check, against the vertex's own normal.
-                let nv = normals[v];
                 let kept = sc.ring.iter().filter(|&&x| normals[x as usize].dot(&nv) > 0.0).count();
                 if kept >= 6 && kept < sc.ring.len() {
                     sc.ring.retain(|&x| normals[x as usize].dot(&nv) > 0.0);
                 }
-                fit_vertex(v, sc, pos, &normals, adj[off[v] as usize])
+                (fit_vertex(v, sc, pos, &normals, adj[off[v] as usize]), margin)
             },
         )
         .collect();
@@ -155,8 +167,10 @@ pub fn principal_curvatures(
         d1: vec![Vector3::zeros(); n],
         d2: vec![Vector3::zeros(); n],
         bad_vertices: Vec::new(),
+        plane_check_margin: vec![1.0; n],
     };
-    for (v, fit) in fits.into_iter().enumerate() {
+    for (v, (fit, margin)) in fits.into_iter().enumerate() {
+        out.plane_check_margin[v] = margin;
         match fit {
             Some(f) => {
                 out.k1[v] = f.k[0];

@@ -51,6 +51,12 @@ pub struct IntrinsicDelaunay {
     pub faces: Vec<[u32; 3]>,
     /// Intrinsic lengths, `[f][k]` opposite corner `k`.
     pub lengths: Vec<[f64; 3]>,
+    /// Interior edges of the result whose weight `½(cot α + cot β)` lies in
+    /// `[−1e-6, 1e-6]`: nearly cocircular quads, where the flip tolerance and the flip order
+    /// decide which diagonal stays. Another implementation (another edge order) may keep the
+    /// other diagonal: its Laplacian then differs by about the tolerance and its barycentric mass
+    /// by the two diagonals' area split. Zero means the triangulation is unambiguous.
+    pub near_ties: usize,
 }
 
 /// Signed area times four and corner cotangents from three edge lengths (`l[k]` opposite corner
@@ -309,6 +315,13 @@ pub fn intrinsic_delaunay_laplacian(mesh: &TriMesh) -> Result<IntrinsicDelaunay>
         return Err(OperatorsError::DegenerateFaces { faces: bad });
     }
     let per_face: Vec<([f64; 3], f64)> = per_face.into_iter().flatten().collect();
+    let near_ties = (0..tri.sides.len())
+        .into_par_iter()
+        .filter(|&e| {
+            let [s0, s1] = tri.sides[e];
+            s1 != NONE && s0 / 3 != s1 / 3 && (0.5 * tri.cot_sum(e)).abs() <= DELAUNAY_TOLERANCE
+        })
+        .count();
 
     // Vertex pairs of the intrinsic edges; flips can create an edge between vertices that were
     // not adjacent, or a second edge between the same two vertices, or even a loop (whose
@@ -356,7 +369,14 @@ pub fn intrinsic_delaunay_laplacian(mesh: &TriMesh) -> Result<IntrinsicDelaunay>
             mass[v as usize] += four_area * third;
         }
     }
-    Ok(IntrinsicDelaunay { laplacian, mass, n_flips, faces: tri.faces, lengths: tri.lengths })
+    Ok(IntrinsicDelaunay {
+        laplacian,
+        mass,
+        n_flips,
+        faces: tri.faces,
+        lengths: tri.lengths,
+        near_ties,
+    })
 }
 
 #[cfg(test)]

@@ -6,9 +6,14 @@
 //! - without equalities: `A_uu x_u = −(b_u + A_uk y)`, by Cholesky (`A_uu` must be symmetric
 //!   positive definite: pass `−L` for a libigl-sign Laplacian);
 //! - with equalities: the saddle-point (KKT) system
-//!   `[A_uu Aeq_uᵀ; Aeq_u 0] [x_u; λ] = [−(b_u + A_uk y); beq − Aeq_k y]`, by sparse LU
-//!   (symmetric indefinite). Redundant equality rows make it singular: an error, not a
-//!   least-squares answer as libigl's QR elimination would give.
+//!   `[A_uu Aeq_uᵀ; Aeq_u 0] [x_u; λ] = [−(b_u + A_uk y); beq − Aeq_k y]`. When `A_uu` is
+//!   positive definite and there are few equalities (the usual case: a mean-value or a handful of
+//!   linear constraints) it is solved by its Schur complement: one Cholesky of `A_uu`, the
+//!   columns `W = A_uu⁻¹ Aeq_uᵀ` and the small dense `S = Aeq_u W`. A sparse LU of the KKT matrix
+//!   would be the general answer, but an equality row that touches every vertex (Σx = c) makes its
+//!   factor dense: minutes and gigabytes on 10⁴ vertices. Otherwise (indefinite `A_uu`, many
+//!   equalities) the KKT matrix goes to sparse LU. Redundant equality rows make the system
+//!   singular: an error, not a least-squares answer as libigl's QR elimination would give.
 //!
 //! The factorisation is done once in [`MinQuadWithFixed::new`]; [`MinQuadWithFixed::solve`]
 //! takes new `b`, `y` and `beq` each time.
@@ -23,7 +28,80 @@ use crate::pattern::SparseMatrix;
 
 enum Factor {
     Spd(SpdSolver),
+    /// Cholesky of `A_uu` with the equalities eliminated through their Schur complement.
+    Schur(Box<SchurEq>),
     Lu(Box<LuSolver>),
+}
+
+/// Equalities on top of a positive-definite `A_uu` (see the module docs).
+struct SchurEq {
+    chol: SpdSolver,
+    /// `Aeq_u` (`m × nu`).
+    aeq_u: SparseMatrix,
+    /// `A_uu⁻¹ Aeq_uᵀ` (`nu × m`).
+    w: Mat<f64>,
+    /// LU of `S = Aeq_u W` (`m × m`).
+    s_lu: faer::linalg::solvers::FullPivLu<f64>,
+}
+
+/// Above this many dense entries in `W` the Schur path costs more memory than the KKT LU.
+const SCHUR_MAX_ENTRIES: usize = 64 << 20;
+/// Relative size of the smallest singular value of `S` below which the equalities are redundant.
+const SCHUR_RANK_TOL: f64 = 1e-12;
+
+impl SchurEq {
+    /// `None` when `A_uu` is not positive definite (the caller falls back to the KKT LU).
+    fn new(a_uu: &SparseMatrix, aeq_u: SparseMatrix) -> Result<Option<Self>> {
+        let (nu, m) = (a_uu.nrows(), aeq_u.nrows());
+        if m == 0 || nu.saturating_mul(m) > SCHUR_MAX_ENTRIES {
+            return Ok(None);
+        }
+        let chol = match SpdSolver::new(a_uu) {
+            Ok(c) => c,
+            Err(OperatorsError::NotPositiveDefinite { .. }) => return Ok(None),
+            Err(e) => return Err(e),
+        };
+        let mut w = Mat::<f64>::zeros(nu, m);
+        for e in aeq_u.triplet_iter() {
+            w[(e.col, e.row)] += *e.val;
+        }
+        chol.solve_in_place(w.as_mut())?;
+        let s = &aeq_u * &w;
+        let sv = s.singular_values().map_err(|e| OperatorsError::Singular {
+            reason: format!("SVD of the equality Schur complement failed: {e:?}"),
+        })?;
+        let (hi, lo) = sv.iter().fold((0.0f64, f64::INFINITY), |(h, l), &v| (h.max(v), l.min(v)));
+        if !(lo > SCHUR_RANK_TOL * hi) {
+            return Err(OperatorsError::Singular {
+                reason: format!(
+                    "the {m} equality constraints are redundant or contradict the fixed rows \
+                     (smallest/largest singular value of their Schur complement {:.1e})",
+                    lo / hi
+                ),
+            });
+        }
+        Ok(Some(Self { chol, aeq_u, w, s_lu: s.full_piv_lu() }))
+    }
+
+    /// Solves the KKT system in place: rows `..nu` hold `r`, rows `nu..` hold `c`; on return
+    /// rows `..nu` hold `x_u` (the multipliers are not returned).
+    fn solve_in_place(&self, mut rhs: faer::MatMut<'_, f64>) -> Result<()> {
+        use faer::linalg::solvers::Solve;
+        use faer::prelude::{Reborrow, ReborrowMut};
+        let (nu, k) = (self.w.nrows(), rhs.ncols());
+        let (mut x, c) = rhs.rb_mut().split_at_row_mut(nu);
+        self.chol.solve_in_place(x.rb_mut())?;
+        // λ = S⁻¹ (Aeq_u x₀ − c), x = x₀ − W λ.
+        let mut lam = Mat::from_fn(self.w.ncols(), k, |i, j| -c[(i, j)]);
+        for e in self.aeq_u.triplet_iter() {
+            for j in 0..k {
+                lam[(e.row, j)] += *e.val * x[(e.col, j)];
+            }
+        }
+        let lam = self.s_lu.solve(lam);
+        x -= &self.w * &lam;
+        check_finite_mat("solution", x.rb())
+    }
 }
 
 /// A factored fixed-value quadratic problem (see the module docs).
@@ -111,6 +189,17 @@ impl MinQuadWithFixed {
                 let all_rows: Vec<Option<u32>> = (0..m as u32).map(Some).collect();
                 let aeq_u = submatrix(aeq, &all_rows, &umap, m, nu);
                 let aeq_k = submatrix_cols_permuted(aeq, &all_rows, &kmap, m, nk);
+                if let Some(schur) = SchurEq::new(&a_uu, aeq_u.clone())? {
+                    return Ok(Self {
+                        n,
+                        known: known.to_vec(),
+                        unknown,
+                        a_uk,
+                        aeq_k: Some(aeq_k),
+                        n_eq: m,
+                        factor: Factor::Schur(Box::new(schur)),
+                    });
+                }
                 let mut t: Vec<Triplet<u32, u32, f64>> = a_uu
                     .triplet_iter()
                     .map(|e| Triplet::new(e.row as u32, e.col as u32, *e.val))
@@ -179,6 +268,7 @@ impl MinQuadWithFixed {
         }
         match &self.factor {
             Factor::Spd(s) => s.solve_in_place(rhs.as_mut())?,
+            Factor::Schur(s) => s.solve_in_place(rhs.as_mut())?,
             Factor::Lu(s) => s.solve_in_place(rhs.as_mut())?,
         }
         let mut x = Mat::<f64>::zeros(self.n, k);
@@ -224,4 +314,116 @@ fn submatrix_cols_permuted(
             vec![],
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::linalg::solvers::Solve;
+
+    /// Tridiagonal `[−1, d, −1]` on `n` rows.
+    fn tridiag(n: usize, d: f64) -> SparseMatrix {
+        let mut t = Vec::new();
+        for i in 0..n as u32 {
+            t.push(Triplet::new(i, i, d));
+            if i + 1 < n as u32 {
+                t.push(Triplet::new(i, i + 1, -1.0));
+                t.push(Triplet::new(i + 1, i, -1.0));
+            }
+        }
+        SparseMatrix::try_new_from_triplets(n, n, &t).unwrap()
+    }
+
+    fn rows(n: usize, rows: &[Vec<(u32, f64)>]) -> SparseMatrix {
+        let t: Vec<_> = rows
+            .iter()
+            .enumerate()
+            .flat_map(|(r, row)| row.iter().map(move |&(c, v)| Triplet::new(r as u32, c, v)))
+            .collect();
+        SparseMatrix::try_new_from_triplets(rows.len(), n, &t).unwrap()
+    }
+
+    /// Dense KKT solve of the same problem, for reference.
+    fn dense_kkt(
+        a: &SparseMatrix,
+        known: &[u32],
+        aeq: &SparseMatrix,
+        b: &Mat<f64>,
+        y: &Mat<f64>,
+        beq: &Mat<f64>,
+    ) -> Mat<f64> {
+        let n = a.nrows();
+        let m = aeq.nrows();
+        let unknown: Vec<usize> = (0..n).filter(|i| !known.contains(&(*i as u32))).collect();
+        let ad = a.to_dense();
+        let ed = aeq.to_dense();
+        let nu = unknown.len();
+        let k = b.ncols();
+        let kkt = Mat::<f64>::from_fn(nu + m, nu + m, |i, j| match (i < nu, j < nu) {
+            (true, true) => ad[(unknown[i], unknown[j])],
+            (true, false) => ed[(j - nu, unknown[i])],
+            (false, true) => ed[(i - nu, unknown[j])],
+            (false, false) => 0.0,
+        });
+        let rhs = Mat::<f64>::from_fn(nu + m, k, |i, c| {
+            if i < nu {
+                -(b[(unknown[i], c)]
+                    + known
+                        .iter()
+                        .enumerate()
+                        .map(|(p, &kv)| ad[(unknown[i], kv as usize)] * y[(p, c)])
+                        .sum::<f64>())
+            } else {
+                beq[(i - nu, c)]
+                    - known
+                        .iter()
+                        .enumerate()
+                        .map(|(p, &kv)| ed[(i - nu, kv as usize)] * y[(p, c)])
+                        .sum::<f64>()
+            }
+        });
+        let sol = kkt.full_piv_lu().solve(&rhs);
+        let mut x = Mat::<f64>::zeros(n, k);
+        for c in 0..k {
+            for (r, &u) in unknown.iter().enumerate() {
+                x[(u, c)] = sol[(r, c)];
+            }
+            for (p, &kv) in known.iter().enumerate() {
+                x[(kv as usize, c)] = y[(p, c)];
+            }
+        }
+        x
+    }
+
+    fn check_against_dense(a: &SparseMatrix, expect_schur: bool) {
+        let n = a.nrows();
+        let known = [0u32, 7];
+        let aeq = rows(n, &[(0..n as u32).map(|j| (j, 1.0)).collect(), vec![(3, 1.0), (9, -2.0)]]);
+        let q = MinQuadWithFixed::new(a, &known, Some(&aeq)).unwrap();
+        assert_eq!(matches!(q.factor, Factor::Schur(_)), expect_schur);
+        let b = Mat::<f64>::from_fn(n, 2, |i, j| (i as f64 * 0.3).sin() + j as f64);
+        let y = Mat::<f64>::from_fn(2, 2, |i, j| i as f64 - 0.5 * j as f64);
+        let beq = Mat::<f64>::from_fn(2, 2, |i, j| 0.25 * (i + j) as f64);
+        let x = q.solve(b.as_ref(), y.as_ref(), Some(beq.as_ref())).unwrap();
+        let xd = dense_kkt(a, &known, &aeq, &b, &y, &beq);
+        assert!((&x - &xd).norm_l2() < 1e-11 * xd.norm_l2(), "{:e}", (&x - &xd).norm_l2());
+    }
+
+    #[test]
+    fn equalities_on_a_positive_definite_block_take_the_schur_path_and_match_a_dense_kkt_solve() {
+        check_against_dense(&tridiag(20, 2.5), true);
+    }
+
+    #[test]
+    fn equalities_on_an_indefinite_block_fall_back_to_the_kkt_lu() {
+        check_against_dense(&tridiag(20, 0.5), false);
+    }
+
+    #[test]
+    fn redundant_equalities_are_a_singular_error() {
+        let a = tridiag(12, 2.5);
+        let aeq = rows(12, &[vec![(2, 1.0), (3, 1.0)], vec![(2, 2.0), (3, 2.0)]]);
+        let e = MinQuadWithFixed::new(&a, &[0], Some(&aeq)).unwrap_err();
+        assert!(matches!(e, OperatorsError::Singular { .. }), "{e}");
+    }
 }
