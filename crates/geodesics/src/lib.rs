@@ -5,7 +5,10 @@
 //!   form of Surazhsky et al. 2005), from any number of vertex, edge or face-point sources, with an
 //!   optional cutoff;
 //! - [`dijkstra`]: shortest paths along edges (an upper bound, the cheapest baseline);
-//! - [`fmm`]: fast marching on triangles (Kimmel & Sethian 1998), first-order accurate.
+//! - [`fmm`]: fast marching on triangles (Kimmel & Sethian 1998), first-order accurate;
+//! - [`heat`]: the heat method (Crane et al. 2013), fast and approximate;
+//! - [`hybrid`]: the crease-aware hybrid, the heat method on nearly flat patches and exact
+//!   propagation in a band along sharp creases.
 //!
 //! Unreachable vertices (another connected component, beyond a cutoff) get `f64::INFINITY`.
 //!
@@ -24,6 +27,7 @@ pub mod error;
 pub mod exact;
 pub mod fmm;
 pub mod heat;
+pub mod hybrid;
 pub mod point;
 mod surface;
 
@@ -32,4 +36,5 @@ pub use error::{GeodesicsError, Result};
 pub use exact::{ExactField, ExactGeodesics, ExactParams, exact_distance};
 pub use fmm::fmm_distance;
 pub use heat::{Boundary, HeatParams, HeatSolver, LaplacianKind, heat_distance};
+pub use hybrid::{HybridParams, HybridSolver, hybrid_distance};
 pub use point::SurfacePoint;

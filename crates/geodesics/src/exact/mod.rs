@@ -194,6 +194,26 @@ pub fn exact_distance(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>> {
     Ok(ExactGeodesics::new(mesh)?.propagate(&sources, &ExactParams::default())?.dist)
 }
 
+/// Exact propagation on `surf` from vertices with initial distances (`seeds`) and from face
+/// points at distance zero: the band solve of the crease-aware hybrid, which seeds the vertices
+/// where its band meets the patches with their current values.
+pub(crate) fn propagate_seeded(
+    surf: &Surface,
+    n_vertices: usize,
+    seeds: &[(u32, f64)],
+    points: &[(u32, [f64; 3])],
+) -> Vec<f64> {
+    let mut prop = Propagation::new(surf, n_vertices, f64::INFINITY);
+    for (i, &(v, d)) in seeds.iter().enumerate() {
+        prop.seed_vertex(v, d, i as u32);
+    }
+    for (i, &(f, bary)) in points.iter().enumerate() {
+        prop.seed_face_point(f, bary, (seeds.len() + i) as u32);
+    }
+    prop.run();
+    prop.dist
+}
+
 /// The result of a propagation: vertex distances, the nearest source of each vertex, and the
 /// windows, from which distances at any surface point and exact paths are recovered.
 #[derive(Clone, Debug)]

@@ -87,6 +87,9 @@ impl Default for HeatParams {
     }
 }
 
+/// Per source set: distances, and the divergence of the normalised heat gradient.
+pub(crate) type DistancesAndDivergences = (Vec<Vec<f64>>, Vec<Vec<f64>>);
+
 /// A factored heat method, reusable for any number of source sets from any thread.
 ///
 /// ```
@@ -128,7 +131,7 @@ pub struct HeatSolver {
     input_faces: Vec<[u32; 3]>,
 }
 
-fn op_err(e: OperatorsError) -> GeodesicsError {
+pub(crate) fn op_err(e: OperatorsError) -> GeodesicsError {
     match e {
         OperatorsError::DegenerateFaces { faces } => {
             GeodesicsError::DegenerateFace { face: faces.first().copied().unwrap_or(0) }
@@ -291,6 +294,15 @@ impl HeatSolver {
     /// # Errors
     /// As [`HeatSolver::distance`], for any of the sets.
     pub fn distances(&self, sets: &[&[SurfacePoint]]) -> Result<Vec<Vec<f64>>> {
+        Ok(self.distances_and_divergences(sets)?.0)
+    }
+
+    /// Distances and, per set, the integrated divergence `∇·X` of the normalised heat gradient
+    /// at every vertex (the crease-aware hybrid integrates the same field patch by patch).
+    pub(crate) fn distances_and_divergences(
+        &self,
+        sets: &[&[SurfacePoint]],
+    ) -> Result<DistancesAndDivergences> {
         let weights: Vec<Vec<(u32, f64)>> =
             sets.iter().map(|s| self.source_weights(s)).collect::<Result<_>>()?;
         let u = self.heat(&weights)?;
@@ -313,7 +325,8 @@ impl HeatSolver {
             }
         }
         self.poisson.solve_in_place(rhs.as_mut()).map_err(op_err)?;
-        Ok((0..k).map(|j| self.shifted(&rhs, j, &weights[j])).collect())
+        let d = (0..k).map(|j| self.shifted(&rhs, j, &weights[j])).collect();
+        Ok((d, divs))
     }
 
     /// The heat `u` (one column per source set, on every vertex; zero on unreferenced ones).

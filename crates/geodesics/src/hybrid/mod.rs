@@ -1,0 +1,353 @@
+//! The crease-aware hybrid: the heat method on nearly flat patches, exact window propagation in a
+//! band along the sharp creases between them.
+//!
+//! # What it does
+//! 1. **Barriers** ([`Barriers`]): edges whose dihedral angle exceeds
+//!    [`HybridParams::crease_angle`] (30° by default).
+//! 2. **Patches** ([`Patches`]): the mesh cut along the barriers into connected components of
+//!    faces. Cut vertices are the ends of barrier edges (and vertices shared by several patches).
+//! 3. **Band**: the faces within [`HybridParams::band_rings`] rings of the cut vertices. Only these
+//!    faces see the exact method ([`HybridSolver::band_fraction`] says how many).
+//! 4. **Heat flow** once on the whole mesh (one factored solve, as [`crate::HeatSolver`]), giving
+//!    the unit direction field `X = −∇u/|∇u|` and its divergence, and the heat distance as a first
+//!    guess.
+//! 5. **Iteration** ([`HybridParams::iterations`] rounds): an exact propagation over the band,
+//!    seeded at the band's entry vertices with their current distances (and at the sources inside
+//!    the band), gives the cut vertices' distances; then each patch solves the heat method's
+//!    Poisson step `L φ = ∇·X` with its cut vertices pinned (Dirichlet) at those values, and with
+//!    the sources inside it as point constraints. The patch solves give new entry values for the
+//!    next round.
+//! 6. **Stitch**: cut vertices keep their band value (every patch agrees on it, it is pinned), the
+//!    other band vertices take the band propagation's value, the patch interiors their Poisson
+//!    value.
+//!
+//! # Why this design
+//! - The heat flow is done on the whole mesh, not per patch: a patch that does not hold the source
+//!   has no heat to diffuse, and a heat flow confined to a patch (Neumann at the cuts) bends its
+//!   gradient along the cut. Crossing a crease is harmless to the heat *flow* (it is intrinsic);
+//!   what goes wrong near creases is the *integration* of `X` by one global Poisson solve, whose
+//!   error accumulates across the badly shaped crease triangles of CAD meshes and is only fixed
+//!   up by one global shift. Pinning the cut vertices resets that error on every patch.
+//! - Exact propagation restricted to a band, seeded from the patches, rather than along the
+//!   barrier edges alone: the band lets windows run along and across the crease, so the distance
+//!   near the crease is a true shortest path from the band's entries, not an interpolation.
+//!   The entries' values are the heat-quality patch values of the previous round, so the band
+//!   cannot be more precise than its entries; what it removes is the error made *inside* the band.
+//! - Patches are factored once ([`MinQuadWithFixed`](meridian_operators::solver::MinQuadWithFixed)
+//!   with the cut vertices as known rows), so further sources cost only solves. Sources inside a
+//!   patch become Lagrange constraints on the same factorisation.
+//!
+//! Without any barrier (a sphere, or a crease angle above every dihedral angle) the hybrid is the
+//! heat method exactly. Components without a source get `f64::INFINITY`. Non-manifold edges are
+//! always cut (treated as barriers). The Laplacian is the cotangent one (the intrinsic Delaunay
+//! triangulation would flip edges across the cuts): [`LaplacianKind::IntrinsicDelaunay`] is
+//! rejected.
+
+mod band;
+mod barrier;
+mod patches;
+mod poisson;
+
+use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::nalgebra::Point3;
+use rayon::prelude::*;
+
+pub use barrier::{Barriers, barrier_edges};
+pub use patches::{Patch, Patches};
+
+use crate::error::{GeodesicsError, Result};
+use crate::heat::{HeatParams, HeatSolver, LaplacianKind};
+use crate::point::SurfacePoint;
+
+use band::Band;
+use poisson::PatchPoisson;
+
+/// Settings of the crease-aware hybrid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HybridParams {
+    /// Dihedral angle, in degrees, above which an edge is a barrier. In `[0, 180)`.
+    pub crease_angle: f64,
+    /// Rings of faces around the cut vertices where the exact propagation runs (at least 1).
+    pub band_rings: u32,
+    /// Rounds of band propagation and patch solves (at least 1).
+    pub iterations: u32,
+    /// The heat method's settings (time step, boundary conditions, mass); the Laplacian must be
+    /// the cotangent one.
+    pub heat: HeatParams,
+}
+
+impl Default for HybridParams {
+    fn default() -> Self {
+        Self { crease_angle: 30.0, band_rings: 3, iterations: 2, heat: HeatParams::default() }
+    }
+}
+
+/// A factored crease-aware hybrid, reusable for any number of source sets from any thread.
+///
+/// ```
+/// use meridian_geodesics::hybrid::{HybridParams, HybridSolver};
+/// use meridian_geodesics::{SurfacePoint, exact_distance, heat_distance};
+/// // A cube with 8 × 8 squares per side: its 12 edges are 90° creases.
+/// let cube = meridian_mesh_core::subdivide::midpoint_n(&meridian_mesh_core::shapes::cube()?, 3)?;
+/// let hybrid = HybridSolver::new(&cube, &HybridParams::default())?;
+/// assert_eq!(hybrid.barriers().len(), 12 * 8);
+/// let d = hybrid.distance(&[SurfacePoint::Vertex(0)])?;
+/// assert_eq!(d[0], 0.0);
+/// let exact = exact_distance(&cube, &[0])?;
+/// let heat = heat_distance(&cube, &[0])?;
+/// let mean_err = |x: &[f64]| x.iter().zip(&exact).map(|(a, b)| (a - b).abs()).sum::<f64>() / 386.0;
+/// assert!(mean_err(&d) < mean_err(&heat));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug)]
+pub struct HybridSolver {
+    n_vertices: usize,
+    faces: Vec<[u32; 3]>,
+    positions: Vec<Point3<f64>>,
+    edge_first: Vec<([u32; 2], u32)>,
+    heat: HeatSolver,
+    barriers: Barriers,
+    patches: Patches,
+    poisson: Vec<Option<PatchPoisson>>,
+    band: Option<Band>,
+    iterations: u32,
+}
+
+impl HybridSolver {
+    /// Detects the barriers, cuts the patches, builds the band and factors the heat flow and every
+    /// patch's Poisson problem.
+    ///
+    /// # Errors
+    /// [`GeodesicsError::InvalidParameter`] for a crease angle outside `[0, 180)`, zero rings or
+    /// iterations, or the intrinsic Delaunay Laplacian; otherwise as [`HeatSolver::new`]
+    /// (degenerate faces, failed factorisations).
+    pub fn new(mesh: &TriMesh, params: &HybridParams) -> Result<Self> {
+        if params.band_rings == 0 {
+            return Err(GeodesicsError::InvalidParameter {
+                name: "band_rings",
+                reason: "must be at least 1".into(),
+            });
+        }
+        if params.iterations == 0 {
+            return Err(GeodesicsError::InvalidParameter {
+                name: "iterations",
+                reason: "must be at least 1".into(),
+            });
+        }
+        if params.heat.laplacian != LaplacianKind::Cotan {
+            return Err(GeodesicsError::InvalidParameter {
+                name: "heat.laplacian",
+                reason: "the hybrid needs the cotangent Laplacian (the intrinsic Delaunay one \
+                         flips edges across the cuts)"
+                    .into(),
+            });
+        }
+        let barriers = Barriers::detect(mesh, params.crease_angle)?;
+        let heat = HeatSolver::new(mesh, &params.heat)?;
+        let patches = Patches::new(mesh, &barriers);
+        let poisson = patches
+            .patches
+            .par_iter()
+            .map(|p| PatchPoisson::new(mesh, p, &patches.is_cut))
+            .collect::<Result<Vec<_>>>()?;
+        let band = Band::new(mesh, &patches.is_cut, params.band_rings)?;
+        let edges = mesh.edges();
+        let edge_first = (0..edges.len())
+            .map(|e| (edges.vertices()[e], edges.faces_of(e).first().copied().unwrap_or(0)))
+            .collect();
+        Ok(Self {
+            n_vertices: mesh.n_vertices(),
+            faces: mesh.faces().to_vec(),
+            positions: mesh.positions().to_vec(),
+            edge_first,
+            heat,
+            barriers,
+            patches,
+            poisson,
+            band,
+            iterations: params.iterations,
+        })
+    }
+
+    /// The barrier edges.
+    pub fn barriers(&self) -> &Barriers {
+        &self.barriers
+    }
+
+    /// The patch decomposition.
+    pub fn patches(&self) -> &Patches {
+        &self.patches
+    }
+
+    /// Faces of the band, where the exact propagation runs (input face indices, ascending).
+    pub fn band_faces(&self) -> &[u32] {
+        self.band.as_ref().map_or(&[], |b| &b.faces)
+    }
+
+    /// Fraction of the mesh's faces in the band: the share of the surface the exact part touches.
+    pub fn band_fraction(&self) -> f64 {
+        self.band_faces().len() as f64 / self.faces.len().max(1) as f64
+    }
+
+    /// The underlying heat method (the same time step and factorisations).
+    pub fn heat(&self) -> &HeatSolver {
+        &self.heat
+    }
+
+    /// Distances from one source set (vertices, face points or edge points).
+    ///
+    /// # Errors
+    /// [`GeodesicsError::EmptySources`], out-of-range or invalid points, isolated source vertices.
+    pub fn distance(&self, sources: &[SurfacePoint]) -> Result<Vec<f64>> {
+        let sources = self.normalise(sources)?;
+        let (mut d, div) = {
+            let (mut d, mut div) = self.heat.distances_and_divergences(&[&sources])?;
+            (d.remove(0), div.remove(0))
+        };
+        let Some(band) = &self.band else {
+            return Ok(d);
+        };
+        let mut vertex_sources = Vec::new();
+        let mut points = Vec::new();
+        for s in &sources {
+            match *s {
+                SurfacePoint::Vertex(v) => vertex_sources.push(v),
+                SurfacePoint::Face { face, bary } => points.push((face, bary)),
+                SurfacePoint::Edge { .. } => unreachable!("normalised to face points"),
+            }
+        }
+        let constraints = self.constraints(&vertex_sources, &points);
+        let is_cut = &self.patches.is_cut;
+        let mut band_d = Vec::new();
+        for _ in 0..self.iterations {
+            band_d = band.solve(&d, &vertex_sources, &points);
+            for (i, &v) in band.vertices.iter().enumerate() {
+                if is_cut[v as usize] && band_d[i].is_finite() {
+                    d[v as usize] = band_d[i];
+                }
+            }
+            let solved = self
+                .patches
+                .patches
+                .par_iter()
+                .zip(&self.poisson)
+                .zip(&constraints)
+                .map(|((patch, pp), cons)| match pp {
+                    Some(pp) => pp.solve(patch, &div, &d, cons).map(|x| x.map(|x| (pp, x))),
+                    None => Ok(None),
+                })
+                .collect::<Result<Vec<_>>>()?;
+            for (patch, sol) in self.patches.patches.iter().zip(&solved) {
+                if let Some((pp, x)) = sol {
+                    for (i, &v) in patch.vertices.iter().enumerate() {
+                        if !pp.is_pinned(i) {
+                            d[v as usize] = x[i];
+                        }
+                    }
+                }
+            }
+        }
+        for (i, &v) in band.vertices.iter().enumerate() {
+            if band_d[i].is_finite() {
+                d[v as usize] = band_d[i];
+            }
+        }
+        Ok(d)
+    }
+
+    /// Edge points become points of the edge's first face; the rest is validated by the heat
+    /// solver.
+    fn normalise(&self, sources: &[SurfacePoint]) -> Result<Vec<SurfacePoint>> {
+        sources
+            .iter()
+            .map(|s| match *s {
+                SurfacePoint::Edge { edge, t } => {
+                    let &([a, b], f) = self.edge_first.get(edge as usize).ok_or(
+                        GeodesicsError::EdgeOutOfRange {
+                            index: edge,
+                            n_edges: self.edge_first.len(),
+                        },
+                    )?;
+                    if !(0.0..=1.0).contains(&t) {
+                        return Err(GeodesicsError::InvalidBarycentric {
+                            face: edge,
+                            bary: [1.0 - t, t, 0.0],
+                        });
+                    }
+                    let bary = self.faces[f as usize].map(|v| {
+                        if v == a {
+                            1.0 - t
+                        } else if v == b {
+                            t
+                        } else {
+                            0.0
+                        }
+                    });
+                    Ok(SurfacePoint::Face { face: f, bary })
+                }
+                other => Ok(other),
+            })
+            .collect()
+    }
+
+    /// Per patch, the point constraints the sources put on its free vertices.
+    fn constraints(&self, vertices: &[u32], points: &[(u32, [f64; 3])]) -> Vec<Vec<(u32, f64)>> {
+        let mut out: Vec<Vec<(u32, f64)>> = vec![Vec::new(); self.patches.patches.len()];
+        let is_cut = &self.patches.is_cut;
+        let mut push = |p: usize, v: u32, g: f64| {
+            if is_cut[v as usize] {
+                return;
+            }
+            let Some(i) = self.patches.patches[p].local(v) else { return };
+            match out[p].iter_mut().find(|(j, _)| *j == i as u32) {
+                Some(c) => c.1 = c.1.min(g),
+                None => out[p].push((i as u32, g)),
+            }
+        };
+        for &v in vertices {
+            // A free vertex belongs to exactly one patch: that of any of its faces.
+            if let Some(f) = self.faces.iter().position(|t| t.contains(&v)) {
+                push(self.patches.face_patch[f] as usize, v, 0.0);
+            }
+        }
+        for &(f, bary) in points {
+            let t = self.faces[f as usize];
+            let p = Point3::from(
+                (0..3)
+                    .map(|k| self.positions[t[k] as usize].coords * bary[k])
+                    .sum::<meridian_mesh_core::nalgebra::Vector3<f64>>(),
+            );
+            for &c in &t {
+                push(
+                    self.patches.face_patch[f as usize] as usize,
+                    c,
+                    (self.positions[c as usize] - p).norm(),
+                );
+            }
+        }
+        out
+    }
+
+    /// Number of vertices of the input mesh.
+    pub fn n_vertices(&self) -> usize {
+        self.n_vertices
+    }
+}
+
+/// One-off hybrid distances from vertex sources with default settings.
+///
+/// # Errors
+/// As [`HybridSolver::new`] and [`HybridSolver::distance`].
+pub fn hybrid_distance(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>> {
+    let s: Vec<SurfacePoint> = sources.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
+    HybridSolver::new(mesh, &HybridParams::default())?.distance(&s)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn solver_is_send_and_sync() {
+        fn is<T: Send + Sync>() {}
+        is::<super::HybridSolver>();
+    }
+}
