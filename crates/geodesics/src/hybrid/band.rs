@@ -98,14 +98,16 @@ impl Band {
 
     /// Band distances (local indices) given the current distance `d` of every input vertex and
     /// the sources: vertex sources and face points at distance zero.
-    pub fn solve(&self, d: &[f64], vertex_sources: &[u32], points: &[(u32, [f64; 3])]) -> Vec<f64> {
+    /// `known` lists input vertices with distances known exactly (the sources' disk), seeded as
+    /// they are.
+    pub fn solve(&self, d: &[f64], known: &[(u32, f64)], points: &[(u32, [f64; 3])]) -> Vec<f64> {
         let mut seeds: Vec<(u32, f64)> = self
             .entry
             .iter()
             .map(|&i| (i, d[self.vertices[i as usize] as usize]))
             .filter(|(_, x)| x.is_finite())
             .collect();
-        seeds.extend(vertex_sources.iter().filter_map(|&v| self.local(v).map(|i| (i as u32, 0.0))));
+        seeds.extend(known.iter().filter_map(|&(v, x)| self.local(v).map(|i| (i as u32, x))));
         let pts: Vec<(u32, [f64; 3])> = points
             .iter()
             .filter(|(f, _)| self.face_local[*f as usize] != NONE)

@@ -49,13 +49,14 @@ mod patches;
 mod poisson;
 
 use meridian_mesh_core::TriMesh;
-use meridian_mesh_core::nalgebra::Point3;
+use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
 pub use barrier::{Barriers, barrier_edges};
 pub use patches::{Patch, Patches};
 
 use crate::error::{GeodesicsError, Result};
+use crate::exact::{ExactGeodesics, ExactParams};
 use crate::heat::{HeatParams, HeatSolver, LaplacianKind};
 use crate::point::SurfacePoint;
 
@@ -69,8 +70,13 @@ pub struct HybridParams {
     pub crease_angle: f64,
     /// Rings of faces around the cut vertices where the exact propagation runs (at least 1).
     pub band_rings: u32,
-    /// Rounds of band propagation and patch solves (at least 1).
+    /// Rounds of band propagation and patch solves (at least 1). Each round carries the exact
+    /// band values one patch further from the sources.
     pub iterations: u32,
+    /// Radius, in mean edge lengths, of the disk around the sources where distances are computed
+    /// exactly (a cutoff exact propagation) and imposed on the patch solve. 0 keeps only the
+    /// sources themselves.
+    pub source_radius: f64,
     /// The heat method's settings (time step, boundary conditions, mass); the Laplacian must be
     /// the cotangent one.
     pub heat: HeatParams,
@@ -78,7 +84,13 @@ pub struct HybridParams {
 
 impl Default for HybridParams {
     fn default() -> Self {
-        Self { crease_angle: 30.0, band_rings: 3, iterations: 2, heat: HeatParams::default() }
+        Self {
+            crease_angle: 30.0,
+            band_rings: 3,
+            iterations: 3,
+            source_radius: 3.0,
+            heat: HeatParams::default(),
+        }
     }
 }
 
@@ -111,6 +123,11 @@ pub struct HybridSolver {
     poisson: Vec<Option<PatchPoisson>>,
     band: Option<Band>,
     iterations: u32,
+    exact: ExactGeodesics,
+    /// Radius of the exact disk around the sources, in the mesh's units.
+    disk_radius: f64,
+    /// Patch of every vertex that is not a cut vertex (`u32::MAX` for unreferenced vertices).
+    vertex_patch: Vec<u32>,
 }
 
 impl HybridSolver {
@@ -142,6 +159,12 @@ impl HybridSolver {
                     .into(),
             });
         }
+        if !(params.source_radius >= 0.0 && params.source_radius.is_finite()) {
+            return Err(GeodesicsError::InvalidParameter {
+                name: "source_radius",
+                reason: format!("must be non-negative and finite, got {}", params.source_radius),
+            });
+        }
         let barriers = Barriers::detect(mesh, params.crease_angle)?;
         let heat = HeatSolver::new(mesh, &params.heat)?;
         let patches = Patches::new(mesh, &barriers);
@@ -152,6 +175,19 @@ impl HybridSolver {
             .collect::<Result<Vec<_>>>()?;
         let band = Band::new(mesh, &patches.is_cut, params.band_rings)?;
         let edges = mesh.edges();
+        let pos = mesh.positions();
+        let mean_edge = edges
+            .vertices()
+            .iter()
+            .map(|&[a, b]| (pos[a as usize] - pos[b as usize]).norm())
+            .sum::<f64>()
+            / edges.len().max(1) as f64;
+        let mut vertex_patch = vec![u32::MAX; mesh.n_vertices()];
+        for (f, t) in mesh.faces().iter().enumerate() {
+            for &v in t {
+                vertex_patch[v as usize] = patches.face_patch[f];
+            }
+        }
         let edge_first = (0..edges.len())
             .map(|e| (edges.vertices()[e], edges.faces_of(e).first().copied().unwrap_or(0)))
             .collect();
@@ -166,6 +202,9 @@ impl HybridSolver {
             poisson,
             band,
             iterations: params.iterations,
+            exact: ExactGeodesics::new(mesh)?,
+            disk_radius: params.source_radius * mean_edge,
+            vertex_patch,
         })
     }
 
@@ -207,20 +246,30 @@ impl HybridSolver {
         let Some(band) = &self.band else {
             return Ok(d);
         };
-        let mut vertex_sources = Vec::new();
-        let mut points = Vec::new();
-        for s in &sources {
-            match *s {
-                SurfacePoint::Vertex(v) => vertex_sources.push(v),
-                SurfacePoint::Face { face, bary } => points.push((face, bary)),
-                SurfacePoint::Edge { .. } => unreachable!("normalised to face points"),
-            }
-        }
-        let constraints = self.constraints(&vertex_sources, &points);
+        let points: Vec<(u32, [f64; 3])> = sources
+            .iter()
+            .filter_map(|s| match *s {
+                SurfacePoint::Face { face, bary } => Some((face, bary)),
+                _ => None,
+            })
+            .collect();
+        // Exact distances in a small disk around the sources (a cutoff propagation: its work is
+        // proportional to the disk's area).
+        let disk = self
+            .exact
+            .propagate(&sources, &ExactParams { max_distance: Some(self.disk_radius) })?
+            .into_distances();
+        let known: Vec<(u32, f64)> = disk
+            .iter()
+            .enumerate()
+            .filter(|(_, x)| x.is_finite())
+            .map(|(v, &x)| (v as u32, x))
+            .collect();
+        let constraints = self.constraints(&known, &points);
         let is_cut = &self.patches.is_cut;
         let mut band_d = Vec::new();
         for _ in 0..self.iterations {
-            band_d = band.solve(&d, &vertex_sources, &points);
+            band_d = band.solve(&d, &known, &points);
             for (i, &v) in band.vertices.iter().enumerate() {
                 if is_cut[v as usize] && band_d[i].is_finite() {
                     d[v as usize] = band_d[i];
@@ -251,6 +300,9 @@ impl HybridSolver {
             if band_d[i].is_finite() {
                 d[v as usize] = band_d[i];
             }
+        }
+        for &(v, x) in &known {
+            d[v as usize] = x;
         }
         Ok(d)
     }
@@ -290,39 +342,36 @@ impl HybridSolver {
             .collect()
     }
 
-    /// Per patch, the point constraints the sources put on its free vertices.
-    fn constraints(&self, vertices: &[u32], points: &[(u32, [f64; 3])]) -> Vec<Vec<(u32, f64)>> {
+    /// Per patch, the point constraints on its free vertices: the exact disk around the sources
+    /// and the corners of face-point sources (straight-line distances within the face).
+    fn constraints(
+        &self,
+        known: &[(u32, f64)],
+        points: &[(u32, [f64; 3])],
+    ) -> Vec<Vec<(u32, f64)>> {
         let mut out: Vec<Vec<(u32, f64)>> = vec![Vec::new(); self.patches.patches.len()];
         let is_cut = &self.patches.is_cut;
-        let mut push = |p: usize, v: u32, g: f64| {
-            if is_cut[v as usize] {
+        let mut push = |v: u32, g: f64| {
+            let p = self.vertex_patch[v as usize];
+            if is_cut[v as usize] || p == u32::MAX {
                 return;
             }
+            let p = p as usize;
             let Some(i) = self.patches.patches[p].local(v) else { return };
             match out[p].iter_mut().find(|(j, _)| *j == i as u32) {
                 Some(c) => c.1 = c.1.min(g),
                 None => out[p].push((i as u32, g)),
             }
         };
-        for &v in vertices {
-            // A free vertex belongs to exactly one patch: that of any of its faces.
-            if let Some(f) = self.faces.iter().position(|t| t.contains(&v)) {
-                push(self.patches.face_patch[f] as usize, v, 0.0);
-            }
+        for &(v, x) in known {
+            push(v, x);
         }
         for &(f, bary) in points {
             let t = self.faces[f as usize];
-            let p = Point3::from(
-                (0..3)
-                    .map(|k| self.positions[t[k] as usize].coords * bary[k])
-                    .sum::<meridian_mesh_core::nalgebra::Vector3<f64>>(),
-            );
+            let p: Vector3<f64> =
+                (0..3).map(|k| self.positions[t[k] as usize].coords * bary[k]).sum();
             for &c in &t {
-                push(
-                    self.patches.face_patch[f as usize] as usize,
-                    c,
-                    (self.positions[c as usize] - p).norm(),
-                );
+                push(c, (self.positions[c as usize].coords - p).norm());
             }
         }
         out
