@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use meridian_geodesics::{
-    ExactGeodesics, ExactParams, GeodesicsError, HeatParams, HeatSolver, SurfacePoint,
-    dijkstra_distance, fmm_distance,
+    ExactGeodesics, ExactParams, GeodesicsError, HeatParams, HeatSolver, HybridParams,
+    HybridSolver, SurfacePoint, dijkstra_distance, fmm_distance,
 };
 use meridian_mesh_core::io::{self, values::Column};
 
@@ -36,6 +36,9 @@ pub struct Args {
     /// The method.
     #[arg(long, value_enum, default_value = "exact")]
     pub method: Method,
+    /// Hybrid only: dihedral angle in degrees above which an edge is a crease (a barrier).
+    #[arg(long, default_value_t = 30.0)]
+    pub crease_angle: f64,
     /// Output file: `.txt`, `.csv`, `.npy`, `.ply` or `.glb` (coloured by distance).
     /// Unreachable vertices get `inf`.
     #[arg(long)]
@@ -65,12 +68,52 @@ pub fn run(args: &Args) -> CliResult {
                 .map_err(in_file)?
         }
         Method::Hybrid => {
-            return Err(in_file(GeodesicsError::InvalidParameter {
-                name: "method",
-                reason: "the crease-aware hybrid is not built yet; use heat or exact".into(),
-            }));
+            let sources: Vec<SurfacePoint> =
+                args.source.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
+            let params = HybridParams { crease_angle: args.crease_angle, ..Default::default() };
+            HybridSolver::new(&mesh, &params).and_then(|s| s.distance(&sources)).map_err(in_file)?
         }
     };
     io::values::write_values(&args.out, &[Column { name: "distance", values: &d }], Some(&mesh))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn hybrid_writes_one_distance_per_vertex() {
+        let dir = std::env::temp_dir().join(format!("meridian-geodesic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let cube = meridian_mesh_core::subdivide::midpoint_n(
+            &meridian_mesh_core::shapes::cube().unwrap(),
+            2,
+        )
+        .unwrap();
+        let mesh_path = dir.join("cube.off");
+        io::write(&mesh_path, &cube).unwrap();
+        let out = dir.join("d.txt");
+        let mut args = Args {
+            mesh: mesh_path,
+            source: vec![0],
+            method: Method::Hybrid,
+            crease_angle: 30.0,
+            out: out.clone(),
+        };
+        run(&args).unwrap();
+        let text = std::fs::read_to_string(&out).unwrap();
+        let values: Vec<f64> = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+            .map(|l| l.trim().parse().unwrap())
+            .collect();
+        assert_eq!(values.len(), cube.n_vertices());
+        assert_eq!(values[0], 0.0);
+        assert!(values.iter().all(|v| v.is_finite() && *v >= 0.0));
+        args.crease_angle = 200.0;
+        assert!(matches!(run(&args), Err(CliError::Geodesics { .. })));
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }
