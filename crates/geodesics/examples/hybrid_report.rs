@@ -120,14 +120,26 @@ fn main() {
     for name in &meshes {
         let Some(mesh) = load(name) else { continue };
         let t = Instant::now();
-        let heat = HeatSolver::new(&mesh, &HeatParams::default()).unwrap();
+        let heat = HeatSolver::new(&mesh, &HeatParams::default());
         let t_heat_pre = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let hybrid = HybridSolver::new(&mesh, &params).unwrap();
+        let hybrid = HybridSolver::new(&mesh, &params);
         let t_hyb_pre = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let exact = ExactGeodesics::new(&mesh).unwrap();
+        let exact = ExactGeodesics::new(&mesh);
         let t_ex_pre = t.elapsed().as_secs_f64();
+        let (heat, hybrid, exact) = match (heat, hybrid, exact) {
+            (Ok(h), Ok(y), Ok(e)) => (h, y, e),
+            (h, y, e) => {
+                println!(
+                    "\n{name}: skipped: heat {:?}, hybrid {:?}, exact {:?}",
+                    h.err(),
+                    y.err(),
+                    e.err()
+                );
+                continue;
+            }
+        };
         let near = near_barrier(&mesh, &hybrid, 2);
         let n_near = near.iter().filter(|&&b| b).count();
         println!(

@@ -6,42 +6,57 @@
 //!    [`HybridParams::crease_angle`] (30° by default).
 //! 2. **Patches** ([`Patches`]): the mesh cut along the barriers into connected components of
 //!    faces. Cut vertices are the ends of barrier edges (and vertices shared by several patches).
-//! 3. **Band**: the faces within [`HybridParams::band_rings`] rings of the cut vertices. Only these
-//!    faces see the exact method ([`HybridSolver::band_fraction`] says how many).
-//! 4. **Heat flow** once on the whole mesh (one factored solve, as [`crate::HeatSolver`]), giving
-//!    the unit direction field `X = −∇u/|∇u|` and its divergence, and the heat distance as a first
-//!    guess.
-//! 5. **Iteration** ([`HybridParams::iterations`] rounds): an exact propagation over the band,
-//!    seeded at the band's entry vertices with their current distances (and at the sources inside
-//!    the band), gives the cut vertices' distances; then each patch solves the heat method's
-//!    Poisson step `L φ = ∇·X` with its cut vertices pinned (Dirichlet) at those values, and with
-//!    the sources inside it as point constraints. The patch solves give new entry values for the
-//!    next round.
-//! 6. **Stitch**: cut vertices keep their band value (every patch agrees on it, it is pinned), the
-//!    other band vertices take the band propagation's value, the patch interiors their Poisson
-//!    value.
+//! 3. **Band**: the faces within [`HybridParams::band_rings`] rings (3 by default) of the cut
+//!    vertices. Only these faces, and a small disk around the sources, see the exact method
+//!    ([`HybridSolver::band_fraction`]; 53% of fandisk's faces, 11% of the beetle's).
+//! 4. **Heat flow** once on the whole mesh (the factored [`crate::HeatSolver`]): the unit field
+//!    `X = −∇u/|∇u|`, its divergence, and the heat distance as the first guess.
+//! 5. **Source disk**: a cutoff exact propagation from the sources to
+//!    [`HybridParams::source_radius`] mean edge lengths (3 by default; a few dozen vertices),
+//!    where the heat method is at its worst in relative terms.
+//! 6. **Rounds** ([`HybridParams::iterations`], 3 by default): an exact propagation over the band,
+//!    seeded at the band's entry vertices with their current distances and at the disk's vertices
+//!    with their exact ones, gives the cut vertices' distances; then every patch solves the heat
+//!    method's Poisson step `L φ = ∇·X` with its cut vertices pinned (Dirichlet) at those values
+//!    and the disk's vertices imposed as constraints. The patch solves give new entry values for
+//!    the next round: each round carries precise values one patch further from the sources.
+//! 7. **Stitch**: one value per input vertex: the disk's exact values, then the band values (cut
+//!    vertices are pinned, so all their patches agree), then each patch's Poisson value.
 //!
 //! # Why this design
-//! - The heat flow is done on the whole mesh, not per patch: a patch that does not hold the source
-//!   has no heat to diffuse, and a heat flow confined to a patch (Neumann at the cuts) bends its
-//!   gradient along the cut. Crossing a crease is harmless to the heat *flow* (it is intrinsic);
-//!   what goes wrong near creases is the *integration* of `X` by one global Poisson solve, whose
-//!   error accumulates across the badly shaped crease triangles of CAD meshes and is only fixed
-//!   up by one global shift. Pinning the cut vertices resets that error on every patch.
-//! - Exact propagation restricted to a band, seeded from the patches, rather than along the
-//!   barrier edges alone: the band lets windows run along and across the crease, so the distance
-//!   near the crease is a true shortest path from the band's entries, not an interpolation.
-//!   The entries' values are the heat-quality patch values of the previous round, so the band
-//!   cannot be more precise than its entries; what it removes is the error made *inside* the band.
-//! - Patches are factored once ([`MinQuadWithFixed`](meridian_operators::solver::MinQuadWithFixed)
-//!   with the cut vertices as known rows), so further sources cost only solves. Sources inside a
-//!   patch become Lagrange constraints on the same factorisation.
+//! - *Heat flow on the whole mesh, Poisson per patch.* A patch that does not hold the source has
+//!   no heat of its own, and a heat flow confined to a patch (Neumann at its cuts) would bend its
+//!   gradient along the cut. The flow itself is intrinsic and crosses a crease unharmed; what the
+//!   pins change is the *integration* of `X`: the plain method integrates it once over the whole
+//!   mesh and fixes it by one global shift, so its error accumulates across the (often badly
+//!   shaped) crease triangles of CAD meshes. Pinning the cut vertices at band values resets that
+//!   error on every patch.
+//! - *Exact propagation in a band, seeded from the patches*, rather than along the barrier edges
+//!   alone: windows run along and across the crease, so the distance near a crease is a true
+//!   shortest path from the band's entries (where the distance is smooth and heat-accurate) rather
+//!   than an interpolation; the error made inside the band by the heat method disappears. Seeding
+//!   entry *vertices* as pseudo-sources approximates the incoming front by circles from points a
+//!   mesh edge apart, an overestimate of order `h²/r` at distance `r`; the band's rings keep `r`
+//!   above `h` at the cuts.
+//! - *Iterating* instead of one pass: the band's entries on the far side of a patch depend on that
+//!   patch's pins; a few rounds propagate the precise values across the chain of patches (fandisk:
+//!   mean relative error near creases 0.60%, 0.48%, 0.41% after 1, 2, 3 rounds; heat 0.93%).
+//! - *Factor once*: every patch's `−L` is factored once with its cut vertices as the known rows
+//!   ([`MinQuadWithFixed`](meridian_operators::solver::MinQuadWithFixed)); the source disk's
+//!   constraints change with the sources, so they are Lagrange multipliers solved with the same
+//!   factorisation (one column per constrained vertex) and a small dense system.
+//! - Not a full exact solve: the exact part covers the band and the disk, and a patch interior
+//!   is never propagated through exactly. Per source the band propagation dominates the cost
+//!   (several entry pseudo-sources per band face, once per round): on fandisk a source costs about
+//!   half of the full exact propagation; on small meshes (spot, a subdivided cube) the full exact
+//!   method is as fast.
 //!
-//! Without any barrier (a sphere, or a crease angle above every dihedral angle) the hybrid is the
-//! heat method exactly. Components without a source get `f64::INFINITY`. Non-manifold edges are
-//! always cut (treated as barriers). The Laplacian is the cotangent one (the intrinsic Delaunay
-//! triangulation would flip edges across the cuts): [`LaplacianKind::IntrinsicDelaunay`] is
-//! rejected.
+//! Without any barrier (a sphere, or a crease angle above every dihedral angle) the hybrid *is* the
+//! heat method (same values, no disk, no band). Components without a source get `f64::INFINITY`.
+//! Non-manifold edges are always cut (treated as barriers) and pinched vertices are cut vertices,
+//! so non-manifold meshes work. The Laplacian is the cotangent one (the intrinsic Delaunay
+//! triangulation flips edges across the cuts): [`LaplacianKind::IntrinsicDelaunay`] is rejected;
+//! degenerate faces are rejected as by the heat and exact methods.
 
 mod band;
 mod barrier;
