@@ -90,7 +90,8 @@ pub struct HybridParams {
     pub iterations: u32,
     /// Radius, in mean edge lengths, of the disk around the sources where distances are computed
     /// exactly (a cutoff exact propagation) and imposed on the patch solve. 0 keeps only the
-    /// sources themselves.
+    /// sources themselves. Every disk vertex is one extra column of its patch's solve and one row
+    /// of a dense system, so keep the disk to a few dozen vertices.
     pub source_radius: f64,
     /// The heat method's settings (time step, boundary conditions, mass); the Laplacian must be
     /// the cotangent one.
