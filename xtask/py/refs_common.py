@@ -106,14 +106,15 @@ class Dump:
         """A short array always kept whole in the json (e.g. sorted boundary loop lengths)."""
         self.q[name] = {"kind": "array", "values": [float(v) for v in np.asarray(values).ravel()], "peer": peer}
 
-    def per_element(self, name, values, peer):
-        """One row per element (vertex, face, edge, query point...): full or sampled by size."""
+    def per_element(self, name, values, peer, sampled=False):
+        """One row per element (vertex, face, edge, query point...): full or sampled by size
+        (always sampled with `sampled=True`, for bulky secondary quantities)."""
         a = np.asarray(values, dtype=np.float64)
         if a.ndim == 1:
             a = a[:, None]
         n = a.shape[0]
         e = {"kind": "per_element", "n": n, "width": a.shape[1], "peer": peer, "stats": stats(a)}
-        if self.full:
+        if self.full and not (sampled and n > SAMPLE_SIZE):
             e["form"] = "full"
             e["file"] = self._save(f"{name}.npy", a)
         else:

@@ -68,6 +68,16 @@ def operators(mesh, out):
     d.per_element("principal_k1", PV1, peer="igl.principal_curvature PV1 (radius 5, k-ring)")
     d.per_element("principal_k2", PV2, peer="igl.principal_curvature PV2 (radius 5, k-ring)")
     d.count("principal_bad_vertices", len(badv), peer="igl.principal_curvature bad_vertices")
+    # Directions up to sign: each flipped so that d · g >= 0, g = (1, 2, 3)/√14 (Meridian's
+    # validation flips its own the same way and leaves out the vertices where d ⟂ g, nearly).
+    g = np.array([1.0, 2.0, 3.0]) / np.sqrt(14.0)
+
+    def canonical(D):
+        D = np.asarray(D, dtype=np.float64)
+        return D * np.where(D @ g < 0.0, -1.0, 1.0)[:, None]
+
+    d.per_element("principal_d1", canonical(PD1), peer="igl.principal_curvature PD1, sign: d·(1,2,3) ≥ 0", sampled=True)
+    d.per_element("principal_d2", canonical(PD2), peer="igl.principal_curvature PD2, sign: d·(1,2,3) ≥ 0", sampled=True)
 
     if not bad.any() and len(F) <= MQWF_MAX_FACES:
         # min ½xᵀAx + xᵀB, A = M_bary − L (SPD), B = x-coordinates, x fixed to the

@@ -20,6 +20,21 @@ pub trait PerElement {
     fn get(&self, i: usize, k: usize) -> f64;
 }
 
+/// Row-major values, `.1` per element.
+pub struct Rows<'a>(pub &'a [f64], pub usize);
+
+impl PerElement for Rows<'_> {
+    fn n(&self) -> usize {
+        self.0.len() / self.1.max(1)
+    }
+    fn width(&self) -> usize {
+        self.1
+    }
+    fn get(&self, i: usize, k: usize) -> f64 {
+        self.0[i * self.1 + k]
+    }
+}
+
 impl PerElement for [f64] {
     fn n(&self) -> usize {
         self.len()

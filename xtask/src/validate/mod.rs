@@ -161,43 +161,67 @@ impl Ctx {
         }
     }
 
-    /// Compares a per-element quantity (width 1, full or sampled) on the elements where `keep`
-    /// is true; the note says how many were left out and `why`.
+    /// Compares a per-element quantity (`ours` row-major, `width` values per element; full or
+    /// sampled) on the elements where `keep` is true; the note says how many were left out and
+    /// `why`.
+    #[allow(clippy::too_many_arguments)]
     pub fn compare_per_element_where(
         &mut self,
         quantity: &str,
         mesh: &MeshCase,
         ours: &[f64],
+        width: usize,
         keep: &[bool],
         why: &str,
         tol: Tol,
     ) {
         let Some(q) = self.reference(mesh, quantity) else { return };
-        let Quantity::PerElement { n, width: 1, form, file, index_file, .. } = q else {
+        let Quantity::PerElement { n, width: w, form, file, index_file, .. } = q else {
             return self.wrong_kind(mesh, quantity, q);
         };
+        let (n, w) = (*n, *w);
         let outcome = (|| -> Result<(Outcome, usize)> {
             let values = mesh.refs.array(file)?;
             let rows: Vec<usize> = match index_file {
                 Some(ix) => mesh.refs.array(ix)?.data.iter().map(|&i| i as usize).collect(),
-                None => (0..*n).collect(),
+                None => (0..n).collect(),
             };
-            if ours.len() != *n || keep.len() != *n || values.data.len() != rows.len() {
-                return Ok((compare::per_element(ours, *n, 1, Some(&rows), &values.data), 0));
+            let ours_rows: Vec<&[f64]> = ours.chunks(width.max(1)).collect();
+            if w != width
+                || ours_rows.len() != n
+                || keep.len() != n
+                || values.data.len() != rows.len() * w
+                || rows.iter().any(|&i| i >= n)
+            {
+                return Ok((
+                    Outcome {
+                        n: 0,
+                        max_abs: f64::INFINITY,
+                        rel: f64::INFINITY,
+                        note: Some(format!(
+                            "ours {}×{width}, reference {n}×{w} ({} rows stored)",
+                            ours_rows.len(),
+                            rows.len()
+                        )),
+                    },
+                    0,
+                ));
             }
-            let kept: Vec<usize> =
-                (0..rows.len()).filter(|&j| keep.get(rows[j]) == Some(&true)).collect();
-            let a: Vec<f64> = kept.iter().map(|&j| ours[rows[j]]).collect();
-            let r: Vec<f64> = kept.iter().map(|&j| values.data[j]).collect();
-            Ok((compare::per_element(&a[..], a.len(), 1, None, &r), rows.len() - kept.len()))
+            let kept: Vec<usize> = (0..rows.len()).filter(|&j| keep[rows[j]]).collect();
+            let a: Vec<f64> =
+                kept.iter().flat_map(|&j| ours_rows[rows[j]].iter().copied()).collect();
+            let r: Vec<f64> = kept
+                .iter()
+                .flat_map(|&j| values.data[j * w..(j + 1) * w].iter().copied())
+                .collect();
+            let o = compare::per_element(&compare::Rows(&a, w), kept.len(), w, None, &r);
+            Ok((o, rows.len() - kept.len()))
         })();
         match outcome {
             Ok((o, left_out)) => {
                 self.push(mesh, quantity, form, Ok(o), tol);
-                if let Some(row) =
-                    self.rows.last_mut().filter(|r| r.note.is_empty() && left_out > 0)
-                {
-                    row.note = format!("{left_out} left out: {why}");
+                if left_out > 0 {
+                    self.annotate(&mesh.name, quantity, &format!("{left_out} left out: {why}"));
                 }
             }
             Err(e) => self.note(&mesh.name, quantity, Status::Error, &format!("{e:#}")),

@@ -31,6 +31,11 @@ const PRINCIPAL: Tol = Tol::rel(1e-6);
 /// the largest vertex area on `cup.obj`).
 const TIED_L: Tol = Tol::rel(1e-5);
 const TIED_MASS: Tol = Tol::rel(1e-2);
+/// Principal directions, as `d dᵀ`: the curvature tolerance divided by the relative gap kept
+/// (`UMBILIC`).
+const PRINCIPAL_DIR: Tol = Tol::rel(1e-6);
+/// Vertices with `k1 − k2 ≤ UMBILIC · max|k|` are (nearly) umbilic: no comparable direction.
+const UMBILIC: f64 = 1e-3;
 /// Vertices whose neighbourhood holds a normal perpendicular to theirs up to rounding (the exact
 /// right-angle creases of `fandisk.off`) keep or drop that neighbour on the last bit of the
 /// normals, in libigl as here: their curvatures are not comparable and are left out (counted).
@@ -112,8 +117,27 @@ fn principal(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     let pc = curvature::principal_curvatures(&case.mesh, &Default::default())?;
     let keep: Vec<bool> = pc.plane_check_margin.iter().map(|&m| m >= PLANE_CHECK_MARGIN).collect();
     let why = "projection-plane check decided by rounding (|n·n_p| < 1e-12)";
-    ctx.compare_per_element_where("principal_k1", case, &pc.k1, &keep, why, PRINCIPAL);
-    ctx.compare_per_element_where("principal_k2", case, &pc.k2, &keep, why, PRINCIPAL);
+    ctx.compare_per_element_where("principal_k1", case, &pc.k1, 1, &keep, why, PRINCIPAL);
+    ctx.compare_per_element_where("principal_k2", case, &pc.k2, 1, &keep, why, PRINCIPAL);
+    // Directions up to sign, both sides flipped so that d · g ≥ 0 (refs_operators.py); left out:
+    // vertices where d is nearly ⟂ g (the flip is ambiguous) and near umbilics, where the
+    // direction is ill-conditioned (its error grows like rounding / (k1 − k2)).
+    let g = meridian_mesh_core::nalgebra::Vector3::new(1.0, 2.0, 3.0) / 14f64.sqrt();
+    let kmax = pc.k1.iter().chain(&pc.k2).fold(0.0f64, |m, k| m.max(k.abs()));
+    for (q, d) in [("principal_d1", &pc.d1), ("principal_d2", &pc.d2)] {
+        let flipped: Vec<f64> = d
+            .iter()
+            .flat_map(|v| {
+                let s = if v.dot(&g) < 0.0 { -1.0 } else { 1.0 };
+                [s * v.x, s * v.y, s * v.z]
+            })
+            .collect();
+        let keep_dir: Vec<bool> = (0..d.len())
+            .map(|v| keep[v] && (pc.k1[v] - pc.k2[v]) > UMBILIC * kmax && d[v].dot(&g).abs() > 1e-3)
+            .collect();
+        let why = "rounding-decided neighbourhood, umbilic (k1 − k2 ≤ 1e-3 max|k|) or d ⟂ g";
+        ctx.compare_per_element_where(q, case, &flipped, 3, &keep_dir, why, PRINCIPAL_DIR);
+    }
     // A vertex whose normal vanishes (the apex of `hourglass_ico`) is bad here; libigl fits it in
     // whatever frame rounding gives: compare the count on the comparable vertices only.
     let bad = pc.bad_vertices.iter().filter(|&&v| keep[v as usize]).count();
