@@ -24,6 +24,13 @@ pub(crate) fn patches(mesh: &TriMesh) -> Result<Vec<Patch>> {
             n_vertices: topo.non_manifold_vertices().len(),
         });
     }
+    let orientation = topo.orientation();
+    if !orientation.is_consistent() {
+        return Err(ParameterizationError::NotOriented {
+            n_conflicts: orientation.conflicting_edges().len(),
+            orientable: orientation.is_orientable(),
+        });
+    }
     if let Some(&first) = topo.unreferenced_vertices().first() {
         return Err(ParameterizationError::UnreferencedVertices {
             count: topo.unreferenced_vertices().len(),
@@ -68,4 +75,23 @@ pub(crate) fn patches(mesh: &TriMesh) -> Result<Vec<Patch>> {
             Some((_, li)) => Ok(Patch { boundary: topo.boundary_loops()[*li].vertices.clone() }),
         })
         .collect()
+}
+
+/// The boundary loop each component is flattened along (its longest loop by edge length, in the
+/// order of [`meridian_mesh_core::TriMesh::topology`]'s loops), one per component, after the
+/// input checks every method makes.
+///
+/// ```
+/// let disk = meridian_mesh_core::shapes::disk(1.0, 4, 16)?;
+/// let loops = meridian_parameterization::flattening_loops(&disk)?;
+/// assert_eq!((loops.len(), loops[0].len()), (1, 16));
+/// # Ok::<(), meridian_parameterization::ParameterizationError>(())
+/// ```
+///
+/// # Errors
+/// [`ParameterizationError::Empty`], [`ParameterizationError::NotManifold`],
+/// [`ParameterizationError::NotOriented`], [`ParameterizationError::UnreferencedVertices`],
+/// [`ParameterizationError::BoundaryTouchesItself`], [`ParameterizationError::Closed`].
+pub fn flattening_loops(mesh: &TriMesh) -> Result<Vec<Vec<u32>>> {
+    Ok(patches(mesh)?.into_iter().map(|p| p.boundary).collect())
 }

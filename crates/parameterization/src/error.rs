@@ -26,6 +26,18 @@ pub enum ParameterizationError {
         /// Number of vertices with more than one fan.
         n_vertices: usize,
     },
+    /// Neighbouring faces traverse a shared edge in the same direction: the mesh is not
+    /// orientable (a Möbius strip) or not consistently oriented (reorient it first, see
+    /// `meridian_mesh_core::topology::reorient`).
+    #[error(
+        "the faces are not consistently oriented ({n_conflicts} conflicting edge(s); orientable: {orientable})"
+    )]
+    NotOriented {
+        /// Edges where the orientation propagation met a contradiction.
+        n_conflicts: usize,
+        /// Whether reorienting can fix it.
+        orientable: bool,
+    },
     /// A boundary loop passes twice through a vertex.
     #[error("boundary loop {boundary_loop} touches itself at vertex {vertex}")]
     BoundaryTouchesItself {

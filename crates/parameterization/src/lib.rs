@@ -34,6 +34,7 @@ mod lscm;
 mod spectral;
 
 pub use boundary::{BoundaryShape, map_to_shape};
+pub use check::flattening_loops;
 pub use distortion::{DistortionSummary, FaceDistortion, face_distortion, summarize};
 pub use error::{ParameterizationError, Result};
 pub use fixed::{Weights, fixed_boundary, fixed_boundary_with};

@@ -167,6 +167,38 @@ fn errors_are_typed() {
     )
     .expect("mesh");
     assert!(matches!(lscm(&fin), Err(ParameterizationError::NotManifold { .. })));
+    // One face of a disk turned over: orientable, but not consistently oriented.
+    let d = shapes::disk(1.0, 3, 12).expect("disk");
+    let mut faces = d.faces().to_vec();
+    faces[5].swap(1, 2);
+    let turned = TriMesh::new(d.positions().to_vec(), faces).expect("mesh");
+    assert!(matches!(
+        fixed_boundary(&turned, Weights::Cotangent, &BoundaryShape::Circle),
+        Err(ParameterizationError::NotOriented { orientable: true, .. })
+    ));
+    // A Möbius strip: a 12 × 1 strip whose ends are glued with a half twist.
+    let k = 12u32;
+    let mut p = Vec::new();
+    for i in 0..k {
+        let a = std::f64::consts::TAU * f64::from(i) / f64::from(k);
+        for s in [-0.3, 0.3] {
+            let (h, w) = (a / 2.0, 1.0 + s * (a / 2.0).cos());
+            p.push(Point3::new(w * a.cos(), w * a.sin(), s * h.sin()));
+        }
+    }
+    let mut faces = Vec::new();
+    for i in 0..k {
+        let (a, b) = (2 * i, 2 * i + 1);
+        // The last quad joins the top of the end to the bottom of the start.
+        let (c, d) = if i + 1 < k { (2 * i + 2, 2 * i + 3) } else { (1, 0) };
+        faces.push([a, c, d]);
+        faces.push([a, d, b]);
+    }
+    let strip = TriMesh::new(p, faces).expect("mesh");
+    assert!(matches!(
+        lscm(&strip),
+        Err(ParameterizationError::NotOriented { orientable: false, .. })
+    ));
 }
 
 #[test]

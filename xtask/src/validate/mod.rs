@@ -12,6 +12,7 @@
 pub mod compare;
 mod core;
 mod operators;
+mod param;
 pub mod reference;
 pub mod report;
 pub mod spatial;
@@ -33,8 +34,12 @@ use crate::inputs;
 pub type AreaFn = fn(&mut Ctx, &MeshCase) -> Result<()>;
 
 /// Every area, in report order. Add a row when an area lands (and `refs::AREAS` on the dump side).
-pub const AREAS: &[(&str, AreaFn)] =
-    &[("core", core::validate), ("operators", operators::validate), ("spatial", spatial::validate)];
+pub const AREAS: &[(&str, AreaFn)] = &[
+    ("core", core::validate),
+    ("operators", operators::validate),
+    ("spatial", spatial::validate),
+    ("param", param::validate),
+];
 
 /// One mesh under validation: Meridian's mesh and its references.
 pub struct MeshCase {
@@ -85,6 +90,16 @@ impl Ctx {
             Err(status) => Row::bare(&mesh.name, quantity, status, ""),
         };
         self.rows.push(row);
+    }
+
+    /// Records a row whose reference side is derived from the dumps (e.g. a measure applied to
+    /// a peer's output) rather than stored; `note` says what was compared.
+    pub fn derived(&mut self, mesh: &MeshCase, quantity: &str, o: Outcome, tol: Tol, note: &str) {
+        let o = Outcome { note: None, ..o };
+        self.push(mesh, quantity, "derived", Ok(o), tol);
+        if let Some(r) = self.rows.last_mut() {
+            r.note = note.to_owned();
+        }
     }
 
     /// Records a row without numbers (an error on our side, a skipped mesh...).
