@@ -11,7 +11,9 @@ pub enum ParameterizationError {
     #[error("the mesh has no faces")]
     Empty,
     /// A component has no boundary: it must be cut into a disk first.
-    #[error("component {component} is closed (no boundary); cut it open before parameterising")]
+    #[error(
+        "component {component} is closed (no boundary); cut it open along seams first (`cut_along`)"
+    )]
     Closed {
         /// Index into [`meridian_mesh_core::TriMesh::topology`]'s components.
         component: usize,
@@ -60,6 +62,9 @@ pub enum ParameterizationError {
     /// A pin (or a vertex list) is out of range or wrongly sized.
     #[error("invalid pins: {0}")]
     InvalidPins(String),
+    /// A seam that is not an interior edge of the mesh, or is given twice.
+    #[error("invalid cut: {0}")]
+    InvalidCut(String),
     /// A target polygon that is not strictly convex and counter-clockwise.
     #[error("the boundary polygon is not strictly convex and counter-clockwise: {0}")]
     NotConvex(String),

@@ -13,7 +13,7 @@
 //!
 //! Closed components, non-manifold meshes, boundaries that touch themselves, unreferenced
 //! vertices and coincident pins give a [`ParameterizationError`]. Closed meshes must be cut open
-//! by the caller (automatic seams are future work).
+//! along seams the caller gives ([`cut_along`]); choosing seams automatically is future work.
 //!
 //! ```
 //! use meridian_parameterization::{fixed_boundary, lscm, summarize, BoundaryShape, Weights};
@@ -27,6 +27,7 @@
 
 mod boundary;
 mod check;
+pub mod cut;
 pub mod distortion;
 pub mod error;
 mod fixed;
@@ -35,6 +36,7 @@ mod spectral;
 
 pub use boundary::{BoundaryShape, map_to_shape};
 pub use check::flattening_loops;
+pub use cut::{CutMesh, cut_along};
 pub use distortion::{DistortionSummary, FaceDistortion, face_distortion, summarize};
 pub use error::{ParameterizationError, Result};
 pub use fixed::{Weights, fixed_boundary, fixed_boundary_with};
