@@ -2,7 +2,9 @@
 //!
 //! Writes the mesh with UVs (`.obj`, `.ply`) or one row `u v` per vertex (`.txt`, `.csv`,
 //! `.npy`) and prints the distortion summary. `--pins V1,V2` (LSCM only) pins `V1` at `(0, 0)`
-//! and `V2` at `(d, 0)`, `d` their distance on the surface's embedding.
+//! and `V2` at `(d, 0)`, `d` their distance on the surface's embedding. `--cut FILE` (one edge
+//! `A B` per line) cuts a closed mesh open along those seams first; the output is then the cut
+//! mesh (seam vertices duplicated), whose UVs are written.
 
 use std::path::PathBuf;
 
@@ -10,7 +12,7 @@ use meridian_mesh_core::{
     MeshError, TriMesh, VertexAttributes,
     io::{self, values::Column},
 };
-use meridian_parameterization::{Method, parameterize, summarize};
+use meridian_parameterization::{Method, cut_along, parameterize, summarize};
 
 use crate::error::CliResult;
 
@@ -40,6 +42,9 @@ pub struct Args {
     /// Two vertices to pin (LSCM): `V1,V2`.
     #[arg(long)]
     pub pins: Option<String>,
+    /// Seams to cut along first (a text file, one edge `A B` per line; `#` starts a comment).
+    #[arg(long)]
+    pub cut: Option<PathBuf>,
     /// Output file; its extension chooses the format.
     #[arg(long)]
     pub out: PathBuf,
@@ -61,10 +66,44 @@ fn parse_pins(s: &str, mesh: &TriMesh) -> Result<Vec<(u32, [f64; 2])>, String> {
     Ok(vec![(a, [0.0, 0.0]), (b, [d, 0.0])])
 }
 
+/// Reads `A B` vertex pairs, one per line.
+fn parse_seams(text: &str) -> Result<Vec<[u32; 2]>, String> {
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let v: Vec<u32> = line
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|t| !t.is_empty())
+            .map(|t| t.parse::<u32>().map_err(|e| format!("--cut line {}: `{t}`: {e}", k + 1)))
+            .collect::<Result<_, _>>()?;
+        let &[a, b] = v.as_slice() else {
+            return Err(format!("--cut line {}: expected two vertices, got {}", k + 1, v.len()));
+        };
+        out.push([a, b]);
+    }
+    Ok(out)
+}
+
 /// Runs `meridian param`.
 pub fn run(args: &Args) -> CliResult {
     let mesh = io::read(&args.mesh)?;
     let named = |e: String| MeshError::InvalidArgument(format!("{}: {e}", args.mesh.display()));
+    let cut = match &args.cut {
+        None => None,
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| named(format!("--cut {}: {e}", path.display())))?;
+            let seams = parse_seams(&text).map_err(named)?;
+            Some(cut_along(&mesh, &seams).map_err(|e| named(e.to_string()))?)
+        }
+    };
+    let mesh = match cut {
+        Some(c) => c.mesh,
+        None => mesh,
+    };
     let method = match args.method {
         MethodArg::Tutte => Method::Tutte,
         MethodArg::Harmonic => Method::Harmonic,
@@ -90,4 +129,16 @@ pub fn run(args: &Args) -> CliResult {
     println!("{}", args.mesh.display());
     println!("{summary}");
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seam_files_parse_with_comments_and_commas() {
+        assert_eq!(parse_seams("# seam\n1 2\n\n2,3 # end\n"), Ok(vec![[1, 2], [2, 3]]));
+        assert!(parse_seams("1 2 3\n").is_err());
+        assert!(parse_seams("1 x\n").is_err());
+    }
 }
