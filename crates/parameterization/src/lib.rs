@@ -32,6 +32,7 @@ pub mod distortion;
 pub mod error;
 mod fixed;
 mod lscm;
+mod lscm_solve;
 mod spectral;
 
 pub use boundary::{BoundaryShape, map_to_shape};

@@ -159,6 +159,14 @@ fn solve(mesh: &TriMesh, patches: &[Patch], pins: &[(u32, [f64; 2])]) -> Result<
     let known: Vec<u32> =
         pins.iter().map(|p| p.0).chain(pins.iter().map(|p| p.0 + n as u32)).collect();
     let y = Mat::from_fn(2 * k, 1, |i, _| if i < k { pins[i].1[0] } else { pins[i - k].1[1] });
+    let mut on_boundary = vec![false; n];
+    for lp in mesh.topology().boundary_loops() {
+        lp.vertices.iter().for_each(|&v| on_boundary[v as usize] = true);
+    }
+    let yv: Vec<f64> = (0..2 * k).map(|i| y[(i, 0)]).collect();
+    if let Some(x) = crate::lscm_solve::solve_structured(&q, n, &on_boundary, &known, &yv)? {
+        return Ok((0..n).map(|i| [x[i], x[i + n]]).collect());
+    }
     let solver = MinQuadWithFixed::new(&q, &known, None)?;
     let x = solver.solve(Mat::<f64>::zeros(2 * n, 1).as_ref(), y.as_ref(), None)?;
     Ok((0..n).map(|i| [x[(i, 0)], x[(i + n, 0)]]).collect())
