@@ -11,7 +11,9 @@ pub enum ParameterizationError {
     #[error("the mesh has no faces")]
     Empty,
     /// A component has no boundary: it must be cut into a disk first.
-    #[error("component {component} is closed (no boundary); cut it open before parameterising")]
+    #[error(
+        "component {component} is closed (no boundary); cut it open along seams first (`cut_along`)"
+    )]
     Closed {
         /// Index into [`meridian_mesh_core::TriMesh::topology`]'s components.
         component: usize,
@@ -25,6 +27,18 @@ pub enum ParameterizationError {
         n_edges: usize,
         /// Number of vertices with more than one fan.
         n_vertices: usize,
+    },
+    /// Neighbouring faces traverse a shared edge in the same direction: the mesh is not
+    /// orientable (a Möbius strip) or not consistently oriented (reorient it first, see
+    /// `meridian_mesh_core::topology::reorient`).
+    #[error(
+        "the faces are not consistently oriented ({n_conflicts} conflicting edge(s); orientable: {orientable})"
+    )]
+    NotOriented {
+        /// Edges where the orientation propagation met a contradiction.
+        n_conflicts: usize,
+        /// Whether reorienting can fix it.
+        orientable: bool,
     },
     /// A boundary loop passes twice through a vertex.
     #[error("boundary loop {boundary_loop} touches itself at vertex {vertex}")]
@@ -48,6 +62,9 @@ pub enum ParameterizationError {
     /// A pin (or a vertex list) is out of range or wrongly sized.
     #[error("invalid pins: {0}")]
     InvalidPins(String),
+    /// A seam that is not an interior edge of the mesh, or is given twice.
+    #[error("invalid cut: {0}")]
+    InvalidCut(String),
     /// A target polygon that is not strictly convex and counter-clockwise.
     #[error("the boundary polygon is not strictly convex and counter-clockwise: {0}")]
     NotConvex(String),
