@@ -9,6 +9,7 @@
 //! the final estimate, so `rmse` and `fitness` describe the returned transform.
 
 use meridian_mesh_core::nalgebra::{Isometry3, Point3};
+use meridian_mesh_core::spatial::ClosestScratch;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -107,10 +108,13 @@ fn correspond(
     moved.resize(pts.len(), Point3::origin());
     pairs.resize(pts.len(), None);
     let dmax = options.max_correspondence_distance;
-    moved.par_iter_mut().zip(pairs.par_iter_mut()).zip(pts.par_iter()).for_each(|((m, p), x)| {
-        *m = t * x;
-        *p = target.nearest(m, dmax);
-    });
+    moved.par_iter_mut().zip(pairs.par_iter_mut()).zip(pts.par_iter()).for_each_init(
+        ClosestScratch::new,
+        |scratch, ((m, p), x)| {
+            *m = t * x;
+            *p = target.nearest_scratch(m, dmax, scratch);
+        },
+    );
 }
 
 /// The largest squared distance kept after trimming; `None` when there is no pair.

@@ -4,7 +4,7 @@
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::geometry::face_normals;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
-use meridian_mesh_core::spatial::{KdTree, MeshBvh};
+use meridian_mesh_core::spatial::{ClosestScratch, KdTree, MeshBvh};
 
 use crate::check::check_points;
 use crate::error::{RegistrationError, Result, Role};
@@ -114,19 +114,28 @@ impl Target {
     }
 
     /// The nearest target point to `x` within `max_distance` (`None` also for a non-finite `x`).
-    #[inline]
+    /// Allocates a traversal stack per call for a mesh target; loops use
+    /// [`Target::nearest_scratch`].
     pub fn nearest(&self, x: &Point3<f64>, max_distance: f64) -> Option<Pair> {
+        self.nearest_scratch(x, max_distance, &mut ClosestScratch::default())
+    }
+
+    /// [`Target::nearest`] with a caller-owned traversal stack (one per thread): the
+    /// correspondence search of every ICP iteration allocates nothing.
+    #[inline]
+    pub fn nearest_scratch(
+        &self,
+        x: &Point3<f64>,
+        max_distance: f64,
+        scratch: &mut ClosestScratch,
+    ) -> Option<Pair> {
         match &self.kind {
             Kind::Mesh { bvh, normals } => {
-                let c = bvh.closest_point_within(x, max_distance).ok()??;
+                let c = bvh.closest_point_within_scratch(x, max_distance, scratch).ok()??;
                 Some(Pair { q: c.point, n: normals[c.face as usize], d2: c.distance_squared })
             }
             Kind::Cloud { tree, points, normals } => {
-                let nn = tree.nearest(x, 1).ok()?;
-                let nb = nn.first()?;
-                if nb.distance_squared > max_distance * max_distance {
-                    return None;
-                }
+                let nb = tree.nearest_one_within(x, max_distance).ok()??;
                 let i = nb.index as usize;
                 let n = normals.as_ref().map_or_else(Vector3::zeros, |n| n[i]);
                 Some(Pair { q: points[i], n, d2: nb.distance_squared })

@@ -38,6 +38,21 @@ pub(crate) fn check_finite(points: &[Point3<f64>]) -> Result<()> {
     }
 }
 
+/// Reusable traversal stack of the closest-point queries, for callers that issue many single
+/// queries (one scratch per thread, e.g. through rayon's `map_init`) and must not allocate per
+/// query.
+#[derive(Clone, Debug, Default)]
+pub struct ClosestScratch {
+    stack: Vec<(u32, f64)>,
+}
+
+impl ClosestScratch {
+    /// An empty scratch (it grows to the tree's depth on first use and is then reused).
+    pub fn new() -> Self {
+        Self { stack: Vec::with_capacity(64) }
+    }
+}
+
 impl MeshBvh {
     /// Closest point of the mesh to `p`.
     ///
@@ -63,6 +78,32 @@ impl MeshBvh {
         check_radius(max_distance)?;
         check_finite(std::slice::from_ref(p))?;
         Ok(self.nearest(p, max_distance * max_distance, &mut Vec::with_capacity(64)))
+    }
+
+    /// [`MeshBvh::closest_point_within`] with a caller-owned traversal stack: no allocation once
+    /// the scratch has grown to the tree's depth.
+    ///
+    /// ```
+    /// use meridian_mesh_core::{shapes, spatial::{ClosestScratch, MeshBvh}, nalgebra::Point3};
+    /// let tree = MeshBvh::new(&shapes::icosphere(2)?);
+    /// let mut scratch = ClosestScratch::new();
+    /// let far = Point3::new(3.0, 0.0, 0.0);
+    /// assert!(tree.closest_point_within_scratch(&far, 1.0, &mut scratch)?.is_none());
+    /// assert!(tree.closest_point_within_scratch(&far, 2.5, &mut scratch)?.is_some());
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`MeshBvh::closest_point_within`].
+    pub fn closest_point_within_scratch(
+        &self,
+        p: &Point3<f64>,
+        max_distance: f64,
+        scratch: &mut ClosestScratch,
+    ) -> Result<Option<Closest>> {
+        check_radius(max_distance)?;
+        check_finite(std::slice::from_ref(p))?;
+        Ok(self.nearest(p, max_distance * max_distance, &mut scratch.stack))
     }
 
     /// Closest points of many queries, in parallel; output in input order.
@@ -243,6 +284,11 @@ mod tests {
         assert!(tree.closest_point_within(&far, -1.0).is_err());
         let all = tree.closest_points_within(&[far, Point3::new(0.0, 0.0, 1.2)], 0.5)?;
         assert!(all[0].is_none() && all[1].is_some());
+        let mut scratch = ClosestScratch::new();
+        for (q, expect) in [far, Point3::new(0.0, 0.0, 1.2)].iter().zip(&all) {
+            assert_eq!(tree.closest_point_within_scratch(q, 0.5, &mut scratch)?, *expect);
+        }
+        assert!(tree.closest_point_within_scratch(&far, f64::NAN, &mut scratch).is_err());
         Ok(())
     }
 

@@ -108,6 +108,52 @@ impl KdTree {
         Ok(out)
     }
 
+    /// The nearest point to `q` (ties by lower index), without allocating: the query of hot
+    /// loops such as ICP's correspondences.
+    ///
+    /// ```
+    /// use meridian_mesh_core::{spatial::KdTree, nalgebra::Point3};
+    /// let pts: Vec<_> = (0..100).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
+    /// let nn = KdTree::new(&pts)?.nearest_one(&Point3::new(41.2, 1.0, 0.0))?;
+    /// assert_eq!(nn.index, 41);
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`MeshError::NonFiniteQuery`].
+    pub fn nearest_one(&self, q: &Point3<f64>) -> Result<Neighbour> {
+        check_finite(std::slice::from_ref(q))?;
+        // A non-empty tree always has a point within an infinite radius.
+        self.one(&[q.x, q.y, q.z], f64::INFINITY).ok_or(MeshError::EmptyPointSet)
+    }
+
+    /// The nearest point to `q` if it is within `max_distance` (inclusive), else `None`; the
+    /// limit also prunes the search. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`MeshError::NonFiniteQuery`]; [`MeshError::InvalidArgument`] for a negative or NaN
+    /// `max_distance`.
+    pub fn nearest_one_within(
+        &self,
+        q: &Point3<f64>,
+        max_distance: f64,
+    ) -> Result<Option<Neighbour>> {
+        check_finite(std::slice::from_ref(q))?;
+        check_radius(max_distance)?;
+        Ok(self.one(&[q.x, q.y, q.z], max_distance * max_distance))
+    }
+
+    /// [`KdTree::nearest`] into a caller-owned buffer (cleared first), so that a loop of queries
+    /// allocates nothing once the buffer holds `k` neighbours.
+    ///
+    /// # Errors
+    /// [`MeshError::NonFiniteQuery`].
+    pub fn nearest_into(&self, q: &Point3<f64>, k: usize, out: &mut Vec<Neighbour>) -> Result<()> {
+        check_finite(std::slice::from_ref(q))?;
+        self.knn(&[q.x, q.y, q.z], k, out);
+        Ok(())
+    }
+
     /// Every point within `radius` of `q` (inclusive), nearest first (ties by lower index).
     ///
     /// # Errors
@@ -186,6 +232,24 @@ impl KdTree {
         if d * d <= *bound {
             self.visit(q, second.0, second.1, second.2, f, bound);
         }
+    }
+
+    fn one(&self, q: &[f64; 3], r2: f64) -> Option<Neighbour> {
+        let mut best: Option<Neighbour> = None;
+        let mut bound = r2;
+        let mut f = |i: usize, bound: &mut f64| {
+            let d = d2(q, &self.points[i]);
+            if d > *bound {
+                return;
+            }
+            let n = Neighbour { index: self.index[i], distance_squared: d };
+            if best.is_none_or(|b| before(&n, &b)) {
+                best = Some(n);
+                *bound = d;
+            }
+        };
+        self.visit(q, 0, 0, self.points.len(), &mut f, &mut bound);
+        best
     }
 
     fn knn(&self, q: &[f64; 3], k: usize, out: &mut Vec<Neighbour>) {
@@ -304,9 +368,15 @@ mod tests {
             let b = brute(&pts, &q);
             let got = tree.nearest(&q, k).unwrap_or_else(|e| panic!("{e}"));
             prop_assert_eq!(&got[..], &b[..k.min(b.len())]);
+            prop_assert_eq!(tree.nearest_one(&q).unwrap_or_else(|e| panic!("{e}")), b[0]);
+            let mut buf = vec![b[0]; 3];
+            tree.nearest_into(&q, k, &mut buf).unwrap_or_else(|e| panic!("{e}"));
+            prop_assert_eq!(&buf[..], &got[..]);
             let rr = r * 8.0;
             let within = tree.within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
             let expect: Vec<_> = b.iter().copied().filter(|n| n.distance_squared <= rr * rr).collect();
+            let one = tree.nearest_one_within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
+            prop_assert_eq!(one, expect.first().copied());
             prop_assert_eq!(within, expect);
         }
     }
@@ -316,5 +386,7 @@ mod tests {
         assert!(matches!(KdTree::new(&[]), Err(MeshError::EmptyPointSet)));
         let nan = [Point3::new(0.0, f64::NAN, 0.0)];
         assert!(matches!(KdTree::new(&nan), Err(MeshError::NonFiniteQuery { index: 0 })));
+        let tree = KdTree::new(&[Point3::origin()]).unwrap_or_else(|e| panic!("{e}"));
+        assert!(matches!(tree.nearest_one(&nan[0]), Err(MeshError::NonFiniteQuery { index: 0 })));
     }
 }

@@ -24,7 +24,7 @@ pub mod signed;
 pub mod triangle;
 
 pub use bvh::{Aabb, Bvh};
-pub use closest::Closest;
+pub use closest::{Closest, ClosestScratch};
 pub use kdtree::{KdTree, Neighbour};
 pub use ray::{Ray, RayHit};
 pub use signed::SignedDistance;
