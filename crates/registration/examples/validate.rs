@@ -2,7 +2,9 @@
 //! errors per method, and the basin of convergence (largest rotation recovered about six fixed
 //! axes, 10° steps, success = rotation error under 0.5°).
 //!
-//! `MERIDIAN_DATA=/work/shared/meshes cargo run --release -p meridian-registration --example validate`
+//! `MERIDIAN_DATA=/work/shared/meshes cargo run --release -p meridian-registration --example validate [--basin] [MESH...]`
+//!
+//! The peers' side of the same cases: `scripts/peers_validate.py`.
 #![allow(clippy::print_stdout)]
 
 use std::path::PathBuf;
@@ -22,7 +24,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "| mesh | scan | method | motion | converged | iters | rot err (°) | trans err / diag | rmse / diag |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");
-    for name in ["stanford-bunny.obj", "armadillo.obj", "spot.obj", "fandisk.off"] {
+    let mut names: Vec<String> =
+        std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    if names.is_empty() {
+        names = ["spot.obj", "fandisk.off", "stanford-bunny.obj", "armadillo.obj"]
+            .map(String::from)
+            .into();
+    }
+    for name in &names {
         let mesh = io::read(dir.join(name))?;
         let (diag, centre) = extent(&mesh);
         let target = Target::mesh(&mesh)?;

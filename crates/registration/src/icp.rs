@@ -112,19 +112,26 @@ fn correspond(
         ClosestScratch::new,
         |scratch, ((m, p), x)| {
             *m = t * x;
-            *p = target.nearest_scratch(m, dmax, scratch);
+            // Warm start: last iteration's partner is a target point, so the nearest one is at
+            // most that far; searching within that radius (inflated past rounding) prunes most
+            // of the tree and returns the same pair as an unbounded search.
+            let limit = match *p {
+                Some(prev) => dmax.min((*m - prev.q).norm() * (1.0 + 1e-9) + 1e-300),
+                None => dmax,
+            };
+            *p = target.nearest_scratch(m, limit, scratch);
         },
     );
 }
 
 /// The largest squared distance kept after trimming; `None` when there is no pair.
 fn trim_threshold(pairs: &[Option<Pair>], trim: f64) -> Option<f64> {
+    if trim == 0.0 {
+        return pairs.iter().any(Option::is_some).then_some(f64::INFINITY);
+    }
     let mut d2: Vec<f64> = pairs.iter().flatten().map(|p| p.d2).collect();
     if d2.is_empty() {
         return None;
-    }
-    if trim == 0.0 {
-        return Some(f64::INFINITY);
     }
     let keep = (((1.0 - trim) * d2.len() as f64).ceil() as usize).clamp(1, d2.len());
     let (_, kth, _) = d2.select_nth_unstable_by(keep - 1, f64::total_cmp);

@@ -258,8 +258,8 @@ fn same_bits_for_any_thread_count() -> Result<()> {
         })
     };
     let one = run(1)?;
-    let three = run(3)?;
-    assert_eq!(one, three);
+    assert_eq!(one, run(2)?);
+    assert_eq!(one, run(3)?);
     Ok(())
 }
 

@@ -139,6 +139,20 @@ pub const CASES: &[Case] = &[
         ours: Some(super::spatial::marching_cubes_256),
         peers: &[super::spatial::SKIMAGE_MC],
     },
+    Case {
+        name: "icp_point_100k",
+        what: "point-to-point ICP, bunny, 100k points each side, ≤30 iterations, max distance 5% diag (with the target kd-tree build)",
+        input: Input::Dev("stanford-bunny.obj"),
+        ours: Some(super::registration::icp_point),
+        peers: &[super::registration::O3D_POINT],
+    },
+    Case {
+        name: "icp_plane_100k",
+        what: "point-to-plane ICP, bunny, 100k points each side, ≤30 iterations, max distance 5% diag (with the target kd-tree build; normals untimed)",
+        input: Input::Dev("stanford-bunny.obj"),
+        ours: Some(super::registration::icp_plane),
+        peers: &[super::registration::O3D_PLANE],
+    },
 ];
 
 const HEAT_SPSOLVE: Peer =
