@@ -108,15 +108,20 @@ fn correspond(
     moved.resize(pts.len(), Point3::origin());
     pairs.resize(pts.len(), None);
     let dmax = options.max_correspondence_distance;
+    let slack = 1e-9 * target.diagonal();
     moved.par_iter_mut().zip(pairs.par_iter_mut()).zip(pts.par_iter()).for_each_init(
         ClosestScratch::new,
         |scratch, ((m, p), x)| {
             *m = t * x;
             // Warm start: last iteration's partner is a target point, so the nearest one is at
-            // most that far; searching within that radius (inflated past rounding) prunes most
-            // of the tree and returns the same pair as an unbounded search.
+            // most that far; searching within that radius prunes most of the tree and returns
+            // the same pair as an unbounded search. The slack covers the rounding of the
+            // closest-point-on-triangle test, which is absolute (relative to the coordinates),
+            // so it matters once the residuals are near zero.
             let limit = match *p {
-                Some(prev) => dmax.min((*m - prev.q).norm() * (1.0 + 1e-9) + 1e-300),
+                Some(prev) => {
+                    dmax.min((*m - prev.q).norm() * (1.0 + 1e-9) + slack + 1e-9 * m.coords.amax())
+                }
                 None => dmax,
             };
             *p = target.nearest_scratch(m, limit, scratch);
