@@ -9,6 +9,7 @@
 //! the final estimate, so `rmse` and `fitness` describe the returned transform.
 
 use meridian_mesh_core::nalgebra::{Isometry3, Point3};
+use meridian_mesh_core::spatial::ClosestScratch;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -107,20 +108,35 @@ fn correspond(
     moved.resize(pts.len(), Point3::origin());
     pairs.resize(pts.len(), None);
     let dmax = options.max_correspondence_distance;
-    moved.par_iter_mut().zip(pairs.par_iter_mut()).zip(pts.par_iter()).for_each(|((m, p), x)| {
-        *m = t * x;
-        *p = target.nearest(m, dmax);
-    });
+    let slack = 1e-9 * target.diagonal();
+    moved.par_iter_mut().zip(pairs.par_iter_mut()).zip(pts.par_iter()).for_each_init(
+        ClosestScratch::new,
+        |scratch, ((m, p), x)| {
+            *m = t * x;
+            // Warm start: last iteration's partner is a target point, so the nearest one is at
+            // most that far; searching within that radius prunes most of the tree and returns
+            // the same pair as an unbounded search. The slack covers the rounding of the
+            // closest-point-on-triangle test, which is absolute (relative to the coordinates),
+            // so it matters once the residuals are near zero.
+            let limit = match *p {
+                Some(prev) => {
+                    dmax.min((*m - prev.q).norm() * (1.0 + 1e-9) + slack + 1e-9 * m.coords.amax())
+                }
+                None => dmax,
+            };
+            *p = target.nearest_scratch(m, limit, scratch);
+        },
+    );
 }
 
 /// The largest squared distance kept after trimming; `None` when there is no pair.
 fn trim_threshold(pairs: &[Option<Pair>], trim: f64) -> Option<f64> {
+    if trim == 0.0 {
+        return pairs.iter().any(Option::is_some).then_some(f64::INFINITY);
+    }
     let mut d2: Vec<f64> = pairs.iter().flatten().map(|p| p.d2).collect();
     if d2.is_empty() {
         return None;
-    }
-    if trim == 0.0 {
-        return Some(f64::INFINITY);
     }
     let keep = (((1.0 - trim) * d2.len() as f64).ceil() as usize).clamp(1, d2.len());
     let (_, kth, _) = d2.select_nth_unstable_by(keep - 1, f64::total_cmp);
