@@ -5,11 +5,12 @@
 
 use faer::sparse::Triplet;
 use meridian_mesh_core::TriMesh;
+use meridian_operators::SparseMatrix;
+use meridian_operators::solver::SpdSolver;
 
 use crate::energy::{Laplacian, coords};
 use crate::error::{FairingError, Result};
 use crate::implicit::{Mass, operators};
-use crate::ops_local::SpdSolver;
 use crate::smoothing::to_mesh;
 use crate::topology::require_manifold;
 
@@ -40,8 +41,9 @@ pub struct BiLaplacianParams {
 ///
 /// # Errors
 /// [`FairingError::Empty`] for an empty region, [`FairingError::InvalidParameter`] for an index
-/// out of range, [`FairingError::NonManifold`], [`FairingError::Solver`] when the region touches
-/// no fixed vertex (a closed component selected entirely).
+/// out of range, [`FairingError::NonManifold`], [`FairingError::InvalidParameter`] when a piece of the
+/// region touches no fixed vertex (a closed component selected entirely),
+/// [`FairingError::Operators`] when the solve fails.
 pub fn bilaplacian_fairing(
     mesh: &TriMesh,
     region: &[u32],
@@ -68,7 +70,7 @@ pub fn bilaplacian_fairing(
     }
     require_fixed_neighbour(mesh, &index)?;
     let x = coords(mesh);
-    let (l, m) = operators(mesh, &x, params.laplacian, params.mass)?;
+    let (l, m) = operators(mesh, params.laplacian, params.mass)?;
     // Q = L M⁻¹ L, only the rows of free vertices: Q_ij = Σ_k L_ik L_kj / m_k (L symmetric).
     let mut qff = Vec::new();
     let mut rhs = vec![0.0; 3 * free.len()];
@@ -88,7 +90,7 @@ pub fn bilaplacian_fairing(
             for &(j, ljk) in &col {
                 let q = lik * ljk / mk;
                 match index[j] {
-                    Some(jj) => qff.push(Triplet::new(ii, jj, q)),
+                    Some(jj) => qff.push(Triplet::new(ii as u32, jj as u32, q)),
                     None => {
                         for c in 0..3 {
                             rhs[c * nf + ii] -= q * x[j][c];
@@ -98,18 +100,18 @@ pub fn bilaplacian_fairing(
             }
         }
     }
-    let q = faer::sparse::SparseColMat::<usize, f64>::try_new_from_triplets(nf, nf, &qff)
-        .map_err(|e| FairingError::Solver(format!("{e:?}")))?;
-    let solver = SpdSolver::new(&q).map_err(|_| {
-        FairingError::Solver(
-            "the region's system is singular: the region must touch fixed vertices".into(),
-        )
+    let q = SparseMatrix::try_new_from_triplets(nf, nf, &qff).map_err(|e| {
+        FairingError::Operators(meridian_operators::OperatorsError::InvalidArgument(format!(
+            "bi-Laplacian assembly failed: {e:?}"
+        )))
     })?;
-    solver.solve(&mut rhs, 3);
+    // Every piece touches a fixed vertex (checked above), so Q_FF is positive definite.
+    let mut rhs = faer::Mat::<f64>::from_fn(nf, 3, |i, c| rhs[c * nf + i]);
+    SpdSolver::new(&q)?.solve_in_place(rhs.as_mut())?;
     let mut out = x;
     for (i, &v) in free.iter().enumerate() {
         for c in 0..3 {
-            out[v][c] = rhs[c * nf + i];
+            out[v][c] = rhs[(i, c)];
         }
     }
     to_mesh(mesh, out)

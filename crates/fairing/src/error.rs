@@ -1,6 +1,7 @@
 //! The one error type of `meridian-fairing`.
 
 use meridian_mesh_core::MeshError;
+use meridian_operators::OperatorsError;
 
 /// Everything that can go wrong while fairing a mesh or smoothing a signal.
 ///
@@ -76,9 +77,10 @@ pub enum FairingError {
         /// First offending vertex.
         vertex: usize,
     },
-    /// A sparse factorisation failed (the system is singular or not positive definite).
-    #[error("the linear solve failed: {0}")]
-    Solver(String),
+    /// Assembling an operator or solving with it failed in `meridian-operators` (a system that is
+    /// singular or not positive definite, a non-finite right-hand side, indices beyond `u32`).
+    #[error("operator or linear solve failed: {0}")]
+    Operators(#[from] OperatorsError),
 }
 
 /// Shorthand for `Result<T, FairingError>`.

@@ -15,13 +15,19 @@
 //! `D` the degrees, i.e. `(I + λ (I − D⁻¹W)) x′ = x`, trimesh's implicit `filter_laplacian`
 //! (the mass choice is then ignored).
 
+use faer::{Mat, MatMut};
 use meridian_mesh_core::TriMesh;
+use meridian_operators::SparseMatrix;
+use meridian_operators::laplacian::{
+    CotanParams, Degenerate, cotan_laplacian_with, uniform_laplacian,
+};
+use meridian_operators::mass::{MassKind, diagonal, vertex_areas};
+use meridian_operators::solver::{SpdSolver, add_scaled, submatrix};
 use nalgebra::Vector3;
 
 use crate::descent::{Boundary, mean_edge_length};
 use crate::energy::{Laplacian, coords};
 use crate::error::{FairingError, Result};
-use crate::ops_local::{self, Sparse, SpdSolver};
 use crate::smoothing::{VolumeRescale, rescale_positions, to_mesh};
 use crate::topology::{Corners, require_manifold};
 
@@ -103,85 +109,150 @@ impl Default for ImplicitParams {
     }
 }
 
-/// `L` and the diagonal `M` at positions `x`.
+/// `L` and the diagonal `M` of `mesh` at its own positions, from `meridian-operators`.
+///
+/// Degenerate (zero-area) triangles contribute nothing to the cotangent Laplacian
+/// ([`Degenerate::Skip`]) rather than failing, so that a mesh with a few slivers can still be
+/// faired; their vertices keep the weights of their other triangles.
 pub(crate) fn operators(
     mesh: &TriMesh,
-    x: &[Vector3<f64>],
     laplacian: Laplacian,
     mass: Mass,
-) -> Result<(Sparse, Vec<f64>)> {
+) -> Result<(SparseMatrix, Vec<f64>)> {
     Ok(match laplacian {
         Laplacian::Cotangent => {
-            let m = match mass {
-                Mass::Barycentric => ops_local::barycentric_mass(mesh, x),
-                Mass::Voronoi => ops_local::voronoi_mass(mesh, x),
+            let kind = match mass {
+                Mass::Barycentric => MassKind::Barycentric,
+                Mass::Voronoi => MassKind::Voronoi,
             };
-            (ops_local::cotan_laplacian(mesh, x)?, m)
+            let params = CotanParams { degenerate: Degenerate::Skip };
+            (cotan_laplacian_with(mesh, &params)?, vertex_areas(mesh, kind))
         }
         Laplacian::Uniform => {
-            let l = ops_local::uniform_laplacian(mesh)?;
             let mut d = vec![0.0; mesh.n_vertices()];
             for &[a, b] in mesh.edges().vertices() {
                 d[a as usize] += 1.0;
                 d[b as usize] += 1.0;
             }
-            (l, d)
+            (uniform_laplacian(mesh)?, d)
         }
     })
 }
 
 /// A factored `A = M − λL` restricted to the free vertices, solving for many right-hand sides.
+///
+/// The free block keeps one sparsity pattern for a given connectivity and fixed set, so a
+/// re-assembled operator is refactored numerically on the first analysis
+/// ([`SpdSolver::refactor`]).
 pub(crate) struct System {
-    a: Sparse,
+    /// `A[free, fixed]`, applied to the fixed values (absent when every vertex is free).
+    coupling: Option<SparseMatrix>,
+    /// `free_index[v]`: row of `v` in the free block.
+    free_index: Vec<Option<u32>>,
+    fixed_index: Vec<Option<u32>>,
+    free: Vec<u32>,
+    fixed: Vec<u32>,
     mass: Vec<f64>,
-    free: Vec<usize>,
     solver: SpdSolver,
 }
 
 impl System {
     /// `moving[v]` says which vertices are unknowns; vertices without mass are always fixed.
-    pub(crate) fn new(l: &Sparse, mass: Vec<f64>, lambda: f64, moving: &[bool]) -> Result<Self> {
-        let a = ops_local::diag_plus(&mass, -lambda, l)?;
-        let mut index = vec![None; mass.len()];
-        let mut free = Vec::new();
-        for v in 0..mass.len() {
+    pub(crate) fn new(
+        l: &SparseMatrix,
+        mass: Vec<f64>,
+        lambda: f64,
+        moving: &[bool],
+    ) -> Result<Self> {
+        let n = mass.len();
+        let (mut free, mut fixed) = (Vec::new(), Vec::new());
+        let (mut free_index, mut fixed_index) = (vec![None; n], vec![None; n]);
+        for v in 0..n {
             if moving[v] && mass[v] > 0.0 {
-                index[v] = Some(free.len());
-                free.push(v);
+                free_index[v] = Some(free.len() as u32);
+                free.push(v as u32);
+            } else {
+                fixed_index[v] = Some(fixed.len() as u32);
+                fixed.push(v as u32);
             }
         }
         if free.is_empty() {
             return Err(FairingError::Empty { what: "every vertex is fixed".into() });
         }
-        let solver = SpdSolver::new(&ops_local::restrict(&a, &index, free.len())?)?;
-        Ok(Self { a, mass, free, solver })
+        let (a_ff, coupling) =
+            Self::blocks(l, &mass, lambda, &free_index, &fixed_index, free.len(), fixed.len())?;
+        let solver = SpdSolver::new(&a_ff)?;
+        Ok(Self { coupling, free_index, fixed_index, free, fixed, mass, solver })
     }
 
-    /// Solves `A x′ = M b` on the free vertices, the others keeping `b`; `b` holds `k` columns
-    /// of length `n`, column-major, and is overwritten.
-    pub(crate) fn solve(&self, b: &mut [f64], k: usize) {
-        let n = self.mass.len();
-        // Right-hand side M b − A b_fixed, on the free rows.
-        let mut fixed_part = b.to_vec();
-        for c in 0..k {
-            for &v in &self.free {
-                fixed_part[c * n + v] = 0.0;
-            }
+    /// `A_ff` and `A_fk` of `A = M − λL`.
+    fn blocks(
+        l: &SparseMatrix,
+        mass: &[f64],
+        lambda: f64,
+        free_index: &[Option<u32>],
+        fixed_index: &[Option<u32>],
+        nf: usize,
+        nk: usize,
+    ) -> Result<(SparseMatrix, Option<SparseMatrix>)> {
+        let a = add_scaled(&diagonal(mass), l, -lambda)?;
+        if nk == 0 {
+            return Ok((a, None));
         }
-        let coupling = ops_local::matvec(&self.a, &fixed_part, k);
+        Ok((
+            submatrix(&a, free_index, free_index, nf, nf),
+            Some(submatrix(&a, free_index, fixed_index, nf, nk)),
+        ))
+    }
+
+    /// Re-assembles with new `L` and `M` on the same connectivity: a numeric refactorisation.
+    pub(crate) fn update(&mut self, l: &SparseMatrix, mass: Vec<f64>, lambda: f64) -> Result<()> {
+        if mass
+            .iter()
+            .zip(&self.free_index)
+            .any(|(m, f)| f.is_some() && !(m.is_finite() && *m > 0.0))
+        {
+            return Err(FairingError::Degenerate {
+                what: "a free vertex lost all its area during the flow".into(),
+            });
+        }
+        let (a_ff, coupling) = Self::blocks(
+            l,
+            &mass,
+            lambda,
+            &self.free_index,
+            &self.fixed_index,
+            self.free.len(),
+            self.fixed.len(),
+        )?;
+        self.solver.refactor(&a_ff)?;
+        self.coupling = coupling;
+        self.mass = mass;
+        Ok(())
+    }
+
+    /// Solves `A x′ = M b` on the free vertices, the others keeping `b`; `b` is `n × k` and is
+    /// overwritten.
+    pub(crate) fn solve(&self, mut b: MatMut<'_, f64>) -> Result<()> {
+        let k = b.ncols();
         let nf = self.free.len();
-        let mut rhs = vec![0.0; nf * k];
+        let mut rhs = Mat::<f64>::from_fn(nf, k, |i, c| {
+            let v = self.free[i] as usize;
+            self.mass[v] * b[(v, c)]
+        });
+        if let Some(a_fk) = &self.coupling {
+            // M b − A_fk b_fixed on the free rows.
+            let y = Mat::<f64>::from_fn(self.fixed.len(), k, |i, c| b[(self.fixed[i] as usize, c)]);
+            let coupled = a_fk * y.as_ref();
+            rhs -= &coupled;
+        }
+        self.solver.solve_in_place(rhs.as_mut())?;
         for c in 0..k {
             for (i, &v) in self.free.iter().enumerate() {
-                rhs[c * nf + i] = self.mass[v] * b[c * n + v] - coupling[c * n + v];
+                b[(v as usize, c)] = rhs[(i, c)];
             }
         }
-        self.solver.solve(&mut rhs, k);
-        for c in 0..k {
-            for (i, &v) in self.free.iter().enumerate() {
-                b[c * n + v] = rhs[c * nf + i];
-            }
-        }
+        Ok(())
     }
 }
 
@@ -206,7 +277,7 @@ impl System {
 ///
 /// # Errors
 /// [`FairingError::InvalidParameter`] for a bad time step, [`FairingError::NonManifold`],
-/// [`FairingError::Empty`] when every vertex is fixed, [`FairingError::Solver`] when the system is
+/// [`FairingError::Empty`] when every vertex is fixed, [`FairingError::Operators`] when the system is
 /// singular (e.g. zero-area triangles everywhere), [`FairingError::Degenerate`] when volume
 /// restoration meets a zero volume.
 pub fn implicit_fairing(mesh: &TriMesh, params: &ImplicitParams) -> Result<TriMesh> {
@@ -219,22 +290,30 @@ pub fn implicit_fairing(mesh: &TriMesh, params: &ImplicitParams) -> Result<TriMe
     let n = mesh.n_vertices();
     let mut x = coords(mesh);
     let v0 = crate::quality::volume(mesh);
-    let mut b = vec![0.0; 3 * n];
-    let mut system = None;
+    let mut b = Mat::<f64>::zeros(n, 3);
+    let mut system: Option<System> = None;
     for _ in 0..params.iterations {
-        if system.is_none() || params.update == OperatorUpdate::Reassembled {
-            let (l, m) = operators(mesh, &x, params.laplacian, params.mass)?;
-            system = Some(System::new(&l, m, lambda, &moving)?);
+        match system.as_mut() {
+            None => {
+                let (l, m) = operators(mesh, params.laplacian, params.mass)?;
+                system = Some(System::new(&l, m, lambda, &moving)?);
+            }
+            Some(sys) if params.update == OperatorUpdate::Reassembled => {
+                let current = to_mesh(mesh, x.clone())?;
+                let (l, m) = operators(&current, params.laplacian, params.mass)?;
+                sys.update(&l, m, lambda)?;
+            }
+            Some(_) => {}
         }
         let Some(sys) = system.as_ref() else { break };
         for (v, p) in x.iter().enumerate() {
             for c in 0..3 {
-                b[c * n + v] = p[c];
+                b[(v, c)] = p[c];
             }
         }
-        sys.solve(&mut b, 3);
+        sys.solve(b.as_mut())?;
         for (v, p) in x.iter_mut().enumerate() {
-            *p = Vector3::new(b[v], b[n + v], b[2 * n + v]);
+            *p = Vector3::new(b[(v, 0)], b[(v, 1)], b[(v, 2)]);
         }
         rescale_positions(mesh, &mut x, v0, params.volume)?;
     }

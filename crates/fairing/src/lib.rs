@@ -44,7 +44,6 @@ mod geom;
 pub mod implicit;
 pub mod method;
 pub mod noise;
-mod ops_local;
 pub mod quality;
 pub mod signal;
 pub mod smoothing;

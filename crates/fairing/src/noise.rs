@@ -1,21 +1,15 @@
-//! Seeded Gaussian noise on vertex positions, for tests, benches and the demo.
+//! Seeded Gaussian noise on vertex positions, for tests, benches and the demo: mesh-core's
+//! isotropic [`add_noise`] with σ given relative to the bounding box.
 
 use meridian_mesh_core::TriMesh;
-use nalgebra::{Point3, Vector3};
-use rand::SeedableRng;
-use rand_distr::{Distribution, Normal};
+use meridian_mesh_core::geometry::bounding_box;
+use meridian_mesh_core::shapes::{NoiseDirection, add_noise};
 
 use crate::error::{FairingError, Result};
 
-/// Diagonal of the axis-aligned bounding box of the vertices.
+/// Diagonal of the axis-aligned bounding box of the vertices (zero for an empty mesh).
 pub fn bbox_diagonal(mesh: &TriMesh) -> f64 {
-    let p = mesh.positions();
-    let (mut lo, mut hi) = (p[0].coords, p[0].coords);
-    for q in p {
-        lo = lo.inf(&q.coords);
-        hi = hi.sup(&q.coords);
-    }
-    (hi - lo).norm()
+    if mesh.n_vertices() == 0 { 0.0 } else { bounding_box(mesh).diagonal() }
 }
 
 /// `mesh` with i.i.d. Gaussian noise of standard deviation `fraction · bbox diagonal` added to
@@ -39,20 +33,5 @@ pub fn gaussian_noise(mesh: &TriMesh, fraction: f64, seed: u64) -> Result<TriMes
         )));
     }
     let sigma = fraction * bbox_diagonal(mesh);
-    let normal = Normal::new(0.0, sigma)
-        .map_err(|e| FairingError::InvalidParameter(format!("noise level: {e}")))?;
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-    let pos: Vec<Point3<f64>> = mesh
-        .positions()
-        .iter()
-        .map(|p| {
-            let d = Vector3::new(
-                normal.sample(&mut rng),
-                normal.sample(&mut rng),
-                normal.sample(&mut rng),
-            );
-            p + d
-        })
-        .collect();
-    Ok(mesh.with_positions(pos)?)
+    Ok(add_noise(mesh, sigma, NoiseDirection::Isotropic, seed)?)
 }

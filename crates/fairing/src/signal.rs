@@ -6,7 +6,7 @@
 use meridian_mesh_core::TriMesh;
 
 use crate::descent::Boundary;
-use crate::energy::{Laplacian, coords};
+use crate::energy::Laplacian;
 use crate::error::{FairingError, Result};
 use crate::implicit::{Mass, System, TimeStep, operators};
 use crate::topology::require_manifold;
@@ -53,11 +53,11 @@ impl SignalSmoother {
     ///
     /// # Errors
     /// [`FairingError::NonManifold`], [`FairingError::InvalidParameter`] for a bad time,
-    /// [`FairingError::Solver`] when the system is singular.
+    /// [`FairingError::Operators`] when the system is singular.
     pub fn new(mesh: &TriMesh, params: &SignalParams) -> Result<Self> {
         require_manifold(mesh, "signal smoothing")?;
         let lambda = params.time.resolve(mesh)?;
-        let (l, m) = operators(mesh, &coords(mesh), params.laplacian, params.mass)?;
+        let (l, m) = operators(mesh, params.laplacian, params.mass)?;
         let corners = crate::topology::Corners::new(mesh);
         let moving: Vec<bool> = (0..mesh.n_vertices())
             .map(|v| !(params.boundary == Boundary::Fixed && corners.boundary[v]))
@@ -82,9 +82,9 @@ impl SignalSmoother {
     /// infinite values.
     pub fn smooth(&self, signal: &[f64]) -> Result<Vec<f64>> {
         self.check(signal.len(), signal.iter().position(|v| !v.is_finite()))?;
-        let mut b = signal.to_vec();
-        self.system.solve(&mut b, 1);
-        Ok(b)
+        let mut b = faer::Mat::<f64>::from_fn(self.n, 1, |v, _| signal[v]);
+        self.system.solve(b.as_mut())?;
+        Ok(b.col(0).iter().copied().collect())
     }
 
     /// Smooths a vector signal of `K` components per vertex.
@@ -93,15 +93,9 @@ impl SignalSmoother {
     /// As [`SignalSmoother::smooth`].
     pub fn smooth_vectors<const K: usize>(&self, signal: &[[f64; K]]) -> Result<Vec<[f64; K]>> {
         self.check(signal.len(), signal.iter().position(|v| !v.iter().all(|c| c.is_finite())))?;
-        let n = self.n;
-        let mut b = vec![0.0; n * K];
-        for (v, s) in signal.iter().enumerate() {
-            for c in 0..K {
-                b[c * n + v] = s[c];
-            }
-        }
-        self.system.solve(&mut b, K);
-        Ok((0..n).map(|v| std::array::from_fn(|c| b[c * n + v])).collect())
+        let mut b = faer::Mat::<f64>::from_fn(self.n, K, |v, c| signal[v][c]);
+        self.system.solve(b.as_mut())?;
+        Ok((0..self.n).map(|v| std::array::from_fn(|c| b[(v, c)])).collect())
     }
 
     fn check(&self, len: usize, bad: Option<usize>) -> Result<()> {
@@ -137,7 +131,10 @@ mod tests {
         // 1ᵀ M f = 1ᵀ M f̄ because L has zero row sums.
         let f: Vec<f64> = s.positions().iter().map(|p| p.x * p.y + p.z).collect();
         let g = sm.smooth(&f).unwrap();
-        let m = crate::ops_local::barycentric_mass(&s, &coords(&s));
+        let m = meridian_operators::mass::vertex_areas(
+            &s,
+            meridian_operators::mass::MassKind::Barycentric,
+        );
         let (a, b): (f64, f64) = (
             m.iter().zip(&f).map(|(m, f)| m * f).sum(),
             m.iter().zip(&g).map(|(m, g)| m * g).sum(),
