@@ -63,11 +63,11 @@ pub fn demo_methods() -> Vec<(&'static str, Method)> {
             energy(TermWeights { membrane: 0.01, bending: 1.0, angle: 0.1 }, 50),
         ),
         (
-            "implicit (λ = h², 3 steps, volume kept)",
+            "implicit (λ = h², 2 steps, volume kept)",
             Method::Implicit(ImplicitParams {
                 time: TimeStep::EdgeScaled(1.0),
-                iterations: 3,
-                volume: VolumeRescale::AboutCentroid,
+                iterations: 2,
+                volume: VolumeRescale::AlongNormals,
                 ..Default::default()
             }),
         ),

@@ -264,7 +264,7 @@ impl System {
 /// let clean = meridian_mesh_core::shapes::icosphere(3)?;
 /// let noisy = meridian_fairing::noise::gaussian_noise(&clean, 0.005, 2)?;
 /// // Curvature flow shrinks a sphere; restoring the volume keeps it on the clean surface.
-/// let params = ImplicitParams { volume: VolumeRescale::AboutCentroid, ..Default::default() };
+/// let params = ImplicitParams { volume: VolumeRescale::AlongNormals, ..Default::default() };
 /// let out = implicit_fairing(&noisy, &params)?;
 /// let sphere = meridian_fairing::quality::AnalyticSurface::Sphere { radius: 1.0 };
 /// let (before, after) = (

@@ -18,6 +18,7 @@ use crate::energy::coords;
 use crate::error::{FairingError, Result};
 use crate::quality::volume;
 use crate::topology::Corners;
+use meridian_mesh_core::geometry::{NormalWeighting, vertex_normals};
 
 /// How the enclosed volume is restored after each pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -28,7 +29,16 @@ pub enum VolumeRescale {
     /// Scale every position by `(V₀ / V)^⅓` about the origin (trimesh's `volume_constraint`).
     AboutOrigin,
     /// Scale by the same factor about the vertex centroid (independent of where the mesh sits).
+    ///
+    /// A uniform scaling restores the volume by growing every dimension: right for a sphere,
+    /// wrong for a torus, whose tube shrinks under the flow while its major radius barely does
+    /// (scaling the tube back also inflates the ring by the same factor, step after step).
     AboutCentroid,
+    /// Move every vertex by the same distance `δ` along its (area-weighted) vertex normal, with
+    /// `δ` the root of the enclosed volume's cubic `V(δ) = V₀` (exact to rounding). The shrinkage
+    /// of curvature flow is a motion along the normals, so this undoes it where it happened
+    /// without changing the shape's proportions: the recommended restoration.
+    AlongNormals,
 }
 
 /// Parameters of [`laplacian_smoothing`]; the defaults are trimesh's.
@@ -189,30 +199,89 @@ impl Umbrella {
     }
 }
 
-/// Rescales `x` to the volume `v0` (no-op when `how` is `Off`).
+/// Restores the volume `v0` in `x` (no-op when `how` is `Off`).
 pub(crate) fn rescale_positions(
     mesh: &TriMesh,
     x: &mut [Vector3<f64>],
     v0: f64,
     how: VolumeRescale,
 ) -> Result<()> {
-    if how == VolumeRescale::Off {
-        return Ok(());
+    match how {
+        VolumeRescale::Off => Ok(()),
+        VolumeRescale::AboutOrigin | VolumeRescale::AboutCentroid => {
+            let v = volume(&mesh.with_positions(x.iter().map(|p| Point3::from(*p)).collect())?);
+            let ratio = v0 / v;
+            if !(ratio.is_finite() && ratio > 0.0) {
+                return Err(FairingError::Degenerate {
+                    what: format!("the enclosed volume went from {v0:e} to {v:e}; cannot rescale"),
+                });
+            }
+            let s = ratio.cbrt();
+            let c = match how {
+                VolumeRescale::AboutCentroid => x.iter().sum::<Vector3<f64>>() / x.len() as f64,
+                _ => Vector3::zeros(),
+            };
+            x.par_iter_mut().for_each(|p| *p = c + s * (*p - c));
+            Ok(())
+        }
+        VolumeRescale::AlongNormals => offset_along_normals(mesh, x, v0),
     }
-    let m = mesh.with_positions(x.iter().map(|p| Point3::from(*p)).collect())?;
-    let v = volume(&m);
-    let ratio = v0 / v;
-    if !(ratio.is_finite() && ratio > 0.0) {
-        return Err(FairingError::Degenerate {
-            what: format!("the enclosed volume went from {v0:e} to {v:e}; cannot rescale"),
-        });
+}
+
+/// [`VolumeRescale::AlongNormals`]: `x ← x + δ n` with `V(δ) = v0`.
+fn offset_along_normals(mesh: &TriMesh, x: &mut [Vector3<f64>], v0: f64) -> Result<()> {
+    let current = mesh.with_positions(x.iter().map(|p| Point3::from(*p)).collect())?;
+    let normals = vertex_normals(&current, NormalWeighting::Area);
+    // 6 V(δ) = Σ_f det(a + δa', b + δb', c + δc'), a cubic: coefficients by trilinearity.
+    let det = |a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>| a.dot(&b.cross(c));
+    let partial: Vec<[f64; 4]> = mesh
+        .faces()
+        .par_chunks(meridian_mesh_core::par::CHUNK)
+        .map(|chunk| {
+            let mut k = [0.0; 4];
+            for t in chunk {
+                let [a, b, c] = t.map(|v| x[v as usize]);
+                let [na, nb, nc] = t.map(|v| normals[v as usize]);
+                k[0] += det(&a, &b, &c);
+                k[1] += det(&na, &b, &c) + det(&a, &nb, &c) + det(&a, &b, &nc);
+                k[2] += det(&na, &nb, &c) + det(&na, &b, &nc) + det(&a, &nb, &nc);
+                k[3] += det(&na, &nb, &nc);
+            }
+            k
+        })
+        .collect();
+    let mut k = [0.0; 4];
+    for p in &partial {
+        for i in 0..4 {
+            k[i] += p[i] / 6.0;
+        }
     }
-    let s = ratio.cbrt();
-    let c = match how {
-        VolumeRescale::AboutCentroid => x.iter().sum::<Vector3<f64>>() / x.len() as f64,
-        _ => Vector3::zeros(),
+    let fail = || FairingError::Degenerate {
+        what: format!(
+            "the enclosed volume went from {v0:e} to {:e}; no normal offset restores it",
+            k[0]
+        ),
     };
-    x.par_iter_mut().for_each(|p| *p = c + s * (*p - c));
+    // Newton from δ = 0 on V(δ) − v0; the linear term (the area, signed like the volume)
+    // dominates for the small offsets a fairing step needs.
+    let mut delta = 0.0;
+    for _ in 0..50 {
+        let f = ((k[3] * delta + k[2]) * delta + k[1]) * delta + k[0] - v0;
+        let df = (3.0 * k[3] * delta + 2.0 * k[2]) * delta + k[1];
+        let step = f / df;
+        if !step.is_finite() {
+            return Err(fail());
+        }
+        delta -= step;
+        if step.abs() <= 1e-15 * (1.0 + delta.abs()) {
+            break;
+        }
+    }
+    let residual = ((k[3] * delta + k[2]) * delta + k[1]) * delta + k[0] - v0;
+    if !(delta.is_finite() && residual.abs() <= 1e-10 * v0.abs()) {
+        return Err(fail());
+    }
+    x.par_iter_mut().zip(&normals).for_each(|(p, n)| *p += delta * n);
     Ok(())
 }
 

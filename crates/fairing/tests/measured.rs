@@ -56,10 +56,10 @@ fn fairing_brings_the_noised_shapes_closer_to_the_clean_surface() {
             r.quality_after.mean_angle_deviation,
             100.0 * r.volume_change
         );
-        // Implicit fairing with global volume rescaling suits the sphere, not the torus (rescaling
-        // about the centroid also inflates the major radius): only the sphere is asserted.
-        let implicit_ok = r.method.starts_with("implicit") && r.shape == "icosphere";
-        if r.method.starts_with("taubin") || implicit_ok || r.method.contains("bending") {
+        if r.method.starts_with("taubin")
+            || r.method.starts_with("implicit")
+            || r.method.contains("bending")
+        {
             assert!(r.after.rms < 0.8 * r.before.rms, "{} / {}", r.shape, r.method);
         }
         assert!(r.after.rms.is_finite() && r.quality_after.min_angle.is_finite());

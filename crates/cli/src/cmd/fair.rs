@@ -87,7 +87,8 @@ pub struct Args {
     /// Taubin's inflation step ν.
     #[arg(long, default_value_t = 0.5)]
     pub nu: f64,
-    /// Rescale to the input volume after each step (implicit, laplacian).
+    /// Restore the input volume after each step by a uniform offset along the vertex normals
+    /// (implicit, laplacian).
     #[arg(long)]
     pub keep_volume: bool,
     /// Boundary vertices (default: fixed for energy/implicit, free for taubin/laplacian).
@@ -193,7 +194,7 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
         Some(BoundaryArg::Free) => Boundary::Free,
         None => default,
     };
-    let volume = if args.keep_volume { VolumeRescale::AboutCentroid } else { VolumeRescale::Off };
+    let volume = if args.keep_volume { VolumeRescale::AlongNormals } else { VolumeRescale::Off };
     let _ = mesh;
     Ok(match args.method {
         MethodArg::Energy => Method::Energy(EnergyFairingParams {
@@ -237,11 +238,7 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
         MethodArg::Laplacian => Method::Laplacian(LaplacianSmoothingParams {
             lambda: args.lambda.unwrap_or(0.5),
             iterations: args.iterations.unwrap_or(10),
-            volume: if args.keep_volume {
-                VolumeRescale::AboutCentroid
-            } else {
-                VolumeRescale::Off
-            },
+            volume: if args.keep_volume { VolumeRescale::AlongNormals } else { VolumeRescale::Off },
             boundary: boundary(Boundary::Free),
         }),
     })
