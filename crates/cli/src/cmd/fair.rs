@@ -4,7 +4,10 @@
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
-use meridian_fairing::descent::{Boundary, EnergyFairingParams, StepRule, StopCriteria};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use meridian_fairing::descent::{
+    Boundary, EnergyFairingParams, EnergyRecord, StepRule, StopCriteria,
+};
 use meridian_fairing::energy::{Laplacian, Linearisation, TermWeights};
 use meridian_fairing::implicit::{ImplicitParams, OperatorUpdate, TimeStep};
 use meridian_fairing::method::{Method, fair_with};
@@ -97,9 +100,10 @@ pub struct Args {
     /// Reference mesh for the distances (default: the input).
     #[arg(long)]
     pub reference: Option<PathBuf>,
-    /// Print the energy of each term per iteration (energy method).
-    #[arg(long)]
-    pub history: bool,
+    /// Energy of each term per iteration (energy method): as a table on stdout, or with FILE as
+    /// CSV written there (`iteration,membrane,bending,angle,total,gradient_norm,step`).
+    #[arg(long, value_name = "FILE", num_args = 0..=1)]
+    pub history: Option<Option<PathBuf>>,
 }
 
 /// Runs `meridian fair`.
@@ -115,21 +119,13 @@ pub fn run(args: &Args) -> CliResult {
         Method::Energy(p) => p.stop.max_iterations,
         _ => 0,
     };
-    let progress = std::io::stderr().is_terminal() && total >= 20;
+    let bar = progress_bar(total);
     let out = fair_with(&mesh, &method, |r| {
-        if progress {
-            eprint!(
-                "\r[{:<30}] {}/{total}  E = {:.6e}",
-                bar(r.iteration, total),
-                r.iteration,
-                r.total
-            );
-        }
+        bar.set_position(r.iteration as u64);
+        bar.set_message(format!("E = {:.6e}", r.total));
     })
     .map_err(fail)?;
-    if progress {
-        eprintln!();
-    }
+    bar.finish_and_clear();
     io::write(&args.output, &out.mesh)?;
 
     println!(
@@ -159,25 +155,14 @@ pub fn run(args: &Args) -> CliResult {
     if let Some(stop) = out.stop {
         println!("stopped: {stop}");
     }
-    if args.history {
-        if let Some(h) = &out.history {
-            println!(
-                "{:>6} {:>14} {:>14} {:>14} {:>14} {:>12} {:>12}",
-                "iter", "membrane", "bending", "angle", "total", "|grad|", "step"
-            );
-            for r in h {
-                println!(
-                    "{:>6} {:>14.6e} {:>14.6e} {:>14.6e} {:>14.6e} {:>12.4e} {:>12.4e}",
-                    r.iteration,
-                    r.energies.membrane,
-                    r.energies.bending,
-                    r.energies.angle,
-                    r.total,
-                    r.gradient_norm,
-                    r.step
-                );
-            }
+    match (&args.history, &out.history) {
+        (Some(None), Some(h)) => print_history(h),
+        (Some(Some(path)), Some(h)) => {
+            std::fs::write(path, history_csv(h)).map_err(CliError::io(path))?;
+            println!("energy history ({} rows) written to {}", h.len(), path.display());
         }
+        (Some(_), None) => println!("no energy history: only the energy method records one"),
+        (None, _) => {}
     }
     println!("wrote {}", args.output.display());
     let _ = std::io::stdout().flush();
@@ -244,8 +229,51 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
     })
 }
 
-fn bar(i: usize, n: usize) -> String {
-    "#".repeat((30 * i) / n.max(1))
+/// A progress bar on stderr for runs of at least 20 iterations, hidden when stderr is not a
+/// terminal (pipes, CI logs, tests) so that nothing but the report reaches them.
+fn progress_bar(total: usize) -> ProgressBar {
+    if total < 20 || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("[{bar:30}] {pos}/{len} {elapsed} {msg}") {
+        bar.set_style(style.progress_chars("#>-"));
+    }
+    bar
+}
+
+/// The recorded values of one iteration, in the column order of both history formats.
+fn columns(r: &EnergyRecord) -> [f64; 6] {
+    let e = &r.energies;
+    [e.membrane, e.bending, e.angle, r.total, r.gradient_norm, r.step]
+}
+
+fn print_history(h: &[EnergyRecord]) {
+    println!(
+        "{:>6} {:>14} {:>14} {:>14} {:>14} {:>12} {:>12}",
+        "iter", "membrane", "bending", "angle", "total", "|grad|", "step"
+    );
+    for r in h {
+        let c = columns(r);
+        let mut line = format!("{:>6}", r.iteration);
+        for (i, v) in c.iter().enumerate() {
+            line.push_str(&if i < 4 { format!(" {v:>14.6e}") } else { format!(" {v:>12.4e}") });
+        }
+        println!("{line}");
+    }
+}
+
+/// The history as CSV, full precision (`{:e}` round-trips), one row per iteration.
+fn history_csv(h: &[EnergyRecord]) -> String {
+    let mut s = String::from("iteration,membrane,bending,angle,total,gradient_norm,step\n");
+    for r in h {
+        s.push_str(&r.iteration.to_string());
+        for v in columns(r) {
+            s.push_str(&format!(",{v:e}"));
+        }
+        s.push('\n');
+    }
+    s
 }
 
 fn row(name: &str, a: f64, b: f64) {
@@ -255,5 +283,57 @@ fn row(name: &str, a: f64, b: f64) {
 fn degenerate(a: &TriangleQuality, b: &TriangleQuality) {
     if a.degenerate + b.degenerate > 0 {
         println!("{:<28} {:>12} {:>12}", "zero-area triangles", a.degenerate, b.degenerate);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use clap::Parser;
+
+    #[derive(clap::Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: Args,
+    }
+
+    #[test]
+    fn history_goes_to_a_csv_file_with_one_row_per_iteration() {
+        let dir = std::env::temp_dir().join(format!("meridian-fair-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (input, output, csv) = (dir.join("in.obj"), dir.join("out.obj"), dir.join("h.csv"));
+        let noisy = meridian_fairing::noise::gaussian_noise(
+            &meridian_mesh_core::shapes::icosphere(2).unwrap(),
+            0.01,
+            3,
+        )
+        .unwrap();
+        io::write(&input, &noisy).unwrap();
+        let cli = Cli::try_parse_from([
+            "fair".as_ref(),
+            input.as_os_str(),
+            output.as_os_str(),
+            "--iterations".as_ref(),
+            "25".as_ref(),
+            "--angle".as_ref(),
+            "0.1".as_ref(),
+            "--history".as_ref(),
+            csv.as_os_str(),
+        ])
+        .unwrap();
+        run(&cli.args).unwrap();
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "iteration,membrane,bending,angle,total,gradient_norm,step");
+        let totals: Vec<f64> =
+            lines[1..].iter().map(|l| l.split(',').nth(4).unwrap().parse().unwrap()).collect();
+        assert!(totals.len() >= 2 && totals.len() <= 26);
+        assert!(totals.windows(2).all(|w| w[1] <= w[0]), "the line search lets no energy grow");
+        assert_eq!(io::read(&output).unwrap().n_vertices(), noisy.n_vertices());
+        // `--history` without a file is the table on stdout.
+        let cli = Cli::try_parse_from(["fair", "a.obj", "b.obj", "--history"]).unwrap();
+        assert_eq!(cli.args.history, Some(None));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
