@@ -35,7 +35,14 @@ fn three_terms_leave_triangles_closer_to_equilateral_than_membrane_only() {
                 membrane.mean_aspect_ratio,
                 all.mean_aspect_ratio
             );
-            assert!(all.mean_angle_deviation < membrane.mean_angle_deviation);
+            // Measured (30 iterations, seed 1): icosphere uniform 2.61° → 1.18°, cotangent
+            // 9.43° → 1.03°; torus uniform 32.17° → 12.32°, cotangent 36.78° → 7.24°.
+            assert!(
+                all.mean_angle_deviation < 0.6 * membrane.mean_angle_deviation,
+                "{name} {lap:?}: {} vs {}",
+                all.mean_angle_deviation,
+                membrane.mean_angle_deviation
+            );
             assert!(all.mean_aspect_ratio < membrane.mean_aspect_ratio);
         }
     }
