@@ -139,6 +139,27 @@ pub const CASES: &[Case] = &[
         ours: Some(super::spatial::marching_cubes_256),
         peers: &[super::spatial::SKIMAGE_MC],
     },
+    Case {
+        name: "fair_implicit_step",
+        what: "one implicit fairing step: cotan L + Voronoi M, factor, solve (M − λL) x′ = M x",
+        input: Input::Ply1M,
+        ours: Some(super::fairing::implicit_step),
+        peers: &[super::fairing::IGL_SCIPY_STEP],
+    },
+    Case {
+        name: "fair_energy_10k",
+        what: "10 energy-fairing iterations (3 terms, Armijo), 10,242 vertices",
+        input: Input::Synthetic("noised icosphere(5)"),
+        ours: Some(super::fairing::energy_10k),
+        peers: &[],
+    },
+    Case {
+        name: "fair_energy_164k",
+        what: "10 energy-fairing iterations (3 terms, Armijo), 163,842 vertices",
+        input: Input::Synthetic("noised icosphere(7)"),
+        ours: Some(super::fairing::energy_164k),
+        peers: &[],
+    },
 ];
 
 const HEAT_SPSOLVE: Peer =
