@@ -35,7 +35,14 @@ fn three_terms_leave_triangles_closer_to_equilateral_than_membrane_only() {
                 membrane.mean_aspect_ratio,
                 all.mean_aspect_ratio
             );
-            assert!(all.mean_angle_deviation < membrane.mean_angle_deviation);
+            // Measured (30 iterations, seed 1): icosphere uniform 2.61° → 1.18°, cotangent
+            // 9.43° → 1.03°; torus uniform 32.17° → 12.32°, cotangent 36.78° → 7.24°.
+            assert!(
+                all.mean_angle_deviation < 0.6 * membrane.mean_angle_deviation,
+                "{name} {lap:?}: {} vs {}",
+                all.mean_angle_deviation,
+                membrane.mean_angle_deviation
+            );
             assert!(all.mean_aspect_ratio < membrane.mean_aspect_ratio);
         }
     }
@@ -56,10 +63,10 @@ fn fairing_brings_the_noised_shapes_closer_to_the_clean_surface() {
             r.quality_after.mean_angle_deviation,
             100.0 * r.volume_change
         );
-        // Implicit fairing with global volume rescaling suits the sphere, not the torus (rescaling
-        // about the centroid also inflates the major radius): only the sphere is asserted.
-        let implicit_ok = r.method.starts_with("implicit") && r.shape == "icosphere";
-        if r.method.starts_with("taubin") || implicit_ok || r.method.contains("bending") {
+        if r.method.starts_with("taubin")
+            || r.method.starts_with("implicit")
+            || r.method.contains("bending")
+        {
             assert!(r.after.rms < 0.8 * r.before.rms, "{} / {}", r.shape, r.method);
         }
         assert!(r.after.rms.is_finite() && r.quality_after.min_angle.is_finite());

@@ -8,6 +8,7 @@
 pub mod cases;
 pub mod criterion;
 pub mod data;
+pub mod fairing;
 pub mod param;
 pub mod record;
 pub mod registration;

@@ -11,6 +11,7 @@
 
 pub mod compare;
 mod core;
+mod fairing;
 mod operators;
 mod param;
 pub mod reference;
@@ -39,6 +40,7 @@ pub const AREAS: &[(&str, AreaFn)] = &[
     ("operators", operators::validate),
     ("spatial", spatial::validate),
     ("param", param::validate),
+    ("fairing", fairing::validate),
 ];
 
 /// One mesh under validation: Meridian's mesh and its references.
