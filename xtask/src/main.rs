@@ -3,6 +3,7 @@
 //! - `refs`: makes the peers' venv, exports Meridian's meshes, writes `testdata/reference/`.
 //! - `validate`: compares Meridian with the committed references (no Python needed).
 //! - `bench`: runs our and the peers' benchmark cases side by side, writes `docs/benchmarks.md`.
+//! - `geodesic-errors`: the accuracy table of the approximate geodesic methods (no dumps needed).
 #![allow(clippy::print_stdout)]
 
 use std::process::ExitCode;
@@ -26,6 +27,8 @@ enum Task {
     Validate(validate::Args),
     /// Run the benchmark cases, ours and the peers', and write docs/benchmarks.md.
     Bench(bench::Args),
+    /// Print the accuracy table of heat, fast marching and Dijkstra against exact geodesics.
+    GeodesicErrors(validate::geodesic_table::Args),
     /// Internal: time one of our benchmark cases in this process and print JSON.
     BenchCase(bench::CaseArgs),
 }
@@ -36,6 +39,7 @@ fn main() -> ExitCode {
         Task::Refs(a) => refs::run(a).map(|()| true),
         Task::Validate(a) => validate::run(a),
         Task::Bench(a) => bench::run(a).map(|()| true),
+        Task::GeodesicErrors(a) => validate::geodesic_table::run(a).map(|()| true),
         Task::BenchCase(a) => bench::run_case(a).map(|()| true),
     };
     match result {

@@ -11,6 +11,8 @@
 
 pub mod compare;
 mod core;
+pub mod geodesic_table;
+pub mod geodesics;
 mod operators;
 pub mod reference;
 pub mod report;
@@ -33,8 +35,12 @@ use crate::inputs;
 pub type AreaFn = fn(&mut Ctx, &MeshCase) -> Result<()>;
 
 /// Every area, in report order. Add a row when an area lands (and `refs::AREAS` on the dump side).
-pub const AREAS: &[(&str, AreaFn)] =
-    &[("core", core::validate), ("operators", operators::validate), ("spatial", spatial::validate)];
+pub const AREAS: &[(&str, AreaFn)] = &[
+    ("core", core::validate),
+    ("operators", operators::validate),
+    ("spatial", spatial::validate),
+    ("geodesics", geodesics::validate),
+];
 
 /// One mesh under validation: Meridian's mesh and its references.
 pub struct MeshCase {
@@ -53,6 +59,8 @@ pub struct MeshCase {
 pub struct Ctx {
     rows: Vec<Row>,
     seen: BTreeSet<(String, String)>,
+    /// Extra tables printed after the report: (title, header, lines), in order of first use.
+    sections: Vec<(String, String, String)>,
 }
 
 impl Ctx {
@@ -85,6 +93,20 @@ impl Ctx {
             Err(status) => Row::bare(&mesh.name, quantity, status, ""),
         };
         self.rows.push(row);
+    }
+
+    /// Appends a line to the extra table `title` (created with `header` on first use), printed
+    /// after the report (e.g. the geodesic accuracy table).
+    pub fn section(&mut self, title: &str, header: &str, line: String) {
+        match self.sections.iter_mut().find(|(t, _, _)| t == title) {
+            Some((_, _, lines)) => lines.push_str(&line),
+            None => self.sections.push((title.to_owned(), header.to_owned(), line)),
+        }
+    }
+
+    /// The extra tables as text.
+    pub fn sections_text(&self) -> String {
+        self.sections.iter().map(|(t, h, l)| format!("\n{t}\n\n{h}{l}")).collect()
     }
 
     /// Records a row without numbers (an error on our side, a skipped mesh...).
@@ -313,6 +335,7 @@ pub fn run(args: &Args) -> Result<bool> {
     }
     let out = report::render(ctx.rows(), args.problems);
     print!("{out}");
+    print!("{}", ctx.sections_text());
     Ok(ctx.rows().iter().all(|r| !r.status.fails()))
 }
 
