@@ -139,6 +139,55 @@ pub const CASES: &[Case] = &[
         ours: Some(super::spatial::marching_cubes_256),
         peers: &[super::spatial::SKIMAGE_MC],
     },
+    Case {
+        name: "heat_precompute_armadillo",
+        what: "heat method precompute: operators + heat and Poisson factorisations (ours: HeatSolver::new)",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::geodesics::heat_precompute),
+        peers: &[super::geodesics::PP3D_PRECOMPUTE, super::geodesics::IGL_PRECOMPUTE],
+    },
+    Case {
+        name: "heat_solve_armadillo",
+        what: "heat method, one source vertex, factors prebuilt",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::geodesics::heat_solve),
+        peers: &[super::geodesics::PP3D_SOLVE, super::geodesics::IGL_SOLVE],
+    },
+    Case {
+        name: "heat_100_sources_armadillo",
+        what: "heat method, 100 single-vertex source sets (ours: one multi-column solve; peers: 100 solves)",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::geodesics::heat_100_sources),
+        peers: &[super::geodesics::PP3D_100, super::geodesics::IGL_100],
+    },
+    Case {
+        name: "heat_precompute_1m",
+        what: "heat method precompute (peers: one run, no warm-up, each takes minutes)",
+        input: Input::Ply1M,
+        ours: Some(super::geodesics::heat_precompute),
+        peers: &[super::geodesics::PP3D_PRECOMPUTE, super::geodesics::IGL_PRECOMPUTE],
+    },
+    Case {
+        name: "heat_solve_1m",
+        what: "heat method, one source vertex, factors prebuilt",
+        input: Input::Ply1M,
+        ours: Some(super::geodesics::heat_solve),
+        peers: &[super::geodesics::PP3D_SOLVE, super::geodesics::IGL_SOLVE],
+    },
+    Case {
+        name: "exact_sphere82k",
+        what: "exact geodesics from one vertex of icosphere(6), 81,920 faces (surface setup untimed)",
+        input: Input::Synthetic("icosphere(6), 81,920 faces"),
+        ours: Some(super::geodesics::exact_sphere),
+        peers: &[super::geodesics::PYGEODESIC],
+    },
+    Case {
+        name: "exact_1m",
+        what: "exact geodesics from one vertex (ours only: time and peak memory)",
+        input: Input::Ply1M,
+        ours: Some(super::geodesics::exact_mesh),
+        peers: &[],
+    },
 ];
 
 const HEAT_SPSOLVE: Peer =

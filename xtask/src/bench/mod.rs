@@ -8,6 +8,7 @@
 pub mod cases;
 pub mod criterion;
 pub mod data;
+pub mod geodesics;
 pub mod record;
 mod report;
 pub mod spatial;
@@ -197,7 +198,7 @@ fn input_label(input: &Path, data: &data::BenchData) -> String {
 
 fn versions(py: &Path) -> String {
     let out = Command::new(py)
-        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian']))"])
+        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian', 'potpourri3d', 'pygeodesic']))"])
         .output();
     out.map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned()).unwrap_or_default()
 }
