@@ -1,4 +1,5 @@
-//! `meridian geodesic`: geodesic distance from source vertices, one value per vertex.
+//! `meridian geodesic`: geodesic distance from source vertices and points inside faces, one value
+//! per vertex.
 
 use std::path::PathBuf;
 
@@ -31,8 +32,12 @@ pub struct Args {
     /// The mesh file.
     pub mesh: PathBuf,
     /// Source vertices, comma-separated (0-based).
-    #[arg(long, value_delimiter = ',', required = true)]
+    #[arg(long, value_delimiter = ',', required_unless_present = "source_point")]
     pub source: Vec<u32>,
+    /// A source point inside a face, `F:b0,b1,b2` (face index, barycentric coordinates of its
+    /// three corners in face order, summing to 1); repeat for several. Heat and exact only.
+    #[arg(long = "source-point", value_parser = parse_face_point)]
+    pub source_point: Vec<SurfacePoint>,
     /// The method.
     #[arg(long, value_enum, default_value = "exact")]
     pub method: Method,
@@ -42,28 +47,46 @@ pub struct Args {
     pub out: PathBuf,
 }
 
+/// Parses `F:b0,b1,b2` into a face point (the ranges are checked against the mesh later).
+pub fn parse_face_point(s: &str) -> Result<SurfacePoint, String> {
+    let bad = || format!("`{s}`: expected FACE:b0,b1,b2, e.g. 12:0.2,0.3,0.5");
+    let (face, bary) = s.split_once(':').ok_or_else(bad)?;
+    let face: u32 = face.trim().parse().map_err(|_| bad())?;
+    let b: Vec<f64> = bary
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    let bary: [f64; 3] = b.try_into().map_err(|_| bad())?;
+    Ok(SurfacePoint::Face { face, bary })
+}
+
 /// Runs the subcommand.
 pub fn run(args: &Args) -> CliResult {
     let mesh = io::read(&args.mesh)?;
     let in_file = |source: GeodesicsError| CliError::Geodesics { path: args.mesh.clone(), source };
+    let sources: Vec<SurfacePoint> = args
+        .source
+        .iter()
+        .map(|&v| SurfacePoint::Vertex(v))
+        .chain(args.source_point.iter().copied())
+        .collect();
+    if !args.source_point.is_empty() && matches!(args.method, Method::Dijkstra | Method::Fmm) {
+        return Err(in_file(GeodesicsError::InvalidParameter {
+            name: "source-point",
+            reason: "points inside faces need --method heat or exact".into(),
+        }));
+    }
     let d = match args.method {
-        Method::Exact => {
-            let sources: Vec<SurfacePoint> =
-                args.source.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
-            ExactGeodesics::new(&mesh)
-                .and_then(|ex| ex.propagate(&sources, &ExactParams::default()))
-                .map_err(in_file)?
-                .into_distances()
-        }
+        Method::Exact => ExactGeodesics::new(&mesh)
+            .and_then(|ex| ex.propagate(&sources, &ExactParams::default()))
+            .map_err(in_file)?
+            .into_distances(),
         Method::Dijkstra => dijkstra_distance(&mesh, &args.source).map_err(in_file)?,
         Method::Fmm => fmm_distance(&mesh, &args.source).map_err(in_file)?,
-        Method::Heat => {
-            let sources: Vec<SurfacePoint> =
-                args.source.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
-            HeatSolver::new(&mesh, &HeatParams::default())
-                .and_then(|s| s.distance(&sources))
-                .map_err(in_file)?
-        }
+        Method::Heat => HeatSolver::new(&mesh, &HeatParams::default())
+            .and_then(|s| s.distance(&sources))
+            .map_err(in_file)?,
         Method::Hybrid => {
             return Err(in_file(GeodesicsError::InvalidParameter {
                 name: "method",
@@ -73,4 +96,58 @@ pub fn run(args: &Args) -> CliResult {
     };
     io::values::write_values(&args.out, &[Column { name: "distance", values: &d }], Some(&mesh))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn face_points_parse_and_bad_ones_are_rejected() {
+        assert_eq!(
+            parse_face_point("12:0.2,0.3,0.5"),
+            Ok(SurfacePoint::Face { face: 12, bary: [0.2, 0.3, 0.5] })
+        );
+        for bad in ["12", "x:0.2,0.3,0.5", "1:0.5,0.5", "1:a,b,c", "1:0.1,0.2,0.3,0.4"] {
+            assert!(parse_face_point(bad).is_err(), "{bad}");
+        }
+    }
+
+    fn run_on_sphere(method: Method, points: Vec<SurfacePoint>) -> CliResult<Vec<f64>> {
+        let dir = std::env::temp_dir().join(format!("meridian-geodesic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(CliError::io(&dir))?;
+        let mesh = dir.join(format!("ico-{method:?}.obj"));
+        io::write(&mesh, &meridian_mesh_core::shapes::icosphere(2)?)?;
+        let out = dir.join(format!("d-{method:?}.txt"));
+        run(&Args { mesh, source: vec![], source_point: points, method, out: out.clone() })?;
+        let text = std::fs::read_to_string(&out).map_err(CliError::io(&out))?;
+        Ok(text.lines().filter_map(|l| l.trim().parse::<f64>().ok()).collect())
+    }
+
+    #[test]
+    fn a_face_point_source_gives_the_distances_to_that_point() -> CliResult {
+        let sphere = meridian_mesh_core::shapes::icosphere(2)?;
+        let [a, b, c] = sphere.faces()[7];
+        let bary = [0.2, 0.3, 0.5];
+        let p = SurfacePoint::Face { face: 7, bary };
+        let exact = run_on_sphere(Method::Exact, vec![p])?;
+        assert_eq!(exact.len(), sphere.n_vertices());
+        // The corners are reached straight across the face.
+        let x = p.position(&sphere);
+        for v in [a, b, c] {
+            let straight = (sphere.positions()[v as usize] - x).norm();
+            assert!((exact[v as usize] - straight).abs() < 1e-12, "corner {v}");
+        }
+        let heat = run_on_sphere(Method::Heat, vec![p])?;
+        let far = exact.iter().cloned().fold(0.0, f64::max);
+        let worst = heat.iter().zip(&exact).map(|(h, e)| (h - e).abs()).fold(0.0, f64::max) / far;
+        assert!(worst < 0.1, "heat vs exact {worst}");
+        assert!(matches!(
+            run_on_sphere(Method::Fmm, vec![p]),
+            Err(CliError::Geodesics { source: GeodesicsError::InvalidParameter { .. }, .. })
+        ));
+        let outside = SurfacePoint::Face { face: 100_000, bary };
+        assert!(run_on_sphere(Method::Exact, vec![outside]).is_err());
+        Ok(())
+    }
 }
