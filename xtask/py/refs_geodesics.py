@@ -15,6 +15,9 @@ The peers see only the referenced vertices (a compacted copy; unreferenced verti
 the dumps, as Meridian reports them). Each peer call runs in a forked child with a time limit, so
 that a crash (Kirsanov's code on non-manifold input) or a run of minutes skips that peer on that
 mesh; a skip is recorded as a count without value whose `peer` field gives the reason.
+Measured (December 2026, 2 vCPUs at load ~15-20): libigl exact_geodesic with every vertex as a
+target exceeds the limit on icosphere6, beetle, stanford-bunny and igea; pygeodesic on igea
+(268k faces); everything else finishes.
 """
 
 import multiprocessing as mp

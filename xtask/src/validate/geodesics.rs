@@ -6,9 +6,10 @@
 //! place: its Poisson step solves `(L + 1e-6·I) φ = ∇·X` (`L` positive semi-definite there)
 //! instead of pinning the constant. The shift damps every eigenmode `k` of the solution by
 //! `λ_k / (λ_k + 1e-6)`; the smallest non-zero eigenvalue of the (unnormalised) cotangent
-//! stiffness matrix is about `λ₁·A/n` (continuous `λ₁`, area `A`, `n` vertices), 1e-3 to 1e-2
-//! on the dev meshes, so their distances are short by up to 1e-4 to 1e-3 relative, growing with
-//! `n` (the 8.9e-5 seen on spot). Their float64 Cholesky, barycentric mass, `t = h²` over unique
+//! stiffness matrix is about `λ₁·A/n` (continuous `λ₁`, area `A`, `n` vertices), so their
+//! distances come out short by a relative amount growing with `n`: measured 2e-5 (icosphere3),
+//! 1.1e-4 (spot: the 8.9e-5 seen earlier, from another source), 1.3e-3 (icosphere6), 4.2e-3
+//! (armadillo), 5.0e-3 (igea). With the shift reproduced, every mesh agrees to 3e-11 or better. Their float64 Cholesky, barycentric mass, `t = h²` over unique
 //! edges, δ right-hand side and source shift are ours. So `heat_pp3d` compares our distances with
 //! that shift applied afterwards, `φ_ε = (L + εI)⁻¹ L φ`, which is exactly their Poisson
 //! solution when `L φ = ∇·X` (it is: the divergence sums to zero per component), and
