@@ -9,6 +9,7 @@ pub mod cases;
 pub mod criterion;
 pub mod data;
 pub mod fairing;
+pub mod geodesics;
 pub mod param;
 pub mod record;
 pub mod registration;
@@ -200,7 +201,7 @@ fn input_label(input: &Path, data: &data::BenchData) -> String {
 
 fn versions(py: &Path) -> String {
     let out = Command::new(py)
-        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian', 'open3d-cpu']))"])
+        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian', 'open3d-cpu', 'potpourri3d', 'pygeodesic']))"])
         .output();
     out.map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned()).unwrap_or_default()
 }

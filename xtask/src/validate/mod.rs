@@ -12,6 +12,8 @@
 pub mod compare;
 mod core;
 mod fairing;
+pub mod geodesic_table;
+pub mod geodesics;
 mod operators;
 mod param;
 pub mod reference;
@@ -41,6 +43,7 @@ pub const AREAS: &[(&str, AreaFn)] = &[
     ("spatial", spatial::validate),
     ("param", param::validate),
     ("fairing", fairing::validate),
+    ("geodesics", geodesics::validate),
 ];
 
 /// One mesh under validation: Meridian's mesh and its references.
@@ -60,6 +63,8 @@ pub struct MeshCase {
 pub struct Ctx {
     rows: Vec<Row>,
     seen: BTreeSet<(String, String)>,
+    /// Extra tables printed after the report: (title, header, lines), in order of first use.
+    sections: Vec<(String, String, String)>,
 }
 
 impl Ctx {
@@ -119,6 +124,20 @@ impl Ctx {
         if let Some(r) = self.rows.last_mut() {
             r.note = note.to_owned();
         }
+    }
+
+    /// Appends a line to the extra table `title` (created with `header` on first use), printed
+    /// after the report (e.g. the geodesic accuracy table).
+    pub fn section(&mut self, title: &str, header: &str, line: String) {
+        match self.sections.iter_mut().find(|(t, _, _)| t == title) {
+            Some((_, _, lines)) => lines.push_str(&line),
+            None => self.sections.push((title.to_owned(), header.to_owned(), line)),
+        }
+    }
+
+    /// The extra tables as text.
+    pub fn sections_text(&self) -> String {
+        self.sections.iter().map(|(t, h, l)| format!("\n{t}\n\n{h}{l}")).collect()
     }
 
     /// Records a row without numbers (an error on our side, a skipped mesh...).
@@ -414,6 +433,7 @@ pub fn run(args: &Args) -> Result<bool> {
     }
     let out = report::render(ctx.rows(), args.problems);
     print!("{out}");
+    print!("{}", ctx.sections_text());
     Ok(ctx.rows().iter().all(|r| !r.status.fails()))
 }
 
