@@ -1,7 +1,7 @@
 //! Accuracy and time of the crease-aware hybrid against plain heat and exact geodesics.
 //!
 //! `cargo run --release -p meridian-geodesics --example hybrid_report -- [MESH...] [--crease DEG]
-//! [--rings K] [--iters N] [--sources S]`
+//! [--rings K] [--iters N] [--radius R] [--sources S]`
 //!
 //! MESH is a path, a dev mesh name under `$MERIDIAN_DATA` (default `fandisk.off`), `cube:N`
 //! (the unit cube with 2^N squares per side) or `ico:N`. For each mesh and each of S sources
@@ -101,6 +101,7 @@ fn main() {
             "--crease" => params.crease_angle = args[i + 1].parse().unwrap(),
             "--rings" => params.band_rings = args[i + 1].parse().unwrap(),
             "--iters" => params.iterations = args[i + 1].parse().unwrap(),
+            "--radius" => params.source_radius = args[i + 1].parse().unwrap(),
             "--sources" => n_sources = args[i + 1].parse().unwrap(),
             m => {
                 meshes.push(m.to_string());
@@ -114,8 +115,8 @@ fn main() {
         meshes.push("fandisk.off".into());
     }
     println!(
-        "crease angle {}°, band rings {}, iterations {}, {} sources per mesh",
-        params.crease_angle, params.band_rings, params.iterations, n_sources
+        "crease angle {}°, band rings {}, iterations {}, source radius {}, {} sources per mesh",
+        params.crease_angle, params.band_rings, params.iterations, params.source_radius, n_sources
     );
     for name in &meshes {
         let Some(mesh) = load(name) else { continue };

@@ -107,7 +107,7 @@ fn closer_to_exact_than_heat_near_the_creases_of_a_cube() {
     eprintln!(
         "near creases: heat {h_near:.4}, hybrid {y_near:.4}; all: heat {h_all:.4}, hybrid {y_all:.4}"
     );
-    // Measured: near creases heat 2.2%, hybrid 0.25%; overall heat 2.2%, hybrid 0.35%.
+    // Measured: near creases heat 2.1%, hybrid 0.30%; overall heat 2.1%, hybrid 0.39%.
     assert!(y_near < 0.006, "hybrid near creases {y_near}");
     assert!(y_near < h_near / 3.0, "hybrid {y_near} vs heat {h_near}");
     assert!(y_all < h_all / 3.0, "hybrid {y_all} vs heat {h_all}");
@@ -154,6 +154,15 @@ fn deterministic_across_runs_and_thread_counts() {
     let a = run(1);
     assert_eq!(a, run(1));
     assert_eq!(a, run(3));
+    // Several source sets at once give the same fields as one at a time.
+    let solver = HybridSolver::new(&mesh, &HybridParams::default()).unwrap();
+    let other = [SurfacePoint::Vertex(42)];
+    let sets: [&[SurfacePoint]; 2] = [&src, &other];
+    let both = solver.distances(&sets).unwrap();
+    assert_eq!(both[0], a);
+    assert_eq!(both[1], solver.distance(&other).unwrap());
+    let with_empty: [&[SurfacePoint]; 2] = [&src, &[]];
+    assert!(matches!(solver.distances(&with_empty), Err(GeodesicsError::EmptySources)));
 }
 
 #[test]

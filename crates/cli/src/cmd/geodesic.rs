@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "exact")]
     pub method: Method,
     /// Hybrid only: dihedral angle in degrees above which an edge is a crease (a barrier).
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 60.0)]
     pub crease_angle: f64,
     /// Output file: `.txt`, `.csv`, `.npy`, `.ply` or `.glb` (coloured by distance).
     /// Unreachable vertices get `inf`.

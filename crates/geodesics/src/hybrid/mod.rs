@@ -3,18 +3,18 @@
 //!
 //! # What it does
 //! 1. **Barriers** ([`Barriers`]): edges whose dihedral angle exceeds
-//!    [`HybridParams::crease_angle`] (30° by default).
+//!    [`HybridParams::crease_angle`] (60° by default: see *Why this design*).
 //! 2. **Patches** ([`Patches`]): the mesh cut along the barriers into connected components of
 //!    faces. Cut vertices are the ends of barrier edges (and vertices shared by several patches).
 //! 3. **Band**: the faces within [`HybridParams::band_rings`] rings (3 by default) of the cut
 //!    vertices. Only these faces, and a small disk around the sources, see the exact method
-//!    ([`HybridSolver::band_fraction`]; 53% of fandisk's faces, 11% of the beetle's).
+//!    ([`HybridSolver::band_fraction`]; 51% of fandisk's faces, 4% of the beetle's).
 //! 4. **Heat flow** once on the whole mesh (the factored [`crate::HeatSolver`]): the unit field
 //!    `X = −∇u/|∇u|`, its divergence, and the heat distance as the first guess.
 //! 5. **Source disk**: a cutoff exact propagation from the sources to
-//!    [`HybridParams::source_radius`] mean edge lengths (3 by default; a few dozen vertices),
+//!    [`HybridParams::source_radius`] mean edge lengths (1.5 by default; about ten vertices),
 //!    where the heat method is at its worst in relative terms.
-//! 6. **Rounds** ([`HybridParams::iterations`], 3 by default): an exact propagation over the band,
+//! 6. **Rounds** ([`HybridParams::iterations`], 2 by default): an exact propagation over the band,
 //!    seeded at the band's entry vertices with their current distances and at the disk's vertices
 //!    with their exact ones, gives the cut vertices' distances; then every patch solves the heat
 //!    method's Poisson step `L φ = ∇·X` with its cut vertices pinned (Dirichlet) at those values
@@ -39,17 +39,35 @@
 //!   mesh edge apart, an overestimate of order `h²/r` at distance `r`; the band's rings keep `r`
 //!   above `h` at the cuts.
 //! - *Iterating* instead of one pass: the band's entries on the far side of a patch depend on that
-//!   patch's pins; a few rounds propagate the precise values across the chain of patches (fandisk:
-//!   mean relative error near creases 0.60%, 0.48%, 0.41% after 1, 2, 3 rounds; heat 0.93%).
+//!   patch's pins; a second round carries the precise values across the chain of patches. Each
+//!   round is one band propagation, whose cost per face is that of the full exact method, so the
+//!   exact part costs about `rounds × band fraction` of a full exact solve: 2 rounds (fandisk,
+//!   mean relative error near creases at 30°: 0.60%, 0.48%, 0.41% after 1, 2, 3 rounds; heat
+//!   1.18%) keep that product below 1 on the CAD meshes.
+//! - *Crease angle 60°*: fandisk's creases are nearly all sharper than 60° (710 barrier edges at
+//!   30°, 695 at 45°, 688 at 60°), while on organic meshes the 30°–60° dihedral angles are
+//!   coarse tessellation, not creases: at 30° the cow has 1477 barrier edges, 157 patches and a
+//!   band over 97% of its faces (the hybrid was then a slower exact method), at 60° 302 edges and
+//!   11 patches; the spot cow drops from 284 barrier edges to 10.
 //! - *Factor once*: every patch's `−L` is factored once with its cut vertices as the known rows
 //!   ([`MinQuadWithFixed`](meridian_operators::solver::MinQuadWithFixed)); the source disk's
 //!   constraints change with the sources, so they are Lagrange multipliers solved with the same
-//!   factorisation (one column per constrained vertex) and a small dense system.
+//!   factorisation (one column per constrained vertex, computed once per source set, not per
+//!   round) and a small dense system. Each column costs a patch solve, which is why the disk is
+//!   small (1.5 mean edge lengths: at 3, its ~30 columns were most of the time on meshes with a
+//!   small band, e.g. spot 0.031 s per source against 0.007 s).
 //! - Not a full exact solve: the exact part covers the band and the disk, and a patch interior
-//!   is never propagated through exactly. Per source the band propagation dominates the cost
-//!   (several entry pseudo-sources per band face, once per round): on fandisk a source costs about
-//!   half of the full exact propagation; on small meshes (spot, a subdivided cube) the full exact
-//!   method is as fast.
+//!   is never propagated through exactly.
+//!
+//! Measured per source (10 sources, `cargo run --release -p meridian-geodesics --example
+//! hybrid_report -- fandisk.off beetle.off cup.obj spot.obj teapot.obj cow.obj cube:4
+//! --sources 10`, a 2-core machine under heavy load, so ±30%): heat / hybrid / exact seconds
+//! fandisk 0.011 / 0.13 / 0.36; beetle 0.07 / 0.064 / 1.25; cup (no crease at 60°) 0.009 /
+//! 0.009 / 0.61; spot 0.002 / 0.012 / 0.053; teapot 0.001 / 0.006 / 0.009; cow 0.0005 / 0.075 /
+//! 0.064; cube:4 0.0004 / 0.021 / 0.029. Mean relative error near the creases, heat → hybrid:
+//! fandisk 1.19% → 0.48%, cow 2.7% → 1.5%, cube:4 1.52% → 0.59%. Weak spots: the cow (band 63%
+//! of its faces at 3 rings, the hybrid is no cheaper than exact) and small meshes (cube:4) where
+//! the exact method is already fast.
 //!
 //! Without any barrier (a sphere, or a crease angle above every dihedral angle) the hybrid *is* the
 //! heat method (same values, no disk, no band). Components without a source get `f64::INFINITY`.
@@ -101,10 +119,10 @@ pub struct HybridParams {
 impl Default for HybridParams {
     fn default() -> Self {
         Self {
-            crease_angle: 30.0,
+            crease_angle: 60.0,
             band_rings: 3,
-            iterations: 3,
-            source_radius: 3.0,
+            iterations: 2,
+            source_radius: 1.5,
             heat: HeatParams::default(),
         }
     }
@@ -282,6 +300,17 @@ impl HybridSolver {
             .map(|(v, &x)| (v as u32, x))
             .collect();
         let constraints = self.constraints(&known, &points);
+        let lagrange = self
+            .patches
+            .patches
+            .par_iter()
+            .zip(&self.poisson)
+            .zip(&constraints)
+            .map(|((patch, pp), cons)| match pp {
+                Some(pp) => pp.lagrange(patch.vertices.len(), cons),
+                None => Ok(None),
+            })
+            .collect::<Result<Vec<_>>>()?;
         let is_cut = &self.patches.is_cut;
         let mut band_d = Vec::new();
         for _ in 0..self.iterations {
@@ -296,9 +325,9 @@ impl HybridSolver {
                 .patches
                 .par_iter()
                 .zip(&self.poisson)
-                .zip(&constraints)
-                .map(|((patch, pp), cons)| match pp {
-                    Some(pp) => pp.solve(patch, &div, &d, cons).map(|x| x.map(|x| (pp, x))),
+                .zip(&lagrange)
+                .map(|((patch, pp), lg)| match pp {
+                    Some(pp) => pp.solve(patch, &div, &d, lg.as_ref()).map(|x| x.map(|x| (pp, x))),
                     None => Ok(None),
                 })
                 .collect::<Result<Vec<_>>>()?;
@@ -321,6 +350,15 @@ impl HybridSolver {
             d[v as usize] = x;
         }
         Ok(d)
+    }
+
+    /// Distances from several source sets, one field per set, solved in parallel over the sets
+    /// (each result equals [`HybridSolver::distance`] of its set).
+    ///
+    /// # Errors
+    /// As [`HybridSolver::distance`], for the first failing set.
+    pub fn distances(&self, sets: &[&[SurfacePoint]]) -> Result<Vec<Vec<f64>>> {
+        sets.par_iter().map(|s| self.distance(s)).collect()
     }
 
     /// Edge points become points of the edge's first face; the rest is validated by the heat

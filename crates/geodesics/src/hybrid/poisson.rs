@@ -11,10 +11,12 @@
 //! rows are fixed at factorisation time, so each constraint is a Lagrange multiplier instead:
 //! `φ = φ₀ + Σ λⱼ ψⱼ` with `−L ψⱼ = e_cⱼ` (zero on the cuts), solved in the same multi-column
 //! solve, and the small dense system `G λ = g − φ₀(c)`, `G_ij = ψⱼ(cᵢ)`, gives the multipliers.
+//! The `ψⱼ` and the LU factors of `G` depend on the sources only, so they are computed once per
+//! source set ([`Lagrange`]) and every round costs one single-column solve per patch.
 
 use faer::Mat;
 use meridian_mesh_core::TriMesh;
-use meridian_mesh_core::nalgebra::{DMatrix, DVector};
+use meridian_mesh_core::nalgebra::{DMatrix, DVector, Dyn, LU};
 use meridian_operators::laplacian::cotan_laplacian;
 use meridian_operators::mass;
 use meridian_operators::solver::{MinQuadWithFixed, add_scaled};
@@ -69,9 +71,33 @@ impl PatchPoisson {
         self.pinned[i]
     }
 
+    /// The point constraints' part of the solution, independent of the pinned values and of
+    /// the round: the columns `ψⱼ` (`−L ψⱼ = e_cⱼ`, zero on the cuts) and the LU factors of
+    /// `G`. `None` without constraints (or for a fully pinned patch).
+    pub fn lagrange(&self, n: usize, constraints: &[(u32, f64)]) -> Result<Option<Lagrange>> {
+        let (Some(solver), false) = (&self.solver, constraints.is_empty()) else {
+            return Ok(None);
+        };
+        let m = constraints.len();
+        let b = Mat::<f64>::from_fn(
+            n,
+            m,
+            |i, j| if constraints[j].0 as usize == i { -1.0 } else { 0.0 },
+        );
+        let y = Mat::<f64>::zeros(self.known.len(), m);
+        let psi = solver.solve(b.as_ref(), y.as_ref(), None).map_err(op_err)?;
+        let g = DMatrix::from_fn(m, m, |i, j| psi[(constraints[i].0 as usize, j)]);
+        Ok(Some(Lagrange {
+            psi,
+            g: g.lu(),
+            at: constraints.iter().map(|c| c.0).collect(),
+            target: constraints.iter().map(|c| c.1).collect(),
+        }))
+    }
+
     /// Solves for the patch's distances (local order). `div` is the divergence at every input
     /// vertex, `value` the current distance at every input vertex (read at the cut vertices),
-    /// `constraints` local free vertices with target values.
+    /// `lagrange` the point constraints prepared by [`PatchPoisson::lagrange`].
     ///
     /// Returns `None` when a pinned value is not finite (the patch is unreachable).
     pub fn solve(
@@ -79,7 +105,7 @@ impl PatchPoisson {
         patch: &Patch,
         div: &[f64],
         value: &[f64],
-        constraints: &[(u32, f64)],
+        lagrange: Option<&Lagrange>,
     ) -> Result<Option<Vec<f64>>> {
         let y_vals: Vec<f64> =
             self.known.iter().map(|&i| value[patch.vertices[i as usize] as usize]).collect();
@@ -90,34 +116,29 @@ impl PatchPoisson {
             return Ok(Some(patch.vertices.iter().map(|&v| value[v as usize]).collect()));
         };
         let n = patch.vertices.len();
-        let m = constraints.len();
-        let b = Mat::<f64>::from_fn(n, 1 + m, |i, j| {
-            if j == 0 {
-                div[patch.vertices[i] as usize]
-            } else if constraints[j - 1].0 as usize == i {
-                -1.0
-            } else {
-                0.0
-            }
-        });
-        let y = Mat::<f64>::from_fn(
-            self.known.len(),
-            1 + m,
-            |i, j| if j == 0 { y_vals[i] } else { 0.0 },
-        );
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| div[patch.vertices[i] as usize]);
+        let y = Mat::<f64>::from_fn(self.known.len(), 1, |i, _| y_vals[i]);
         let x = solver.solve(b.as_ref(), y.as_ref(), None).map_err(op_err)?;
         let mut phi: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
-        if m > 0 {
-            let g = DMatrix::from_fn(m, m, |i, j| x[(constraints[i].0 as usize, 1 + j)]);
-            let r = DVector::from_fn(m, |i, _| constraints[i].1 - phi[constraints[i].0 as usize]);
-            if let Some(lambda) = g.lu().solve(&r) {
+        if let Some(lg) = lagrange {
+            let m = lg.at.len();
+            let r = DVector::from_fn(m, |i, _| lg.target[i] - phi[lg.at[i] as usize]);
+            if let Some(lambda) = lg.g.solve(&r) {
                 for (j, l) in lambda.iter().enumerate() {
                     for (i, p) in phi.iter_mut().enumerate() {
-                        *p += l * x[(i, 1 + j)];
+                        *p += l * lg.psi[(i, j)];
                     }
                 }
             }
         }
         Ok(Some(phi))
     }
+}
+
+/// A patch's point constraints for one source set (see [`PatchPoisson::lagrange`]).
+pub(crate) struct Lagrange {
+    psi: Mat<f64>,
+    g: LU<f64, Dyn, Dyn>,
+    at: Vec<u32>,
+    target: Vec<f64>,
 }
