@@ -1,7 +1,7 @@
 //! Accuracy and time of the crease-aware hybrid against plain heat and exact geodesics.
 //!
 //! `cargo run --release -p meridian-geodesics --example hybrid_report -- [MESH...] [--crease DEG]
-//! [--rings K] [--iters N] [--radius R] [--sources S]`
+//! [--rings K] [--iters N] [--radius R] [--chain C] [--sources S]`
 //!
 //! MESH is a path, a dev mesh name under `$MERIDIAN_DATA` (default `fandisk.off`), `cube:N`
 //! (the unit cube with 2^N squares per side) or `ico:N`. For each mesh and each of S sources
@@ -102,6 +102,7 @@ fn main() {
             "--rings" => params.band_rings = args[i + 1].parse().unwrap(),
             "--iters" => params.iterations = args[i + 1].parse().unwrap(),
             "--radius" => params.source_radius = args[i + 1].parse().unwrap(),
+            "--chain" => params.min_chain = args[i + 1].parse().unwrap(),
             "--sources" => n_sources = args[i + 1].parse().unwrap(),
             m => {
                 meshes.push(m.to_string());

@@ -81,6 +81,13 @@ fn barriers_on_a_cube() {
         let n_cut = solver.patches().is_cut.iter().filter(|&&c| c).count();
         assert_eq!(n_cut, 8 + 12 * ((1 << levels) - 1));
     }
+    // A cube's crease edges form one chain: kept up to its length, dropped beyond.
+    let m = cube(1);
+    let b = Barriers::detect(&m, 30.0).unwrap();
+    assert_eq!(b.clone().without_short_chains(&m, 24).len(), 24);
+    assert!(b.without_short_chains(&m, 25).is_empty());
+    let none = HybridParams { min_chain: 25, ..HybridParams::default() };
+    assert_eq!(HybridSolver::new(&m, &none).unwrap().patches().patches.len(), 1);
     // Boundary edges are never barriers, however sharp the fold next to them.
     assert!(barrier_edges(&shapes::grid(4, 4).unwrap(), 0.0).unwrap().is_empty());
 }

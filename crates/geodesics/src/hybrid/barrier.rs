@@ -67,6 +67,43 @@ impl Barriers {
         Ok(Self { edges: list, is_edge, is_vertex })
     }
 
+    /// Drops the barrier chains (sets of barrier edges connected through shared vertices) with
+    /// fewer than `min_edges` edges: isolated sharp edges of a coarse organic tessellation cut no
+    /// patch off, yet each would widen the band. Edges shared by three or more faces are kept
+    /// whatever their chain.
+    pub fn without_short_chains(self, mesh: &TriMesh, min_edges: usize) -> Self {
+        if min_edges <= 1 || self.edges.is_empty() {
+            return self;
+        }
+        let edges = mesh.edges();
+        let mut uf: Vec<u32> = (0..mesh.n_vertices() as u32).collect();
+        for &e in &self.edges {
+            let [a, b] = edges.vertices()[e as usize];
+            let (ra, rb) = (find(&mut uf, a), find(&mut uf, b));
+            if ra != rb {
+                uf[ra.max(rb) as usize] = ra.min(rb);
+            }
+        }
+        let mut count = vec![0usize; mesh.n_vertices()];
+        for &e in &self.edges {
+            count[find(&mut uf, edges.vertices()[e as usize][0]) as usize] += 1;
+        }
+        let mut is_edge = vec![false; self.is_edge.len()];
+        let mut is_vertex = vec![false; self.is_vertex.len()];
+        let mut list = Vec::new();
+        for &e in &self.edges {
+            let [a, b] = edges.vertices()[e as usize];
+            if count[find(&mut uf, a) as usize] >= min_edges || edges.faces_of(e as usize).len() > 2
+            {
+                is_edge[e as usize] = true;
+                is_vertex[a as usize] = true;
+                is_vertex[b as usize] = true;
+                list.push(e);
+            }
+        }
+        Self { edges: list, is_edge, is_vertex }
+    }
+
     /// Barrier edge indices (into [`meridian_mesh_core::Edges`]), ascending.
     pub fn edges(&self) -> &[u32] {
         &self.edges
@@ -106,4 +143,12 @@ impl Barriers {
 /// As [`Barriers::detect`].
 pub fn barrier_edges(mesh: &TriMesh, crease_angle_deg: f64) -> Result<Vec<u32>> {
     Ok(Barriers::detect(mesh, crease_angle_deg)?.edges)
+}
+
+fn find(uf: &mut [u32], mut x: u32) -> u32 {
+    while uf[x as usize] != x {
+        uf[x as usize] = uf[uf[x as usize] as usize];
+        x = uf[x as usize];
+    }
+    x
 }

@@ -3,7 +3,8 @@
 //!
 //! # What it does
 //! 1. **Barriers** ([`Barriers`]): edges whose dihedral angle exceeds
-//!    [`HybridParams::crease_angle`] (60° by default: see *Why this design*).
+//!    [`HybridParams::crease_angle`] (60° by default: see *Why this design*), minus the chains
+//!    of fewer than [`HybridParams::min_chain`] edges (12 by default).
 //! 2. **Patches** ([`Patches`]): the mesh cut along the barriers into connected components of
 //!    faces. Cut vertices are the ends of barrier edges (and vertices shared by several patches).
 //! 3. **Band**: the faces within [`HybridParams::band_rings`] rings (3 by default) of the cut
@@ -49,6 +50,11 @@
 //!   coarse tessellation, not creases: at 30° the cow has 1477 barrier edges, 157 patches and a
 //!   band over 97% of its faces (the hybrid was then a slower exact method), at 60° 302 edges and
 //!   11 patches; the spot cow drops from 284 barrier edges to 10.
+//! - *Short chains dropped* (fewer than 12 edges): on organic meshes the sharp edges left at 60°
+//!   are short isolated chains (a cow's hooves and ears), which cut no patch off but each adds a
+//!   band. Dropping them, the cow keeps 309 vertices within 2 rings of a barrier instead of 1635
+//!   and spot none (the hybrid is then the heat method there); fandisk, the teapot and the
+//!   beetle are unchanged, and a cube keeps its 12 · 2^k crease edges (one chain).
 //! - *Factor once*: every patch's `−L` is factored once with its cut vertices as the known rows
 //!   ([`MinQuadWithFixed`](meridian_operators::solver::MinQuadWithFixed)); the source disk's
 //!   constraints change with the sources, so they are Lagrange multipliers solved with the same
@@ -101,6 +107,9 @@ use poisson::PatchPoisson;
 pub struct HybridParams {
     /// Dihedral angle, in degrees, above which an edge is a barrier. In `[0, 180)`.
     pub crease_angle: f64,
+    /// Barrier chains (barrier edges connected through shared vertices) with fewer edges than
+    /// this are ignored (0 or 1 keeps every barrier edge).
+    pub min_chain: usize,
     /// Rings of faces around the cut vertices where the exact propagation runs (at least 1).
     pub band_rings: u32,
     /// Rounds of band propagation and patch solves (at least 1). Each round carries the exact
@@ -120,6 +129,7 @@ impl Default for HybridParams {
     fn default() -> Self {
         Self {
             crease_angle: 60.0,
+            min_chain: 12,
             band_rings: 3,
             iterations: 2,
             source_radius: 1.5,
@@ -199,7 +209,8 @@ impl HybridSolver {
                 reason: format!("must be non-negative and finite, got {}", params.source_radius),
             });
         }
-        let barriers = Barriers::detect(mesh, params.crease_angle)?;
+        let barriers = Barriers::detect(mesh, params.crease_angle)?
+            .without_short_chains(mesh, params.min_chain);
         let heat = HeatSolver::new(mesh, &params.heat)?;
         let patches = Patches::new(mesh, &barriers);
         let poisson = patches
