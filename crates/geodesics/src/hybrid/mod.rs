@@ -67,13 +67,15 @@
 //!
 //! Measured per source (10 sources, `cargo run --release -p meridian-geodesics --example
 //! hybrid_report -- fandisk.off beetle.off cup.obj spot.obj teapot.obj cow.obj cube:4
-//! --sources 10`, a 2-core machine under heavy load, so ±30%): heat / hybrid / exact seconds
-//! fandisk 0.011 / 0.13 / 0.36; beetle 0.07 / 0.064 / 1.25; cup (no crease at 60°) 0.009 /
-//! 0.009 / 0.61; spot 0.002 / 0.012 / 0.053; teapot 0.001 / 0.006 / 0.009; cow 0.0005 / 0.075 /
-//! 0.064; cube:4 0.0004 / 0.021 / 0.029. Mean relative error near the creases, heat → hybrid:
-//! fandisk 1.19% → 0.48%, cow 2.7% → 1.5%, cube:4 1.52% → 0.59%. Weak spots: the cow (band 63%
-//! of its faces at 3 rings, the hybrid is no cheaper than exact) and small meshes (cube:4) where
-//! the exact method is already fast.
+//! --sources 10`, a 2-core machine under heavy and varying load, so ±50%): heat / hybrid /
+//! exact seconds: fandisk 0.011 / 0.13–0.21 / 0.36–0.50; beetle 0.07 / 0.062 / 1.52; cup (no
+//! crease) 0.009 / 0.005 / 0.27; spot (no chain left) 0.0005 / 0.0005 / 0.028; teapot 0.001 /
+//! 0.0066 / 0.0070; cow 0.0005 / 0.014 / 0.031; cube:4 0.0004 / 0.021–0.029 / 0.029–0.036. Mean
+//! relative error near the creases (within 2 rings), heat → hybrid: fandisk 1.19% → 0.48% (max
+//! 31.5% → 4.3%), beetle 5.0% → 4.5%, teapot 2.6% → 1.8%, cow 3.2% → 2.5%, cube:4 1.52% →
+//! 0.59%. Weak spots: the teapot and cube:4, where the band holds a quarter to 60% of the faces
+//! and the exact method is already fast, save little (1.1–1.4×); the band propagation costs as
+//! much per face as the full exact method (seeding every entry vertex as a pseudo-source).
 //!
 //! Without any barrier (a sphere, or a crease angle above every dihedral angle) the hybrid *is* the
 //! heat method (same values, no disk, no band). Components without a source get `f64::INFINITY`.
