@@ -81,6 +81,13 @@ fn barriers_on_a_cube() {
         let n_cut = solver.patches().is_cut.iter().filter(|&&c| c).count();
         assert_eq!(n_cut, 8 + 12 * ((1 << levels) - 1));
     }
+    // A cube's crease edges form one chain: kept up to its length, dropped beyond.
+    let m = cube(1);
+    let b = Barriers::detect(&m, 30.0).unwrap();
+    assert_eq!(b.clone().without_short_chains(&m, 24).len(), 24);
+    assert!(b.without_short_chains(&m, 25).is_empty());
+    let none = HybridParams { min_chain: 25, ..HybridParams::default() };
+    assert_eq!(HybridSolver::new(&m, &none).unwrap().patches().patches.len(), 1);
     // Boundary edges are never barriers, however sharp the fold next to them.
     assert!(barrier_edges(&shapes::grid(4, 4).unwrap(), 0.0).unwrap().is_empty());
 }
@@ -107,7 +114,7 @@ fn closer_to_exact_than_heat_near_the_creases_of_a_cube() {
     eprintln!(
         "near creases: heat {h_near:.4}, hybrid {y_near:.4}; all: heat {h_all:.4}, hybrid {y_all:.4}"
     );
-    // Measured: near creases heat 2.2%, hybrid 0.25%; overall heat 2.2%, hybrid 0.35%.
+    // Measured: near creases heat 2.1%, hybrid 0.30%; overall heat 2.1%, hybrid 0.39%.
     assert!(y_near < 0.006, "hybrid near creases {y_near}");
     assert!(y_near < h_near / 3.0, "hybrid {y_near} vs heat {h_near}");
     assert!(y_all < h_all / 3.0, "hybrid {y_all} vs heat {h_all}");
@@ -154,6 +161,15 @@ fn deterministic_across_runs_and_thread_counts() {
     let a = run(1);
     assert_eq!(a, run(1));
     assert_eq!(a, run(3));
+    // Several source sets at once give the same fields as one at a time.
+    let solver = HybridSolver::new(&mesh, &HybridParams::default()).unwrap();
+    let other = [SurfacePoint::Vertex(42)];
+    let sets: [&[SurfacePoint]; 2] = [&src, &other];
+    let both = solver.distances(&sets).unwrap();
+    assert_eq!(both[0], a);
+    assert_eq!(both[1], solver.distance(&other).unwrap());
+    let with_empty: [&[SurfacePoint]; 2] = [&src, &[]];
+    assert!(matches!(solver.distances(&with_empty), Err(GeodesicsError::EmptySources)));
 }
 
 #[test]
