@@ -16,10 +16,11 @@
 use meridian_mesh_core::TriMesh;
 use nalgebra::Point3;
 
-use crate::bvh::{Bvh, MAX_DEPTH, Node, triangle_boxes};
+use crate::bvh::{Bvh, Node, triangle_boxes};
 use crate::error::{InsideOutsideError, Result};
-use crate::query::{BLOCK, block_box, map_blocks, map_queries};
+use crate::query::{BLOCK, map_blocks, map_queries};
 use crate::solid_angle::{TriangleSoa, half_solid_angle};
+use crate::walk::{Mask, each, lanes, walk};
 
 /// Triangles per leaf of the exact hierarchy.
 const LEAF_SIZE: usize = 8;
@@ -141,9 +142,9 @@ impl WindingNumber {
 
     /// The winding number at `q`, without input checks (a NaN coordinate gives NaN or garbage).
     pub fn at(&self, q: Point3<f64>) -> f64 {
-        let mut half = 0.0;
-        self.eval_from(0, [q.x, q.y, q.z], &mut half);
-        half / std::f64::consts::TAU
+        let mut half = [0.0];
+        self.packet(&[[q.x, q.y, q.z]], &mut half);
+        half[0] / std::f64::consts::TAU
     }
 
     /// The winding number at every query, in parallel (the same bits for any thread count, and
@@ -152,7 +153,13 @@ impl WindingNumber {
     /// # Errors
     /// [`InsideOutsideError::NonFiniteQuery`] for a NaN or infinite coordinate.
     pub fn evaluate(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
-        map_blocks(queries, |q, o| self.eval_block(q, o))
+        map_blocks(queries, |q, o| {
+            let mut half = [0.0; BLOCK];
+            self.packet(q, &mut half[..q.len()]);
+            for (o, h) in o.iter_mut().zip(&half) {
+                *o = h / std::f64::consts::TAU;
+            }
+        })
     }
 
     /// What a node outside whose box `q` lies contributes (half solid angles).
@@ -165,83 +172,24 @@ impl WindingNumber {
         }
     }
 
-    /// Adds the half solid angles of the subtree of `root` to `half`, depth first.
-    #[inline]
-    fn eval_from(&self, root: usize, q: [f64; 3], half: &mut f64) {
-        let mut stack = [0u32; MAX_DEPTH + 1];
-        let mut top = 0;
-        let mut index = root;
-        loop {
+    /// Adds the half solid angles seen from each of `qs` to `half`, in one walk (see
+    /// [`crate::walk`]): a query outside a node's box takes its cap, one inside opens it.
+    fn packet(&self, qs: &[[f64; 3]], half: &mut [f64]) {
+        walk(lanes(qs.len()), |index, mask| {
             let node = &self.nodes[index];
-            let descend = if node.excludes(q, self.margin) {
-                *half += self.far_sum(index, node, q);
-                false
-            } else if node.is_leaf() {
-                *half += self.tris.sum_half_angles(node.start as usize, node.end as usize, q);
-                false
-            } else {
-                true
-            };
-            index = if descend {
-                stack[top] = node.right;
-                top += 1;
-                index + 1
-            } else if top > 0 {
-                top -= 1;
-                stack[top] as usize
-            } else {
-                break;
-            };
-        }
-    }
-
-    /// One walk for a block of nearby queries: a node whose box misses the block's box is
-    /// evaluated for every query, one that contains it is opened for all, and the mixed case
-    /// walks per query; each query sees the same decisions in the same order as in [`Self::at`].
-    fn eval_block(&self, qs: &[[f64; 3]], out: &mut [f64]) {
-        let n = qs.len();
-        let (lo, hi) = block_box(qs);
-        let m = self.margin;
-        let mut half = [0.0; BLOCK];
-        let mut stack = [0u32; MAX_DEPTH + 1];
-        let mut top = 0;
-        let mut index = 0usize;
-        loop {
-            let node = &self.nodes[index];
-            let disjoint = (0..3).any(|d| hi[d] < node.lo[d] - m || lo[d] > node.hi[d] + m);
-            let inside = (0..3).all(|d| lo[d] >= node.lo[d] - m && hi[d] <= node.hi[d] + m);
-            let descend = if disjoint {
-                for (q, h) in qs.iter().zip(&mut half[..n]) {
-                    *h += self.far_sum(index, node, *q);
+            let mut open: Mask = 0;
+            for i in each(mask) {
+                let q = qs[i];
+                if node.excludes(q, self.margin) {
+                    half[i] += self.far_sum(index, node, q);
+                } else if node.is_leaf() {
+                    half[i] += self.tris.sum_half_angles(node.start as usize, node.end as usize, q);
+                } else {
+                    open |= 1 << i;
                 }
-                false
-            } else if !inside {
-                for (q, h) in qs.iter().zip(&mut half[..n]) {
-                    self.eval_from(index, *q, h);
-                }
-                false
-            } else if node.is_leaf() {
-                for (q, h) in qs.iter().zip(&mut half[..n]) {
-                    *h += self.tris.sum_half_angles(node.start as usize, node.end as usize, *q);
-                }
-                false
-            } else {
-                true
-            };
-            index = if descend {
-                stack[top] = node.right;
-                top += 1;
-                index + 1
-            } else if top > 0 {
-                top -= 1;
-                stack[top] as usize
-            } else {
-                break;
-            };
-        }
-        for (o, h) in out.iter_mut().zip(&half[..n]) {
-            *o = h / std::f64::consts::TAU;
-        }
+            }
+            (open, node.right)
+        });
     }
 
     #[inline]

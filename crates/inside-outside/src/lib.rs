@@ -50,6 +50,7 @@ mod query;
 pub mod rays;
 pub mod segment;
 pub mod solid_angle;
+mod walk;
 
 pub use error::{InsideOutsideError, Result};
 pub use exact::{WindingNumber, winding_number, winding_number_direct};

@@ -87,20 +87,6 @@ where
     Ok(out)
 }
 
-/// Box of a block of queries.
-#[inline]
-pub(crate) fn block_box(q: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in q {
-        for d in 0..3 {
-            lo[d] = lo[d].min(p[d]);
-            hi[d] = hi[d].max(p[d]);
-        }
-    }
-    (lo, hi)
-}
-
 /// Query indices sorted by the Morton code of their cell in a 2²¹-per-axis grid over their box
 /// (ties by index: a total order, so the same for any thread count).
 pub(crate) fn morton_order(queries: &[Point3<f64>]) -> Vec<u32> {

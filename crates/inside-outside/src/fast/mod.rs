@@ -16,10 +16,11 @@ use meridian_mesh_core::TriMesh;
 use nalgebra::Point3;
 use rayon::prelude::*;
 
-use crate::bvh::{Bvh, MAX_DEPTH, triangle_boxes};
+use crate::bvh::{Bvh, triangle_boxes};
 use crate::error::{InsideOutsideError, Result};
-use crate::query::{BLOCK, block_box, check_queries, map_blocks};
+use crate::query::{BLOCK, check_queries, map_blocks};
 use crate::solid_angle::TriangleSoa;
+use crate::walk::{Mask, each, lanes, walk};
 use expansion::{Element, Expansion, Hot, expand};
 pub use points::OrientedPoints;
 
@@ -38,16 +39,6 @@ pub enum ExpansionOrder {
     Second,
 }
 
-impl ExpansionOrder {
-    fn degree(self) -> usize {
-        match self {
-            Self::Zeroth => 0,
-            Self::First => 1,
-            Self::Second => 2,
-        }
-    }
-}
-
 /// Parameters of [`FastWindingNumber`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct FastParams {
@@ -63,6 +54,29 @@ pub struct FastParams {
 impl Default for FastParams {
     fn default() -> Self {
         Self { beta: 2.0, order: ExpansionOrder::Second, leaf_size: 8 }
+    }
+}
+
+/// Far lanes from which a node's expansion is evaluated for the whole packet at once.
+const VECTOR_FROM: usize = 6;
+
+/// Query coordinates of a packet, one array per axis.
+struct Lanes<const L: usize> {
+    x: [f64; L],
+    y: [f64; L],
+    z: [f64; L],
+}
+
+/// Per-lane sums: `4π ×` far field, near field, error bound.
+struct Acc<const L: usize> {
+    far: [f64; L],
+    near: [f64; L],
+    bound: [f64; L],
+}
+
+impl<const L: usize> Default for Acc<L> {
+    fn default() -> Self {
+        Self { far: [0.0; L], near: [0.0; L], bound: [0.0; L] }
     }
 }
 
@@ -196,34 +210,25 @@ impl FastWindingNumber {
 
     /// The fast winding number at `q`, without input checks.
     pub fn at(&self, q: Point3<f64>) -> f64 {
-        let q = [q.x, q.y, q.z];
-        match self.order {
-            ExpansionOrder::Zeroth => self.eval::<0, false>(q).0,
-            ExpansionOrder::First => self.eval::<1, false>(q).0,
-            ExpansionOrder::Second => self.eval::<2, false>(q).0,
-        }
+        self.single::<false>(q).0
     }
 
     /// The fast winding number at `q` and a bound on its distance from the exact one (the sum of
     /// the truncation bounds of the expansions used; leaves are exact).
     pub fn value_and_bound(&self, q: Point3<f64>) -> (f64, f64) {
-        let q = [q.x, q.y, q.z];
-        match self.order {
-            ExpansionOrder::Zeroth => self.eval::<0, true>(q),
-            ExpansionOrder::First => self.eval::<1, true>(q),
-            ExpansionOrder::Second => self.eval::<2, true>(q),
-        }
+        self.single::<true>(q)
     }
 
-    /// The fast winding number at every query, in parallel (the same bits for any thread count).
+    /// The fast winding number at every query, in parallel (the same bits for any thread count,
+    /// and as [`FastWindingNumber::at`]).
     ///
     /// # Errors
     /// [`InsideOutsideError::NonFiniteQuery`] for a NaN or infinite coordinate.
     pub fn evaluate(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
         match self.order {
-            ExpansionOrder::Zeroth => map_blocks(queries, |q, o| self.eval_block::<0>(q, o)),
-            ExpansionOrder::First => map_blocks(queries, |q, o| self.eval_block::<1>(q, o)),
-            ExpansionOrder::Second => map_blocks(queries, |q, o| self.eval_block::<2>(q, o)),
+            ExpansionOrder::Zeroth => map_blocks(queries, |q, o| self.dispatch::<0>(q, o)),
+            ExpansionOrder::First => map_blocks(queries, |q, o| self.dispatch::<1>(q, o)),
+            ExpansionOrder::Second => map_blocks(queries, |q, o| self.dispatch::<2>(q, o)),
         }
     }
 
@@ -236,135 +241,118 @@ impl FastWindingNumber {
         Ok(queries.par_iter().map(|&q| self.value_and_bound(q)).collect())
     }
 
-    #[inline]
-    fn eval<const P: usize, const BOUND: bool>(&self, q: [f64; 3]) -> (f64, f64) {
-        let mut acc = [0.0; 3];
-        self.eval_from::<P, BOUND>(0, q, &mut acc);
-        (acc[0] / (4.0 * PI) + acc[1], acc[2])
-    }
-
-    /// Adds the subtree of `root` to `acc = [4π × far field, near field, bound]`, in depth-first
-    /// order.
-    #[inline]
-    fn eval_from<const P: usize, const BOUND: bool>(
-        &self,
-        root: usize,
-        q: [f64; 3],
-        acc: &mut [f64; 3],
-    ) {
-        let mut stack = [0u32; MAX_DEPTH + 1];
-        let mut top = 0;
-        let mut index = root;
-        loop {
-            let node = &self.hot[index];
-            let r = [node.c[0] - q[0], node.c[1] - q[1], node.c[2] - q[2]];
-            let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-            let descend = if r2 > node.far2 {
-                let x = &self.nodes[index];
-                acc[0] += x.far::<P>(r, r2);
-                if BOUND {
-                    acc[2] += x.bound(self.order.degree(), r2.sqrt());
-                }
-                false
-            } else if node.right == 0 {
-                acc[1] += self.near_sum(node.start as usize, node.end as usize, q);
-                false
-            } else {
-                true
-            };
-            index = if descend {
-                stack[top] = node.right;
-                top += 1;
-                index + 1
-            } else if top > 0 {
-                top -= 1;
-                stack[top] as usize
-            } else {
-                break;
-            };
+    fn single<const BOUND: bool>(&self, q: Point3<f64>) -> (f64, f64) {
+        let lanes = Lanes { x: [q.x], y: [q.y], z: [q.z] };
+        let mut acc = Acc::<1>::default();
+        match self.order {
+            ExpansionOrder::Zeroth => self.packet::<0, 1, BOUND>(&lanes, 1, &mut acc),
+            ExpansionOrder::First => self.packet::<1, 1, BOUND>(&lanes, 1, &mut acc),
+            ExpansionOrder::Second => self.packet::<2, 1, BOUND>(&lanes, 1, &mut acc),
         }
+        (acc.far[0] / (4.0 * PI) + acc.near[0], acc.bound[0])
     }
 
-    /// A block of nearby queries walks the tree once: a node far from the block's whole box is
-    /// expanded for every query in a tight loop, a node near all of it is opened for all, and only
-    /// the mixed case falls back to one walk per query. Distances to the box bound the per-query
-    /// distances in floating point too (rounding is monotone), so every query takes the same
-    /// decisions, in the same order, as [`Self::eval`]: the same bits.
+    /// [`Self::eval_block`], compiled for wider vectors where the CPU has them. Rust never fuses
+    /// a multiply and an add on its own, so both versions give the same bits.
+    #[inline]
+    fn dispatch<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.eval_block_avx2::<P>(qs, out)
+            };
+            return;
+        }
+        self.eval_block::<P>(qs, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn eval_block_avx2<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+        self.eval_block::<P>(qs, out)
+    }
+
+    /// A block of nearby queries walks the tree once (see [`crate::walk`]).
+    #[inline(always)]
     fn eval_block<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
         let n = qs.len();
         if n == 0 {
             return;
         }
-        let (lo, hi) = block_box(qs);
-        let mut acc = [[0.0; 3]; BLOCK];
-        // Lanes past `n` repeat the last query; their results are dropped.
-        let (mut qx, mut qy, mut qz) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+        // Lanes past `n` repeat the last query; they are masked out.
+        let mut lanes = Lanes { x: [0.0; BLOCK], y: [0.0; BLOCK], z: [0.0; BLOCK] };
         for i in 0..BLOCK {
             let q = qs[i.min(n - 1)];
-            (qx[i], qy[i], qz[i]) = (q[0], q[1], q[2]);
+            (lanes.x[i], lanes.y[i], lanes.z[i]) = (q[0], q[1], q[2]);
         }
-        let mut far = [0.0; BLOCK];
-        let mut stack = [0u32; MAX_DEPTH + 1];
-        let mut top = 0;
-        let mut index = 0usize;
-        loop {
-            let node = &self.hot[index];
-            let (mut dmin2, mut dmax2) = (0.0, 0.0);
-            for d in 0..3 {
-                let (a, b) = (node.c[d] - lo[d], node.c[d] - hi[d]);
-                let gap = if b > 0.0 {
-                    b
-                } else if a < 0.0 {
-                    -a
-                } else {
-                    0.0
-                };
-                let span = a.abs().max(b.abs());
-                dmin2 += gap * gap;
-                dmax2 += span * span;
-            }
-            let descend = if dmin2 > node.far2 {
-                // Full-width loop over structure-of-arrays lanes: vectorises.
-                let x = &self.nodes[index];
-                for i in 0..BLOCK {
-                    let r = [node.c[0] - qx[i], node.c[1] - qy[i], node.c[2] - qz[i]];
-                    far[i] += x.far::<P>(r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-                }
-                false
-            } else if dmax2 > node.far2 {
-                for ((q, acc), f) in qs.iter().zip(&mut acc[..n]).zip(&mut far) {
-                    // The per-query walk continues this query's far-field sum in order.
-                    acc[0] = *f;
-                    self.eval_from::<P, false>(index, *q, acc);
-                    *f = acc[0];
-                }
-                false
-            } else if node.right == 0 {
-                for (q, acc) in qs.iter().zip(&mut acc[..n]) {
-                    acc[1] += self.near_sum(node.start as usize, node.end as usize, *q);
-                }
-                false
-            } else {
-                true
-            };
-            index = if descend {
-                stack[top] = node.right;
-                top += 1;
-                index + 1
-            } else if top > 0 {
-                top -= 1;
-                stack[top] as usize
-            } else {
-                break;
-            };
-        }
-        for ((o, a), f) in out.iter_mut().zip(&acc[..n]).zip(&far) {
-            *o = f / (4.0 * PI) + a[1];
+        let mut acc = Acc::<BLOCK>::default();
+        self.packet::<P, BLOCK, false>(&lanes, n, &mut acc);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = acc.far[i] / (4.0 * PI) + acc.near[i];
         }
     }
 
+    /// Adds the order-`P` winding number of lanes `0..n` of `q` to `acc`: at every node the lanes
+    /// farther than `β ρ` take its expansion, the others open it (or sum a leaf exactly).
+    #[inline(always)]
+    fn packet<const P: usize, const L: usize, const BOUND: bool>(
+        &self,
+        q: &Lanes<L>,
+        n: usize,
+        acc: &mut Acc<L>,
+    ) {
+        // Inlined, so that the AVX2 copy of the caller compiles it for AVX2 too.
+        walk(
+            lanes(n),
+            #[inline(always)]
+            |index, mask| {
+                let node = &self.hot[index];
+                let (mut rx, mut ry, mut rz, mut r2) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
+                let mut far: Mask = 0;
+                for i in 0..L {
+                    (rx[i], ry[i], rz[i]) =
+                        (node.c[0] - q.x[i], node.c[1] - q.y[i], node.c[2] - q.z[i]);
+                    r2[i] = rx[i] * rx[i] + ry[i] * ry[i] + rz[i] * rz[i];
+                    far |= Mask::from(r2[i] > node.far2) << i;
+                }
+                far &= mask;
+                if far != 0 {
+                    let x = &self.nodes[index];
+                    if L > 1 && far.count_ones() as usize >= VECTOR_FROM {
+                        // Every lane, in straight vectorisable code; the others add zero (a sum that
+                        // starts at +0 never is −0, so adding +0 leaves its bits alone).
+                        for i in 0..L {
+                            let v = x.far::<P>([rx[i], ry[i], rz[i]], r2[i]);
+                            acc.far[i] += if far >> i & 1 != 0 { v } else { 0.0 };
+                        }
+                    } else {
+                        for i in each(far) {
+                            acc.far[i] += x.far::<P>([rx[i], ry[i], rz[i]], r2[i]);
+                        }
+                    }
+                    if BOUND {
+                        for i in each(far) {
+                            acc.bound[i] += x.bound(P, r2[i].sqrt());
+                        }
+                    }
+                }
+                let open = mask & !far;
+                if open != 0 && node.right == 0 {
+                    for i in each(open) {
+                        let qi = [q.x[i], q.y[i], q.z[i]];
+                        acc.near[i] += self.near_sum(node.start as usize, node.end as usize, qi);
+                    }
+                    return (0, 0);
+                }
+                (open, node.right)
+            },
+        );
+    }
+
     /// Exact winding number of the elements `start..end`.
-    #[inline]
+    #[inline(always)]
     fn near_sum(&self, start: usize, end: usize, q: [f64; 3]) -> f64 {
         match &self.near {
             Near::Triangles(t) => t.sum_half_angles(start, end, q) / TAU,
