@@ -44,6 +44,7 @@ mod bvh;
 pub mod error;
 pub mod exact;
 pub mod fast;
+pub mod holes;
 mod knn;
 pub mod point_areas;
 mod query;
