@@ -39,6 +39,7 @@ pub fn run(args: &Args) -> CliResult {
     geodesic_step(&args.out)?;
     parameterization_step()?;
     registration_step()?;
+    inside_outside_step()?;
     Ok(())
 }
 
@@ -172,6 +173,33 @@ fn registration_step() -> CliResult {
             "{name:<16} {:>10} {:>14.2e} {:>16.2e}",
             r.registration.iterations, r.rotation_error_degrees, r.translation_error
         );
+    }
+    Ok(())
+}
+
+/// Step 6: the built-in torus with 1%, 5% and 10% of its faces removed (seed 7); the fraction of
+/// a 24³ grid whose inside/outside label still matches the closed torus's, per method.
+fn inside_outside_step() -> CliResult {
+    use meridian_inside_outside::holes::{holes_experiment, methods};
+    const N: usize = 24;
+    println!(
+        "\n== inside-outside (torus with holes, {N}³ grid, seed 7): labels as the closed torus =="
+    );
+    let names: Vec<&str> = methods().iter().map(|m| m.0).collect();
+    print!("{:<8} {:>7}", "removed", "faces");
+    for name in &names {
+        print!(" {name:>8}");
+    }
+    println!();
+    let torus = shapes::torus(1.0, 0.3, 48, 24)?;
+    for fraction in [0.01, 0.05, 0.10] {
+        let r =
+            holes_experiment(&torus, fraction, 7, N).map_err(CliError::demo("inside-outside"))?;
+        print!("{:<8} {:>7}", format!("{:.0}%", fraction * 100.0), r.removed);
+        for (_, a) in &r.agreement {
+            print!(" {a:>8.4}");
+        }
+        println!();
     }
     Ok(())
 }
