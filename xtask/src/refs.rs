@@ -16,7 +16,7 @@ use crate::npy;
 
 /// The reference areas, one Python script `xtask/py/refs_<area>.py` and one Rust module
 /// `xtask/src/validate/<area>.rs` each. Add a row when an area lands.
-pub const AREAS: &[&str] = &["core", "operators", "spatial"];
+pub const AREAS: &[&str] = &["core", "operators", "spatial", "inside"];
 
 /// Options of `cargo xtask refs`.
 #[derive(clap::Args, Debug)]

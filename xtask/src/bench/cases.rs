@@ -139,6 +139,29 @@ pub const CASES: &[Case] = &[
         ours: Some(super::spatial::marching_cubes_256),
         peers: &[super::spatial::SKIMAGE_MC],
     },
+    Case {
+        name: "gwn_1m",
+        what: "exact generalized winding number at 1M queries, hierarchy build included",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::inside::gwn_1m),
+        peers: &[super::inside::IGL_WN],
+    },
+    Case {
+        name: "fwn_1m",
+        what: "fast winding number (order 2) at 1M queries, build included; ours β = 2.2, libigl β = 2 \
+               (max/mean error vs exact at 10⁵ queries in the box: ours 2.9e-3/3.5e-4, libigl \
+               3.1e-3/4.4e-4)",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::inside::fwn_1m),
+        peers: &[super::inside::IGL_FWN],
+    },
+    Case {
+        name: "rays_vote_1m",
+        what: "inside test at 1M queries, tree/scene prebuilt (ours: 9-ray voting; trimesh: contains)",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::inside::rays_vote_1m),
+        peers: &[super::inside::TRIMESH_CONTAINS],
+    },
 ];
 
 const HEAT_SPSOLVE: Peer =

@@ -8,6 +8,7 @@
 pub mod cases;
 pub mod criterion;
 pub mod data;
+pub mod inside;
 pub mod record;
 mod report;
 pub mod spatial;

@@ -11,6 +11,7 @@
 
 pub mod compare;
 mod core;
+pub mod inside;
 mod operators;
 pub mod reference;
 pub mod report;
@@ -33,8 +34,12 @@ use crate::inputs;
 pub type AreaFn = fn(&mut Ctx, &MeshCase) -> Result<()>;
 
 /// Every area, in report order. Add a row when an area lands (and `refs::AREAS` on the dump side).
-pub const AREAS: &[(&str, AreaFn)] =
-    &[("core", core::validate), ("operators", operators::validate), ("spatial", spatial::validate)];
+pub const AREAS: &[(&str, AreaFn)] = &[
+    ("core", core::validate),
+    ("operators", operators::validate),
+    ("spatial", spatial::validate),
+    ("inside", inside::validate),
+];
 
 /// One mesh under validation: Meridian's mesh and its references.
 pub struct MeshCase {
