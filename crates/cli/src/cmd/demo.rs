@@ -195,7 +195,8 @@ fn inside_outside_step() -> CliResult {
     for fraction in [0.01, 0.05, 0.10] {
         let r =
             holes_experiment(&torus, fraction, 7, N).map_err(CliError::demo("inside-outside"))?;
-        print!("{:<8} {:>7}", format!("{:.0}%", fraction * 100.0), r.removed);
+        let removed = format!("{:.0}%", fraction * 100.0);
+        print!("{removed:<8} {:>7}", r.removed);
         for (_, a) in &r.agreement {
             print!(" {a:>8.4}");
         }
