@@ -44,12 +44,14 @@ mod bvh;
 pub mod error;
 pub mod exact;
 pub mod fast;
+pub mod holes;
 mod knn;
 pub mod point_areas;
 mod query;
 pub mod rays;
 pub mod segment;
 pub mod solid_angle;
+mod walk;
 
 pub use error::{InsideOutsideError, Result};
 pub use exact::{WindingNumber, winding_number, winding_number_direct};

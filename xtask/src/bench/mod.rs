@@ -10,6 +10,7 @@ pub mod criterion;
 pub mod data;
 pub mod fairing;
 pub mod geodesics;
+pub mod inside;
 pub mod param;
 pub mod record;
 pub mod registration;

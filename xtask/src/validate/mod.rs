@@ -14,6 +14,7 @@ mod core;
 mod fairing;
 pub mod geodesic_table;
 pub mod geodesics;
+pub mod inside;
 mod operators;
 mod param;
 pub mod reference;
@@ -44,6 +45,7 @@ pub const AREAS: &[(&str, AreaFn)] = &[
     ("param", param::validate),
     ("fairing", fairing::validate),
     ("geodesics", geodesics::validate),
+    ("inside", inside::validate),
 ];
 
 /// One mesh under validation: Meridian's mesh and its references.
