@@ -96,35 +96,59 @@ pub(crate) fn extract(grid: &Grid, values: &[f64], iso: f64, method: Method) -> 
     if !iso.is_finite() {
         return Err(MeshError::InvalidArgument(format!("iso-value {iso} is not finite")));
     }
-    if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+    if let Some(index) = values.par_iter().position_first(|v| !v.is_finite()) {
         return Err(MeshError::NonFiniteValue { index });
     }
-    let [_, _, nz] = grid.dims();
+    let [nx, ny, nz] = grid.dims();
+    let plane = nx * ny;
+    // Sign bitmap (1 = below iso) and, per row, its common value or MIXED: every later test
+    // reads bytes, and rows whose neighbourhood is uniform are skipped whole.
+    let mut neg = vec![0u8; grid.len()];
+    let mut rows = vec![0u8; ny * nz];
+    neg.par_chunks_mut(plane).zip(rows.par_chunks_mut(ny)).zip(values.par_chunks(plane)).for_each(
+        |((s, r), v)| {
+            for ((s, v), r) in s.chunks_exact_mut(nx).zip(v.chunks_exact(nx)).zip(r) {
+                for (s, v) in s.iter_mut().zip(v) {
+                    *s = u8::from(*v < iso);
+                }
+                *r = if s.iter().all(|&b| b == s[0]) { s[0] } else { MIXED };
+            }
+        },
+    );
     let dirs = method.directions();
-    let ctx = Ctx { grid, values, iso, dirs };
+    let steps = dirs
+        .iter()
+        .map(|&d| {
+            let [dx, dy, dz] = offset(d);
+            Step { dx, dy, dz, stride: dx + dy * nx + dz * plane }
+        })
+        .collect();
+    let ctx = Ctx { grid, values, iso, neg: &neg, rows: &rows, steps };
     // Pass 1: vertices of owned edges, per slice.
     let slices: Vec<Vec<Point3<f64>>> =
         (0..nz).into_par_iter().map(|k| ctx.slice_vertices(k)).collect();
     let mut first = Vec::with_capacity(nz + 1);
     let mut n = 0usize;
     for s in &slices {
-        first.push(n);
+        first.push(n as u32);
         n += s.len();
     }
     if n >= EXTRA as usize {
         return Err(MeshError::TooManyVertices { n });
     }
-    // Pass 2: triangles per slab.
-    let slabs: Vec<Slab> = (0..nz - 1)
+    // Pass 2: triangles per slab, slabs in chunks so that each chunk builds every slice's index
+    // table once (a slab's upper table is the next one's lower).
+    let chunks: Vec<usize> = (0..nz - 1).step_by(SLABS_PER_TASK).collect();
+    let slabs: Vec<Vec<Slab>> = chunks
         .into_par_iter()
-        .map(|k| ctx.slab(k, first[k] as u32, first[k + 1] as u32, method))
+        .map(|k0| ctx.slabs(k0, (k0 + SLABS_PER_TASK).min(nz - 1), &first, method))
         .collect();
     let mut positions: Vec<Point3<f64>> = Vec::with_capacity(n);
     for s in slices {
         positions.extend(s);
     }
-    let mut faces = Vec::with_capacity(slabs.iter().map(|s| s.0.len()).sum());
-    for (tris, extra) in slabs {
+    let mut faces = Vec::with_capacity(slabs.iter().flatten().map(|s| s.0.len()).sum());
+    for (tris, extra) in slabs.into_iter().flatten() {
         let base = positions.len() as u32;
         faces.extend(
             tris.into_iter()
@@ -138,31 +162,67 @@ pub(crate) fn extract(grid: &Grid, values: &[f64], iso: f64, method: Method) -> 
     TriMesh::new(positions, faces)
 }
 
+/// Row flag: the row's signs differ.
+const MIXED: u8 = 2;
+/// Slabs one rayon task handles in a row.
+const SLABS_PER_TASK: usize = 8;
+
+/// An edge direction as grid offsets and flat stride.
+struct Step {
+    dx: usize,
+    dy: usize,
+    dz: usize,
+    stride: usize,
+}
+
 struct Ctx<'a> {
     grid: &'a Grid,
     values: &'a [f64],
     iso: f64,
-    dirs: &'static [u8],
+    neg: &'a [u8],
+    rows: &'a [u8],
+    steps: Vec<Step>,
 }
 
 impl Ctx<'_> {
+    /// Whether rows `j..=j + 1` of slices `k..=k + 1` (those inside the grid) share one sign.
+    #[inline]
+    fn uniform(&self, j: usize, k: usize) -> bool {
+        let [_, ny, nz] = self.grid.dims();
+        let r = self.rows[k * ny + j];
+        if r == MIXED {
+            return false;
+        }
+        let same = |jj: usize, kk: usize| jj >= ny || kk >= nz || self.rows[kk * ny + jj] == r;
+        same(j + 1, k) && same(j, k + 1) && same(j + 1, k + 1)
+    }
+
     /// Calls `f(point index in slice, direction slot, lo, hi)` for every crossed edge owned by
-    /// slice `k`, in the fixed scan order.
+    /// slice `k`, in the fixed scan order (rows, points, directions).
     #[inline]
     fn scan(&self, k: usize, mut f: impl FnMut(usize, usize, usize, usize)) {
         let [nx, ny, nz] = self.grid.dims();
         for j in 0..ny {
-            for i in 0..nx {
-                let a = self.grid.index(i, j, k);
-                let inside = self.values[a] < self.iso;
-                for (s, &d) in self.dirs.iter().enumerate() {
-                    let [dx, dy, dz] = offset(d);
-                    if i + dx >= nx || j + dy >= ny || k + dz >= nz {
-                        continue;
-                    }
-                    let b = self.grid.index(i + dx, j + dy, k + dz);
-                    if (self.values[b] < self.iso) != inside {
-                        f(j * nx + i, s, a, b);
+            if self.uniform(j, k) {
+                continue;
+            }
+            let base = (k * ny + j) * nx;
+            let row = &self.neg[base..base + nx];
+            // Directions that stay inside the grid from this row; x is checked per point.
+            let mut live = [(0usize, 0usize, 0usize); 7];
+            let mut nlive = 0;
+            for (s, st) in self.steps.iter().enumerate() {
+                if j + st.dy < ny && k + st.dz < nz {
+                    live[nlive] = (s, st.stride, st.dx);
+                    nlive += 1;
+                }
+            }
+            let live = &live[..nlive];
+            for (i, &sa) in row.iter().enumerate() {
+                let a = base + i;
+                for &(s, stride, dx) in live {
+                    if i + dx < nx && self.neg[a + stride] != sa {
+                        f(j * nx + i, s, a, a + stride);
                     }
                 }
             }
@@ -171,70 +231,90 @@ impl Ctx<'_> {
 
     fn slice_vertices(&self, k: usize) -> Vec<Point3<f64>> {
         let [nx, ny, _] = self.grid.dims();
+        let plane = nx * ny;
         let mut out = Vec::new();
-        self.scan(k, |_, s, a, _| {
-            let (i, j) = (a % nx, (a / nx) % ny);
-            let [dx, dy, dz] = offset(self.dirs[s]);
+        self.scan(k, |p, s, a, b| {
+            let (i, j) = (p % nx, p / nx);
+            let st = &self.steps[s];
             let p = self.grid.point(i, j, k);
-            let q = self.grid.point(i + dx, j + dy, k + dz);
-            let b = self.grid.index(i + dx, j + dy, k + dz);
+            let q = self.grid.point(i + st.dx, j + st.dy, k + st.dz);
+            debug_assert_eq!(a, k * plane + j * nx + i);
             out.push(crossing(&p, &q, self.values[a] - self.iso, self.values[b] - self.iso));
         });
         out
     }
 
-    fn table(&self, k: usize, first: u32) -> Vec<u32> {
-        let [nx, ny, _] = self.grid.dims();
-        let nd = self.dirs.len();
-        let mut t = vec![NONE; nx * ny * nd];
+    /// Fills slice `k`'s index table. Only crossed edges are written (and only those are read),
+    /// so the table is reused across slices without clearing.
+    fn table(&self, k: usize, first: u32, t: &mut [u32]) {
+        let nd = self.steps.len();
         let mut next = first;
         self.scan(k, |p, s, _, _| {
             t[p * nd + s] = next;
             next += 1;
         });
-        t
     }
 
-    fn slab(
-        &self,
-        k: usize,
-        first_k: u32,
-        first_k1: u32,
-        method: Method,
-    ) -> (Vec<[u32; 3]>, Vec<Point3<f64>>) {
+    /// Slabs `k0..k1`.
+    fn slabs(&self, k0: usize, k1: usize, first: &[u32], method: Method) -> Vec<Slab> {
         let [nx, ny, _] = self.grid.dims();
-        let t0 = self.table(k, first_k);
-        let t1 = self.table(k + 1, first_k1);
+        let nd = self.steps.len();
+        let mut lo = vec![NONE; nx * ny * nd];
+        let mut hi = vec![NONE; nx * ny * nd];
+        self.table(k0, first[k0], &mut lo);
+        let mut out = Vec::with_capacity(k1 - k0);
+        for k in k0..k1 {
+            self.table(k + 1, first[k + 1], &mut hi);
+            out.push(self.slab(k, &lo, &hi, method));
+            std::mem::swap(&mut lo, &mut hi);
+        }
+        out
+    }
+
+    fn slab(&self, k: usize, t0: &[u32], t1: &[u32], method: Method) -> Slab {
+        let [nx, ny, _] = self.grid.dims();
+        let plane = nx * ny;
         let mut slot = [0u8; 8];
-        for (s, &d) in self.dirs.iter().enumerate() {
-            slot[d as usize] = s as u8;
+        for (s, st) in self.steps.iter().enumerate() {
+            slot[st.dx | (st.dy << 1) | (st.dz << 2)] = s as u8;
         }
         let mut tris = Vec::new();
         let mut extra = Vec::new();
+        let mut corner = [0usize; 8];
+        for (c, o) in corner.iter_mut().enumerate() {
+            let [dx, dy, dz] = offset(c as u8);
+            *o = dx + dy * nx + dz * plane;
+        }
         for j in 0..ny - 1 {
+            if self.uniform(j, k) {
+                continue;
+            }
+            let base = k * plane + j * nx;
+            let r00 = &self.neg[base..base + nx];
+            let r10 = &self.neg[base + nx..base + 2 * nx];
+            let r01 = &self.neg[base + plane..base + plane + nx];
+            let r11 = &self.neg[base + plane + nx..base + plane + 2 * nx];
+            // Corner bits of a column of 4 points at x offset 0 (y = bit 1, z = bit 2).
+            let column = |i: usize| r00[i] | (r10[i] << 2) | (r01[i] << 4) | (r11[i] << 6);
+            let mut left = column(0);
             for i in 0..nx - 1 {
-                let mut rel = [0.0; 8];
-                let mut mask = 0u8;
-                for c in 0..8u8 {
-                    let [dx, dy, dz] = offset(c);
-                    rel[c as usize] =
-                        self.values[self.grid.index(i + dx, j + dy, k + dz)] - self.iso;
-                    if rel[c as usize] < 0.0 {
-                        mask |= 1 << c;
-                    }
-                }
+                let right = column(i + 1);
+                let mask = left | (right << 1);
+                left = right;
                 if mask == 0 || mask == 0xff {
                     continue;
                 }
+                let a = base + i;
+                let rel = corner.map(|o| self.values[a + o] - self.iso);
                 let cell = Cell {
                     rel,
                     origin: self.grid.point(i, j, k),
                     spacing: self.grid.spacing,
-                    table: [&t0, &t1],
+                    table: [t0, t1],
                     slot,
                     base: j * nx + i,
                     nx,
-                    nd: self.dirs.len(),
+                    nd: self.steps.len(),
                 };
                 match method {
                     Method::Cubes => super::cubes::polygonise(&cell, &mut tris, &mut extra),
