@@ -77,6 +77,8 @@ struct Sheared {
     k: [usize; 3],
     s: [f64; 3],
     inv: [f64; 3],
+    /// Whether some direction component is zero (its slab test is a containment test).
+    zero_axis: bool,
     t_min: f64,
     t_max: f64,
 }
@@ -100,6 +102,7 @@ impl Sheared {
             k: [kx, ky, kz],
             s: [d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]],
             inv: d.map(|x| 1.0 / x),
+            zero_axis: d.iter().any(|x| (1.0 / x).is_infinite()),
             t_min: r.t_min,
             t_max: r.t_max,
         }
@@ -108,6 +111,9 @@ impl Sheared {
     /// Entry parameter of the ray into `b` within `[t_min, t_max_now]`, if it enters.
     #[inline]
     fn enter(&self, b: &Aabb, t_max_now: f64) -> Option<f64> {
+        if !self.zero_axis {
+            return self.enter_fast(b, t_max_now);
+        }
         let (mut lo, mut hi) = (self.t_min, t_max_now);
         for a in 0..3 {
             if self.inv[a].is_infinite() {
@@ -128,6 +134,26 @@ impl Sheared {
             }
         }
         Some(lo)
+    }
+
+    /// [`Sheared::enter`] for a ray with no zero direction component, without branches per
+    /// axis. The widening is monotone in the slab values, so widening the largest entry and the
+    /// smallest exit once gives what widening every axis does.
+    #[inline]
+    fn enter_fast(&self, b: &Aabb, t_max_now: f64) -> Option<f64> {
+        let t = |a: usize| {
+            let t0 = (b.min[a] - self.org[a]) * self.inv[a];
+            let t1 = (b.max[a] - self.org[a]) * self.inv[a];
+            (t0.min(t1), t0.max(t1))
+        };
+        let (n0, f0) = t(0);
+        let (n1, f1) = t(1);
+        let (n2, f2) = t(2);
+        let n = n0.max(n1).max(n2);
+        let f = f0.min(f1).min(f2);
+        let lo = self.t_min.max(n - n.abs() * 4.0 * f64::EPSILON);
+        let hi = t_max_now.min(f + f.abs() * 4.0 * f64::EPSILON);
+        if lo > hi { None } else { Some(lo) }
     }
 
     /// The watertight test against triangle `t`, within `[t_min, t_max_now]`.
