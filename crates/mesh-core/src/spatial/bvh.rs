@@ -246,13 +246,28 @@ fn build_node(refs: &mut [PrimRef], offset: usize) -> Vec<Node> {
 }
 
 fn build_into(refs: &mut [PrimRef], offset: usize, out: &mut Vec<Node>) {
-    let mut bounds = Aabb::EMPTY;
-    let mut cbounds = Aabb::EMPTY;
-    for r in refs.iter() {
-        bounds.grow(&r.bounds);
-        cbounds.grow_point(&r.centroid);
-    }
     let n = refs.len();
+    let span = |refs: &[PrimRef]| {
+        let mut bounds = Aabb::EMPTY;
+        let mut cbounds = Aabb::EMPTY;
+        for r in refs {
+            bounds.grow(&r.bounds);
+            cbounds.grow_point(&r.centroid);
+        }
+        (bounds, cbounds)
+    };
+    let (bounds, cbounds) = if n > PAR_BIN {
+        refs.par_chunks(PAR_BIN / 4).map(span).reduce(
+            || (Aabb::EMPTY, Aabb::EMPTY),
+            |(mut a, mut b), (c, d)| {
+                a.grow(&c);
+                b.grow(&d);
+                (a, b)
+            },
+        )
+    } else {
+        span(refs)
+    };
     let leaf = |out: &mut Vec<Node>| out.push(Node::new(&bounds, offset as u32, n as u32));
     if n <= 2 {
         return leaf(out);
@@ -287,15 +302,15 @@ fn sah_split(refs: &mut [PrimRef], bounds: &Aabb, cb: &Aabb) -> Option<usize> {
     let leaf_cost = n as f64;
     let extent = [0, 1, 2].map(|a| cb.max[a] - cb.min[a]);
     let scale = extent.map(|e| if e > 0.0 { BINS as f64 / e } else { 0.0 });
-    let mut bin_box = [[Aabb::EMPTY; BINS]; 3];
-    let mut bin_n = [[0usize; BINS]; 3];
-    for r in refs.iter() {
-        for axis in 0..3 {
-            let b = bin_of(r.centroid[axis], cb.min[axis], scale[axis]);
-            bin_box[axis][b].grow(&r.bounds);
-            bin_n[axis][b] += 1;
-        }
-    }
+    // Large nodes (the top levels, which run before `rayon::join` has work to split) bin in
+    // parallel chunks; merging boxes and counts is exact, so the result is the serial one.
+    let Bins { boxes: bin_box, counts: bin_n } = if n > PAR_BIN {
+        refs.par_chunks(PAR_BIN / 4)
+            .map(|c| Bins::of(c, &cb.min, &scale))
+            .reduce(Bins::empty, Bins::merge)
+    } else {
+        Bins::of(refs, &cb.min, &scale)
+    };
     let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bin boundary)
     for axis in 0..3 {
         if extent[axis] <= 0.0 {
@@ -343,6 +358,43 @@ fn sah_split(refs: &mut [PrimRef], bounds: &Aabb, cb: &Aabb) -> Option<usize> {
         }
     }
     Some(i)
+}
+
+/// Nodes with more primitives than this bin in parallel.
+const PAR_BIN: usize = 1 << 16;
+
+/// Per axis, the box and count of every bin.
+struct Bins {
+    boxes: [[Aabb; BINS]; 3],
+    counts: [[usize; BINS]; 3],
+}
+
+impl Bins {
+    fn empty() -> Self {
+        Bins { boxes: [[Aabb::EMPTY; BINS]; 3], counts: [[0; BINS]; 3] }
+    }
+
+    fn of(refs: &[PrimRef], min: &[f64; 3], scale: &[f64; 3]) -> Self {
+        let mut s = Self::empty();
+        for r in refs {
+            for axis in 0..3 {
+                let b = bin_of(r.centroid[axis], min[axis], scale[axis]);
+                s.boxes[axis][b].grow(&r.bounds);
+                s.counts[axis][b] += 1;
+            }
+        }
+        s
+    }
+
+    fn merge(mut self, o: Self) -> Self {
+        for axis in 0..3 {
+            for b in 0..BINS {
+                self.boxes[axis][b].grow(&o.boxes[axis][b]);
+                self.counts[axis][b] += o.counts[axis][b];
+            }
+        }
+        self
+    }
 }
 
 #[inline]
