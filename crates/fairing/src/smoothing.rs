@@ -145,46 +145,26 @@ pub fn taubin_smoothing(mesh: &TriMesh, params: &TaubinParams) -> Result<TriMesh
     to_mesh(mesh, x)
 }
 
-/// Vertex neighbourhoods (CSR, sorted) and which vertices move.
+/// The mesh (for its cached vertex neighbourhoods) and which vertices move.
 pub(crate) struct Umbrella {
-    offsets: Vec<u32>,
-    neighbours: Vec<u32>,
+    mesh: TriMesh,
     moving: Vec<bool>,
 }
 
 impl Umbrella {
     pub(crate) fn new(mesh: &TriMesh, boundary: Boundary) -> Self {
         let n = mesh.n_vertices();
-        let edges = mesh.edges().vertices();
-        let mut offsets = vec![0u32; n + 1];
-        for &[a, b] in edges {
-            offsets[a as usize + 1] += 1;
-            offsets[b as usize + 1] += 1;
-        }
-        for i in 0..n {
-            offsets[i + 1] += offsets[i];
-        }
-        let mut fill = offsets.clone();
-        let mut neighbours = vec![0u32; 2 * edges.len()];
-        for &[a, b] in edges {
-            neighbours[fill[a as usize] as usize] = b;
-            fill[a as usize] += 1;
-            neighbours[fill[b as usize] as usize] = a;
-            fill[b as usize] += 1;
-        }
-        for v in 0..n {
-            neighbours[offsets[v] as usize..offsets[v + 1] as usize].sort_unstable();
-        }
         let corners = Corners::new(mesh);
         let moving =
             (0..n).map(|v| !(boundary == Boundary::Fixed && corners.boundary[v])).collect();
-        Self { offsets, neighbours, moving }
+        Self { mesh: mesh.clone(), moving }
     }
 
     /// `out = x + t (A x − x)` at moving vertices with neighbours, `x` elsewhere.
     pub(crate) fn step(&self, x: &[Vector3<f64>], t: f64, out: &mut [Vector3<f64>]) {
+        let neighbours = self.mesh.vertex_neighbours();
         out.par_iter_mut().enumerate().for_each(|(v, o)| {
-            let nb = &self.neighbours[self.offsets[v] as usize..self.offsets[v + 1] as usize];
+            let nb = neighbours.of(v);
             if nb.is_empty() || !self.moving[v] {
                 *o = x[v];
                 return;

@@ -1,4 +1,4 @@
-//! Connectivity the fairing passes need, built once per run: vertex → face-corner incidence (for
+//! Connectivity the fairing passes need, per run: the mesh's cached vertex → face-corner incidence (for
 //! deterministic parallel gathers), per-corner edge valences and the boundary.
 
 use meridian_mesh_core::TriMesh;
@@ -10,10 +10,9 @@ use crate::error::{FairingError, Result};
 /// Vertex → corner incidence (corner `3f + k` is corner `k` of face `f`) and the boundary.
 #[derive(Clone, Debug)]
 pub(crate) struct Corners {
-    /// CSR offsets: the corners of vertex `v` are `corners[offsets[v]..offsets[v + 1]]`.
-    offsets: Vec<u32>,
-    /// Corners in increasing order per vertex, so gathers sum in a fixed order.
-    corners: Vec<u32>,
+    /// The mesh, for its cached vertex → corner incidence (corners in increasing order per
+    /// vertex, so gathers sum in a fixed order).
+    mesh: TriMesh,
     /// `1 / valence` of the edge opposite each corner: the share of each face in an edge weight of
     /// one (the uniform Laplacian's weight, split over the edge's faces).
     pub(crate) inv_valence: Vec<[f64; 3]>,
@@ -26,25 +25,7 @@ pub(crate) struct Corners {
 impl Corners {
     pub(crate) fn new(mesh: &TriMesh) -> Self {
         let n = mesh.n_vertices();
-        let faces = mesh.faces();
-        let mut counts = vec![0u32; n + 1];
-        for t in faces {
-            for &v in t {
-                counts[v as usize + 1] += 1;
-            }
-        }
-        for i in 0..n {
-            counts[i + 1] += counts[i];
-        }
-        let offsets = counts.clone();
-        let mut fill = counts;
-        let mut corners = vec![0u32; 3 * faces.len()];
-        for (f, t) in faces.iter().enumerate() {
-            for (k, &v) in t.iter().enumerate() {
-                corners[fill[v as usize] as usize] = (3 * f + k) as u32;
-                fill[v as usize] += 1;
-            }
-        }
+        let incidence = mesh.vertex_faces();
         let edges = mesh.edges();
         let inv_valence = edges
             .face_edges()
@@ -57,14 +38,8 @@ impl Corners {
             boundary[a as usize] = true;
             boundary[b as usize] = true;
         }
-        let referenced = (0..n).map(|v| offsets[v + 1] > offsets[v]).collect();
-        Self { offsets, corners, inv_valence, boundary, referenced }
-    }
-
-    /// Corners of vertex `v`.
-    #[inline]
-    pub(crate) fn of(&self, v: usize) -> &[u32] {
-        &self.corners[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+        let referenced = (0..n).map(|v| !incidence.corners_of(v).is_empty()).collect();
+        Self { mesh: mesh.clone(), inv_valence, boundary, referenced }
     }
 
     /// Per-vertex sums of per-corner vectors (`per_face[f][k]` for corner `k` of face `f`), in a
@@ -75,9 +50,10 @@ impl Corners {
         get: impl Fn(&S, usize) -> Vector3<f64> + Sync,
         out: &mut [Vector3<f64>],
     ) {
+        let incidence = self.mesh.vertex_faces();
         out.par_iter_mut().enumerate().for_each(|(v, o)| {
             let mut s = Vector3::zeros();
-            for &c in self.of(v) {
+            for &c in incidence.corners_of(v) {
                 s += get(&per_face[c as usize / 3], c as usize % 3);
             }
             *o = s;
@@ -91,9 +67,10 @@ impl Corners {
         get: impl Fn(&S, usize) -> f64 + Sync,
         out: &mut [f64],
     ) {
+        let incidence = self.mesh.vertex_faces();
         out.par_iter_mut().enumerate().for_each(|(v, o)| {
             let mut s = 0.0;
-            for &c in self.of(v) {
+            for &c in incidence.corners_of(v) {
                 s += get(&per_face[c as usize / 3], c as usize % 3);
             }
             *o = s;

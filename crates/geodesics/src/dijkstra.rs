@@ -31,25 +31,7 @@ pub fn dijkstra_distance(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>> {
         return Err(GeodesicsError::SourceOutOfRange { index: s, n_vertices: n });
     }
     let pos = mesh.positions();
-    let ev = mesh.edges().vertices();
-    // CSR adjacency with weights.
-    let mut off = vec![0u32; n + 1];
-    for &[a, b] in ev {
-        off[a as usize + 1] += 1;
-        off[b as usize + 1] += 1;
-    }
-    for i in 0..n {
-        off[i + 1] += off[i];
-    }
-    let mut fill = off.clone();
-    let mut adj = vec![(0u32, 0.0f64); off[n] as usize];
-    for &[a, b] in ev {
-        let w = (pos[a as usize] - pos[b as usize]).norm();
-        adj[fill[a as usize] as usize] = (b, w);
-        fill[a as usize] += 1;
-        adj[fill[b as usize] as usize] = (a, w);
-        fill[b as usize] += 1;
-    }
+    let nb = mesh.vertex_neighbours();
     let mut dist = vec![f64::INFINITY; n];
     let mut heap = BinaryHeap::new();
     for &s in sources {
@@ -60,8 +42,9 @@ pub fn dijkstra_distance(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>> {
         if d > dist[v as usize] {
             continue;
         }
-        for &(w, l) in &adj[off[v as usize] as usize..off[v as usize + 1] as usize] {
-            let nd = d + l;
+        let pv = pos[v as usize];
+        for &w in nb.of(v as usize) {
+            let nd = d + (pv - pos[w as usize]).norm();
             if nd < dist[w as usize] {
                 dist[w as usize] = nd;
                 heap.push(Reverse((Key(nd), w)));

@@ -6,7 +6,7 @@ use nalgebra::{Point3, Vector3};
 
 use crate::edges::Edges;
 use crate::error::{MeshError, Result};
-use crate::topology::{HalfedgeFailure, Halfedges, Topology, VertexFaces};
+use crate::topology::{HalfedgeFailure, Halfedges, Topology, VertexFaces, VertexNeighbours};
 
 /// Optional per-vertex attributes that mesh files carry.
 ///
@@ -44,6 +44,7 @@ impl VertexAttributes {
 pub(crate) struct ConnectivityCache {
     pub(crate) edges: OnceLock<Edges>,
     pub(crate) vertex_faces: OnceLock<VertexFaces>,
+    pub(crate) vertex_neighbours: OnceLock<VertexNeighbours>,
     pub(crate) topology: OnceLock<Topology>,
     pub(crate) halfedges: OnceLock<std::result::Result<Halfedges, HalfedgeFailure>>,
 }
@@ -183,6 +184,14 @@ impl TriMesh {
         self.cache
             .vertex_faces
             .get_or_init(|| VertexFaces::build(&self.faces, self.positions.len()))
+    }
+
+    /// Neighbours of every vertex along edges (sorted, with the joining edge), built once and
+    /// cached.
+    pub fn vertex_neighbours(&self) -> &VertexNeighbours {
+        self.cache
+            .vertex_neighbours
+            .get_or_init(|| VertexNeighbours::build(self.edges(), self.positions.len()))
     }
 
     /// Connectivity summary (components, boundary loops, manifoldness, orientability, χ, genus),

@@ -81,31 +81,20 @@ pub fn gradient_matrix_with(mesh: &TriMesh, degenerate: Degenerate) -> Result<Sp
     if nnz >= u32::MAX as usize || 3 * nf >= u32::MAX as usize {
         return Err(OperatorsError::TooLarge { nnz });
     }
-    // Vertex → corners incidence in face order, then column v lists rows f + dF for d = 0, 1, 2
+    // Column v lists rows f + dF for d = 0, 1, 2 over the corners of v in face order
     // (increasing, since faces are increasing within each block).
-    let mut count = vec![0u32; nv + 1];
-    for t in mesh.faces() {
-        for &v in t {
-            count[v as usize + 1] += 1;
-        }
-    }
-    for v in 0..nv {
-        count[v + 1] += count[v];
-    }
-    let mut cursor = count.clone();
-    let mut corners = vec![0u32; 3 * nf];
-    for (f, t) in mesh.faces().iter().enumerate() {
-        for (k, &v) in t.iter().enumerate() {
-            corners[cursor[v as usize] as usize] = (3 * f + k) as u32;
-            cursor[v as usize] += 1;
-        }
-    }
-    let col_ptr: Vec<u32> = count.iter().map(|&c| 3 * c).collect();
+    let incidence = mesh.vertex_faces();
+    let col_ptr: Vec<u32> = std::iter::once(0)
+        .chain((0..nv).scan(0u32, |acc, v| {
+            *acc += 3 * incidence.corners_of(v).len() as u32;
+            Some(*acc)
+        }))
+        .collect();
     let mut row_idx = vec![0u32; nnz];
     let mut values = vec![0.0; nnz];
-    for v in 0..nv {
-        let cs = &corners[count[v] as usize..count[v + 1] as usize];
-        let mut s = col_ptr[v] as usize;
+    for (v, &start) in col_ptr[..nv].iter().enumerate() {
+        let cs = incidence.corners_of(v);
+        let mut s = start as usize;
         #[allow(clippy::needless_range_loop)] // d is also the row block
         for d in 0..3 {
             for &c in cs {

@@ -22,6 +22,7 @@ mod orientation;
 mod summary;
 mod union_find;
 mod vertex_faces;
+mod vertex_neighbours;
 
 pub use boundary::{BoundaryLoop, boundary_loops};
 pub use components::Components;
@@ -32,6 +33,7 @@ pub use manifold::{non_manifold_edges, non_manifold_vertices};
 pub use orientation::{Orientation, Reorient, Reoriented, reorient};
 pub use summary::{ComponentTopology, Topology};
 pub use vertex_faces::VertexFaces;
+pub use vertex_neighbours::VertexNeighbours;
 
 #[cfg(test)]
 mod tests;

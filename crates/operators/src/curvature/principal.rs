@@ -63,32 +63,6 @@ pub struct PrincipalCurvatures {
     pub plane_check_margin: Vec<f64>,
 }
 
-/// Sorted neighbour lists in CSR form.
-fn adjacency(mesh: &TriMesh) -> (Vec<u32>, Vec<u32>) {
-    let n = mesh.n_vertices();
-    let ev = mesh.edges().vertices();
-    let mut off = vec![0u32; n + 1];
-    for &[a, b] in ev {
-        off[a as usize + 1] += 1;
-        off[b as usize + 1] += 1;
-    }
-    for i in 0..n {
-        off[i + 1] += off[i];
-    }
-    let mut cur = off.clone();
-    let mut adj = vec![0u32; off[n] as usize];
-    // Lower neighbours first (edges [a, v] arrive by increasing a), then upper ones: sorted.
-    for &[a, b] in ev {
-        adj[cur[b as usize] as usize] = a;
-        cur[b as usize] += 1;
-    }
-    for &[a, b] in ev {
-        adj[cur[a as usize] as usize] = b;
-        cur[a as usize] += 1;
-    }
-    (off, adj)
-}
-
 struct Fit {
     k: [f64; 2],
     d: [Vector3<f64>; 2],
@@ -113,7 +87,8 @@ pub fn principal_curvatures(
     if params.rings == 0 {
         return Err(OperatorsError::InvalidArgument("principal curvatures need rings >= 1".into()));
     }
-    let (off, adj) = adjacency(mesh);
+    let nb = mesh.vertex_neighbours();
+    let (off, adj) = (nb.offsets(), nb.neighbours());
     let normals = vertex_normals(mesh);
     let pos = mesh.positions();
     let n = mesh.n_vertices();
