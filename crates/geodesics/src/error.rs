@@ -66,6 +66,12 @@ pub enum GeodesicsError {
     /// A path was asked for a point that no source reaches (another component, or beyond the cutoff).
     #[error("the target is unreachable from the sources")]
     Unreachable,
+    /// Paths and distances inside faces need the windows, which a propagation with
+    /// `ExactParams::distances_only` released.
+    #[error(
+        "this exact field kept only vertex distances (`distances_only`); propagate again without it for paths and point distances"
+    )]
+    WindowsReleased,
 }
 
 /// Shorthand for results of this crate.

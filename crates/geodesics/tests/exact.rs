@@ -138,7 +138,8 @@ fn cutoff_keeps_near_values_and_drops_far_ones() {
     let ex = ExactGeodesics::new(&mesh).unwrap();
     let src = [SurfacePoint::Vertex(0)];
     let full = ex.propagate(&src, &ExactParams::default()).unwrap();
-    let cut = ex.propagate(&src, &ExactParams { max_distance: Some(1.0) }).unwrap();
+    let cut =
+        ex.propagate(&src, &ExactParams { max_distance: Some(1.0), ..Default::default() }).unwrap();
     assert!(cut.n_windows() < full.n_windows());
     for (f, c) in full.distances().iter().zip(cut.distances()) {
         if *f <= 1.0 {
@@ -147,6 +148,54 @@ fn cutoff_keeps_near_values_and_drops_far_ones() {
             assert_eq!(*c, f64::INFINITY);
         }
     }
+}
+
+#[test]
+fn distances_only_gives_the_same_distances_in_less_memory() {
+    let lean = ExactParams { distances_only: true, ..Default::default() };
+    let grid = shapes::grid(24, 17).unwrap();
+    for (mesh, src) in [
+        (noisy_sphere(4, 3), vec![SurfacePoint::Vertex(0)]),
+        (
+            noisy_sphere(3, 5),
+            vec![SurfacePoint::Vertex(7), SurfacePoint::Face { face: 40, bary: [0.2, 0.3, 0.5] }],
+        ),
+        (grid, vec![SurfacePoint::Vertex(3)]),
+    ] {
+        let ex = ExactGeodesics::new(&mesh).unwrap();
+        let full = ex.propagate(&src, &ExactParams::default()).unwrap();
+        let part = ex.propagate(&src, &lean).unwrap();
+        for (v, (f, p)) in full.distances().iter().zip(part.distances()).enumerate() {
+            assert!((f - p).abs() <= 1e-14 * f.max(1.0), "vertex {v}: {f} vs {p}");
+            assert_eq!(full.nearest_source(v as u32), part.nearest_source(v as u32));
+        }
+        assert!(
+            part.peak_windows() < full.peak_windows(),
+            "{} vs {}",
+            part.peak_windows(),
+            full.peak_windows()
+        );
+        assert_eq!(part.n_windows(), 0);
+        assert!(matches!(
+            part.path(&SurfacePoint::Vertex(1)),
+            Err(GeodesicsError::WindowsReleased)
+        ));
+        let inside = SurfacePoint::Face { face: 0, bary: [0.2, 0.3, 0.5] };
+        assert!(matches!(part.distance_at(&inside), Err(GeodesicsError::WindowsReleased)));
+        assert_eq!(part.distance_at(&SurfacePoint::Vertex(2)).unwrap(), part.distances()[2]);
+    }
+    // With a cutoff as well.
+    let mesh = noisy_sphere(3, 1);
+    let ex = ExactGeodesics::new(&mesh).unwrap();
+    let cut = ExactParams { max_distance: Some(1.0), distances_only: true };
+    let a = ex.propagate(&[SurfacePoint::Vertex(0)], &cut).unwrap();
+    let b = ex
+        .propagate(
+            &[SurfacePoint::Vertex(0)],
+            &ExactParams { max_distance: Some(1.0), ..Default::default() },
+        )
+        .unwrap();
+    assert_eq!(a.distances(), b.distances());
 }
 
 #[test]
@@ -212,7 +261,10 @@ fn bad_input_is_an_error() {
         Err(GeodesicsError::InvalidBarycentric { .. })
     ));
     assert!(matches!(
-        ex.propagate(&[SurfacePoint::Vertex(0)], &ExactParams { max_distance: Some(-1.0) }),
+        ex.propagate(
+            &[SurfacePoint::Vertex(0)],
+            &ExactParams { max_distance: Some(-1.0), ..Default::default() }
+        ),
         Err(GeodesicsError::InvalidParameter { .. })
     ));
     assert!(matches!(dijkstra_distance(&mesh, &[]), Err(GeodesicsError::EmptySources)));

@@ -111,7 +111,9 @@ pub fn exact_mesh(path: &Path) -> Result<Timed> {
 fn exact_timed(m: &TriMesh) -> Result<Timed> {
     let ex = ExactGeodesics::new(m)?;
     Ok(Box::new(move || {
-        let f = ex.propagate(&[SurfacePoint::Vertex(0)], &ExactParams::default())?;
+        // Distances only, as pygeodesic: windows are freed behind the front.
+        let params = ExactParams { distances_only: true, ..Default::default() };
+        let f = ex.propagate(&[SurfacePoint::Vertex(0)], &params)?;
         std::hint::black_box(f.distances());
         Ok(())
     }))

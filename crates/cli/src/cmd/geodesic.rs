@@ -82,7 +82,9 @@ pub fn run(args: &Args) -> CliResult {
     }
     let d = match args.method {
         Method::Exact => ExactGeodesics::new(&mesh)
-            .and_then(|ex| ex.propagate(&sources, &ExactParams::default()))
+            .and_then(|ex| {
+                ex.propagate(&sources, &ExactParams { distances_only: true, ..Default::default() })
+            })
             .map_err(in_file)?
             .into_distances(),
         Method::Dijkstra => dijkstra_distance(&mesh, &args.source).map_err(in_file)?,

@@ -14,6 +14,12 @@
 //! edge-manifold: a window on an edge shared by several faces enters every one of them, and
 //! non-manifold and boundary vertices act as pseudo-sources. Faces of zero area are rejected
 //! ([`GeodesicsError::DegenerateFace`]).
+//!
+//! Memory: all windows are kept by default, because paths and distances inside faces are read
+//! from them. With [`ExactParams::distances_only`] (what [`exact_distance`] and the CLI use) an
+//! edge's windows are freed as soon as the front has passed the whole edge — every window queued
+//! later is at least as far as any point of that edge, so the edge could only reject it — and
+//! memory follows the front instead of the whole field; [`ExactField::peak_windows`] reports it.
 
 mod propagate;
 mod queue;
@@ -37,6 +43,11 @@ use window::Pool;
 pub struct ExactParams {
     /// Stop once every point closer than this is final; farther vertices get `f64::INFINITY`.
     pub max_distance: Option<f64>,
+    /// Keep only the vertex distances: each edge's windows are freed as soon as the front has
+    /// passed the whole edge, so memory follows the front rather than the whole field (on a
+    /// 1M-face mesh, a fraction of the full run's). [`ExactField::path`] and
+    /// [`ExactField::distance_at`] inside faces then return [`GeodesicsError::WindowsReleased`].
+    pub distances_only: bool,
 }
 
 /// Mesh data for exact geodesics, built once and reused for any number of source sets.
@@ -86,7 +97,8 @@ impl ExactGeodesics {
             Some(d) => d,
             None => f64::INFINITY,
         };
-        let mut prop = Propagation::new(&self.surf, self.positions.len(), cutoff);
+        let mut prop =
+            Propagation::new(&self.surf, self.positions.len(), cutoff, params.distances_only);
         for (i, s) in sources.iter().enumerate() {
             match self.normalise(s) {
                 SurfacePoint::Vertex(v) => prop.seed_vertex(v, 0.0, i as u32),
@@ -95,7 +107,13 @@ impl ExactGeodesics {
             }
         }
         prop.run();
-        let Propagation { pool, mut dist, nearest, .. } = prop;
+        let Propagation { mut pool, mut dist, nearest, .. } = prop;
+        // Slots are recycled, so the pool's length is the most windows alive at any one time.
+        let peak_windows = pool.w.len();
+        if params.distances_only {
+            // Give the window storage back to the caller rather than carry its peak capacity.
+            pool = Pool::released();
+        }
         for d in &mut dist {
             if *d > cutoff {
                 *d = f64::INFINITY;
@@ -108,6 +126,7 @@ impl ExactGeodesics {
             pool,
             dist,
             nearest,
+            peak_windows,
         })
     }
 
@@ -191,7 +210,8 @@ impl ExactGeodesics {
 pub fn exact_distance(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>> {
     let sources: Vec<SurfacePoint> = sources.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
     validate_sources(mesh, &sources)?;
-    Ok(ExactGeodesics::new(mesh)?.propagate(&sources, &ExactParams::default())?.dist)
+    let params = ExactParams { distances_only: true, ..Default::default() };
+    Ok(ExactGeodesics::new(mesh)?.propagate(&sources, &params)?.dist)
 }
 
 /// Exact propagation on `surf` from vertices with initial distances (`seeds`) and from face
@@ -203,7 +223,7 @@ pub(crate) fn propagate_seeded(
     seeds: &[(u32, f64)],
     points: &[(u32, [f64; 3])],
 ) -> Vec<f64> {
-    let mut prop = Propagation::new(surf, n_vertices, f64::INFINITY);
+    let mut prop = Propagation::new(surf, n_vertices, f64::INFINITY, true);
     for (i, &(v, d)) in seeds.iter().enumerate() {
         prop.seed_vertex(v, d, i as u32);
     }
@@ -224,6 +244,7 @@ pub struct ExactField {
     pool: Pool,
     dist: Vec<f64>,
     nearest: Vec<u32>,
+    peak_windows: usize,
 }
 
 impl ExactField {
@@ -243,7 +264,14 @@ impl ExactField {
         self.nearest.get(v as usize).filter(|&&s| s != u32::MAX).map(|&s| s as usize)
     }
 
-    /// Number of windows alive at the end (a measure of the work and memory used).
+    /// The most windows alive at any one time during the propagation: the memory it needed
+    /// (one window is 64 bytes).
+    pub fn peak_windows(&self) -> usize {
+        self.peak_windows
+    }
+
+    /// Number of windows alive at the end (a measure of the work and memory used; zero after a
+    /// `distances_only` propagation).
     pub fn n_windows(&self) -> usize {
         self.pool.w.iter().filter(|w| w.alive).count()
     }

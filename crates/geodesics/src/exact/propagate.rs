@@ -7,8 +7,10 @@ use crate::surface::{NONE, Surface};
 use super::queue::RadixHeap;
 use super::window::{Pool, REL_EPS, Window};
 
-/// Queue tags: a window id, or a vertex with the top bit set.
+/// Queue tags: a window id, a vertex with the top bit set, or (with `distances_only`) an edge
+/// to seal with the next bit set. Window ids stay below 2³⁰ (64 GiB of windows).
 const VERTEX_BIT: u32 = 1 << 31;
+const EDGE_BIT: u32 = 1 << 30;
 
 /// Mutable state of one propagation.
 pub(crate) struct Propagation<'a> {
@@ -20,10 +22,17 @@ pub(crate) struct Propagation<'a> {
     spread_at: Vec<f64>,
     heap: RadixHeap,
     cutoff: f64,
+    /// Free each edge's windows once the front has passed it (see `ExactParams::distances_only`).
+    distances_only: bool,
+    /// Per edge, an upper bound of the distance over its windows (`distances_only` only).
+    edge_max: Vec<f64>,
+    /// Per edge, bumped whenever `edge_max` grows, so that stale seal events are skipped.
+    edge_stamp: Vec<u32>,
 }
 
 impl<'a> Propagation<'a> {
-    pub fn new(surf: &'a Surface, n_vertices: usize, cutoff: f64) -> Self {
+    pub fn new(surf: &'a Surface, n_vertices: usize, cutoff: f64, distances_only: bool) -> Self {
+        let n_seal = if distances_only { surf.edge_len.len() } else { 0 };
         Self {
             surf,
             pool: Pool::new(surf.edge_len.len()),
@@ -32,6 +41,9 @@ impl<'a> Propagation<'a> {
             spread_at: vec![f64::INFINITY; n_vertices],
             heap: RadixHeap::new(),
             cutoff,
+            distances_only,
+            edge_max: vec![0.0; n_seal],
+            edge_stamp: vec![0; n_seal],
         }
     }
 
@@ -100,7 +112,17 @@ impl<'a> Propagation<'a> {
                 }
                 continue;
             }
+            if self.distances_only && tag & EDGE_BIT != 0 {
+                // Every window queued from now on is at least `popped` away, and no point of
+                // this edge is farther than that: its windows can only reject newcomers.
+                let e = tag & !EDGE_BIT;
+                if self.edge_stamp[e as usize] == generation {
+                    self.pool.seal(e, self.surf.edge_len[e as usize]);
+                }
+                continue;
+            }
             let id = tag;
+            debug_assert!(id & EDGE_BIT == 0, "more than 2^30 windows");
             if !self.pool.current(id, generation) {
                 continue;
             }
@@ -266,6 +288,13 @@ impl<'a> Propagation<'a> {
             let id = self.pool.fresh[i];
             let nw = &self.pool.w[id as usize];
             self.heap.push(nw.min_dist(), id, nw.generation);
+        }
+        if self.distances_only && !self.pool.fresh.is_empty() {
+            // The distance is convex along the window, so its largest value is at an end.
+            let m = self.edge_max[e].max(w.dist(w.b0)).max(w.dist(w.b1));
+            self.edge_max[e] = m;
+            self.edge_stamp[e] = self.edge_stamp[e].wrapping_add(1);
+            self.heap.push(m, w.edge | EDGE_BIT, self.edge_stamp[e]);
         }
     }
 

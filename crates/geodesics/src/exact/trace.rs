@@ -25,13 +25,17 @@ impl ExactField {
     /// Geodesic distance from the sources to any surface point (`f64::INFINITY` if unreachable).
     ///
     /// # Errors
-    /// Out-of-range points, as for sources.
+    /// Out-of-range points, as for sources; [`GeodesicsError::WindowsReleased`] for a point inside
+    /// a face after a `distances_only` propagation.
     pub fn distance_at(&self, p: &SurfacePoint) -> Result<f64> {
         let exact =
             super::ExactGeodesics { surf: self.surf.clone(), positions: self.positions.clone() };
         exact.check_point(p)?;
         Ok(match exact.normalise(p) {
             SurfacePoint::Vertex(v) => self.dist[v as usize],
+            SurfacePoint::Face { .. } if self.pool.released => {
+                return Err(GeodesicsError::WindowsReleased);
+            }
             SurfacePoint::Face { face, bary } => {
                 self.best_in_face(face, bary, NONE).map_or(f64::INFINITY, |(d, _)| d)
             }
@@ -44,11 +48,15 @@ impl ExactField {
     /// edge points; it may pass through saddle or boundary vertices.
     ///
     /// # Errors
-    /// [`GeodesicsError::Unreachable`] when no source reaches the target; out-of-range points.
+    /// [`GeodesicsError::Unreachable`] when no source reaches the target; out-of-range points;
+    /// [`GeodesicsError::WindowsReleased`] after a `distances_only` propagation.
     pub fn path(&self, target: &SurfacePoint) -> Result<Vec<SurfacePoint>> {
         let exact =
             super::ExactGeodesics { surf: self.surf.clone(), positions: self.positions.clone() };
         exact.check_point(target)?;
+        if self.pool.released {
+            return Err(GeodesicsError::WindowsReleased);
+        }
         let mut path = vec![*target];
         let mut step = match exact.normalise(target) {
             SurfacePoint::Vertex(v) => {

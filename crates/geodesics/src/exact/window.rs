@@ -62,7 +62,12 @@ pub(crate) struct Pool {
     tmp: Vec<(f64, f64)>,
     keep: Vec<(f64, f64)>,
     order: Vec<u32>,
+    /// The windows were given up after a `distances_only` propagation.
+    pub released: bool,
 }
+
+/// `head` of an edge whose windows were freed because the front has passed it entirely.
+const SEALED: u32 = NONE - 1;
 
 /// Intervals shorter than this fraction of the edge length are dropped.
 pub(crate) const REL_EPS: f64 = 1e-12;
@@ -70,6 +75,11 @@ pub(crate) const REL_EPS: f64 = 1e-12;
 impl Pool {
     pub fn new(n_edges: usize) -> Self {
         Self { head: vec![NONE; n_edges], ..Default::default() }
+    }
+
+    /// An empty pool standing for windows that were released.
+    pub fn released() -> Self {
+        Self { released: true, ..Default::default() }
     }
 
     fn alloc(&mut self, w: Window) -> u32 {
@@ -98,7 +108,7 @@ impl Pool {
     pub fn on_edge(&self, e: u32) -> impl Iterator<Item = &Window> + '_ {
         let mut id = self.head[e as usize];
         std::iter::from_fn(move || {
-            if id == NONE {
+            if id == NONE || id == SEALED {
                 return None;
             }
             let w = &self.w[id as usize];
@@ -115,6 +125,9 @@ impl Pool {
     pub fn insert(&mut self, w: Window, len: f64) {
         let eps = REL_EPS * len;
         self.fresh.clear();
+        if self.head[w.edge as usize] == SEALED {
+            return;
+        }
         self.wins.clear();
         self.wins.push((w.b0, w.b1));
         self.order.clear();
@@ -174,6 +187,33 @@ impl Pool {
         }
         self.splice(w.edge, prev, id);
         self.free.append(&mut self.dead);
+    }
+
+    /// Frees the windows of edge `e` (of length `len`) if they cover it without gaps longer than
+    /// the drop tolerance, and marks it sealed so that later windows are rejected. The caller
+    /// guarantees that every later window is at least as far as every point of these ones (the
+    /// front has passed the edge), so a covered edge can only reject them anyway.
+    pub fn seal(&mut self, e: u32, len: f64) -> bool {
+        let eps = REL_EPS * len;
+        let mut covered = 0.0_f64;
+        for w in self.on_edge(e) {
+            if w.b0 > covered + eps || !w.propagated {
+                return false;
+            }
+            covered = covered.max(w.b1);
+        }
+        if covered < len - eps {
+            return false;
+        }
+        let mut id = self.head[e as usize];
+        while id != NONE {
+            let next = self.w[id as usize].next;
+            self.kill(id);
+            id = next;
+        }
+        self.head[e as usize] = SEALED;
+        self.free.append(&mut self.dead);
+        true
     }
 
     /// Shrinks window `id` to the first kept piece; further pieces become copies (appended to

@@ -304,7 +304,10 @@ impl HybridSolver {
         // proportional to the disk's area).
         let disk = self
             .exact
-            .propagate(&sources, &ExactParams { max_distance: Some(self.disk_radius) })?
+            .propagate(
+                &sources,
+                &ExactParams { max_distance: Some(self.disk_radius), ..Default::default() },
+            )?
             .into_distances();
         let known: Vec<(u32, f64)> = disk
             .iter()
