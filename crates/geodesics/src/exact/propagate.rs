@@ -26,8 +26,9 @@ pub(crate) struct Propagation<'a> {
     distances_only: bool,
     /// Per edge, an upper bound of the distance over its windows (`distances_only` only).
     edge_max: Vec<f64>,
-    /// Per edge, bumped whenever `edge_max` grows, so that stale seal events are skipped.
-    edge_stamp: Vec<u32>,
+    /// Per edge, whether a seal event is queued (one at a time: it is requeued at `edge_max`
+    /// if that grew meanwhile, as trimmed windows are).
+    seal_queued: Vec<bool>,
 }
 
 impl<'a> Propagation<'a> {
@@ -43,7 +44,7 @@ impl<'a> Propagation<'a> {
             cutoff,
             distances_only,
             edge_max: vec![0.0; n_seal],
-            edge_stamp: vec![0; n_seal],
+            seal_queued: vec![false; n_seal],
         }
     }
 
@@ -116,7 +117,11 @@ impl<'a> Propagation<'a> {
                 // Every window queued from now on is at least `popped` away, and no point of
                 // this edge is farther than that: its windows can only reject newcomers.
                 let e = tag & !EDGE_BIT;
-                if self.edge_stamp[e as usize] == generation {
+                let m = self.edge_max[e as usize];
+                if m > popped {
+                    self.heap.push(m, tag, 0);
+                } else {
+                    self.seal_queued[e as usize] = false;
                     self.pool.seal(e, self.surf.edge_len[e as usize]);
                 }
                 continue;
@@ -293,8 +298,10 @@ impl<'a> Propagation<'a> {
             // The distance is convex along the window, so its largest value is at an end.
             let m = self.edge_max[e].max(w.dist(w.b0)).max(w.dist(w.b1));
             self.edge_max[e] = m;
-            self.edge_stamp[e] = self.edge_stamp[e].wrapping_add(1);
-            self.heap.push(m, w.edge | EDGE_BIT, self.edge_stamp[e]);
+            if !self.seal_queued[e] {
+                self.seal_queued[e] = true;
+                self.heap.push(m, w.edge | EDGE_BIT, 0);
+            }
         }
     }
 
