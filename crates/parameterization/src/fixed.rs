@@ -4,13 +4,15 @@
 use faer::Mat;
 use faer::sparse::Triplet;
 use meridian_mesh_core::TriMesh;
+use meridian_operators::SparseMatrix;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
-use meridian_operators::solver::{LuSolver, MinQuadWithFixed};
-use meridian_operators::{SparseMatrix, VertexPattern};
+use meridian_operators::solver::LuSolver;
 
 use crate::boundary::{BoundaryShape, map_to_shape, shape_width};
 use crate::check::patches;
+use crate::cholesky;
 use crate::error::{ParameterizationError, Result};
+use crate::free_block::FreeBlock;
 
 /// Edge weights of a fixed-boundary map.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -83,24 +85,72 @@ pub fn fixed_boundary_with(
         }
         is_fixed[vi] = true;
     }
-    let known: Vec<u32> = fixed.iter().map(|f| f.0).collect();
-    let y = Mat::from_fn(fixed.len(), 2, |i, j| fixed[i].1[j]);
     let x = match weights {
         Weights::Uniform | Weights::Cotangent => {
-            let w = match weights {
-                Weights::Uniform => vec![-1.0; mesh.edges().len()],
-                _ => edge_cotan_weights(mesh, Degenerate::Error)?.iter().map(|w| -w).collect(),
-            };
-            let pattern = VertexPattern::new(n, mesh.edges().vertices())?;
-            // −L: positive semi-definite, definite on the free rows once every component has a
-            // fixed vertex.
-            let q = pattern.assemble_zero_row_sums(&w);
-            let solver = MinQuadWithFixed::new(&q, &known, None)?;
-            solver.solve(Mat::<f64>::zeros(n, 2).as_ref(), y.as_ref(), None)?
+            laplace_solve(mesh, weights == Weights::Uniform, &is_fixed, fixed)?
         }
         Weights::MeanValue => mean_value_solve(mesh, &is_fixed, fixed)?,
     };
     Ok((0..n).map(|i| [x[(i, 0)], x[(i, 1)]]).collect())
+}
+
+/// The symmetric maps: `K_ff x_f = −K_fk x_k` with `K = −L` (uniform or cotangent weights),
+/// assembled on the free block directly; the ordering is computed while the weights are.
+fn laplace_solve(
+    mesh: &TriMesh,
+    uniform: bool,
+    is_fixed: &[bool],
+    fixed: &[(u32, [f64; 2])],
+) -> Result<Mat<f64>> {
+    let n = mesh.n_vertices();
+    let block = FreeBlock::new(mesh, is_fixed)?;
+    let (symbolic, w) = rayon::join(
+        || cholesky::analyse(block.pattern.as_ref()),
+        || match uniform {
+            true => Ok(vec![1.0; mesh.edges().len()]),
+            false => edge_cotan_weights(mesh, Degenerate::Error),
+        },
+    );
+    let (symbolic, w) = (symbolic?, w?);
+    let nb = mesh.vertex_neighbours();
+    // Positive semi-definite, definite on the free rows once every component has a fixed vertex.
+    let values = block.values(
+        mesh,
+        |v| nb.edges_of(v).iter().map(|&e| w[e as usize]).sum::<f64>(),
+        |_, _, e| -w[e],
+    );
+    let mut x = Mat::<f64>::zeros(n, 2);
+    for &(v, q) in fixed {
+        x[(v as usize, 0)] = q[0];
+        x[(v as usize, 1)] = q[1];
+    }
+    let mut rhs = Mat::<f64>::zeros(block.len(), 2);
+    for (j, &v) in block.free.iter().enumerate() {
+        for (&u, &e) in nb.of(v as usize).iter().zip(nb.edges_of(v as usize)) {
+            let (u, we) = (u as usize, w[e as usize]);
+            if is_fixed[u] {
+                rhs[(j, 0)] += we * x[(u, 0)];
+                rhs[(j, 1)] += we * x[(u, 1)];
+            }
+        }
+    }
+    if block.len() > 0 {
+        cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, rhs.as_mut())?;
+    }
+    for (j, &v) in block.free.iter().enumerate() {
+        let (a, b) = (rhs[(j, 0)], rhs[(j, 1)]);
+        if !(a.is_finite() && b.is_finite()) {
+            return Err(meridian_operators::OperatorsError::Singular {
+                reason: format!(
+                    "non-finite map at vertex {v}: a component without fixed vertices?"
+                ),
+            }
+            .into());
+        }
+        x[(v as usize, 0)] = a;
+        x[(v as usize, 1)] = b;
+    }
+    Ok(x)
 }
 
 /// `tan(α/2)` of the angle between `a` and `b`, as `|a × b| / (|a||b| + a·b)`.

@@ -27,10 +27,12 @@
 
 mod boundary;
 mod check;
+mod cholesky;
 pub mod cut;
 pub mod distortion;
 pub mod error;
 mod fixed;
+mod free_block;
 mod lscm;
 mod lscm_solve;
 mod spectral;

@@ -1,10 +1,9 @@
-//! Least-squares conformal maps (Lévy et al. 2002) as one coupled `2n × 2n` system.
+//! Least-squares conformal maps (Lévy et al. 2002): the coupled `2n × 2n` energy, solved as its
+//! `n × n` complex Hermitian form (see `lscm_solve`).
 
-use faer::Mat;
 use faer::sparse::Triplet;
 use meridian_mesh_core::TriMesh;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
-use meridian_operators::solver::MinQuadWithFixed;
 use meridian_operators::{OperatorsError, SparseMatrix};
 
 use crate::check::{Patch, patches};
@@ -153,21 +152,5 @@ fn check_pins(mesh: &TriMesh, patches: &[Patch], pins: &[(u32, [f64; 2])]) -> Re
 
 fn solve(mesh: &TriMesh, patches: &[Patch], pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64; 2]>> {
     check_pins(mesh, patches, pins)?;
-    let n = mesh.n_vertices();
-    let q = conformal_energy(mesh)?;
-    let k = pins.len();
-    let known: Vec<u32> =
-        pins.iter().map(|p| p.0).chain(pins.iter().map(|p| p.0 + n as u32)).collect();
-    let y = Mat::from_fn(2 * k, 1, |i, _| if i < k { pins[i].1[0] } else { pins[i - k].1[1] });
-    let mut on_boundary = vec![false; n];
-    for lp in mesh.topology().boundary_loops() {
-        lp.vertices.iter().for_each(|&v| on_boundary[v as usize] = true);
-    }
-    let yv: Vec<f64> = (0..2 * k).map(|i| y[(i, 0)]).collect();
-    if let Some(x) = crate::lscm_solve::solve_structured(&q, n, &on_boundary, &known, &yv)? {
-        return Ok((0..n).map(|i| [x[i], x[i + n]]).collect());
-    }
-    let solver = MinQuadWithFixed::new(&q, &known, None)?;
-    let x = solver.solve(Mat::<f64>::zeros(2 * n, 1).as_ref(), y.as_ref(), None)?;
-    Ok((0..n).map(|i| [x[(i, 0)], x[(i + n, 0)]]).collect())
+    crate::lscm_solve::solve(mesh, pins)
 }

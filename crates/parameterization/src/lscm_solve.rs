@@ -1,148 +1,82 @@
-//! The LSCM solve with a structure-aware fill-reducing ordering.
+//! The LSCM solve as one `n × n` complex Hermitian system.
 //!
-//! The conformal energy couples `u` and `v` only on the boundary: on interior unknowns its two
-//! diagonal blocks are the same cotangent Laplacian `−L_II`. Ordering the `2n` unknowns as
-//! `u_I` (AMD order of `L_II`), `v_I` (the same order), then every boundary unknown, makes the
-//! factor two copies of `chol(L_II)` plus a dense boundary block, and the fill-reducing
-//! analysis runs on the `n_I`-vertex graph instead of the `2n`-unknown one (AMD was about half
-//! of the time of a default-ordered solve). The dense block costs `(2 n_B)³ / 3`, so long
-//! boundaries keep the default AMD ordering of the whole system.
+//! The conformal energy's Hessian on `x = [u; v]` is `Q = [K B; Bᵀ K]` ([`crate::conformal_energy`]):
+//! `K = −L` and `B` antisymmetric (the boundary area term). That is the real form of the
+//! Hermitian matrix `H = K − iB` acting on `z = u + iv`: `z* H z = xᵀ Q x`, and `H_ff z_f =
+//! −H_fk z_k` is, split into real and imaginary parts, exactly `Q_ff x_f = −Q_fk x_k` when the
+//! pins fix `u` and `v` of the same vertices. `H` has the pattern of `L` (boundary edges are
+//! edges), so the fill-reducing analysis runs on the `n`-vertex graph, and the complex factor
+//! costs about half the flops of the interleaved real `2n` one.
 
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::perm::PermRef;
-use faer::sparse::Triplet;
-use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, LltRef, SymmetricOrdering, factorize_symbolic_cholesky,
-};
-use faer::{Conj, Mat, Par, Side};
-use meridian_operators::{OperatorsError, SparseMatrix};
+use faer::{Mat, c64};
+use meridian_mesh_core::TriMesh;
+use meridian_operators::OperatorsError;
+use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
 
+use crate::cholesky;
 use crate::error::Result;
+use crate::free_block::FreeBlock;
 
-/// Free boundary unknowns up to which the structured ordering is used.
-pub(crate) const MAX_DENSE_BOUNDARY: usize = 1_500;
-
-fn assembly(e: impl std::fmt::Debug) -> OperatorsError {
-    OperatorsError::InvalidArgument(format!("LSCM assembly failed: {e:?}"))
-}
-
-/// Minimises `½ xᵀQx` with `x[known[i]] = y[i]` (`Q` is `2n × 2n`, `[u; v]`), with the
-/// structured ordering; `on_boundary[v]` flags boundary vertices. `None` when the boundary is
-/// too long for it (the caller then uses the default ordering).
-pub(crate) fn solve_structured(
-    q: &SparseMatrix,
-    n: usize,
-    on_boundary: &[bool],
-    known: &[u32],
-    y: &[f64],
-) -> Result<Option<Vec<f64>>> {
-    let mut value = vec![None; 2 * n];
-    for (&k, &v) in known.iter().zip(y) {
-        value[k as usize] = Some(v);
-    }
-    // Free unknowns: interior u, interior v (same vertices, same order), then boundary ones.
-    let interior: Vec<usize> = (0..n).filter(|&v| !on_boundary[v] && value[v].is_none()).collect();
-    let boundary: Vec<usize> = (0..2 * n)
-        .filter(|&i| value[i].is_none() && on_boundary[if i < n { i } else { i - n }])
-        .collect();
-    if boundary.len() > MAX_DENSE_BOUNDARY {
-        return Ok(None);
-    }
-    let ni = interior.len();
-    let m = 2 * ni + boundary.len();
-    let mut local = vec![u32::MAX; 2 * n];
-    for (k, &v) in interior.iter().enumerate() {
-        local[v] = k as u32;
-        local[v + n] = (ni + k) as u32;
-    }
-    for (k, &i) in boundary.iter().enumerate() {
-        local[i] = (2 * ni + k) as u32;
-    }
-    let mut t = Vec::with_capacity(q.compute_nnz());
-    let mut ti = Vec::new();
-    let mut rhs = Mat::<f64>::zeros(m, 1);
-    for e in q.triplet_iter() {
-        let (r, c) = (local[e.row], local[e.col]);
-        if r == u32::MAX {
+/// For every edge `[a, b]` (`a < b`), the entry `H[b, a]`: `−w` plus, on a boundary edge, `∓½ i`
+/// (`−` when its face runs `a → b`).
+fn edge_entries(mesh: &TriMesh) -> Result<Vec<c64>> {
+    let w = edge_cotan_weights(mesh, Degenerate::Error)?;
+    let edges = mesh.edges();
+    let mut h: Vec<c64> = w.iter().map(|&w| c64::new(-w, 0.0)).collect();
+    for (e, he) in h.iter_mut().enumerate() {
+        if edges.valence(e) != 1 {
             continue;
         }
-        match value[e.col] {
-            Some(yc) => rhs[(r as usize, 0)] -= *e.val * yc,
-            None => {
-                t.push(Triplet::new(r, c, *e.val));
-                if e.row < n && e.col < n && (r as usize) < ni && (c as usize) < ni {
-                    ti.push(Triplet::new(r, c, *e.val));
-                }
+        let f = edges.faces_of(e)[0] as usize;
+        let k = (0..3).find(|&k| edges.face_edges()[f][k] as usize == e).unwrap_or(0);
+        let tail = mesh.faces()[f][(k + 1) % 3];
+        he.im = if tail == edges.vertices()[e][0] { -0.5 } else { 0.5 };
+    }
+    Ok(h)
+}
+
+/// Minimises the conformal energy with `pins` (vertex, uv) fixed, the pins already checked
+/// (in range, distinct, two per component).
+pub(crate) fn solve(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64; 2]>> {
+    let n = mesh.n_vertices();
+    let mut is_fixed = vec![false; n];
+    let mut z = vec![c64::new(0.0, 0.0); n];
+    for &(v, q) in pins {
+        is_fixed[v as usize] = true;
+        z[v as usize] = c64::new(q[0], q[1]);
+    }
+    let block = FreeBlock::new(mesh, &is_fixed)?;
+    let (symbolic, h) =
+        rayon::join(|| cholesky::analyse(block.pattern.as_ref()), || edge_entries(mesh));
+    let (symbolic, h) = (symbolic?, h?);
+    let nb = mesh.vertex_neighbours();
+    let ev = mesh.edges().vertices();
+    // H[r, c] for the edge e joining r and c.
+    let entry = |r: usize, e: usize| if ev[e][1] as usize == r { h[e] } else { h[e].conj() };
+    let values = block.values(
+        mesh,
+        |v| c64::new(-nb.edges_of(v).iter().map(|&e| h[e as usize].re).sum::<f64>(), 0.0),
+        |_, w, e| entry(w, e),
+    );
+    let mut rhs = Mat::<c64>::zeros(block.len(), 1);
+    for (j, &v) in block.free.iter().enumerate() {
+        let v = v as usize;
+        for (&u, &e) in nb.of(v).iter().zip(nb.edges_of(v)) {
+            if is_fixed[u as usize] {
+                rhs[(j, 0)] -= entry(v, e as usize) * z[u as usize];
             }
         }
     }
-    let a = SparseMatrix::try_new_from_triplets(m, m, &t).map_err(assembly)?;
-    let lii = SparseMatrix::try_new_from_triplets(ni, ni, &ti).map_err(assembly)?;
-    let inner = factorize_symbolic_cholesky(
-        lii.symbolic(),
-        Side::Lower,
-        SymmetricOrdering::Amd,
-        CholeskySymbolicParams::default(),
-    )
-    .map_err(OperatorsError::from)?;
-    let order: Vec<u32> = match inner.perm() {
-        Some(p) => p.arrays().0.to_vec(),
-        None => (0..ni as u32).collect(),
-    };
-    let mut fwd: Vec<u32> = Vec::with_capacity(m);
-    fwd.extend(order.iter().copied());
-    fwd.extend(order.iter().map(|&k| k + ni as u32));
-    fwd.extend((2 * ni as u32)..(m as u32));
-    let mut inv = vec![0u32; m];
-    for (k, &i) in fwd.iter().enumerate() {
-        inv[i as usize] = k as u32;
+    if block.len() > 0 {
+        cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, rhs.as_mut())?;
     }
-    let perm = PermRef::new_checked(&fwd, &inv, m);
-    let symbolic = factorize_symbolic_cholesky(
-        a.symbolic(),
-        Side::Lower,
-        SymmetricOrdering::Custom(perm),
-        CholeskySymbolicParams::default(),
-    )
-    .map_err(OperatorsError::from)?;
-    let mut l = vec![0.0; symbolic.len_val()];
-    let mut mem = MemBuffer::new(
-        symbolic
-            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
-            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
-    );
-    symbolic
-        .factorize_numeric_llt::<f64>(
-            &mut l,
-            a.as_ref(),
-            Side::Lower,
-            Default::default(),
-            Par::Seq,
-            MemStack::new(&mut mem),
-            Default::default(),
-        )
-        .map_err(|e| match e {
-            faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index } => {
-                OperatorsError::NotPositiveDefinite { pivot: index }
-            }
-        })?;
-    LltRef::<'_, u32, f64>::new(&symbolic, &l).solve_in_place_with_conj(
-        Conj::No,
-        rhs.as_mut(),
-        Par::Seq,
-        MemStack::new(&mut mem),
-    );
-    let mut x = vec![0.0; 2 * n];
-    for i in 0..2 * n {
-        x[i] = match value[i] {
-            Some(v) => v,
-            None => rhs[(local[i] as usize, 0)],
-        };
+    for (j, &v) in block.free.iter().enumerate() {
+        z[v as usize] = rhs[(j, 0)];
     }
-    if x.iter().any(|v| !v.is_finite()) {
+    if z.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
         return Err(OperatorsError::Singular { reason: "non-finite LSCM solution".into() }.into());
     }
-    Ok(Some(x))
+    Ok(z.iter().map(|c| [c.re, c.im]).collect())
 }
 
 #[cfg(test)]
@@ -150,36 +84,78 @@ mod tests {
     use super::*;
     use meridian_operators::solver::MinQuadWithFixed;
 
-    #[test]
-    fn structured_ordering_agrees_with_the_default_one_with_an_interior_pin() {
+    /// The real `2n × 2n` formulation with the same pins, through `min_quad_with_fixed`.
+    fn real_reference(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Vec<[f64; 2]> {
+        let n = mesh.n_vertices();
+        let q = crate::lscm::conformal_energy(mesh).expect("Q");
+        let k = pins.len();
+        let known: Vec<u32> =
+            pins.iter().map(|p| p.0).chain(pins.iter().map(|p| p.0 + n as u32)).collect();
+        let y = Mat::from_fn(2 * k, 1, |i, _| if i < k { pins[i].1[0] } else { pins[i - k].1[1] });
+        let x = MinQuadWithFixed::new(&q, &known, None)
+            .expect("factor")
+            .solve(Mat::<f64>::zeros(2 * n, 1).as_ref(), y.as_ref(), None)
+            .expect("solve");
+        (0..n).map(|i| [x[(i, 0)], x[(i + n, 0)]]).collect()
+    }
+
+    fn bent_disk() -> TriMesh {
         let disk = meridian_mesh_core::shapes::disk(1.0, 6, 24).expect("disk");
         let bent: Vec<_> = disk
             .positions()
             .iter()
             .map(|p| nalgebra::Point3::new(p.x, p.y * (1.0 + 0.2 * p.x), 0.5 * p.x * p.y))
             .collect();
-        let mesh = disk.with_positions(bent).expect("mesh");
-        let n = mesh.n_vertices();
-        let q = crate::lscm::conformal_energy(&mesh).expect("Q");
-        let mut on_boundary = vec![false; n];
-        for lp in mesh.topology().boundary_loops() {
-            lp.vertices.iter().for_each(|&v| on_boundary[v as usize] = true);
+        disk.with_positions(bent).expect("mesh")
+    }
+
+    fn max_difference(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+        a.iter()
+            .zip(b)
+            .flat_map(|(p, q)| [(p[0] - q[0]).abs(), (p[1] - q[1]).abs()])
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn complex_solve_equals_the_real_formulation() {
+        let mesh = bent_disk();
+        let lp = &mesh.topology().boundary_loops()[0].vertices;
+        // Boundary pins, then an interior pin (vertex 0 is the disk's centre) with a boundary one.
+        for pins in [
+            vec![(lp[0], [0.0, 0.0]), (lp[lp.len() / 2], [1.0, 0.0])],
+            vec![(0, [0.3, -0.2]), (lp[3], [1.0, 0.25])],
+            vec![(lp[1], [0.0, 0.0]), (lp[9], [0.5, 0.8]), (lp[17], [-0.4, 0.6])],
+        ] {
+            let ours = solve(&mesh, &pins).expect("complex solve");
+            let reference = real_reference(&mesh, &pins);
+            let err = max_difference(&ours, &reference);
+            assert!(err < 1e-10, "pins {pins:?}: max difference {err}");
+            for &(v, q) in &pins {
+                assert_eq!(ours[v as usize], q);
+            }
         }
-        let b = mesh.topology().boundary_loops()[0].vertices[3];
-        // Vertex 0 is the disk's centre: an interior pin.
-        assert!(!on_boundary[0] && on_boundary[b as usize]);
-        let known = [0, b, n as u32, b + n as u32];
-        let y = [0.0, 1.0, 0.0, 0.25];
-        let ours = solve_structured(&q, n, &on_boundary, &known, &y).expect("solve").expect("used");
-        let mq = MinQuadWithFixed::new(&q, &known, None).expect("factor");
-        let reference = mq
-            .solve(
-                Mat::<f64>::zeros(2 * n, 1).as_ref(),
-                Mat::from_fn(4, 1, |i, _| y[i]).as_ref(),
-                None,
-            )
-            .expect("solve");
-        let err = (0..2 * n).map(|i| (ours[i] - reference[(i, 0)]).abs()).fold(0.0, f64::max);
+    }
+
+    #[test]
+    fn complex_solve_equals_the_real_formulation_on_two_components() {
+        let a = bent_disk();
+        let shifted: Vec<_> =
+            a.positions().iter().map(|p| nalgebra::Point3::new(p.x + 3.0, p.z, p.y)).collect();
+        let nv = a.n_vertices() as u32;
+        let mut positions = a.positions().to_vec();
+        positions.extend(shifted);
+        let mut faces = a.faces().to_vec();
+        faces.extend(a.faces().iter().map(|f| [f[0] + nv, f[1] + nv, f[2] + nv]));
+        let mesh = TriMesh::new(positions, faces).expect("mesh");
+        let lp = &a.topology().boundary_loops()[0].vertices;
+        let pins = [
+            (lp[0], [0.0, 0.0]),
+            (lp[7], [1.0, 0.0]),
+            (lp[2] + nv, [3.0, 0.0]),
+            (lp[15] + nv, [3.0, 1.5]),
+        ];
+        let err =
+            max_difference(&solve(&mesh, &pins).expect("solve"), &real_reference(&mesh, &pins));
         assert!(err < 1e-10, "max difference {err}");
     }
 }

@@ -1,0 +1,66 @@
+//! One-shot sparse Cholesky of a free block ([`crate::free_block::FreeBlock`]), real or complex.
+//!
+//! The maps factor once and solve once, so the analysis, the factor and the solve are fused
+//! here, on faer's low-level API: the analysis depends only on the pattern, so the callers run
+//! it beside the weight computation ([`rayon::join`]); the factor and the solve run with
+//! `Par::Seq` (see the workspace dependency notes on the multi-column supernodal solve).
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltError;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::traits::ComplexField;
+use faer::{Conj, MatMut, Par, Side};
+use meridian_operators::OperatorsError;
+
+use crate::error::Result;
+
+/// AMD-ordered analysis of a lower-triangle pattern.
+pub(crate) fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>) -> Result<SymbolicCholesky<u32>> {
+    Ok(factorize_symbolic_cholesky(
+        pattern,
+        Side::Lower,
+        SymmetricOrdering::Amd,
+        CholeskySymbolicParams::default(),
+    )
+    .map_err(OperatorsError::from)?)
+}
+
+/// Factors the Hermitian positive-definite matrix with lower triangle `values` on `pattern`
+/// (analysed by `symbolic`) and solves `A X = B` in place in `rhs`.
+pub(crate) fn factor_solve<T: ComplexField>(
+    symbolic: &SymbolicCholesky<u32>,
+    pattern: SymbolicSparseColMatRef<'_, u32>,
+    values: &[T],
+    rhs: MatMut<'_, T>,
+) -> Result<()> {
+    let req = symbolic
+        .factorize_numeric_llt_scratch::<T>(Par::Seq, Default::default())
+        .or(symbolic.solve_in_place_scratch::<T>(rhs.ncols(), Par::Seq));
+    let mut mem = MemBuffer::try_new(req)
+        .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
+    let mut l = Vec::new();
+    l.try_reserve_exact(symbolic.len_val())
+        .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
+    l.resize(symbolic.len_val(), T::zero_impl());
+    let a = SparseColMatRef::new(pattern, values);
+    let llt = symbolic
+        .factorize_numeric_llt::<T>(
+            &mut l,
+            a,
+            Side::Lower,
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut mem),
+            Default::default(),
+        )
+        .map_err(|e| match e {
+            LltError::NonPositivePivot { index } => {
+                OperatorsError::NotPositiveDefinite { pivot: index }
+            }
+        })?;
+    llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut mem));
+    Ok(())
+}
