@@ -13,14 +13,27 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::traits::ComplexField;
 use faer::{Conj, MatMut, Par, Side};
+use meridian_mesh_core::TriMesh;
 use meridian_operators::OperatorsError;
 
 use crate::error::Result;
+use crate::free_block::FreeBlock;
 
-/// AMD-ordered analysis of a lower-triangle pattern.
-pub(crate) fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>) -> Result<SymbolicCholesky<u32>> {
+/// The free block of the vertices not flagged in `is_fixed`, and its AMD-ordered analysis.
+pub(crate) fn analysed_block(
+    mesh: &TriMesh,
+    is_fixed: &[bool],
+) -> Result<(FreeBlock, SymbolicCholesky<u32>)> {
+    let block = FreeBlock::new(mesh, is_fixed)?;
+    let symbolic = analyse(&block)?;
+    Ok((block, symbolic))
+}
+
+fn analyse(block: &FreeBlock) -> Result<SymbolicCholesky<u32>> {
+    // faer's default picks the supernodal factor for these meshes; the simplicial one was about
+    // 3× slower on the 90k-face cap.
     Ok(factorize_symbolic_cholesky(
-        pattern,
+        block.pattern.as_ref(),
         Side::Lower,
         SymmetricOrdering::Amd,
         CholeskySymbolicParams::default(),

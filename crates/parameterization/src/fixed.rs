@@ -12,7 +12,6 @@ use crate::boundary::{BoundaryShape, map_to_shape, shape_width};
 use crate::check::patches;
 use crate::cholesky;
 use crate::error::{ParameterizationError, Result};
-use crate::free_block::FreeBlock;
 
 /// Edge weights of a fixed-boundary map.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -103,15 +102,14 @@ fn laplace_solve(
     fixed: &[(u32, [f64; 2])],
 ) -> Result<Mat<f64>> {
     let n = mesh.n_vertices();
-    let block = FreeBlock::new(mesh, is_fixed)?;
-    let (symbolic, w) = rayon::join(
-        || cholesky::analyse(block.pattern.as_ref()),
+    let (analysed, w) = rayon::join(
+        || cholesky::analysed_block(mesh, is_fixed),
         || match uniform {
             true => Ok(vec![1.0; mesh.edges().len()]),
             false => edge_cotan_weights(mesh, Degenerate::Error),
         },
     );
-    let (symbolic, w) = (symbolic?, w?);
+    let ((block, symbolic), w) = (analysed?, w?);
     let nb = mesh.vertex_neighbours();
     // Positive semi-definite, definite on the free rows once every component has a fixed vertex.
     let values = block.values(

@@ -6,8 +6,9 @@
 //!   ([`Weights::Cotangent`], libigl's `harmonic`) and Floater's mean-value map
 //!   ([`Weights::MeanValue`]), with each component's boundary on the unit circle by arc length
 //!   (libigl's `boundary_loop` + `map_vertices_to_circle`), the unit square or a convex polygon;
-//! - [`lscm`] / [`lscm_with_pins`]: least-squares conformal maps (Lévy et al. 2002) as one coupled
-//!   `2n × 2n` system, two pins per component, one factorisation (libigl's `lscm`);
+//! - [`lscm`] / [`lscm_with_pins`]: least-squares conformal maps (Lévy et al. 2002), libigl's
+//!   coupled `2n × 2n` energy ([`conformal_energy`]) solved exactly as its `n × n` complex
+//!   Hermitian form, two pins per component, one factorisation (libigl's `lscm`);
 //! - [`spectral_conformal`]: Mullen et al.'s (2008) pin-free conformal map;
 //! - [`distortion`]: per-face angle and area distortion, Sander's stretch, flipped triangles.
 //!

@@ -15,7 +15,6 @@ use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
 
 use crate::cholesky;
 use crate::error::Result;
-use crate::free_block::FreeBlock;
 
 /// For every edge `[a, b]` (`a < b`), the entry `H[b, a]`: `−w` plus, on a boundary edge, `∓½ i`
 /// (`−` when its face runs `a → b`).
@@ -45,10 +44,9 @@ pub(crate) fn solve(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64
         is_fixed[v as usize] = true;
         z[v as usize] = c64::new(q[0], q[1]);
     }
-    let block = FreeBlock::new(mesh, &is_fixed)?;
-    let (symbolic, h) =
-        rayon::join(|| cholesky::analyse(block.pattern.as_ref()), || edge_entries(mesh));
-    let (symbolic, h) = (symbolic?, h?);
+    let (analysed, h) =
+        rayon::join(|| cholesky::analysed_block(mesh, &is_fixed), || edge_entries(mesh));
+    let ((block, symbolic), h) = (analysed?, h?);
     let nb = mesh.vertex_neighbours();
     let ev = mesh.edges().vertices();
     // H[r, c] for the edge e joining r and c.
