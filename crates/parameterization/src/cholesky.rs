@@ -42,20 +42,20 @@ fn analyse(block: &FreeBlock) -> Result<SymbolicCholesky<u32>> {
 }
 
 /// Factors the Hermitian positive-definite matrix with lower triangle `values` on `pattern`
-/// (analysed by `symbolic`) and solves `A X = B` in place in `rhs`.
+/// (analysed by `symbolic`) and solves `A X = B` in place in `rhs`. `l` holds the factor: any
+/// `symbolic.len_val()` values (faer clears it); `vec![0.0; len]` gets lazily zeroed pages, so
+/// the factor's memory is written once.
 pub(crate) fn factor_solve<T: ComplexField>(
     symbolic: &SymbolicCholesky<u32>,
     pattern: SymbolicSparseColMatRef<'_, u32>,
     values: &[T],
+    mut l: Vec<T>,
     rhs: MatMut<'_, T>,
 ) -> Result<()> {
     let req = symbolic
         .factorize_numeric_llt_scratch::<T>(Par::Seq, Default::default())
         .or(symbolic.solve_in_place_scratch::<T>(rhs.ncols(), Par::Seq));
     let mut mem = MemBuffer::try_new(req)
-        .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
-    let mut l = Vec::new();
-    l.try_reserve_exact(symbolic.len_val())
         .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
     l.resize(symbolic.len_val(), T::zero_impl());
     let a = SparseColMatRef::new(pattern, values);

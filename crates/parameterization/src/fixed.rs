@@ -133,7 +133,8 @@ fn laplace_solve(
         }
     }
     if block.len() > 0 {
-        cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, rhs.as_mut())?;
+        let l = vec![0.0; symbolic.len_val()];
+        cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, l, rhs.as_mut())?;
     }
     for (j, &v) in block.free.iter().enumerate() {
         let (a, b) = (rhs[(j, 0)], rhs[(j, 1)]);
