@@ -10,17 +10,23 @@
 //! the query is inside when it is at least ½. A hole now flips only the rays through it.
 //!
 //! A query exactly on the surface counts the face it lies on as a crossing or not depending on
-//! the perturbation: its parity is either value.
+//! the perturbation: its parity is either value. A query outside the mesh's bounding box is
+//! outside (value 0) without casting a ray, as trimesh's `contains` does: no surface encloses
+//! it, and on an open mesh this is also the right answer where a ray through a hole would
+//! count an odd number of crossings.
+//!
+//! Crossings are counted, not collected ([`MeshBvh::hit_count_with`]): no allocation and no
+//! sort per ray. The directions are drawn once per [`RayTest`] and shared by every query, so
+//! the answers do not depend on the thread count or on the batch.
 
 use meridian_mesh_core::TriMesh;
-use meridian_mesh_core::spatial::{MeshBvh, Ray};
+use meridian_mesh_core::spatial::{Aabb, MeshBvh, Ray, RayScratch};
 use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use rayon::prelude::*;
 
 use crate::error::{InsideOutsideError, Result};
-use crate::query::check_queries;
+use crate::query::{BLOCK, map_blocks};
 
 /// Parameters of [`RayTest`].
 #[derive(Clone, Debug, PartialEq)]
@@ -51,6 +57,7 @@ impl Default for RayParams {
 #[derive(Clone, Debug)]
 pub struct RayTest {
     tree: MeshBvh,
+    bounds: Aabb,
     directions: Vec<Vector3<f64>>,
 }
 
@@ -76,11 +83,13 @@ impl RayTest {
                 Vector3::new(r * phi.cos(), r * phi.sin(), z)
             })
             .collect();
-        Ok(Self { tree: MeshBvh::new(mesh), directions })
+        let tree = MeshBvh::new(mesh);
+        let bounds = tree.bvh().bounds();
+        Ok(Self { tree, bounds, directions })
     }
 
-    fn odd(&self, q: Point3<f64>, d: Vector3<f64>) -> Result<bool> {
-        Ok(self.tree.all_hits(&Ray::new(q, d))?.len() % 2 == 1)
+    fn inside_box(&self, q: &Point3<f64>) -> bool {
+        (0..3).all(|k| self.bounds.min[k] <= q[k] && q[k] <= self.bounds.max[k])
     }
 
     /// Parity of one ray (the first direction): 1 inside, 0 outside.
@@ -88,11 +97,7 @@ impl RayTest {
     /// # Errors
     /// [`InsideOutsideError::NonFiniteQuery`].
     pub fn parities(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
-        check_queries(queries)?;
-        queries
-            .par_iter()
-            .map(|&q| Ok(f64::from(u8::from(self.odd(q, self.directions[0])?))))
-            .collect()
+        self.fractions(queries, &self.directions[..1])
     }
 
     /// Fraction of the rays with an odd crossing count (inside when `≥ ½`).
@@ -100,17 +105,31 @@ impl RayTest {
     /// # Errors
     /// [`InsideOutsideError::NonFiniteQuery`].
     pub fn votes(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
-        check_queries(queries)?;
-        let k = self.directions.len() as f64;
-        queries
-            .par_iter()
-            .map(|&q| {
-                let mut odd = 0usize;
-                for &d in &self.directions {
-                    odd += usize::from(self.odd(q, d)?);
+        self.fractions(queries, &self.directions)
+    }
+
+    /// Per query, the fraction of `directions` with an odd crossing count. Blocks of queries
+    /// (neighbours in Morton order) cast one direction after the other, so consecutive rays are
+    /// parallel and close, and walk the same nodes.
+    fn fractions(&self, queries: &[Point3<f64>], directions: &[Vector3<f64>]) -> Result<Vec<f64>> {
+        let k = directions.len() as f64;
+        map_blocks(queries, |qs, out| {
+            let mut scratch = RayScratch::default();
+            let mut odd = [0u32; BLOCK];
+            for d in directions {
+                for (q, odd) in qs.iter().zip(&mut odd) {
+                    let q = Point3::from(*q);
+                    if self.inside_box(&q) {
+                        // Queries are finite (checked) and directions unit vectors, so the
+                        // ray check cannot fail; 0 crossings would be the answer if it did.
+                        let n = self.tree.hit_count_with(&Ray::new(q, *d), &mut scratch);
+                        *odd += (n.unwrap_or(0) % 2) as u32;
+                    }
                 }
-                Ok(odd as f64 / k)
-            })
-            .collect()
+            }
+            for (o, n) in out.iter_mut().zip(odd) {
+                *o = f64::from(n) / k;
+            }
+        })
     }
 }

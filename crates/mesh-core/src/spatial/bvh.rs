@@ -99,6 +99,12 @@ impl Node {
         }
     }
 
+    /// The node's `f32` box as (lower, upper) corners.
+    #[inline]
+    pub fn bounds_f32(&self) -> ([f32; 3], [f32; 3]) {
+        (self.min, self.max)
+    }
+
     /// True for a leaf.
     #[inline]
     pub fn is_leaf(&self) -> bool {
@@ -123,13 +129,13 @@ impl Node {
 }
 
 /// Largest `f32` not above `x`.
-fn round_down(x: f64) -> f32 {
+pub(crate) fn round_down(x: f64) -> f32 {
     let y = x as f32;
     if (y as f64) <= x { y } else { step_f32(y, false) }
 }
 
 /// Smallest `f32` not below `x`.
-fn round_up(x: f64) -> f32 {
+pub(crate) fn round_up(x: f64) -> f32 {
     let y = x as f32;
     if (y as f64) >= x { y } else { step_f32(y, true) }
 }

@@ -21,14 +21,17 @@ pub mod closest;
 pub mod kdtree;
 pub mod ray;
 pub mod signed;
+mod slab;
 pub mod triangle;
+pub mod wide;
 
 pub use bvh::{Aabb, Bvh};
 pub use closest::{Closest, ClosestScratch};
 pub use kdtree::{KdTree, Neighbour};
-pub use ray::{Ray, RayHit};
+pub use ray::{Ray, RayHit, RayScratch};
 pub use signed::SignedDistance;
 pub use triangle::{Feature, TrianglePoint, closest_on_triangle};
+pub use wide::WideBvh;
 
 use crate::mesh::TriMesh;
 
@@ -38,12 +41,21 @@ use crate::mesh::TriMesh;
 pub struct MeshBvh {
     mesh: TriMesh,
     bvh: Bvh,
+    /// The 4-wide tree ray casting traverses (`None` only beyond 2²⁸ triangles).
+    wide: Option<WideBvh>,
 }
 
 impl MeshBvh {
     /// Builds the BVH of `mesh` (in parallel).
     pub fn new(mesh: &TriMesh) -> Self {
-        Self { mesh: mesh.clone(), bvh: Bvh::build(mesh) }
+        let bvh = Bvh::build(mesh);
+        let wide = WideBvh::collapse(&bvh);
+        Self { mesh: mesh.clone(), bvh, wide }
+    }
+
+    /// Bytes held beyond the mesh: the binary tree and the 4-wide tree of ray casting.
+    pub fn memory_bytes(&self) -> usize {
+        self.bvh.memory_bytes() + self.wide.as_ref().map_or(0, WideBvh::memory_bytes)
     }
 
     /// The mesh.

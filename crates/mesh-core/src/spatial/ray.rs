@@ -22,6 +22,8 @@ use rayon::prelude::*;
 
 use super::MeshBvh;
 use super::bvh::Aabb;
+use super::slab::{RaySlab, t_up};
+use super::wide::{Child, WideBvh};
 use crate::error::{MeshError, Result};
 
 /// A ray `origin + t·direction`, `t` in `[t_min, t_max]`.
@@ -214,7 +216,7 @@ impl MeshBvh {
     /// [`MeshError::ZeroDirection`], [`MeshError::NonFiniteQuery`].
     pub fn first_hit(&self, ray: &Ray) -> Result<Option<RayHit>> {
         ray.check(0)?;
-        Ok(self.first_hit_unchecked(ray, &mut Vec::with_capacity(64)))
+        Ok(self.first_hit_unchecked(ray, &mut RayScratch::default()))
     }
 
     /// Every hit of `ray`, sorted by `t` (then face index).
@@ -224,8 +226,25 @@ impl MeshBvh {
     pub fn all_hits(&self, ray: &Ray) -> Result<Vec<RayHit>> {
         ray.check(0)?;
         let mut out = Vec::new();
-        self.all_hits_into(ray, &mut Vec::with_capacity(64), &mut out);
+        self.all_hits_into(ray, &mut RayScratch::default(), &mut out);
         Ok(out)
+    }
+
+    /// Number of hits of `ray` (what [`MeshBvh::all_hits`] would return, without collecting or
+    /// sorting them): its parity is the parity of the surface crossings.
+    ///
+    /// # Errors
+    /// As [`MeshBvh::first_hit`].
+    pub fn hit_count(&self, ray: &Ray) -> Result<usize> {
+        ray.check(0)?;
+        Ok(self.hit_count_unchecked(ray, &mut RayScratch::default()))
+    }
+
+    /// [`MeshBvh::hit_count`] without the check of `ray`, reusing `scratch` (for callers that
+    /// cast many rays per query and checked them once).
+    pub fn hit_count_with(&self, ray: &Ray, scratch: &mut RayScratch) -> Result<usize> {
+        ray.check(0)?;
+        Ok(self.hit_count_unchecked(ray, scratch))
     }
 
     /// First hits of many rays, in parallel, in input order.
@@ -236,7 +255,7 @@ impl MeshBvh {
         rays.iter().enumerate().try_for_each(|(i, r)| r.check(i))?;
         Ok(rays
             .par_iter()
-            .map_init(|| Vec::with_capacity(64), |stack, r| self.first_hit_unchecked(r, stack))
+            .map_init(RayScratch::default, |stack, r| self.first_hit_unchecked(r, stack))
             .collect())
     }
 
@@ -248,19 +267,20 @@ impl MeshBvh {
         rays.iter().enumerate().try_for_each(|(i, r)| r.check(i))?;
         Ok(rays
             .par_iter()
-            .map_init(
-                || Vec::with_capacity(64),
-                |stack, r| {
-                    let mut out = Vec::new();
-                    self.all_hits_into(r, stack, &mut out);
-                    out
-                },
-            )
+            .map_init(RayScratch::default, |stack, r| {
+                let mut out = Vec::new();
+                self.all_hits_into(r, stack, &mut out);
+                out
+            })
             .collect())
     }
 
-    fn first_hit_unchecked(&self, ray: &Ray, stack: &mut Vec<(u32, f64)>) -> Option<RayHit> {
+    fn first_hit_unchecked(&self, ray: &Ray, scratch: &mut RayScratch) -> Option<RayHit> {
         let s = Sheared::new(ray);
+        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray)) {
+            return self.first_hit_wide(w, &s, &slab, &mut scratch.wide);
+        }
+        let stack = &mut scratch.binary;
         let nodes = self.bvh().nodes();
         let prims = self.bvh().primitives();
         let mut best: Option<RayHit> = None;
@@ -302,8 +322,16 @@ impl MeshBvh {
         best
     }
 
-    fn all_hits_into(&self, ray: &Ray, stack: &mut Vec<(u32, f64)>, out: &mut Vec<RayHit>) {
+    fn all_hits_into(&self, ray: &Ray, scratch: &mut RayScratch, out: &mut Vec<RayHit>) {
         let s = Sheared::new(ray);
+        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray)) {
+            self.visit_wide(w, &s, &slab, &mut scratch.wide, |f, t, b| {
+                out.push(RayHit { face: f, t, barycentric: b });
+            });
+            out.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.face.cmp(&b.face)));
+            return;
+        }
+        let stack = &mut scratch.binary;
         let nodes = self.bvh().nodes();
         let prims = self.bvh().primitives();
         stack.clear();
@@ -327,6 +355,123 @@ impl MeshBvh {
             }
         }
         out.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.face.cmp(&b.face)));
+    }
+}
+
+/// Per-thread traversal stacks, reused across rays.
+#[derive(Debug, Default)]
+pub struct RayScratch {
+    binary: Vec<(u32, f64)>,
+    wide: Vec<(u32, f32)>,
+}
+
+impl MeshBvh {
+    fn hit_count_unchecked(&self, ray: &Ray, scratch: &mut RayScratch) -> usize {
+        let s = Sheared::new(ray);
+        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray)) {
+            let mut n = 0;
+            self.visit_wide(w, &s, &slab, &mut scratch.wide, |_, _, _| n += 1);
+            return n;
+        }
+        let mut out = Vec::new();
+        self.all_hits_into(ray, scratch, &mut out);
+        out.len()
+    }
+
+    /// Nearest hit through the 4-wide tree: children are visited near to far by their entry
+    /// bound, and subtrees entered beyond the best hit so far are skipped.
+    fn first_hit_wide(
+        &self,
+        w: &WideBvh,
+        s: &Sheared,
+        slab: &RaySlab,
+        stack: &mut Vec<(u32, f32)>,
+    ) -> Option<RayHit> {
+        let nodes = w.nodes();
+        let prims = self.bvh().primitives();
+        let mut best: Option<RayHit> = None;
+        let mut t_best = s.t_max;
+        let mut t_best32 = t_up(t_best);
+        stack.clear();
+        stack.push((0, 0.0));
+        while let Some((m, lo)) = stack.pop() {
+            if lo > t_best32 {
+                continue;
+            }
+            match Child::decode(m) {
+                Child::Node(n) => {
+                    let node = &nodes[n as usize];
+                    let (lo4, hit) = slab.test(node, t_best32);
+                    let mut near = [(0u32, 0.0f32); 4];
+                    let mut k = 0;
+                    for i in 0..4 {
+                        if hit[i] {
+                            // Insertion by descending entry: the nearest is pushed last.
+                            let mut j = k;
+                            while j > 0 && near[j - 1].1 < lo4[i] {
+                                near[j] = near[j - 1];
+                                j -= 1;
+                            }
+                            near[j] = (node.meta[i], lo4[i]);
+                            k += 1;
+                        }
+                    }
+                    stack.extend_from_slice(&near[..k]);
+                }
+                Child::Leaf(r) => {
+                    for &f in &prims[r] {
+                        let tri = self.mesh().triangle(f as usize);
+                        if let Some((t, b)) = s.triangle(&tri, t_best) {
+                            if t < t_best || best.is_none_or(|h| t == h.t && f < h.face) {
+                                t_best = t;
+                                t_best32 = t_up(t);
+                                best = Some(RayHit { face: f, t, barycentric: b });
+                            }
+                        }
+                    }
+                }
+                Child::Empty => {}
+            }
+        }
+        best
+    }
+
+    /// Calls `hit(face, t, barycentric)` for every hit in `[t_min, t_max]`, in tree order.
+    fn visit_wide(
+        &self,
+        w: &WideBvh,
+        s: &Sheared,
+        slab: &RaySlab,
+        stack: &mut Vec<(u32, f32)>,
+        mut hit: impl FnMut(u32, f64, [f64; 3]),
+    ) {
+        let nodes = w.nodes();
+        let prims = self.bvh().primitives();
+        let t_max32 = t_up(s.t_max);
+        stack.clear();
+        stack.push((0, 0.0));
+        while let Some((m, _)) = stack.pop() {
+            match Child::decode(m) {
+                Child::Node(n) => {
+                    let node = &nodes[n as usize];
+                    let (_, enter) = slab.test(node, t_max32);
+                    for i in 0..4 {
+                        if enter[i] {
+                            stack.push((node.meta[i], 0.0));
+                        }
+                    }
+                }
+                Child::Leaf(r) => {
+                    for &f in &prims[r] {
+                        let tri = self.mesh().triangle(f as usize);
+                        if let Some((t, b)) = s.triangle(&tri, s.t_max) {
+                            hit(f, t, b);
+                        }
+                    }
+                }
+                Child::Empty => {}
+            }
+        }
     }
 }
 
@@ -432,9 +577,14 @@ mod tests {
             }).collect();
             let firsts = tree.first_hits(&rays).unwrap_or_else(|e| panic!("{e}"));
             let alls = tree.all_hits_batch(&rays).unwrap_or_else(|e| panic!("{e}"));
+            let binary = MeshBvh { wide: None, ..tree.clone() };
+            let firsts_binary = binary.first_hits(&rays).unwrap_or_else(|e| panic!("{e}"));
+            prop_assert_eq!(&firsts, &firsts_binary);
             for ((r, first), all) in rays.iter().zip(&firsts).zip(&alls) {
                 let b = brute_all(&mesh, r);
                 prop_assert_eq!(all, &b);
+                prop_assert_eq!(tree.hit_count(r).unwrap_or_else(|e| panic!("{e}")), b.len());
+                prop_assert_eq!(binary.hit_count(r).unwrap_or_else(|e| panic!("{e}")), b.len());
                 prop_assert_eq!(first.map(|h| (h.t, h.face)), b.first().map(|h| (h.t, h.face)));
             }
         }
