@@ -49,7 +49,7 @@ impl MeshBvh {
     /// Builds the BVH of `mesh` (in parallel).
     pub fn new(mesh: &TriMesh) -> Self {
         let bvh = Bvh::build(mesh);
-        let wide = WideBvh::collapse(&bvh, mesh);
+        let wide = WideBvh::collapse(&bvh);
         Self { mesh: mesh.clone(), bvh, wide }
     }
 

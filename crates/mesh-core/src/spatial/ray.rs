@@ -389,7 +389,6 @@ impl MeshBvh {
     ) -> Option<RayHit> {
         let nodes = w.nodes();
         let prims = self.bvh().primitives();
-        let pos = self.mesh().positions();
         let mut best: Option<RayHit> = None;
         let mut t_best = s.t_max;
         let mut t_best32 = t_up(t_best);
@@ -420,11 +419,9 @@ impl MeshBvh {
                     stack.extend_from_slice(&near[..k]);
                 }
                 Child::Leaf(r) => {
-                    for i in r {
-                        let [a, b, c] = w.corners(i);
-                        let tri = [pos[a as usize], pos[b as usize], pos[c as usize]];
+                    for &f in &prims[r] {
+                        let tri = self.mesh().triangle(f as usize);
                         if let Some((t, b)) = s.triangle(&tri, t_best) {
-                            let f = prims[i];
                             if t < t_best || best.is_none_or(|h| t == h.t && f < h.face) {
                                 t_best = t;
                                 t_best32 = t_up(t);
@@ -450,7 +447,6 @@ impl MeshBvh {
     ) {
         let nodes = w.nodes();
         let prims = self.bvh().primitives();
-        let pos = self.mesh().positions();
         let t_max32 = t_up(s.t_max);
         stack.clear();
         stack.push((0, 0.0));
@@ -466,11 +462,10 @@ impl MeshBvh {
                     }
                 }
                 Child::Leaf(r) => {
-                    for i in r {
-                        let [a, b, c] = w.corners(i);
-                        let tri = [pos[a as usize], pos[b as usize], pos[c as usize]];
+                    for &f in &prims[r] {
+                        let tri = self.mesh().triangle(f as usize);
                         if let Some((t, b)) = s.triangle(&tri, s.t_max) {
-                            hit(prims[i], t, b);
+                            hit(f, t, b);
                         }
                     }
                 }

@@ -15,10 +15,9 @@
 //! bounds its own `f32` rounding so that it never culls a box the exact ray touches.
 
 use super::bvh::{Bvh, Node};
-use crate::mesh::TriMesh;
 
 /// Largest binary subtree (in triangles) made into one wide leaf.
-pub const LEAF: u32 = 8;
+pub const LEAF: u32 = 4;
 
 /// Marks an unused lane (its box is empty, so no ray enters it).
 const EMPTY: u32 = u32::MAX;
@@ -86,9 +85,6 @@ impl Child {
 #[derive(Clone, Debug, PartialEq)]
 pub struct WideBvh {
     nodes: Vec<WideNode>,
-    /// The corners' vertex indices of every triangle, in permutation (leaf) order: a leaf reads
-    /// its triangles from one run of memory instead of through the permutation and the faces.
-    corners: Vec<[u32; 3]>,
 }
 
 /// Per binary node: first permutation index and triangle count of its subtree.
@@ -111,7 +107,7 @@ fn ranges(nodes: &[Node]) -> Vec<(u32, u32)> {
 impl WideBvh {
     /// Collapses `bvh`. Returns `None` when the tree is too large for the leaf encoding
     /// (2²⁸ triangles); callers then use the binary tree.
-    pub fn collapse(bvh: &Bvh, mesh: &TriMesh) -> Option<Self> {
+    pub fn collapse(bvh: &Bvh) -> Option<Self> {
         let nodes = bvh.nodes();
         if bvh.primitives().len() >= 1 << (32 - COUNT_BITS) {
             return None;
@@ -139,9 +135,7 @@ impl WideBvh {
             }
             out[slot] = w;
         }
-        let faces = mesh.faces();
-        let corners = bvh.primitives().iter().map(|&f| faces[f as usize]).collect();
-        Some(WideBvh { nodes: out, corners })
+        Some(WideBvh { nodes: out })
     }
 
     /// The node array, root first.
@@ -149,16 +143,9 @@ impl WideBvh {
         &self.nodes
     }
 
-    /// Vertex indices of the triangle at position `i` of the permutation.
-    #[inline]
-    pub(crate) fn corners(&self, i: usize) -> [u32; 3] {
-        self.corners[i]
-    }
-
     /// Bytes held by the tree.
     pub fn memory_bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<WideNode>()
-            + self.corners.len() * std::mem::size_of::<[u32; 3]>()
     }
 }
 
@@ -201,7 +188,7 @@ mod tests {
         for mesh in [shapes::icosphere(4)?, shapes::torus(1.0, 0.3, 64, 32)?, shapes::icosphere(0)?]
         {
             let bvh = Bvh::build(&mesh);
-            let wide = WideBvh::collapse(&bvh, &mesh).unwrap_or_else(|| panic!("small tree"));
+            let wide = WideBvh::collapse(&bvh).unwrap_or_else(|| panic!("small tree"));
             let mut seen = vec![0u32; mesh.n_faces()];
             let mut stack = vec![(0u32, [f32::NEG_INFINITY, f32::INFINITY].repeat(3))];
             while let Some((n, outer)) = stack.pop() {
