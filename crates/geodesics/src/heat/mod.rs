@@ -30,7 +30,8 @@ use meridian_mesh_core::TriMesh;
 use meridian_operators::OperatorsError;
 use meridian_operators::laplacian::{self, intrinsic_delaunay_laplacian};
 use meridian_operators::mass;
-use meridian_operators::solver::{SpdSolver, add_scaled, submatrix};
+use meridian_operators::solver::{SpdSolver, SpdSymbolic, add_scaled, submatrix};
+use meridian_operators::{SparseMatrix, VertexPattern};
 use rayon::prelude::*;
 
 pub use meridian_operators::mass::MassKind;
@@ -117,9 +118,9 @@ pub struct HeatSolver {
     heat: SpdSolver,
     /// Heat with `u = 0` on the boundary: interior rows (of the active numbering) and solver.
     dirichlet: Option<(Vec<Option<u32>>, usize, SpdSolver)>,
-    /// Poisson on the active vertices minus one pinned vertex per component.
-    poisson_rows: Vec<Option<u32>>,
-    n_poisson: usize,
+    /// Active row of one pinned vertex per component (identity rows of the Poisson system).
+    pins: Vec<u32>,
+    /// Poisson on the active vertices.
     poisson: SpdSolver,
     /// Connected component of every active vertex.
     component: Vec<u32>,
@@ -155,27 +156,36 @@ impl HeatSolver {
                 reason: format!("must be positive and finite, got {}", params.time_factor),
             });
         }
-        let (l, m, faces, lengths) = match params.laplacian {
-            LaplacianKind::Cotan => {
-                let l = laplacian::cotan_laplacian(mesh).map_err(op_err)?;
-                let m = mass::vertex_areas(mesh, params.mass);
-                let pos = mesh.positions();
-                let lengths: Vec<[f64; 3]> = mesh
-                    .faces()
-                    .iter()
-                    .map(|t| {
-                        [0, 1, 2].map(|k| {
-                            (pos[t[(k + 1) % 3] as usize] - pos[t[(k + 2) % 3] as usize]).norm()
-                        })
-                    })
-                    .collect();
-                (l, m, mesh.faces().to_vec(), lengths)
-            }
-            LaplacianKind::IntrinsicDelaunay => {
-                let id = intrinsic_delaunay_laplacian(mesh).map_err(op_err)?;
-                (id.laplacian, id.mass, id.faces, id.lengths)
-            }
-        };
+        // The Cholesky analysis needs only the pattern, which for the cotangent Laplacian is
+        // known from the edges: run it beside the operator assembly.
+        let (operators, early_symbolic) = rayon::join(
+            || -> Result<_> {
+                Ok(match params.laplacian {
+                    LaplacianKind::Cotan => {
+                        let l = laplacian::cotan_laplacian(mesh).map_err(op_err)?;
+                        let m = mass::vertex_areas(mesh, params.mass);
+                        let pos = mesh.positions();
+                        let lengths: Vec<[f64; 3]> = mesh
+                            .faces()
+                            .par_iter()
+                            .map(|t| {
+                                [0, 1, 2].map(|k| {
+                                    (pos[t[(k + 1) % 3] as usize] - pos[t[(k + 2) % 3] as usize])
+                                        .norm()
+                                })
+                            })
+                            .collect();
+                        (l, m, mesh.faces().to_vec(), lengths)
+                    }
+                    LaplacianKind::IntrinsicDelaunay => {
+                        let id = intrinsic_delaunay_laplacian(mesh).map_err(op_err)?;
+                        (id.laplacian, id.mass, id.faces, id.lengths)
+                    }
+                })
+            },
+            || (params.laplacian == LaplacianKind::Cotan).then(|| cotan_symbolic(mesh)).flatten(),
+        );
+        let (l, m, faces, lengths) = operators?;
         let n = mesh.n_vertices();
         let edges = mesh.edges();
         let pos = mesh.positions();
@@ -197,7 +207,6 @@ impl HeatSolver {
         let mdiag = mass::diagonal(&m);
         let heat_full = add_scaled(&mdiag, &l, -time).map_err(op_err)?;
         let heat_mat = submatrix(&heat_full, &active, &active, n_active, n_active);
-        let heat = SpdSolver::new(&heat_mat).map_err(op_err)?;
 
         let boundary: Vec<bool> = {
             let mut b = vec![false; n];
@@ -208,25 +217,25 @@ impl HeatSolver {
             }
             b
         };
-        let dirichlet = if params.boundary != Boundary::Neumann && boundary.iter().any(|&b| b) {
-            let keep: Vec<bool> = (0..n).map(|v| used[v] && !boundary[v]).collect();
-            let (rows, k) = numbering(&keep);
-            if k == 0 {
-                None
-            } else {
-                let mat = submatrix(&heat_full, &rows, &rows, k, k);
-                // Rows relative to the active numbering, for scattering.
-                let mut rel = vec![None; n_active];
-                for v in 0..n {
-                    if let (Some(a), Some(r)) = (active[v], rows[v]) {
-                        rel[a as usize] = Some(r);
+        // Heat with u = 0 on the boundary: its own pattern (the interior vertices).
+        let dirichlet_system =
+            if params.boundary != Boundary::Neumann && boundary.iter().any(|&b| b) {
+                let keep: Vec<bool> = (0..n).map(|v| used[v] && !boundary[v]).collect();
+                let (rows, k) = numbering(&keep);
+                (k > 0).then(|| {
+                    let mat = submatrix(&heat_full, &rows, &rows, k, k);
+                    // Rows relative to the active numbering, for scattering.
+                    let mut rel = vec![None; n_active];
+                    for v in 0..n {
+                        if let (Some(a), Some(r)) = (active[v], rows[v]) {
+                            rel[a as usize] = Some(r);
+                        }
                     }
-                }
-                Some((rel, k, SpdSolver::new(&mat).map_err(op_err)?))
-            }
-        } else {
-            None
-        };
+                    (rel, k, mat)
+                })
+            } else {
+                None
+            };
 
         // Components (over the triangulation's edges) and one pinned vertex in each.
         let mut uf: Vec<u32> = (0..n as u32).collect();
@@ -237,26 +246,44 @@ impl HeatSolver {
         let mut comp_id = vec![u32::MAX; n];
         let mut component = vec![0u32; n];
         let mut n_components = 0usize;
-        let mut keep = used.clone();
+        let mut pins = Vec::new();
         for v in 0..n {
-            if !used[v] {
-                continue;
-            }
+            let Some(a) = active[v] else { continue };
             let r = find(&mut uf, v as u32) as usize;
             if comp_id[r] == u32::MAX {
                 comp_id[r] = n_components as u32;
                 n_components += 1;
-                keep[v] = false; // the pin
+                pins.push(a);
             }
             component[v] = comp_id[r];
         }
-        let (poisson_rows, n_poisson) = numbering(&keep);
-        // −L (positive semi-definite; definite once a vertex per component is pinned).
+        // Poisson: −L (positive semi-definite) on the heat system's pattern, with every pin's row
+        // and column replaced by the identity (explicit zeros keep the pattern), so that one
+        // symbolic analysis serves both factorisations and φ = 0 at the pins.
         let zero = mass::diagonal(&vec![0.0; n]);
         let neg_l = add_scaled(&zero, &l, -1.0).map_err(op_err)?;
-        let poisson =
-            SpdSolver::new(&submatrix(&neg_l, &poisson_rows, &poisson_rows, n_poisson, n_poisson))
-                .map_err(op_err)?;
+        let mut poisson_mat = submatrix(&neg_l, &active, &active, n_active, n_active);
+        pin_identity(&mut poisson_mat, &pins, n_active);
+
+        let symbolic = match early_symbolic {
+            Some(s) if s.matches(&heat_mat) => s,
+            _ => SpdSymbolic::new(&heat_mat).map_err(op_err)?,
+        };
+        // The factorisations are independent: run them side by side.
+        let ((heat, poisson), dirichlet) = rayon::join(
+            || {
+                rayon::join(
+                    || SpdSolver::with_symbolic(&symbolic, &heat_mat),
+                    || SpdSolver::with_symbolic(&symbolic, &poisson_mat),
+                )
+            },
+            || {
+                dirichlet_system
+                    .map(|(rel, k, mat)| SpdSolver::new(&mat).map(|solver| (rel, k, solver)))
+            },
+        );
+        let (heat, poisson) = (heat.map_err(op_err)?, poisson.map_err(op_err)?);
+        let dirichlet = dirichlet.transpose().map_err(op_err)?;
         Ok(Self {
             n_vertices: n,
             frames: Frames::new(&faces, &lengths),
@@ -266,8 +293,7 @@ impl HeatSolver {
             n_active,
             heat,
             dirichlet,
-            poisson_rows,
-            n_poisson,
+            pins,
             poisson,
             component,
             n_components,
@@ -315,13 +341,16 @@ impl HeatSolver {
                 self.frames.divergence_of_unit_gradient(&self.faces, u.col(j), self.n_vertices)
             })
             .collect();
-        let mut rhs = Mat::<f64>::zeros(self.n_poisson, k);
+        let mut rhs = Mat::<f64>::zeros(self.n_active, k);
         for (j, div) in divs.iter().enumerate() {
-            for (row, dv) in self.poisson_rows.iter().zip(div) {
+            for (row, dv) in self.active.iter().zip(div) {
                 if let Some(r) = row {
                     // −L φ = −div X.
                     rhs[(*r as usize, j)] = -dv;
                 }
+            }
+            for &p in &self.pins {
+                rhs[(p as usize, j)] = 0.0;
             }
         }
         self.poisson.solve_in_place(rhs.as_mut()).map_err(op_err)?;
@@ -426,11 +455,7 @@ impl HeatSolver {
     /// component, the weighted mean over the sources is zero.
     fn shifted(&self, sol: &Mat<f64>, j: usize, weights: &[(u32, f64)]) -> Vec<f64> {
         let mut phi: Vec<f64> = (0..self.n_vertices)
-            .map(|v| match (self.active[v], self.poisson_rows[v]) {
-                (None, _) => f64::INFINITY,
-                (Some(_), Some(r)) => sol[(r as usize, j)],
-                (Some(_), None) => 0.0, // a pin
-            })
+            .map(|v| self.active[v].map_or(f64::INFINITY, |r| sol[(r as usize, j)]))
             .collect();
         let mut sum = vec![0.0; self.n_components];
         let mut wsum = vec![0.0; self.n_components];
@@ -456,6 +481,46 @@ impl HeatSolver {
 pub fn heat_distance(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>> {
     let s: Vec<SurfacePoint> = sources.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
     HeatSolver::new(mesh, &HeatParams::default())?.distance(&s)
+}
+
+/// The analysis of the heat system's pattern for the cotangent Laplacian (the vertex–edge
+/// pattern restricted to the referenced vertices), from the mesh's connectivity alone; `None` if
+/// that pattern cannot be built (the caller then analyses the assembled matrix).
+fn cotan_symbolic(mesh: &TriMesh) -> Option<SpdSymbolic> {
+    let n = mesh.n_vertices();
+    let mut used = vec![false; n];
+    for t in mesh.faces() {
+        for &v in t {
+            used[v as usize] = true;
+        }
+    }
+    let (active, n_active) = numbering(&used);
+    let pattern = VertexPattern::new(n, mesh.edges().vertices()).ok()?;
+    let nnz = pattern.symbolic().row_idx().len();
+    let full = SparseMatrix::new(pattern.symbolic().clone(), vec![0.0; nnz]);
+    let a =
+        if n_active == n { full } else { submatrix(&full, &active, &active, n_active, n_active) };
+    SpdSymbolic::new(&a).ok()
+}
+
+/// Zeroes the off-diagonal entries of the rows and columns `pins` of the symmetric `a` and sets
+/// their diagonal to one (the pattern is kept).
+fn pin_identity(a: &mut SparseMatrix, pins: &[u32], n: usize) {
+    let mut pinned = vec![false; n];
+    for &p in pins {
+        pinned[p as usize] = true;
+    }
+    let (symbolic, values) = a.parts_mut();
+    let (col_ptr, row_idx) = (symbolic.col_ptr(), symbolic.row_idx());
+    for j in 0..n {
+        let range = col_ptr[j] as usize..col_ptr[j + 1] as usize;
+        for (&i, v) in row_idx[range.clone()].iter().zip(&mut values[range]) {
+            let i = i as usize;
+            if pinned[i] || pinned[j] {
+                *v = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+    }
 }
 
 fn numbering(keep: &[bool]) -> (Vec<Option<u32>>, usize) {

@@ -4,9 +4,10 @@
 //!   analysis (AMD ordering, elimination tree, supernodes) is done once and shared behind an
 //!   [`std::sync::Arc`] ([`SpdSymbolic`]); [`SpdSolver::refactor`] recomputes only the numeric
 //!   factor for new values on the same pattern, into buffers allocated once. Solves take `n × k`
-//!   right-hand sides and run with `Par::Seq`: faer's supernodal multi-column solve under rayon
-//!   was 14–25× slower on the reference machine (see the workspace dependency notes); parallelise
-//!   over independent solves instead.
+//!   right-hand sides and run sequentially: faer's supernodal multi-column solve under rayon
+//!   was 14–25× slower on the reference machine (see the workspace dependency notes), and its
+//!   sequential one pays a dense-kernel call per supernode, so supernodal factors are solved by
+//!   [`supernodal`]'s plain loops instead; parallelise over independent solves.
 //! - [`LuSolver`]: sparse LU for square systems that are not SPD.
 //! - [`MinQuadWithFixed`]: libigl's `min_quad_with_fixed`, `min ½xᵀAx + xᵀb` with fixed values
 //!   on chosen rows and optional linear equalities, factored once.
@@ -20,12 +21,13 @@ mod ops;
 mod quadratic;
 mod rotation;
 mod spd;
+mod supernodal;
 
 pub use lu::LuSolver;
 pub use ops::{add_scaled, submatrix};
 pub use quadratic::MinQuadWithFixed;
 pub use rotation::closest_rotation;
-pub use spd::{SpdSolver, SpdSymbolic};
+pub use spd::{SUPERNODAL_MIN_N, SpdSolver, SpdSymbolic};
 
 use faer::{MatMut, MatRef};
 

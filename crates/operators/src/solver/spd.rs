@@ -5,14 +5,19 @@ use std::sync::{Arc, Mutex};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::sparse::SymbolicSparseColMat;
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, LltRef, SymbolicCholesky, factorize_symbolic_cholesky,
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+    factorize_symbolic_cholesky,
 };
 use faer::{Conj, Mat, MatMut, MatRef, Par, Side};
 
 use super::{check_solution, check_square};
 use crate::error::{OperatorsError, Result};
 use crate::pattern::SparseMatrix;
+
+/// From this many unknowns on, the factorisation is always supernodal.
+pub const SUPERNODAL_MIN_N: usize = 2_000;
 
 /// A symbolic Cholesky analysis of one sparsity pattern, cheap to clone and share across threads
 /// and solvers.
@@ -23,19 +28,30 @@ pub struct SpdSymbolic {
 }
 
 impl SpdSymbolic {
-    /// Analyses the pattern of `a` (AMD ordering; supernodal or simplicial chosen by faer). Only
-    /// the lower triangle is read.
+    /// Analyses the pattern of `a` (AMD ordering; supernodal above [`SUPERNODAL_MIN_N`] unknowns,
+    /// simplicial below). Only the lower triangle is read.
     ///
     /// # Errors
     /// [`OperatorsError::DimensionMismatch`] for a non-square matrix,
     /// [`OperatorsError::Resource`] on allocation failure.
     pub fn new(a: &SparseMatrix) -> Result<Self> {
         check_square(a)?;
+        // faer's own choice keeps mesh Laplacians of ~40k vertices simplicial, but there the
+        // supernodal numeric factorisation is about 1.5× faster and, with the solve below,
+        // so are solves.
+        let threshold = if a.nrows() >= SUPERNODAL_MIN_N {
+            SupernodalThreshold::FORCE_SUPERNODAL
+        } else {
+            SupernodalThreshold::AUTO
+        };
         let inner = factorize_symbolic_cholesky(
             a.symbolic(),
             Side::Lower,
             Default::default(),
-            CholeskySymbolicParams::default(),
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: threshold,
+                ..Default::default()
+            },
         )?;
         Ok(Self { inner: Arc::new(inner), pattern: Arc::new(a.symbolic().to_owned()?) })
     }
@@ -50,7 +66,9 @@ impl SpdSymbolic {
         self.inner.len_val()
     }
 
-    fn matches(&self, a: &SparseMatrix) -> bool {
+    /// Whether `a` has exactly the analysed pattern (then [`SpdSolver::with_symbolic`] accepts
+    /// it).
+    pub fn matches(&self, a: &SparseMatrix) -> bool {
         let s = a.symbolic();
         s.nrows() == self.pattern.nrows()
             && s.col_ptr() == self.pattern.col_ptr()
@@ -183,6 +201,11 @@ impl SpdSolver {
         }
         super::check_finite_mat("right-hand side", rhs.as_ref())?;
         let k = rhs.ncols();
+        if let SymbolicCholeskyRaw::Supernodal(sym) = self.symbolic.inner.raw() {
+            let perm = self.symbolic.inner.perm().map(|p| p.arrays());
+            super::supernodal::solve(sym, perm, &self.l_values, rhs.as_mut());
+            return check_solution(rhs);
+        }
         let llt = LltRef::<'_, u32, f64>::new(&self.symbolic.inner, &self.l_values);
         let run = |mem: &mut MemBuffer, rhs: MatMut<'_, f64>| {
             llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(mem));
