@@ -19,6 +19,9 @@ use crate::pattern::SparseMatrix;
 /// From this many unknowns on, the factorisation is always supernodal.
 pub const SUPERNODAL_MIN_N: usize = 2_000;
 
+/// Right-hand sides up to which a supernodal factor is solved by the plain column sweep.
+const SWEEP_MAX_COLUMNS: usize = 8;
+
 /// A symbolic Cholesky analysis of one sparsity pattern, cheap to clone and share across threads
 /// and solvers.
 #[derive(Clone, Debug)]
@@ -201,7 +204,11 @@ impl SpdSolver {
         }
         super::check_finite_mat("right-hand side", rhs.as_ref())?;
         let k = rhs.ncols();
-        if let SymbolicCholeskyRaw::Supernodal(sym) = self.symbolic.inner.raw() {
+        // The column sweep wins for a few right-hand sides; for many, faer's blocked dense
+        // kernels per supernode amortise their call overhead and win.
+        if let (true, SymbolicCholeskyRaw::Supernodal(sym)) =
+            (k < SWEEP_MAX_COLUMNS, self.symbolic.inner.raw())
+        {
             let perm = self.symbolic.inner.perm().map(|p| p.arrays());
             super::supernodal::solve(sym, perm, &self.l_values, rhs.as_mut());
             return check_solution(rhs);
