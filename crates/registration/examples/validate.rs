@@ -2,7 +2,7 @@
 //! errors per method, and the basin of convergence (largest rotation recovered about six fixed
 //! axes, 10° steps, success = rotation error under 0.5°).
 //!
-//! `MERIDIAN_DATA=/work/shared/meshes cargo run --release -p meridian-registration --example validate [--basin] [MESH...]`
+//! `MERIDIAN_DATA=/work/shared/meshes cargo run --release -p meridian-registration --example validate [--basin | --no-basin] [MESH...]`
 //!
 //! The peers' side of the same cases: `scripts/peers_validate.py`.
 #![allow(clippy::print_stdout)]
@@ -20,6 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(PathBuf::from)
         .unwrap_or_else(|| "/work/shared/meshes".into());
     let basin_only = std::env::args().any(|a| a == "--basin");
+    let no_basin = std::env::args().any(|a| a == "--no-basin");
     println!(
         "| mesh | scan | method | motion | converged | iters | rot err (°) | trans err / diag | rmse / diag |"
     );
@@ -27,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut names: Vec<String> =
         std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
     if names.is_empty() {
-        names = ["spot.obj", "fandisk.off", "stanford-bunny.obj", "armadillo.obj"]
+        names = ["spot.obj", "fandisk.off", "camelhead.off", "stanford-bunny.obj", "armadillo.obj"]
             .map(String::from)
             .into();
     }
@@ -67,6 +68,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     }
                 }
             }
+        }
+        if no_basin {
+            continue;
         }
         let axes = [
             Vector3::x(),

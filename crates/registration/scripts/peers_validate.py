@@ -1,7 +1,7 @@
 """Open3D's and libigl's side of examples/validate.rs: the same known motions on the same dev meshes
 (whole and partial scans), and the same basin protocol.
 
-Usage: python peers_validate.py MESH_DIR [--basin-only] [--meshes a.obj,b.off]
+Usage: python peers_validate.py MESH_DIR [--basin-only | --no-basin] [--meshes a.obj,b.off]
 
 Cases (as examples/validate.rs): motions of 5°/0.05, 20°/0.1, 40°/0.2 and 60°/0.2 (rotation
 about (0.3, 1, 0.2) through the bounding-box centre, then a shift along (1, -0.5, 0.5) of that
@@ -96,6 +96,7 @@ def main():
     global DMAX
     d = sys.argv[1]
     basin_only = "--basin-only" in sys.argv
+    no_basin = "--no-basin" in sys.argv
     names = ["spot.obj", "fandisk.off", "stanford-bunny.obj"]
     if "--meshes" in sys.argv:
         names = sys.argv[sys.argv.index("--meshes") + 1].split(",")
@@ -131,7 +132,7 @@ def main():
                     for peer, T in rows:
                         a, t = err(T, G, centre)
                         print(f"| {name} | {scan} | {peer} | {deg:g}°, {shift} diag | {a:.2e} | {t / diag:.2e} |", flush=True)
-        for peer in ["Open3D PointToPoint", "Open3D PointToPlane", "libigl ICP"]:
+        for peer in [] if no_basin else ["Open3D PointToPoint", "Open3D PointToPlane", "libigl ICP"]:
             largest = []
             for ax in AXES:
                 ok = 0

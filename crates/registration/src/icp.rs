@@ -1,20 +1,28 @@
 //! The ICP loop: correspond, reject, weight, solve, repeat; then an honest report.
 //!
 //! Every iteration: (1) move the source points by the current estimate; (2) find each one's
-//! nearest target point within the maximum correspondence distance (in parallel, in input
-//! order); (3) trim the worst fraction by distance; (4) weight the rest by the robust kernel of
-//! their residual (the distance for point-to-point, `|(x − q)·n|` for point-to-plane); (5) solve
-//! the closed-form step ([`crate::rigid`]) and compose it onto the estimate. Converged when one
-//! step rotates and translates by less than the tolerances. The report is measured once more at
-//! the final estimate, so `rmse` and `fitness` describe the returned transform.
+//! nearest target point within the maximum correspondence distance (in parallel, the source
+//! visited in Morton order so consecutive queries share cache lines of the tree, warm-started
+//! from the previous partner); (3) trim the worst fraction by distance; (4) weight the rest by
+//! the robust kernel of their residual (the distance for point-to-point, `|(x − q)·n|` for
+//! point-to-plane); (5) solve the closed-form step ([`crate::rigid`]), compose it onto the
+//! estimate and, by default, extrapolate with Anderson acceleration ([`crate::anderson`]; a
+//! proposal that does not lower the energy is replaced by the plain step). Converged when one
+//! plain step rotates and translates by less than the tolerances, or (when enabled) when fitness
+//! and RMSE change by less than theirs between two iterations, as Open3D stops. The pairs of the
+//! last iteration are those of the returned transform, so `rmse` and `fitness` describe it.
+
+use std::borrow::Cow;
 
 use meridian_mesh_core::nalgebra::{Isometry3, Point3};
 use meridian_mesh_core::spatial::ClosestScratch;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::anderson::Anderson;
 use crate::error::{RegistrationError, Result};
-use crate::options::{IcpOptions, Method};
+use crate::options::{Acceleration, IcpOptions, Method};
+use crate::order::morton_sorted;
 use crate::reduce::reduce_in_order;
 use crate::rigid::{Centroids, CrossCovariance, Degeneracy, PlaneSystem, kabsch};
 use crate::source::Source;
@@ -68,32 +76,130 @@ pub fn register(source: &Source, target: &Target, options: &IcpOptions) -> Resul
         return Err(RegistrationError::MissingNormals);
     }
     let scale = target.diagonal();
+    let n = source.len();
+    // The fixed point set (a cloud, or a mesh's fixed samples) in a spatially coherent order,
+    // sorted once; re-drawn samples are sorted as they come.
+    let fixed = morton_sorted(&source.points(0, options.seed));
+    let points = |iteration: usize| match source.points(iteration, options.seed) {
+        Cow::Borrowed(_) => Cow::Borrowed(fixed.as_slice()),
+        Cow::Owned(p) => Cow::Owned(morton_sorted(&p)),
+    };
+    let mut pairs: Vec<Option<Pair>> = vec![None; n];
+    let mut moved: Vec<Point3<f64>> = vec![Point3::origin(); n];
     let mut t = options.initial;
-    let mut pairs: Vec<Option<Pair>> = vec![None; source.len()];
-    let mut moved: Vec<Point3<f64>> = vec![Point3::origin(); source.len()];
+    correspond(&points(0), &t, target, options, &mut moved, &mut pairs);
+    let mut stats = measure(&moved, &pairs, options)
+        .ok_or(RegistrationError::NoCorrespondences { iteration: 0 })?;
+    // Point-to-plane converges in a handful of near-Newton steps: extrapolating them gains
+    // nothing and a rejected proposal costs a correspondence pass, so only point-to-point is
+    // accelerated.
+    let mut anderson = (options.acceleration == Acceleration::Anderson
+        && options.method == Method::PointToPoint)
+        .then(|| Anderson::new(source.centroid(), scale));
     let mut converged = false;
     let mut iterations = 0;
     while iterations < options.max_iterations {
-        let pts = source.points(iterations, options.seed);
-        correspond(&pts, &t, target, options, &mut moved, &mut pairs);
-        let threshold = trim_threshold(&pairs, options.trim_fraction)
+        let step = solve_step(&moved, &pairs, stats.threshold, options, scale)
             .ok_or(RegistrationError::NoCorrespondences { iteration: iterations })?;
-        let step = solve_step(&moved, &pairs, threshold, options, scale)
-            .ok_or(RegistrationError::NoCorrespondences { iteration: iterations })?;
-        t = step * t;
+        let plain = step * t;
         iterations += 1;
-        if step.rotation.angle() <= options.rotation_tolerance
-            && step.translation.vector.norm() <= options.translation_tolerance * scale
-        {
+        let pts = points(iterations);
+        let small = step.rotation.angle() <= options.rotation_tolerance
+            && step.translation.vector.norm() <= options.translation_tolerance * scale;
+        // A step below the tolerances is the fixed point: no extrapolation past it.
+        let proposal = match anderson.as_mut() {
+            Some(aa) if !small => aa.propose(&t, &plain),
+            _ => plain,
+        };
+        let next = if proposal == plain {
+            correspond(&pts, &plain, target, options, &mut moved, &mut pairs);
+            t = plain;
+            measure(&moved, &pairs, options)
+        } else {
+            correspond(&pts, &proposal, target, options, &mut moved, &mut pairs);
+            match measure(&moved, &pairs, options) {
+                Some(m) if m.energy < stats.energy => {
+                    t = proposal;
+                    Some(m)
+                }
+                _ => {
+                    if let Some(aa) = anderson.as_mut() {
+                        aa.reset();
+                    }
+                    correspond(&pts, &plain, target, options, &mut moved, &mut pairs);
+                    t = plain;
+                    measure(&moved, &pairs, options)
+                }
+            }
+        }
+        .ok_or(RegistrationError::NoCorrespondences { iteration: iterations })?;
+        let settled = (next.fitness - stats.fitness).abs() < options.fitness_change_tolerance
+            && (next.rmse - stats.rmse).abs() < options.rmse_change_tolerance;
+        stats = next;
+        if small || settled {
             converged = true;
             break;
         }
     }
-    let pts = source.points(iterations, options.seed);
-    correspond(&pts, &t, target, options, &mut moved, &mut pairs);
-    let threshold = trim_threshold(&pairs, options.trim_fraction)
-        .ok_or(RegistrationError::NoCorrespondences { iteration: iterations })?;
-    Ok(report(t, converged, iterations, &moved, &pairs, threshold, options, target, scale))
+    Ok(report(t, converged, iterations, &moved, &pairs, stats.threshold, options, target, scale))
+}
+
+/// What one set of correspondences measures.
+#[derive(Clone, Copy, Debug)]
+struct Measure {
+    /// Largest kept squared distance (trimming).
+    threshold: f64,
+    /// Fraction of the points with a partner.
+    fitness: f64,
+    /// RMSE of the kept pairs.
+    rmse: f64,
+    /// The truncated least-squares energy `Σ min(r², d_max²)` (point or plane residual `r`;
+    /// an unmatched point counts `d_max²`): what the acceleration's safeguard compares.
+    energy: f64,
+}
+
+/// `None` when no pair is left.
+fn measure(moved: &[Point3<f64>], pairs: &[Option<Pair>], o: &IcpOptions) -> Option<Measure> {
+    #[derive(Default)]
+    struct Sums {
+        matched: usize,
+        kept: usize,
+        d2: f64,
+        energy: f64,
+    }
+    impl crate::reduce::Accumulate for Sums {
+        fn merge(&mut self, o: &Self) {
+            self.matched += o.matched;
+            self.kept += o.kept;
+            self.d2 += o.d2;
+            self.energy += o.energy;
+        }
+    }
+    let threshold = trim_threshold(pairs, o.trim_fraction)?;
+    let dmax2 = o.max_correspondence_distance * o.max_correspondence_distance;
+    let s: Sums = reduce_in_order(moved.len(), |acc: &mut Sums, i| match pairs[i] {
+        Some(p) => {
+            acc.matched += 1;
+            if p.d2 <= threshold {
+                acc.kept += 1;
+                acc.d2 += p.d2;
+            }
+            acc.energy += match o.method {
+                Method::PointToPoint => p.d2,
+                Method::PointToPlane => {
+                    let r = (moved[i] - p.q).dot(&p.n);
+                    r * r
+                }
+            };
+        }
+        None => acc.energy += dmax2,
+    });
+    (s.kept > 0).then(|| Measure {
+        threshold,
+        fitness: s.matched as f64 / moved.len().max(1) as f64,
+        rmse: (s.d2 / s.kept as f64).sqrt(),
+        energy: s.energy,
+    })
 }
 
 /// Moves the points by `t` and finds their pairs (in parallel, in order, into reused buffers).

@@ -31,6 +31,7 @@
 //! # Ok::<(), meridian_registration::RegistrationError>(())
 //! ```
 
+pub mod anderson;
 mod check;
 pub mod demo;
 pub mod error;
@@ -38,6 +39,7 @@ pub mod icp;
 pub mod multistart;
 pub mod normals;
 pub mod options;
+mod order;
 pub mod reduce;
 pub mod rigid;
 pub mod source;
@@ -48,7 +50,7 @@ pub use error::{RegistrationError, Result, Role};
 pub use icp::{Registration, register};
 pub use multistart::{MultiStart, register_multistart};
 pub use normals::Orientation;
-pub use options::{IcpOptions, Kernel, Method};
+pub use options::{Acceleration, IcpOptions, Kernel, Method};
 pub use rigid::Degeneracy;
 pub use source::{Sampling, Source};
 pub use target::Target;

@@ -54,6 +54,22 @@ impl Kernel {
     }
 }
 
+/// How the ICP iteration is sped up.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Acceleration {
+    /// Plain ICP.
+    None,
+    /// Anderson acceleration of the motion with an energy safeguard ([`crate::anderson`]): a
+    /// proposal that does not lower the truncated least-squares energy (`Σ min(r², d_max²)`,
+    /// `r` the point or plane residual) is replaced by the plain step, so the energy still
+    /// decreases monotonically. The default; applied to point-to-point ICP only, which it
+    /// makes converge in several times fewer iterations (point-to-plane steps are already
+    /// near-Newton).
+    #[default]
+    Anderson,
+}
+
 /// Options of [`crate::register`]. `Default` gives point-to-point, 100 iterations, no distance
 /// limit, no trimming, plain least squares.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,6 +89,15 @@ pub struct IcpOptions {
     pub rotation_tolerance: f64,
     /// ... and translates by less than this fraction of the target's diagonal.
     pub translation_tolerance: f64,
+    /// Also converged when, between two consecutive iterations, the fitness changes by less
+    /// than this ...
+    pub fitness_change_tolerance: f64,
+    /// ... and the RMSE by less than this (a length, in the units of the input). These two are
+    /// Open3D's `relative_fitness` / `relative_rmse` criteria (which Open3D applies as absolute
+    /// differences, as here); `0` (the default) disables them.
+    pub rmse_change_tolerance: f64,
+    /// Acceleration of the iteration.
+    pub acceleration: Acceleration,
     /// Seed of the source samples (mesh sources).
     pub seed: u64,
     /// Estimate normals of a cloud target that has none.
@@ -97,6 +122,9 @@ impl Default for IcpOptions {
             kernel: Kernel::L2,
             rotation_tolerance: 1e-7,
             translation_tolerance: 1e-7,
+            fitness_change_tolerance: 0.0,
+            rmse_change_tolerance: 0.0,
+            acceleration: Acceleration::Anderson,
             seed: 0,
             estimate_normals: true,
             normal_neighbours: 12,
@@ -129,7 +157,11 @@ impl IcpOptions {
             }
             _ => {}
         }
-        if !(self.rotation_tolerance >= 0.0 && self.translation_tolerance >= 0.0) {
+        if !(self.rotation_tolerance >= 0.0
+            && self.translation_tolerance >= 0.0
+            && self.fitness_change_tolerance >= 0.0
+            && self.rmse_change_tolerance >= 0.0)
+        {
             return bad("tolerances must be >= 0".into());
         }
         if !self.initial.to_homogeneous().iter().all(|x| x.is_finite()) {

@@ -23,8 +23,17 @@ pub struct Pair {
 
 #[derive(Clone, Debug)]
 enum Kind {
-    Mesh { bvh: MeshBvh, normals: Vec<Vector3<f64>> },
-    Cloud { tree: KdTree, points: Vec<Point3<f64>>, normals: Option<Vec<Vector3<f64>>> },
+    Mesh {
+        bvh: MeshBvh,
+        normals: Vec<Vector3<f64>>,
+    },
+    /// `slot_normals` are the normals in the tree's slot order, so a correspondence reads its
+    /// normal next to the leaf the search just scanned (a cache miss per query otherwise).
+    Cloud {
+        tree: KdTree,
+        points: Vec<Point3<f64>>,
+        slot_normals: Option<Vec<Vector3<f64>>>,
+    },
 }
 
 /// A registration target, built once and reused across registrations.
@@ -78,7 +87,8 @@ impl Target {
             None => None,
         };
         let tree = KdTree::new(&points)?;
-        Ok(Self { kind: Kind::Cloud { tree, points, normals }, diagonal, centroid })
+        let slot_normals = normals.map(|n: Vec<Vector3<f64>>| in_slot_order(&tree, &n));
+        Ok(Self { kind: Kind::Cloud { tree, points, slot_normals }, diagonal, centroid })
     }
 
     /// Estimates normals of a cloud target that has none (PCA of `k` neighbours, see
@@ -87,9 +97,10 @@ impl Target {
     /// # Errors
     /// Those of the kd-tree.
     pub fn estimate_normals(&mut self, k: usize, orientation: Orientation) -> Result<()> {
-        if let Kind::Cloud { tree, points, normals } = &mut self.kind {
-            if normals.is_none() {
-                *normals = Some(estimate_normals(points, tree, k, orientation)?);
+        if let Kind::Cloud { tree, points, slot_normals } = &mut self.kind {
+            if slot_normals.is_none() {
+                let n = estimate_normals(points, tree, k, orientation)?;
+                *slot_normals = Some(in_slot_order(tree, &n));
             }
         }
         Ok(())
@@ -99,7 +110,7 @@ impl Target {
     pub fn has_normals(&self) -> bool {
         match &self.kind {
             Kind::Mesh { .. } => true,
-            Kind::Cloud { normals, .. } => normals.is_some(),
+            Kind::Cloud { slot_normals, .. } => slot_normals.is_some(),
         }
     }
 
@@ -134,12 +145,16 @@ impl Target {
                 let c = bvh.closest_point_within_scratch(x, max_distance, scratch).ok()??;
                 Some(Pair { q: c.point, n: normals[c.face as usize], d2: c.distance_squared })
             }
-            Kind::Cloud { tree, points, normals } => {
-                let nb = tree.nearest_one_within(x, max_distance).ok()??;
-                let i = nb.index as usize;
-                let n = normals.as_ref().map_or_else(Vector3::zeros, |n| n[i]);
-                Some(Pair { q: points[i], n, d2: nb.distance_squared })
+            Kind::Cloud { tree, slot_normals, .. } => {
+                let (slot, d2) = tree.nearest_slot_within(x, max_distance).ok()??;
+                let n = slot_normals.as_ref().map_or_else(Vector3::zeros, |n| n[slot]);
+                Some(Pair { q: tree.slot_point(slot), n, d2 })
             }
         }
     }
+}
+
+/// Per-point data permuted into the tree's slot order.
+fn in_slot_order(tree: &KdTree, data: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
+    tree.slot_order().iter().map(|&i| data[i as usize]).collect()
 }

@@ -4,7 +4,10 @@
 //! area-uniform samples for the target and 100k (another seed) of the bunny moved by a known
 //! motion (10° about (1, 2, 0.5) through the box centre, then (0.03, −0.02, 0.02) diagonals) for
 //! the source; Open3D's settings: at most 30 iterations, maximum correspondence distance 5% of
-//! the diagonal, target normals from 12 neighbours estimated in the untimed setup. The timed work
+//! the diagonal, target normals from 12 neighbours estimated in the untimed setup, and Open3D's
+//! default stopping rule on both sides (fitness and RMSE each changing by less than 1e-6 between
+//! two iterations: `fitness_change_tolerance`/`rmse_change_tolerance`; ours also stops on its own
+//! step tolerances, and runs its default Anderson acceleration). The timed work
 //! includes the target's kd-tree build, as Open3D's `registration_icp` builds its own. Both sides
 //! print the final RMSE on stderr, so the report can say the times are at equal RMSE.
 
@@ -51,6 +54,8 @@ fn icp(path: &Path, method: Method) -> Result<Timed> {
         method,
         max_iterations: 30,
         max_correspondence_distance: 0.05 * diag,
+        fitness_change_tolerance: 1e-6,
+        rmse_change_tolerance: 1e-6,
         ..IcpOptions::default()
     };
     Ok(Box::new(move || {

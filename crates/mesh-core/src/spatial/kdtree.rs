@@ -124,7 +124,7 @@ impl KdTree {
     pub fn nearest_one(&self, q: &Point3<f64>) -> Result<Neighbour> {
         check_finite(std::slice::from_ref(q))?;
         // A non-empty tree always has a point within an infinite radius.
-        self.one(&[q.x, q.y, q.z], f64::INFINITY).ok_or(MeshError::EmptyPointSet)
+        self.one(&[q.x, q.y, q.z], f64::INFINITY).map(|(_, n)| n).ok_or(MeshError::EmptyPointSet)
     }
 
     /// The nearest point to `q` if it is within `max_distance` (inclusive), else `None`; the
@@ -140,7 +140,49 @@ impl KdTree {
     ) -> Result<Option<Neighbour>> {
         check_finite(std::slice::from_ref(q))?;
         check_radius(max_distance)?;
-        Ok(self.one(&[q.x, q.y, q.z], max_distance * max_distance))
+        Ok(self.one(&[q.x, q.y, q.z], max_distance * max_distance).map(|(_, n)| n))
+    }
+
+    /// [`KdTree::nearest_one_within`] returning the neighbour's *slot*, its position in the
+    /// tree's storage order, with the squared distance. Callers that keep per-point data in slot
+    /// order ([`KdTree::slot_order`]) read it next to the leaf the search just scanned instead of
+    /// at a random input index: the ICP correspondence search uses this for target normals.
+    ///
+    /// ```
+    /// use meridian_mesh_core::{spatial::KdTree, nalgebra::Point3};
+    /// let pts: Vec<_> = (0..100).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
+    /// let tree = KdTree::new(&pts)?;
+    /// let (slot, d2) = tree.nearest_slot_within(&Point3::new(41.2, 0.0, 0.0), 1.0)?.expect("near");
+    /// assert_eq!(tree.slot_order()[slot], 41);
+    /// assert_eq!(tree.slot_point(slot), pts[41]);
+    /// assert!((d2 - 0.04).abs() < 1e-12);
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`KdTree::nearest_one_within`].
+    pub fn nearest_slot_within(
+        &self,
+        q: &Point3<f64>,
+        max_distance: f64,
+    ) -> Result<Option<(usize, f64)>> {
+        check_finite(std::slice::from_ref(q))?;
+        check_radius(max_distance)?;
+        Ok(self
+            .one(&[q.x, q.y, q.z], max_distance * max_distance)
+            .map(|(s, n)| (s, n.distance_squared)))
+    }
+
+    /// The input index of the point in each slot (the tree's storage order).
+    pub fn slot_order(&self) -> &[u32] {
+        &self.index
+    }
+
+    /// The point in `slot` (panics if `slot >= len()`).
+    #[inline]
+    pub fn slot_point(&self, slot: usize) -> Point3<f64> {
+        let p = self.points[slot];
+        Point3::new(p[0], p[1], p[2])
     }
 
     /// [`KdTree::nearest`] into a caller-owned buffer (cleared first), so that a loop of queries
@@ -234,8 +276,9 @@ impl KdTree {
         }
     }
 
-    fn one(&self, q: &[f64; 3], r2: f64) -> Option<Neighbour> {
+    fn one(&self, q: &[f64; 3], r2: f64) -> Option<(usize, Neighbour)> {
         let mut best: Option<Neighbour> = None;
+        let mut slot = 0;
         let mut bound = r2;
         let mut f = |i: usize, bound: &mut f64| {
             let d = d2(q, &self.points[i]);
@@ -245,11 +288,12 @@ impl KdTree {
             let n = Neighbour { index: self.index[i], distance_squared: d };
             if best.is_none_or(|b| before(&n, &b)) {
                 best = Some(n);
+                slot = i;
                 *bound = d;
             }
         };
         self.visit(q, 0, 0, self.points.len(), &mut f, &mut bound);
-        best
+        best.map(|n| (slot, n))
     }
 
     fn knn(&self, q: &[f64; 3], k: usize, out: &mut Vec<Neighbour>) {
@@ -377,6 +421,8 @@ mod tests {
             let expect: Vec<_> = b.iter().copied().filter(|n| n.distance_squared <= rr * rr).collect();
             let one = tree.nearest_one_within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
             prop_assert_eq!(one, expect.first().copied());
+            let slot = tree.nearest_slot_within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
+            prop_assert_eq!(slot.map(|(s, d)| (tree.slot_order()[s], d)), one.map(|n| (n.index, n.distance_squared)));
             prop_assert_eq!(within, expect);
         }
     }
