@@ -17,7 +17,7 @@ use crate::npy;
 /// The reference areas, one Python script `xtask/py/refs_<area>.py` and one Rust module
 /// `xtask/src/validate/<area>.rs` each. Add a row when an area lands.
 pub const AREAS: &[&str] =
-    &["core", "operators", "spatial", "param", "fairing", "geodesics", "inside"];
+    &["core", "operators", "spatial", "param", "fairing", "geodesics", "inside", "registration"];
 
 /// Options of `cargo xtask refs`.
 #[derive(clap::Args, Debug)]

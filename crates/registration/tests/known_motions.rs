@@ -299,3 +299,30 @@ fn bad_inputs_are_typed_errors() -> Result<()> {
     ));
     Ok(())
 }
+
+/// The demo's point-to-point case (the lumpy shape moved by 25°): plain ICP does not converge in
+/// 100 iterations (0.577° left in the CLI demo); the default Anderson acceleration converges to
+/// the truth well within them.
+#[test]
+fn anderson_acceleration_converges_where_plain_point_to_point_stalls() -> Result<()> {
+    use meridian_registration::Acceleration;
+    let d = meridian_registration::demo::known_motion(Method::PointToPoint, 1)?;
+    assert!(d.registration.converged, "{:?}", d.registration);
+    assert!(d.rotation_error_degrees < 0.01, "{}", d.rotation_error_degrees);
+    assert!(d.translation_error < 1e-4, "{}", d.translation_error);
+    assert!(d.registration.iterations < 100);
+    // The same case without acceleration.
+    let shape = lumpy(4)?;
+    let (diag, centre) = extent(&shape);
+    let g = motion(
+        &Vector3::new(1.0, 2.0, 0.5),
+        25.0,
+        &centre,
+        &(Vector3::new(0.06, -0.05, 0.04) * diag),
+    );
+    let source = Source::mesh(&transform_isometry(&shape, &g)?, 5000, Sampling::Fixed, 1)?;
+    let plain = IcpOptions { acceleration: Acceleration::None, seed: 1, ..IcpOptions::default() };
+    let r = register(&source, &Target::mesh(&shape)?, &plain)?;
+    assert!(!r.converged && r.iterations == 100, "{r:?}");
+    Ok(())
+}

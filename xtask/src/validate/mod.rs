@@ -18,6 +18,7 @@ pub mod inside;
 mod operators;
 mod param;
 pub mod reference;
+mod registration;
 pub mod report;
 pub mod spatial;
 
@@ -46,6 +47,7 @@ pub const AREAS: &[(&str, AreaFn)] = &[
     ("fairing", fairing::validate),
     ("geodesics", geodesics::validate),
     ("inside", inside::validate),
+    ("registration", registration::validate),
 ];
 
 /// One mesh under validation: Meridian's mesh and its references.
