@@ -12,6 +12,11 @@
 //! `w(P) = Σ_{(i→j) ∈ ∂P} Ω(p0, v_i, v_j) / 4π`. A patch without boundary contributes nothing.
 //! This is an identity, not an approximation: results match the triangle-by-triangle sum to
 //! rounding. Each node uses whichever of its cap or its triangles is shorter.
+//!
+//! **One `atan2` per query.** The half solid angles are arguments of complex numbers; a query
+//! multiplies them all together and counts whole turns ([`crate::turns`]), so the transcendental
+//! call that dominated the sum happens once per query, and the factors of a leaf or a cap are
+//! computed eight at a time in vectorised code (AVX2 when the CPU has it, the same bits without).
 
 use meridian_mesh_core::TriMesh;
 use nalgebra::Point3;
@@ -19,7 +24,8 @@ use nalgebra::Point3;
 use crate::bvh::{Bvh, Node, triangle_boxes};
 use crate::error::{InsideOutsideError, Result};
 use crate::query::{BLOCK, map_blocks, map_queries};
-use crate::solid_angle::{TriangleSoa, half_solid_angle};
+use crate::solid_angle::TriangleSoa;
+use crate::turns::{Turns, fold};
 use crate::walk::{Mask, each, lanes, walk};
 
 /// Triangles per leaf of the exact hierarchy.
@@ -142,9 +148,7 @@ impl WindingNumber {
 
     /// The winding number at `q`, without input checks (a NaN coordinate gives NaN or garbage).
     pub fn at(&self, q: Point3<f64>) -> f64 {
-        let mut half = [0.0];
-        self.packet(&[[q.x, q.y, q.z]], &mut half);
-        half[0] / std::f64::consts::TAU
+        self.dispatch(&[[q.x, q.y, q.z]], &mut [0.0])[0]
     }
 
     /// The winding number at every query, in parallel (the same bits for any thread count, and
@@ -154,59 +158,80 @@ impl WindingNumber {
     /// [`InsideOutsideError::NonFiniteQuery`] for a NaN or infinite coordinate.
     pub fn evaluate(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
         map_blocks(queries, |q, o| {
-            let mut half = [0.0; BLOCK];
-            self.packet(q, &mut half[..q.len()]);
-            for (o, h) in o.iter_mut().zip(&half) {
-                *o = h / std::f64::consts::TAU;
-            }
+            self.dispatch(q, o);
         })
     }
 
-    /// What a node outside whose box `q` lies contributes (half solid angles).
-    #[inline(always)]
-    fn far_sum(&self, index: usize, node: &Node, q: [f64; 3]) -> f64 {
-        match self.far[index] {
-            Far::Zero => 0.0,
-            Far::Cap { p0, start, end } => self.cap_sum(p0, start as usize, end as usize, q),
-            Far::Triangles => self.tris.sum_half_angles(node.start as usize, node.end as usize, q),
-        }
-    }
-
-    /// Adds the half solid angles seen from each of `qs` to `half`, in one walk (see
-    /// [`crate::walk`]): a query outside a node's box takes its cap, one inside opens it.
-    fn packet(&self, qs: &[[f64; 3]], half: &mut [f64]) {
-        walk(lanes(qs.len()), |index, mask| {
-            let node = &self.nodes[index];
-            let mut open: Mask = 0;
-            for i in each(mask) {
-                let q = qs[i];
-                if node.excludes(q, self.margin) {
-                    half[i] += self.far_sum(index, node, q);
-                } else if node.is_leaf() {
-                    half[i] += self.tris.sum_half_angles(node.start as usize, node.end as usize, q);
-                } else {
-                    open |= 1 << i;
-                }
-            }
-            (open, node.right)
-        });
-    }
-
+    /// [`Self::block`], compiled for wider vectors where the CPU has them. Rust never fuses a
+    /// multiply and an add on its own, so both versions give the same bits.
     #[inline]
-    fn cap_sum(&self, p0: [f64; 3], start: usize, end: usize, q: [f64; 3]) -> f64 {
-        let a = [p0[0] - q[0], p0[1] - q[1], p0[2] - q[2]];
-        let [ax, ay, az, bx, by, bz] = &self.cap;
-        let (ax, ay, az) = (&ax[start..end], &ay[start..end], &az[start..end]);
-        let (bx, by, bz) = (&bx[start..end], &by[start..end], &bz[start..end]);
-        let mut sum = 0.0;
-        for i in 0..ax.len() {
-            sum += half_solid_angle(
-                a,
-                [ax[i] - q[0], ay[i] - q[1], az[i] - q[2]],
-                [bx[i] - q[0], by[i] - q[1], bz[i] - q[2]],
-            );
+    fn dispatch<'o>(&self, qs: &[[f64; 3]], out: &'o mut [f64]) -> &'o mut [f64] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.block_avx2(qs, out)
+            };
+            return out;
         }
-        sum
+        self.block(qs, out);
+        out
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn block_avx2(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+        self.block(qs, out)
+    }
+
+    /// The winding numbers of a block of at most [`BLOCK`] queries.
+    #[inline(always)]
+    fn block(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+        let mut turns = [Turns::default(); BLOCK];
+        self.packet(qs, &mut turns[..qs.len()]);
+        for (o, t) in out.iter_mut().zip(&turns) {
+            *o = t.angle() / std::f64::consts::TAU;
+        }
+    }
+
+    /// Multiplies into `t` what a node outside whose box `q` lies contributes.
+    #[inline(always)]
+    fn far(&self, index: usize, node: &Node, q: [f64; 3], t: &mut Turns) {
+        match self.far[index] {
+            Far::Zero => {}
+            Far::Cap { p0, start, end } => {
+                let [ax, ay, az, bx, by, bz] = &self.cap;
+                let c = [&[][..], &[], &[], &ax[..], ay, az, bx, by, bz];
+                fold(c, Some(p0), start as usize, end as usize, q, t);
+            }
+            Far::Triangles => self.tris.fold(node.start as usize, node.end as usize, q, t),
+        }
+    }
+
+    /// Accumulates the half solid angles seen from each of `qs` into `turns`, in one walk (see
+    /// [`crate::walk`]): a query outside a node's box takes its cap, one inside opens it.
+    #[inline(always)]
+    fn packet(&self, qs: &[[f64; 3]], turns: &mut [Turns]) {
+        walk(
+            lanes(qs.len()),
+            #[inline(always)]
+            |index, mask| {
+                let node = &self.nodes[index];
+                let mut open: Mask = 0;
+                for i in each(mask) {
+                    let q = qs[i];
+                    if node.excludes(q, self.margin) {
+                        self.far(index, node, q, &mut turns[i]);
+                    } else if node.is_leaf() {
+                        self.tris.fold(node.start as usize, node.end as usize, q, &mut turns[i]);
+                    } else {
+                        open |= 1 << i;
+                    }
+                }
+                (open, node.right)
+            },
+        );
     }
 
     /// Number of triangles.

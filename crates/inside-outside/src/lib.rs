@@ -51,6 +51,7 @@ mod query;
 pub mod rays;
 pub mod segment;
 pub mod solid_angle;
+mod turns;
 mod walk;
 
 pub use error::{InsideOutsideError, Result};

@@ -12,30 +12,7 @@
 
 use nalgebra::Point3;
 
-/// `|det| ≤ ON_PLANE·|a||b||c|` counts as a query in the triangle's plane: a few ulps of the
-/// triple product, far below any distance a mesh resolves.
-const ON_PLANE: f64 = 1e-13;
-
-/// Half of the signed solid angle subtended by the triangle whose corners, relative to the query
-/// point, are `a`, `b`, `c`.
-#[inline(always)]
-pub(crate) fn half_solid_angle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
-    let la = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    let lb = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
-    let lc = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-    let det = a[0] * (b[1] * c[2] - b[2] * c[1])
-        + a[1] * (b[2] * c[0] - b[0] * c[2])
-        + a[2] * (b[0] * c[1] - b[1] * c[0]);
-    let ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    let bc = b[0] * c[0] + b[1] * c[1] + b[2] * c[2];
-    let ca = c[0] * a[0] + c[1] * a[1] + c[2] * a[2];
-    let den = la * lb * lc + ab * lc + bc * la + ca * lb;
-    // In the triangle's plane (to rounding): 0 outside the triangle (den > 0) and, by our
-    // convention, 0 on it too, the mean of the two one-sided limits ±π, where the sign of a
-    // rounding error would pick one.
-    let den = if den < 0.0 && det.abs() <= ON_PLANE * la * lb * lc { 1.0 } else { den };
-    det.atan2(den)
-}
+use crate::turns::{Turns, factor, fold};
 
 /// Signed solid angle (steradians) of the triangle `tri` seen from `q`; in `(−2π, 2π]`.
 ///
@@ -53,7 +30,8 @@ pub(crate) fn half_solid_angle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
 /// ```
 pub fn solid_angle(q: Point3<f64>, tri: [Point3<f64>; 3]) -> f64 {
     let rel = |p: Point3<f64>| [p.x - q.x, p.y - q.y, p.z - q.z];
-    2.0 * half_solid_angle(rel(tri[0]), rel(tri[1]), rel(tri[2]))
+    let (den, det) = factor(rel(tri[0]), rel(tri[1]), rel(tri[2]));
+    2.0 * det.atan2(den)
 }
 
 /// Triangles stored as nine coordinate arrays (structure of arrays), so that the inner loop over a
@@ -92,22 +70,21 @@ impl TriangleSoa {
         [self.c[3 * k][i], self.c[3 * k + 1][i], self.c[3 * k + 2][i]]
     }
 
-    /// Sum of the half solid angles of triangles `start..end` seen from `q`, in index order.
+    /// Multiplies into `t` the half-angle factors of triangles `start..end` seen from `q` (see
+    /// [`crate::turns`]).
+    #[inline(always)]
+    pub(crate) fn fold(&self, start: usize, end: usize, q: [f64; 3], t: &mut Turns) {
+        let c = &self.c;
+        let c = [&c[0][..], &c[1], &c[2], &c[3], &c[4], &c[5], &c[6], &c[7], &c[8]];
+        fold(c, None, start, end, q, t);
+    }
+
+    /// Sum of the half solid angles of triangles `start..end` seen from `q`.
     #[inline]
     pub(crate) fn sum_half_angles(&self, start: usize, end: usize, q: [f64; 3]) -> f64 {
-        let [x0, y0, z0, x1, y1, z1, x2, y2, z2] = &self.c;
-        let (x0, y0, z0) = (&x0[start..end], &y0[start..end], &z0[start..end]);
-        let (x1, y1, z1) = (&x1[start..end], &y1[start..end], &z1[start..end]);
-        let (x2, y2, z2) = (&x2[start..end], &y2[start..end], &z2[start..end]);
-        let mut sum = 0.0;
-        for i in 0..x0.len() {
-            sum += half_solid_angle(
-                [x0[i] - q[0], y0[i] - q[1], z0[i] - q[2]],
-                [x1[i] - q[0], y1[i] - q[1], z1[i] - q[2]],
-                [x2[i] - q[0], y2[i] - q[1], z2[i] - q[2]],
-            );
-        }
-        sum
+        let mut t = Turns::default();
+        self.fold(start, end, q, &mut t);
+        t.angle()
     }
 }
 

@@ -20,6 +20,7 @@ use crate::bvh::{Bvh, triangle_boxes};
 use crate::error::{InsideOutsideError, Result};
 use crate::query::{BLOCK, check_queries, map_blocks};
 use crate::solid_angle::TriangleSoa;
+use crate::turns::Turns;
 use crate::walk::{Mask, each, lanes, walk};
 use expansion::{Element, Expansion, Hot, expand};
 pub use points::OrientedPoints;
@@ -67,16 +68,26 @@ struct Lanes<const L: usize> {
     z: [f64; L],
 }
 
-/// Per-lane sums: `4π ×` far field, near field, error bound.
+/// Per-lane sums: `4π ×` far field, near field (points), half solid angles of the near
+/// triangles (see [`crate::turns`]), error bound.
 struct Acc<const L: usize> {
     far: [f64; L],
     near: [f64; L],
+    turns: [Turns; L],
     bound: [f64; L],
 }
 
 impl<const L: usize> Default for Acc<L> {
     fn default() -> Self {
-        Self { far: [0.0; L], near: [0.0; L], bound: [0.0; L] }
+        Self { far: [0.0; L], near: [0.0; L], turns: [Turns::default(); L], bound: [0.0; L] }
+    }
+}
+
+impl<const L: usize> Acc<L> {
+    /// The winding number of lane `i`.
+    #[inline(always)]
+    fn value(&self, i: usize) -> f64 {
+        self.far[i] / (4.0 * PI) + self.near[i] + self.turns[i].angle() / TAU
     }
 }
 
@@ -249,7 +260,7 @@ impl FastWindingNumber {
             ExpansionOrder::First => self.packet::<1, 1, BOUND>(&lanes, 1, &mut acc),
             ExpansionOrder::Second => self.packet::<2, 1, BOUND>(&lanes, 1, &mut acc),
         }
-        (acc.far[0] / (4.0 * PI) + acc.near[0], acc.bound[0])
+        (acc.value(0), acc.bound[0])
     }
 
     /// [`Self::eval_block`], compiled for wider vectors where the CPU has them. Rust never fuses
@@ -290,7 +301,7 @@ impl FastWindingNumber {
         let mut acc = Acc::<BLOCK>::default();
         self.packet::<P, BLOCK, false>(&lanes, n, &mut acc);
         for (i, o) in out.iter_mut().enumerate() {
-            *o = acc.far[i] / (4.0 * PI) + acc.near[i];
+            *o = acc.value(i);
         }
     }
 
@@ -342,7 +353,7 @@ impl FastWindingNumber {
                 if open != 0 && node.right == 0 {
                     for i in each(open) {
                         let qi = [q.x[i], q.y[i], q.z[i]];
-                        acc.near[i] += self.near_sum(node.start as usize, node.end as usize, qi);
+                        self.near(node.start as usize, node.end as usize, qi, acc, i);
                     }
                     return (0, 0);
                 }
@@ -351,11 +362,18 @@ impl FastWindingNumber {
         );
     }
 
-    /// Exact winding number of the elements `start..end`.
+    /// Adds the exact winding number of the elements `start..end` to lane `i` of `acc`.
     #[inline(always)]
-    fn near_sum(&self, start: usize, end: usize, q: [f64; 3]) -> f64 {
+    fn near<const L: usize>(
+        &self,
+        start: usize,
+        end: usize,
+        q: [f64; 3],
+        acc: &mut Acc<L>,
+        i: usize,
+    ) {
         match &self.near {
-            Near::Triangles(t) => t.sum_half_angles(start, end, q) / TAU,
+            Near::Triangles(t) => t.fold(start, end, q, &mut acc.turns[i]),
             Near::Points([x, y, z, nx, ny, nz]) => {
                 let (x, y, z) = (&x[start..end], &y[start..end], &z[start..end]);
                 let (nx, ny, nz) = (&nx[start..end], &ny[start..end], &nz[start..end]);
@@ -367,7 +385,7 @@ impl FastWindingNumber {
                         s += (nx[i] * d[0] + ny[i] * d[1] + nz[i] * d[2]) / (d2 * d2.sqrt());
                     }
                 }
-                s / (4.0 * PI)
+                acc.near[i] += s / (4.0 * PI);
             }
         }
     }
@@ -431,7 +449,7 @@ mod stats {
                 hi[d] = hi[d].max(p[d]);
             }
         }
-        for (beta, leaf) in [(2.0, 8), (2.0, 16), (2.0, 4), (2.5, 8), (3.0, 8)] {
+        for (beta, leaf) in [(2.0, 8), (2.1, 8), (2.1, 16), (2.1, 12), (2.2, 8)] {
             let f = FastWindingNumber::new(
                 &mesh,
                 &FastParams { beta, leaf_size: leaf, ..Default::default() },
