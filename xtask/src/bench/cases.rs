@@ -260,9 +260,9 @@ pub const CASES: &[Case] = &[
     },
     Case {
         name: "fwn_1m",
-        what: "fast winding number (order 2) at 1M queries, build included; ours β = 2.2, libigl β = 2 \
-               (max/mean error vs exact at 10⁵ queries in the box: ours 2.9e-3/3.5e-4, libigl \
-               3.1e-3/4.4e-4)",
+        what: "fast winding number (order 2) at 1M queries, build included; ours β = 2.1, libigl β = 2 \
+               (max/mean error vs libigl's exact winding number at the first 10⁵ of these queries: \
+               ours 3.17e-3/3.44e-4, libigl 3.37e-3/3.57e-4)",
         input: Input::Dev("armadillo.obj"),
         ours: Some(super::inside::fwn_1m),
         peers: &[super::inside::IGL_FWN],

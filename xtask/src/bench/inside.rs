@@ -18,9 +18,10 @@ use crate::validate::spatial::queries_n;
 
 /// Queries per batch.
 pub const N: usize = 1_000_000;
-/// Our β in the fast case: at 2.2 our max and mean errors against the exact winding number are
-/// below libigl's at its default β = 2 on these queries (see the case's description).
-pub const FAST_BETA: f64 = 2.2;
+/// Our β in the fast case: at 2.1 our max and mean errors against the exact winding number
+/// (3.2e-3 and 3.4e-4 at the first 10⁵ of these queries) are below libigl's at its default β = 2
+/// (3.4e-3 and 3.6e-4), see the case's description.
+pub const FAST_BETA: f64 = 2.1;
 
 /// libigl's exact winding number.
 pub const IGL_WN: Peer = Peer { label: "libigl", script: "bench_inside.py", case: "wn_igl" };
