@@ -51,9 +51,17 @@ pub(crate) struct Bvh {
 /// Deepest tree the builder makes; traversal stacks are sized from it.
 pub(crate) const MAX_DEPTH: usize = 60;
 
+/// Subtrees with at least this many primitives build their two children in parallel.
+const PARALLEL_FROM: usize = 4096;
+
 impl Bvh {
     /// Builds the tree over primitives with boxes `lo[i]..hi[i]` and centroids `centroid[i]`,
     /// with at most `leaf_size` primitives per leaf. Needs at least one primitive.
+    ///
+    /// The shape of the tree depends on the primitive count alone (median splits), so every
+    /// subtree's place in the pre-order array is known before it is built: the two halves of a
+    /// large node are built in parallel, each into its own slice, and the result is the same for
+    /// any thread count.
     pub(crate) fn build(
         lo: &[[f64; 3]],
         hi: &[[f64; 3]],
@@ -61,38 +69,57 @@ impl Bvh {
         leaf_size: usize,
     ) -> Self {
         let n = centroid.len();
-        let mut bvh = Bvh {
-            nodes: Vec::with_capacity(2 * n / leaf_size.max(1) + 1),
-            order: (0..n as u32).collect(),
-        };
         let input = Input { lo, hi, centroid, leaf_size: leaf_size.max(1) };
-        bvh.split(&input, 0, n, 0);
-        bvh
+        let empty = Node { lo: [0.0; 3], hi: [0.0; 3], start: 0, end: 0, right: 0 };
+        let mut nodes = vec![empty; input.count(n, 0)];
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        input.fill(&mut nodes, 0, &mut order, 0, 0);
+        Bvh { nodes, order }
+    }
+}
+
+impl Input<'_> {
+    /// Nodes of the subtree over `n` primitives at `depth`.
+    fn count(&self, n: usize, depth: usize) -> usize {
+        if n <= self.leaf_size || depth + 1 >= MAX_DEPTH {
+            1
+        } else {
+            1 + self.count(n / 2, depth + 1) + self.count(n - n / 2, depth + 1)
+        }
     }
 
-    fn split(&mut self, input: &Input<'_>, start: usize, end: usize, depth: usize) -> usize {
+    /// Builds the subtree over `order` (primitives `offset..` in tree order) into `nodes`, whose
+    /// first element gets index `index` in the whole tree.
+    fn fill(
+        &self,
+        nodes: &mut [Node],
+        index: usize,
+        order: &mut [u32],
+        offset: usize,
+        depth: usize,
+    ) {
+        let n = order.len();
         let mut node = Node {
             lo: [f64::INFINITY; 3],
             hi: [f64::NEG_INFINITY; 3],
-            start: start as u32,
-            end: end as u32,
+            start: offset as u32,
+            end: (offset + n) as u32,
             right: 0,
         };
         let mut clo = [f64::INFINITY; 3];
         let mut chi = [f64::NEG_INFINITY; 3];
-        for &p in &self.order[start..end] {
+        for &p in order.iter() {
             let p = p as usize;
             for d in 0..3 {
-                node.lo[d] = node.lo[d].min(input.lo[p][d]);
-                node.hi[d] = node.hi[d].max(input.hi[p][d]);
-                clo[d] = clo[d].min(input.centroid[p][d]);
-                chi[d] = chi[d].max(input.centroid[p][d]);
+                node.lo[d] = node.lo[d].min(self.lo[p][d]);
+                node.hi[d] = node.hi[d].max(self.hi[p][d]);
+                clo[d] = clo[d].min(self.centroid[p][d]);
+                chi[d] = chi[d].max(self.centroid[p][d]);
             }
         }
-        let index = self.nodes.len();
-        self.nodes.push(node);
-        if end - start <= input.leaf_size || depth + 1 >= MAX_DEPTH {
-            return index;
+        if n <= self.leaf_size || depth + 1 >= MAX_DEPTH {
+            nodes[0] = node;
+            return;
         }
         let extent = [chi[0] - clo[0], chi[1] - clo[1], chi[2] - clo[2]];
         let axis = if extent[0] >= extent[1] && extent[0] >= extent[2] {
@@ -102,20 +129,30 @@ impl Bvh {
         } else {
             2
         };
-        let mid = start + (end - start) / 2;
+        let mid = n / 2;
         // Ties broken by index, so the tree does not depend on the unstable selection's whims.
-        self.order[start..end].select_nth_unstable_by(mid - start, |&a, &b| {
-            input.centroid[a as usize][axis]
-                .total_cmp(&input.centroid[b as usize][axis])
+        order.select_nth_unstable_by(mid, |&a, &b| {
+            self.centroid[a as usize][axis]
+                .total_cmp(&self.centroid[b as usize][axis])
                 .then(a.cmp(&b))
         });
-        self.split(input, start, mid, depth + 1);
-        let right = self.split(input, mid, end, depth + 1);
-        self.nodes[index].right = right as u32;
-        index
+        let left_nodes = self.count(mid, depth + 1);
+        node.right = (index + 1 + left_nodes) as u32;
+        nodes[0] = node;
+        let (ln, rn) = nodes[1..].split_at_mut(left_nodes);
+        let (lo, ro) = order.split_at_mut(mid);
+        let mut left = move || self.fill(ln, index + 1, lo, offset, depth + 1);
+        let mut right = move || self.fill(rn, index + 1 + left_nodes, ro, offset + mid, depth + 1);
+        if n >= PARALLEL_FROM {
+            rayon::join(left, right);
+        } else {
+            left();
+            right();
+        }
     }
 }
 
+/// The primitives' boxes and centroids, and the leaf size.
 struct Input<'a> {
     lo: &'a [[f64; 3]],
     hi: &'a [[f64; 3]],
@@ -159,7 +196,8 @@ mod tests {
 
     #[test]
     fn every_primitive_in_exactly_one_leaf_and_boxes_nest() {
-        let pts: Vec<[f64; 3]> = (0..1000)
+        // Large enough for the parallel split.
+        let pts: Vec<[f64; 3]> = (0..3 * PARALLEL_FROM)
             .map(|i| [(i * 37 % 101) as f64, (i * 11 % 53) as f64, (i % 7) as f64])
             .collect();
         let bvh = Bvh::build(&pts, &pts, &pts, 4);
@@ -184,5 +222,22 @@ mod tests {
             }
         }
         assert!(seen.iter().all(|&s| s == 1));
+    }
+
+    #[test]
+    fn the_same_tree_for_any_thread_count() {
+        let pts: Vec<[f64; 3]> = (0..5 * PARALLEL_FROM)
+            .map(|i| [(i * 7919 % 10007) as f64, (i * 31 % 97) as f64, (i % 13) as f64])
+            .collect();
+        let key = |b: &Bvh| {
+            let nodes: Vec<_> =
+                b.nodes.iter().map(|n| (n.lo, n.hi, n.start, n.end, n.right)).collect();
+            (nodes, b.order.clone())
+        };
+        let with = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+            pool.install(|| key(&Bvh::build(&pts, &pts, &pts, 8)))
+        };
+        assert_eq!(with(1), with(3));
     }
 }

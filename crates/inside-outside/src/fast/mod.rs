@@ -148,6 +148,7 @@ impl FastWindingNumber {
         let tris = TriangleSoa::gather(mesh.positions(), mesh.faces(), &bvh.order);
         // Per-triangle data in hierarchy order: area, unit normal, centroid, covariance/area.
         let data: Vec<TriangleMoments> = (0..tris.len())
+            .into_par_iter()
             .map(|i| {
                 let v = [tris.corner(i, 0), tris.corner(i, 1), tris.corner(i, 2)];
                 let e1 = [v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]];
