@@ -1,5 +1,6 @@
 //! Checks and parallel evaluation shared by every method.
 
+use meridian_mesh_core::spatial::morton_order;
 use nalgebra::Point3;
 use rayon::prelude::*;
 
@@ -87,50 +88,9 @@ where
     Ok(out)
 }
 
-/// Query indices sorted by the Morton code of their cell in a 2²¹-per-axis grid over their box
-/// (ties by index: a total order, so the same for any thread count).
-pub(crate) fn morton_order(queries: &[Point3<f64>]) -> Vec<u32> {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for q in queries {
-        for d in 0..3 {
-            lo[d] = lo[d].min(q[d]);
-            hi[d] = hi[d].max(q[d]);
-        }
-    }
-    let scale = [0, 1, 2].map(|d| if hi[d] > lo[d] { 2097151.0 / (hi[d] - lo[d]) } else { 0.0 });
-    let mut keyed: Vec<(u64, u32)> = queries
-        .par_iter()
-        .enumerate()
-        .map(|(i, q)| {
-            let c = [0, 1, 2].map(|d| (((q[d] - lo[d]) * scale[d]) as u64).min(2097151));
-            (spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2, i as u32)
-        })
-        .collect();
-    keyed.par_sort_unstable();
-    keyed.into_iter().map(|(_, i)| i).collect()
-}
-
-/// The 21 low bits of `x`, two zero bits between each.
-fn spread(mut x: u64) -> u64 {
-    x &= 0x1f_ffff;
-    x = (x | x << 32) & 0x001f_0000_0000_ffff;
-    x = (x | x << 16) & 0x001f_0000_ff00_00ff;
-    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
-    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
-    x = (x | x << 2) & 0x1249_2492_4924_9249;
-    x
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn spread_interleaves() {
-        assert_eq!(spread(0b11), 0b1001);
-        assert_eq!(spread(0x1f_ffff).count_ones(), 21);
-    }
 
     #[test]
     fn sorted_evaluation_keeps_input_order() {

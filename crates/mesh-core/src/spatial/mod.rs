@@ -4,6 +4,7 @@
 //! - [`MeshBvh`]: a mesh with its BVH, answering closest-point ([`closest`]), signed-distance
 //!   ([`signed`]) and ray ([`ray`]) queries, one at a time or batched in parallel.
 //! - [`KdTree`]: k-nearest and radius search over point sets ([`kdtree`]).
+//! - [`morton_order`]: a Z-curve processing order for batches of queries ([`morton`]).
 //!
 //! ```
 //! use meridian_mesh_core::{shapes, spatial::MeshBvh, nalgebra::Point3};
@@ -19,6 +20,7 @@
 pub mod bvh;
 pub mod closest;
 pub mod kdtree;
+pub mod morton;
 pub mod ray;
 pub mod signed;
 mod slab;
@@ -28,6 +30,7 @@ pub mod wide;
 pub use bvh::{Aabb, Bvh};
 pub use closest::{Closest, ClosestScratch};
 pub use kdtree::{KdTree, Neighbour};
+pub use morton::morton_order;
 pub use ray::{Ray, RayHit, RayScratch};
 pub use signed::SignedDistance;
 pub use triangle::{Feature, TrianglePoint, closest_on_triangle};
