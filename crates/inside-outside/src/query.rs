@@ -1,6 +1,6 @@
 //! Checks and parallel evaluation shared by every method.
 
-use meridian_mesh_core::spatial::morton_order;
+use meridian_mesh_core::spatial::{MortonGrid, morton_order};
 use nalgebra::Point3;
 use rayon::prelude::*;
 
@@ -37,7 +37,7 @@ where
         });
         return Ok(out);
     }
-    let order = morton_order(queries);
+    let order = morton_order(queries, MortonGrid::PerAxis);
     let sorted: Vec<f64> = order
         .par_chunks(QUERY_CHUNK)
         .flat_map_iter(|c| {
@@ -68,7 +68,7 @@ where
     let order: Vec<u32> = if queries.len() < SORT_FROM {
         (0..queries.len() as u32).collect()
     } else {
-        morton_order(queries)
+        morton_order(queries, MortonGrid::PerAxis)
     };
     let mut sorted = vec![0.0; queries.len()];
     sorted.par_chunks_mut(QUERY_CHUNK).zip(order.par_chunks(QUERY_CHUNK)).for_each(|(o, idx)| {

@@ -7,11 +7,11 @@
 //! order is a pure function of the points (ties by index), hence the same for any thread count.
 
 use meridian_mesh_core::nalgebra::Point3;
-use meridian_mesh_core::spatial::morton_order;
+use meridian_mesh_core::spatial::{MortonGrid, morton_order};
 
 /// The points sorted along the Z-curve of their bounding box (ties by input index).
 pub fn morton_sorted(points: &[Point3<f64>]) -> Vec<Point3<f64>> {
-    morton_order(points).into_iter().map(|i| points[i as usize]).collect()
+    morton_order(points, MortonGrid::Cubic).into_iter().map(|i| points[i as usize]).collect()
 }
 
 #[cfg(test)]

@@ -30,7 +30,7 @@ pub mod wide;
 pub use bvh::{Aabb, Bvh};
 pub use closest::{Closest, ClosestScratch};
 pub use kdtree::{KdTree, Neighbour};
-pub use morton::morton_order;
+pub use morton::{MortonGrid, morton_order};
 pub use ray::{Ray, RayHit, RayScratch};
 pub use signed::SignedDistance;
 pub use triangle::{Feature, TrianglePoint, closest_on_triangle};

@@ -2,9 +2,9 @@
 //! so that batched queries walking a tree find its nodes and leaves still cached.
 //!
 //! ```
-//! use meridian_mesh_core::{nalgebra::Point3, spatial::morton_order};
+//! use meridian_mesh_core::{nalgebra::Point3, spatial::{MortonGrid, morton_order}};
 //! let pts = [Point3::new(1.0, 1.0, 0.0), Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0)];
-//! assert_eq!(morton_order(&pts), vec![1, 2, 0]);
+//! assert_eq!(morton_order(&pts, MortonGrid::PerAxis), vec![1, 2, 0]);
 //! ```
 
 use nalgebra::Point3;
@@ -13,10 +13,20 @@ use rayon::prelude::*;
 /// Largest cell coordinate of the 2²¹-per-axis grid.
 const MAX_CELL: u64 = (1 << 21) - 1;
 
-/// Point indices sorted by the Morton code of their cell in a 2²¹-per-axis grid over the points'
-/// bounding box, ties by index: a total order, hence the same for any thread count. Non-finite
+/// How [`morton_order`] lays its 2²¹ × 2²¹ × 2²¹ grid of cells over the points' bounding box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MortonGrid {
+    /// 2²¹ cells along every side of the box: the finest split of every axis.
+    PerAxis,
+    /// Cubic cells, 2²¹ along the longest side: a run of codes stays compact in space whatever
+    /// the box's aspect ratio.
+    Cubic,
+}
+
+/// Point indices sorted by the Morton code of their cell in `grid` over the points' bounding
+/// box, ties by index: a total order, hence the same for any thread count. Non-finite
 /// coordinates land in the grid's first or last cell (callers check their inputs).
-pub fn morton_order(points: &[Point3<f64>]) -> Vec<u32> {
+pub fn morton_order(points: &[Point3<f64>], grid: MortonGrid) -> Vec<u32> {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     for p in points {
@@ -25,8 +35,14 @@ pub fn morton_order(points: &[Point3<f64>]) -> Vec<u32> {
             hi[d] = hi[d].max(p[d]);
         }
     }
-    let scale =
-        [0, 1, 2].map(|d| if hi[d] > lo[d] { MAX_CELL as f64 / (hi[d] - lo[d]) } else { 0.0 });
+    let per_axis = |d: usize| if hi[d] > lo[d] { MAX_CELL as f64 / (hi[d] - lo[d]) } else { 0.0 };
+    let scale = match grid {
+        MortonGrid::PerAxis => [0, 1, 2].map(per_axis),
+        MortonGrid::Cubic => {
+            let extent = (0..3).map(|d| hi[d] - lo[d]).fold(0.0, f64::max);
+            [if extent > 0.0 { MAX_CELL as f64 / extent } else { 0.0 }; 3]
+        }
+    };
     let mut keyed: Vec<(u64, u32)> = points
         .par_iter()
         .enumerate()
@@ -67,7 +83,8 @@ mod tests {
         let pts: Vec<_> = (0..64)
             .map(|i| Point3::new(f64::from(i % 4), f64::from((i / 4) % 4), f64::from(i / 16)))
             .collect();
-        let order = morton_order(&pts);
+        let order = morton_order(&pts, MortonGrid::PerAxis);
+        assert_eq!(order, morton_order(&pts, MortonGrid::Cubic), "a cube: both grids agree");
         let mut seen = order.clone();
         seen.sort_unstable();
         assert_eq!(seen, (0..64).collect::<Vec<u32>>());
@@ -81,7 +98,9 @@ mod tests {
     #[test]
     fn ties_and_degenerate_boxes_keep_input_order() {
         let pts = vec![Point3::new(2.0, 2.0, 2.0); 5];
-        assert_eq!(morton_order(&pts), vec![0, 1, 2, 3, 4]);
-        assert!(morton_order(&[]).is_empty());
+        for grid in [MortonGrid::PerAxis, MortonGrid::Cubic] {
+            assert_eq!(morton_order(&pts, grid), vec![0, 1, 2, 3, 4]);
+            assert!(morton_order(&[], grid).is_empty());
+        }
     }
 }
