@@ -4,6 +4,7 @@
 use std::collections::HashMap;
 
 use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::topology::UnionFind;
 
 use crate::error::{ParameterizationError, Result};
 
@@ -65,14 +66,7 @@ pub fn cut_along(mesh: &TriMesh, seams: &[[u32; 2]]) -> Result<CutMesh> {
     }
     // Corners (face, slot) joined across every interior edge that is not a seam.
     let faces = mesh.faces();
-    let mut parent: Vec<u32> = (0..3 * faces.len() as u32).collect();
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
+    let mut classes = UnionFind::new(3 * faces.len());
     let corner = |f: u32, v: u32| {
         let s = faces[f as usize].iter().position(|&w| w == v).unwrap_or(0);
         3 * f + s as u32
@@ -83,8 +77,7 @@ pub fn cut_along(mesh: &TriMesh, seams: &[[u32; 2]]) -> Result<CutMesh> {
         }
         let (f, g) = (edges.faces_of(e)[0], edges.faces_of(e)[1]);
         for v in [a, b] {
-            let (x, y) = (find(&mut parent, corner(f, v)), find(&mut parent, corner(g, v)));
-            parent[x as usize] = y;
+            classes.union(corner(f, v), corner(g, v));
         }
     }
     // One vertex per corner class; the first class met at a vertex keeps its index.
@@ -95,7 +88,7 @@ pub fn cut_along(mesh: &TriMesh, seams: &[[u32; 2]]) -> Result<CutMesh> {
     let mut new_faces = faces.to_vec();
     for (f, t) in faces.iter().enumerate() {
         for s in 0..3 {
-            let root = find(&mut parent, (3 * f + s) as u32);
+            let root = classes.find((3 * f + s) as u32);
             let v = t[s];
             let id = *class_vertex.entry(root).or_insert_with(|| {
                 if used[v as usize] {

@@ -116,19 +116,7 @@ impl LinOp<f64> for ShiftInvert<'_> {
 pub(crate) fn smallest_nontrivial(mesh: &TriMesh) -> Result<(f64, Vec<f64>)> {
     let n = mesh.n_vertices();
     let q = conformal_energy(mesh)?;
-    // Boundary mass: half the length of both boundary edges at each boundary vertex.
-    let mut bm = vec![0.0; 2 * n];
-    let p = mesh.positions();
-    for lp in mesh.topology().boundary_loops() {
-        let k = lp.vertices.len();
-        for i in 0..k {
-            let (a, b) = (lp.vertices[i] as usize, lp.vertices[(i + 1) % k] as usize);
-            let h = 0.5 * (p[a] - p[b]).norm();
-            for (v, s) in [(a, 0), (b, 0), (a, n), (b, n)] {
-                bm[v + s] += h;
-            }
-        }
-    }
+    let bm = boundary_mass(mesh);
     let bmat = meridian_operators::mass::diagonal(&bm);
     let tq: f64 = q.triplet_iter().filter(|e| e.row == e.col).map(|e| *e.val).sum();
     let tb: f64 = bm.iter().sum();
@@ -153,7 +141,7 @@ pub(crate) fn smallest_nontrivial(mesh: &TriMesh) -> Result<(f64, Vec<f64>)> {
     if m < 2 + N_EIG {
         return Err(ParameterizationError::NoConvergence(0));
     }
-    let (mu, y) = if m > KRYLOV_MIN { krylov(&op, n, p)? } else { dense(&op)? };
+    let (mu, y) = if m > KRYLOV_MIN { krylov(&op, n, mesh.positions())? } else { dense(&op)? };
     if !(mu.is_finite() && mu > 0.0) {
         return Err(ParameterizationError::NoConvergence(MAX_ITERATIONS));
     }
@@ -279,6 +267,25 @@ fn finish(mesh: &TriMesh, x: &[f64]) -> Vec<[f64; 2]> {
     uv
 }
 
+/// The diagonal of the boundary mass `B` over `[u; v]` (length `2n`): half the length of both
+/// boundary edges at each boundary vertex, zero inside.
+fn boundary_mass(mesh: &TriMesh) -> Vec<f64> {
+    let n = mesh.n_vertices();
+    let mut bm = vec![0.0; 2 * n];
+    let p = mesh.positions();
+    for lp in mesh.topology().boundary_loops() {
+        let k = lp.vertices.len();
+        for i in 0..k {
+            let (a, b) = (lp.vertices[i] as usize, lp.vertices[(i + 1) % k] as usize);
+            let h = 0.5 * (p[a] - p[b]).norm();
+            for v in [a, b, a + n, b + n] {
+                bm[v] += h;
+            }
+        }
+    }
+    bm
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -293,18 +300,7 @@ mod tests {
         for e in q.triplet_iter() {
             qd[(e.row, e.col)] += *e.val;
         }
-        let mut bm = vec![0.0; 2 * n];
-        let p = mesh.positions();
-        for lp in mesh.topology().boundary_loops() {
-            let k = lp.vertices.len();
-            for i in 0..k {
-                let (a, b) = (lp.vertices[i] as usize, lp.vertices[(i + 1) % k] as usize);
-                let h = 0.5 * (p[a] - p[b]).norm();
-                for v in [a, b, a + n, b + n] {
-                    bm[v] += h;
-                }
-            }
-        }
+        let bm = boundary_mass(mesh);
         let bd: Vec<usize> = (0..2 * n).filter(|&i| bm[i] > 0.0).collect();
         let id: Vec<usize> = (0..2 * n).filter(|&i| bm[i] == 0.0).collect();
         let sub =

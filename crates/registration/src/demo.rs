@@ -39,6 +39,16 @@ pub struct DemoResult {
 /// # Errors
 /// Not expected (the inputs are built in).
 pub fn known_motion(method: Method, seed: u64) -> Result<DemoResult> {
+    known_motion_with(&IcpOptions { method, seed, ..IcpOptions::default() })
+}
+
+/// [`known_motion`] with any options (`options.seed` also draws the samples), e.g. to compare
+/// ICP variants on the demo's case.
+///
+/// # Errors
+/// Invalid `options`, as for [`register`].
+pub fn known_motion_with(options: &IcpOptions) -> Result<DemoResult> {
+    let (method, seed) = (options.method, options.seed);
     let shape = lumpy(4)?;
     let (diag, centre) = extent(&shape);
     let g = motion(
@@ -50,8 +60,7 @@ pub fn known_motion(method: Method, seed: u64) -> Result<DemoResult> {
     let moved = transform_isometry(&shape, &g)?;
     let source = Source::mesh(&moved, 5000, Sampling::Fixed, seed)?;
     let target = Target::mesh(&shape)?;
-    let registration =
-        register(&source, &target, &IcpOptions { method, seed, ..IcpOptions::default() })?;
+    let registration = register(&source, &target, options)?;
     let truth = g.inverse();
     let (rot, tr) = motion_error(&registration.transform, &truth, &(g * centre));
     Ok(DemoResult {

@@ -312,17 +312,13 @@ fn anderson_acceleration_converges_where_plain_point_to_point_stalls() -> Result
     assert!(d.translation_error < 1e-4, "{}", d.translation_error);
     assert!(d.registration.iterations < 100);
     // The same case without acceleration.
-    let shape = lumpy(4)?;
-    let (diag, centre) = extent(&shape);
-    let g = motion(
-        &Vector3::new(1.0, 2.0, 0.5),
-        25.0,
-        &centre,
-        &(Vector3::new(0.06, -0.05, 0.04) * diag),
-    );
-    let source = Source::mesh(&transform_isometry(&shape, &g)?, 5000, Sampling::Fixed, 1)?;
-    let plain = IcpOptions { acceleration: Acceleration::None, seed: 1, ..IcpOptions::default() };
-    let r = register(&source, &Target::mesh(&shape)?, &plain)?;
+    let plain = IcpOptions {
+        method: Method::PointToPoint,
+        acceleration: Acceleration::None,
+        seed: 1,
+        ..IcpOptions::default()
+    };
+    let r = meridian_registration::demo::known_motion_with(&plain)?.registration;
     assert!(!r.converged && r.iterations == 100, "{r:?}");
     Ok(())
 }

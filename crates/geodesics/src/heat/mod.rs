@@ -27,6 +27,7 @@ mod frames;
 
 use faer::Mat;
 use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::topology::UnionFind;
 use meridian_operators::OperatorsError;
 use meridian_operators::laplacian::{self, intrinsic_delaunay_laplacian};
 use meridian_operators::mass;
@@ -238,10 +239,10 @@ impl HeatSolver {
             };
 
         // Components (over the triangulation's edges) and one pinned vertex in each.
-        let mut uf: Vec<u32> = (0..n as u32).collect();
+        let mut uf = UnionFind::new(n);
         for t in &faces {
-            union(&mut uf, t[0], t[1]);
-            union(&mut uf, t[1], t[2]);
+            uf.union(t[0], t[1]);
+            uf.union(t[1], t[2]);
         }
         let mut comp_id = vec![u32::MAX; n];
         let mut component = vec![0u32; n];
@@ -249,7 +250,7 @@ impl HeatSolver {
         let mut pins = Vec::new();
         for v in 0..n {
             let Some(a) = active[v] else { continue };
-            let r = find(&mut uf, v as u32) as usize;
+            let r = uf.find(v as u32) as usize;
             if comp_id[r] == u32::MAX {
                 comp_id[r] = n_components as u32;
                 n_components += 1;
@@ -535,21 +536,6 @@ fn numbering(keep: &[bool]) -> (Vec<Option<u32>>, usize) {
         })
         .collect();
     (map, k as usize)
-}
-
-fn find(uf: &mut [u32], mut x: u32) -> u32 {
-    while uf[x as usize] != x {
-        uf[x as usize] = uf[uf[x as usize] as usize];
-        x = uf[x as usize];
-    }
-    x
-}
-
-fn union(uf: &mut [u32], a: u32, b: u32) {
-    let (ra, rb) = (find(uf, a), find(uf, b));
-    if ra != rb {
-        uf[ra.max(rb) as usize] = ra.min(rb);
-    }
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! its barriers, and the cut vertices where patches meet.
 
 use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::topology::UnionFind;
 
 use super::barrier::Barriers;
 
@@ -40,11 +41,11 @@ impl Patches {
     pub fn new(mesh: &TriMesh, barriers: &Barriers) -> Self {
         let edges = mesh.edges();
         let nf = mesh.n_faces();
-        let mut uf: Vec<u32> = (0..nf as u32).collect();
+        let mut uf = UnionFind::new(nf);
         for e in 0..edges.len() {
             if let [f, g] = edges.faces_of(e) {
                 if !barriers.is_barrier_edge(e) {
-                    union(&mut uf, *f, *g);
+                    uf.union(*f, *g);
                 }
             }
         }
@@ -52,7 +53,7 @@ impl Patches {
         let mut face_patch = vec![0u32; nf];
         let mut patches: Vec<Patch> = Vec::new();
         for (f, fp) in face_patch.iter_mut().enumerate() {
-            let r = find(&mut uf, f as u32) as usize;
+            let r = uf.find(f as u32) as usize;
             if id[r] == u32::MAX {
                 id[r] = patches.len() as u32;
                 patches.push(Patch { faces: Vec::new(), vertices: Vec::new() });
@@ -80,20 +81,5 @@ impl Patches {
             patch.vertices.dedup();
         }
         Self { patches, face_patch, is_cut }
-    }
-}
-
-fn find(uf: &mut [u32], mut x: u32) -> u32 {
-    while uf[x as usize] != x {
-        uf[x as usize] = uf[uf[x as usize] as usize];
-        x = uf[x as usize];
-    }
-    x
-}
-
-fn union(uf: &mut [u32], a: u32, b: u32) {
-    let (ra, rb) = (find(uf, a), find(uf, b));
-    if ra != rb {
-        uf[ra.max(rb) as usize] = ra.min(rb);
     }
 }

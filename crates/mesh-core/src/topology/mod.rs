@@ -32,6 +32,7 @@ pub use halfedges::Halfedges;
 pub use manifold::{non_manifold_edges, non_manifold_vertices};
 pub use orientation::{Orientation, Reorient, Reoriented, reorient};
 pub use summary::{ComponentTopology, Topology};
+pub use union_find::UnionFind;
 pub use vertex_faces::VertexFaces;
 pub use vertex_neighbours::VertexNeighbours;
 
