@@ -30,7 +30,7 @@ FULL_MAX_FACES = 30_000
 SAMPLE_SIZE = 2_000
 # Sparse matrices are stored in full (COO triplets) up to this many faces; above, a seeded sample
 # of rows plus the Frobenius norm and nnz.
-SPARSE_FULL_MAX_FACES = 10_000
+SPARSE_FULL_MAX_FACES = 5_000
 SPARSE_SAMPLE_ROWS = 200
 SEED = 20261212
 FORMAT = 1
