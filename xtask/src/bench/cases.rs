@@ -321,6 +321,7 @@ fn cotan_mass(path: &Path) -> Result<Timed> {
     let mesh = input_mesh(path)?;
     Ok(Box::new(move || {
         let p = laplacian::CotanParams { degenerate: laplacian::Degenerate::Skip };
+        let mesh = super::data::cold(&mesh)?;
         std::hint::black_box(laplacian::cotan_laplacian_with(&mesh, &p)?);
         std::hint::black_box(mass::mass_matrix(&mesh, mass::MassKind::Voronoi)?);
         Ok(())
@@ -330,6 +331,7 @@ fn cotan_mass(path: &Path) -> Result<Timed> {
 fn intrinsic_delaunay(path: &Path) -> Result<Timed> {
     let mesh = input_mesh(path)?;
     Ok(Box::new(move || {
+        let mesh = super::data::cold(&mesh)?;
         std::hint::black_box(meridian_operators::laplacian::intrinsic_delaunay_laplacian(&mesh)?);
         Ok(())
     }))

@@ -15,6 +15,13 @@ pub fn midpoint_subdivide(mesh: &TriMesh) -> Result<TriMesh> {
     Ok(meridian_mesh_core::subdivide::midpoint(mesh)?)
 }
 
+/// The same mesh with an empty connectivity cache (edges, adjacency, topology), rebuilt from
+/// copies of its arrays. Timed closures call it first so that every run pays for the adjacency
+/// it uses, as the peers do, which start from `V, F` arrays (and copy them) on every call.
+pub fn cold(mesh: &TriMesh) -> Result<TriMesh> {
+    Ok(TriMesh::new(mesh.positions().to_vec(), mesh.faces().to_vec())?)
+}
+
 /// The generated benchmark inputs.
 pub struct BenchData {
     /// ASCII OBJ.

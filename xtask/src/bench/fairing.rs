@@ -40,7 +40,7 @@ pub fn implicit_step(path: &Path) -> Result<Timed> {
         ..Default::default()
     };
     Ok(Box::new(move || {
-        std::hint::black_box(implicit_fairing(&mesh, &params)?);
+        std::hint::black_box(implicit_fairing(&super::data::cold(&mesh)?, &params)?);
         Ok(())
     }))
 }
@@ -59,7 +59,7 @@ fn energy_case(subdivisions: u32) -> Result<Timed> {
         ..Default::default()
     };
     Ok(Box::new(move || {
-        let out = fair_energy(&noisy, &params)?;
+        let out = fair_energy(&super::data::cold(&noisy)?, &params)?;
         // The history holds the input and one record per iteration: all ten must have run.
         if out.history.len() != ENERGY_ITERATIONS + 1 {
             bail!("the descent stopped early ({:?})", out.stop);

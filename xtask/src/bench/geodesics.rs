@@ -59,7 +59,7 @@ pub fn sources(n_vertices: usize) -> Vec<u32> {
 pub fn heat_precompute(path: &Path) -> Result<Timed> {
     let m = mesh(path)?;
     Ok(Box::new(move || {
-        std::hint::black_box(HeatSolver::new(&m, &HeatParams::default())?);
+        std::hint::black_box(HeatSolver::new(&super::data::cold(&m)?, &HeatParams::default())?);
         Ok(())
     }))
 }

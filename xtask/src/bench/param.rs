@@ -4,9 +4,10 @@
 //! The ~100k-face cap is `camelhead.off` (the mesh of libigl's parameterization tutorials)
 //! midpoint-subdivided once: 90,816 faces, one boundary loop; libigl's side makes the same mesh
 //! with `igl.upsample` (same positions, another vertex numbering). Loading and subdivision are
-//! untimed; the timed work is the whole map from `V, F` (weights, boundary, factorisation,
-//! solve), as libigl's calls are. The million-face disk is ours only: a 707 × 707 grid
-//! (999,698 faces) bent into a half cylinder, so the map is not the identity.
+//! untimed; the timed work is the whole map from `V, F` (a fresh `TriMesh` with an empty
+//! adjacency cache, weights, boundary, factorisation, solve), as libigl's calls are. The
+//! million-face disk is ours only: a 707 × 707 grid (999,698 faces) bent into a half cylinder,
+//! so the map is not the identity.
 
 use std::path::Path;
 
@@ -44,6 +45,7 @@ fn disk_1m() -> Result<TriMesh> {
 
 fn harmonic(m: TriMesh) -> Timed {
     Box::new(move || {
+        let m = super::data::cold(&m)?;
         std::hint::black_box(fixed_boundary(&m, Weights::Cotangent, &BoundaryShape::Circle)?);
         Ok(())
     })
@@ -53,6 +55,7 @@ fn harmonic(m: TriMesh) -> Timed {
 /// half-way round, at (0, 0) and (1, 0).
 fn lscm(m: TriMesh) -> Result<Timed> {
     Ok(Box::new(move || {
+        let m = super::data::cold(&m)?;
         let lp = &meridian_parameterization::flattening_loops(&m)?[0];
         let pins = [(lp[0], [0.0, 0.0]), (lp[lp.len() / 2], [1.0, 0.0])];
         std::hint::black_box(lscm_with_pins(&m, &pins)?);
