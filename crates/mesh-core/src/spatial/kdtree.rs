@@ -14,8 +14,9 @@
 //! Layout: the points are copied in tree order (so leaves are contiguous in memory) with their
 //! original indices beside them. Every internal node splits its index range at the middle, along
 //! the axis of largest extent, at the median (`select_nth_unstable`), so the tree is balanced and
-//! its nodes are addressed as a heap (children of `i` are `2i+1`, `2i+2`); a node only stores its
-//! axis and split value.
+//! its nodes are addressed as a heap (children of `i` are `2i+1`, `2i+2`); an internal node only
+//! stores its children's bounding boxes, which the searches prune with (the tree is a kd-tree in
+//! how it splits and a bounding-volume hierarchy in how it is searched).
 
 use nalgebra::Point3;
 use rayon::prelude::*;
@@ -23,8 +24,9 @@ use rayon::prelude::*;
 use super::closest::check_finite;
 use crate::error::{MeshError, Result};
 
-/// Points per leaf.
-const LEAF: usize = 16;
+/// Points per leaf (at most). With box pruning, 32 measured a little faster than 16 on ICP's
+/// correspondence searches (fewer levels to descend, leaf scans are cheap).
+const LEAF: usize = 32;
 
 /// A neighbour found by a query.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,7 +42,18 @@ pub struct Neighbour {
 pub struct KdTree {
     points: Vec<[f64; 3]>,
     index: Vec<u32>,
-    split: Vec<(f64, u8)>,
+    nodes: Vec<Node>,
+}
+
+/// An internal node: the bounding boxes of its two children's points (rounded outwards to
+/// `f32`), one cache line. Tight boxes rather than the split planes' cells prune far better on
+/// surface samples, whose cells reach far into empty space: a query off the surface meets many
+/// cells but few boxes.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(64))]
+struct Node {
+    lo: [[f32; 3]; 2],
+    hi: [[f32; 3]; 2],
 }
 
 impl KdTree {
@@ -71,19 +84,19 @@ impl KdTree {
         while leaves * LEAF < points.len() {
             leaves *= 2;
         }
-        let mut split = vec![(0.0, 0u8); 2 * leaves];
-        build(points, &mut order, 0, &mut split);
-        Ok(KdTree {
-            points: order
-                .iter()
-                .map(|&i| {
-                    let p = points[i as usize];
-                    [p.x, p.y, p.z]
-                })
-                .collect(),
-            index: order,
-            split,
-        })
+        build(points, &mut order);
+        let points: Vec<[f64; 3]> = order
+            .iter()
+            .map(|&i| {
+                let p = points[i as usize];
+                [p.x, p.y, p.z]
+            })
+            .collect();
+        // Internal nodes are the heap's first `leaves - 1` entries (every range at depth
+        // log2(leaves) holds at most LEAF points).
+        let mut nodes = vec![Node::default(); leaves.max(1)];
+        bound_boxes(&points, 0, 0, points.len(), &mut nodes);
+        Ok(KdTree { points, index: order, nodes })
     }
 
     /// Number of points.
@@ -245,8 +258,11 @@ impl KdTree {
             .collect())
     }
 
-    /// Visits the leaves whose cell may hold points within `bound()` of `q`, depth first,
-    /// nearer side first.
+    /// Visits the leaves whose box may hold points within `bound` of `q`, depth first, nearer
+    /// box first. The squared distance to a box is summed in the same order as a point's, and
+    /// each of its components is at most the point's for a point inside (the box contains the
+    /// points exactly, being rounded outwards, and rounding is monotone), so a box is skipped
+    /// only when every point in it is farther than the bound: pruning is exact, ties included.
     fn visit(
         &self,
         q: &[f64; 3],
@@ -263,15 +279,16 @@ impl KdTree {
             return;
         }
         let mid = (lo + hi) / 2;
-        let (s, axis) = self.split[node];
-        let d = q[axis as usize] - s;
-        let (first, second) = if d < 0.0 {
-            ((2 * node + 1, lo, mid), (2 * node + 2, mid, hi))
-        } else {
-            ((2 * node + 2, mid, hi), (2 * node + 1, lo, mid))
-        };
-        self.visit(q, first.0, first.1, first.2, f, bound);
-        if d * d <= *bound {
+        let nd = &self.nodes[node];
+        let d0 = box_d2(q, &nd.lo[0], &nd.hi[0]);
+        let d1 = box_d2(q, &nd.lo[1], &nd.hi[1]);
+        let low = (2 * node + 1, lo, mid, d0);
+        let high = (2 * node + 2, mid, hi, d1);
+        let (first, second) = if d0 <= d1 { (low, high) } else { (high, low) };
+        if first.3 <= *bound {
+            self.visit(q, first.0, first.1, first.2, f, bound);
+        }
+        if second.3 <= *bound {
             self.visit(q, second.0, second.1, second.2, f, bound);
         }
     }
@@ -354,7 +371,73 @@ fn check_radius(r: f64) -> Result<()> {
     }
 }
 
-fn build(points: &[Point3<f64>], order: &mut [u32], node: usize, split: &mut [(f64, u8)]) {
+/// Squared distance from `q` to the box `[lo, hi]` (zero inside).
+#[inline]
+fn box_d2(q: &[f64; 3], lo: &[f32; 3], hi: &[f32; 3]) -> f64 {
+    let c = |k: usize| {
+        let t = (f64::from(lo[k]) - q[k]).max(q[k] - f64::from(hi[k]));
+        if t > 0.0 { t * t } else { 0.0 }
+    };
+    c(0) + c(1) + c(2)
+}
+
+/// The largest `f32` not above `v`, and the least not below it.
+fn f32_down(v: f64) -> f32 {
+    let f = v as f32;
+    if f64::from(f) <= v { f } else { next_f32(f, false) }
+}
+
+fn f32_up(v: f64) -> f32 {
+    let f = v as f32;
+    if f64::from(f) >= v { f } else { next_f32(f, true) }
+}
+
+/// The neighbouring `f32` of a finite `f` upwards or downwards.
+fn next_f32(f: f32, up: bool) -> f32 {
+    if f == 0.0 {
+        let tiny = f32::from_bits(1);
+        return if up { tiny } else { -tiny };
+    }
+    let bits = f.to_bits();
+    f32::from_bits(if (f > 0.0) == up { bits + 1 } else { bits - 1 })
+}
+
+/// Fills `nodes` with the children's boxes below `node` (points in tree order); returns the box
+/// of `lo..hi`.
+fn bound_boxes(
+    points: &[[f64; 3]],
+    node: usize,
+    lo: usize,
+    hi: usize,
+    nodes: &mut [Node],
+) -> ([f64; 3], [f64; 3]) {
+    if hi - lo <= LEAF {
+        let mut b = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for p in &points[lo..hi] {
+            for k in 0..3 {
+                b.0[k] = b.0[k].min(p[k]);
+                b.1[k] = b.1[k].max(p[k]);
+            }
+        }
+        return b;
+    }
+    let mid = (lo + hi) / 2;
+    let l = bound_boxes(points, 2 * node + 1, lo, mid, nodes);
+    let r = bound_boxes(points, 2 * node + 2, mid, hi, nodes);
+    let nd = &mut nodes[node];
+    for (c, b) in [l, r].iter().enumerate() {
+        nd.lo[c] = b.0.map(f32_down);
+        nd.hi[c] = b.1.map(f32_up);
+    }
+    (std::array::from_fn(|k| l.0[k].min(r.0[k])), std::array::from_fn(|k| l.1[k].max(r.1[k])))
+}
+
+/// Subtrees at least this large are built in parallel.
+const PARALLEL_BUILD: usize = 8192;
+
+/// Orders `order` as the tree's storage: the middle splits the range along the axis of largest
+/// extent at the median, recursively down to leaves of at most `LEAF` points.
+fn build(points: &[Point3<f64>], order: &mut [u32]) {
     if order.len() <= LEAF {
         return;
     }
@@ -373,10 +456,13 @@ fn build(points: &[Point3<f64>], order: &mut [u32], node: usize, split: &mut [(f
     order.select_nth_unstable_by(mid, |&a, &b| {
         points[a as usize][axis].total_cmp(&points[b as usize][axis]).then(a.cmp(&b))
     });
-    split[node] = (points[order[mid] as usize][axis], axis as u8);
     let (l, r) = order.split_at_mut(mid);
-    build(points, l, 2 * node + 1, split);
-    build(points, r, 2 * node + 2, split);
+    if l.len() >= PARALLEL_BUILD {
+        rayon::join(|| build(points, l), || build(points, r));
+    } else {
+        build(points, l);
+        build(points, r);
+    }
 }
 
 #[cfg(test)]
@@ -424,6 +510,38 @@ mod tests {
             let slot = tree.nearest_slot_within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
             prop_assert_eq!(slot.map(|(s, d)| (tree.slot_order()[s], d)), one.map(|n| (n.index, n.distance_squared)));
             prop_assert_eq!(within, expect);
+        }
+    }
+
+    #[test]
+    fn boxes_round_outwards() {
+        for v in [0.1, -0.1, 1.0 / 3.0, -7.3e-12, 3.0e38, 0.0, 1.0, f64::MIN_POSITIVE] {
+            let (lo, hi) = (f32_down(v), f32_up(v));
+            assert!(f64::from(lo) <= v && v <= f64::from(hi), "{v}: {lo} {hi}");
+            assert!(hi.to_bits().abs_diff(lo.to_bits()) <= 2 || (lo < 0.0) != (hi < 0.0));
+        }
+        assert_eq!((f32_down(0.5), f32_up(0.5)), (0.5, 0.5));
+    }
+
+    /// A surface-like set large enough for the parallel build, queried off the surface (where
+    /// loose cells would be searched widely) and on it, against brute force.
+    #[test]
+    fn large_set_matches_brute_force() {
+        let pts: Vec<_> = (0..20_000)
+            .map(|i| {
+                let (u, v) = (f64::from(i % 200) / 200.0, f64::from(i / 200) / 100.0);
+                let (t, p) = (u * std::f64::consts::TAU, v * std::f64::consts::PI);
+                Point3::new(t.cos() * p.sin(), t.sin() * p.sin(), p.cos() * 0.5)
+            })
+            .collect();
+        let tree = KdTree::new(&pts).unwrap_or_else(|e| panic!("{e}"));
+        for j in 0..200 {
+            let s = f64::from(j);
+            let q = Point3::new((s * 0.37).sin() * 1.3, (s * 0.71).cos() * 0.4, (s * 0.13).sin());
+            let b = brute(&pts, &q);
+            assert_eq!(tree.nearest_one(&q).unwrap_or_else(|e| panic!("{e}")), b[0]);
+            let got = tree.nearest(&q, 7).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(&got[..], &b[..7]);
         }
     }
 
