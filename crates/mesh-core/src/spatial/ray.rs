@@ -99,12 +99,14 @@ impl Sheared {
         if d[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
+        let inv = d.map(|x| 1.0 / x);
         Sheared {
             org: [r.origin.x, r.origin.y, r.origin.z],
             k: [kx, ky, kz],
-            s: [d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]],
-            inv: d.map(|x| 1.0 / x),
-            zero_axis: d.iter().any(|x| (1.0 / x).is_infinite()),
+            // `inv[kz]` is `1 / d[kz]` itself, so reusing it changes no bit.
+            s: [d[kx] / d[kz], d[ky] / d[kz], inv[kz]],
+            inv,
+            zero_axis: inv.iter().any(|x| x.is_infinite()),
             t_min: r.t_min,
             t_max: r.t_max,
         }
@@ -252,11 +254,36 @@ impl MeshBvh {
     /// # Errors
     /// As [`MeshBvh::first_hit`], naming the first bad ray.
     pub fn first_hits(&self, rays: &[Ray]) -> Result<Vec<Option<RayHit>>> {
-        rays.iter().enumerate().try_for_each(|(i, r)| r.check(i))?;
-        Ok(rays
-            .par_iter()
+        let mut out = Vec::new();
+        self.first_hits_into(rays, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`MeshBvh::first_hits`] into `out` (cleared first), reusing its allocation: a caller
+    /// casting batch after batch then touches no fresh pages for the ~48 bytes per ray.
+    ///
+    /// ```
+    /// use meridian_mesh_core::{shapes, spatial::{MeshBvh, Ray}, nalgebra::{Point3, Vector3}};
+    /// let tree = MeshBvh::new(&shapes::icosphere(3)?);
+    /// let rays = [Ray::new(Point3::new(0.0, 0.0, -5.0), Vector3::z())];
+    /// let mut hits = Vec::new();
+    /// for _ in 0..2 {
+    ///     tree.first_hits_into(&rays, &mut hits)?;
+    /// }
+    /// assert_eq!(hits.len(), 1);
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`MeshBvh::first_hits`]; `out` is then empty.
+    pub fn first_hits_into(&self, rays: &[Ray], out: &mut Vec<Option<RayHit>>) -> Result<()> {
+        out.clear();
+        check_all(rays)?;
+        rays.par_iter()
+            .with_min_len(RAY_CHUNK)
             .map_init(RayScratch::default, |stack, r| self.first_hit_unchecked(r, stack))
-            .collect())
+            .collect_into_vec(out);
+        Ok(())
     }
 
     /// All hits of many rays, in parallel, in input order.
@@ -264,7 +291,7 @@ impl MeshBvh {
     /// # Errors
     /// As [`MeshBvh::first_hit`], naming the first bad ray.
     pub fn all_hits_batch(&self, rays: &[Ray]) -> Result<Vec<Vec<RayHit>>> {
-        rays.iter().enumerate().try_for_each(|(i, r)| r.check(i))?;
+        check_all(rays)?;
         Ok(rays
             .par_iter()
             .map_init(RayScratch::default, |stack, r| {
@@ -277,7 +304,7 @@ impl MeshBvh {
 
     fn first_hit_unchecked(&self, ray: &Ray, scratch: &mut RayScratch) -> Option<RayHit> {
         let s = Sheared::new(ray);
-        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray)) {
+        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray, &s.inv)) {
             return self.first_hit_wide(w, &s, &slab, &mut scratch.wide);
         }
         let stack = &mut scratch.binary;
@@ -324,7 +351,7 @@ impl MeshBvh {
 
     fn all_hits_into(&self, ray: &Ray, scratch: &mut RayScratch, out: &mut Vec<RayHit>) {
         let s = Sheared::new(ray);
-        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray)) {
+        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray, &s.inv)) {
             self.visit_wide(w, &s, &slab, &mut scratch.wide, |f, t, b| {
                 out.push(RayHit { face: f, t, barycentric: b });
             });
@@ -358,6 +385,18 @@ impl MeshBvh {
     }
 }
 
+/// Fewest rays a rayon task casts: enough to amortise a task and its fresh scratch stack.
+const RAY_CHUNK: usize = 256;
+
+/// Checks every ray, in parallel; the error names the first bad one (`find_first` is the
+/// lowest index whatever the thread count).
+fn check_all(rays: &[Ray]) -> Result<()> {
+    match rays.par_iter().enumerate().find_first(|(i, r)| r.check(*i).is_err()) {
+        Some((i, r)) => r.check(i),
+        None => Ok(()),
+    }
+}
+
 /// Per-thread traversal stacks, reused across rays.
 #[derive(Debug, Default)]
 pub struct RayScratch {
@@ -368,7 +407,7 @@ pub struct RayScratch {
 impl MeshBvh {
     fn hit_count_unchecked(&self, ray: &Ray, scratch: &mut RayScratch) -> usize {
         let s = Sheared::new(ray);
-        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray)) {
+        if let (Some(w), Some(slab)) = (&self.wide, RaySlab::new(ray, &s.inv)) {
             let mut n = 0;
             self.visit_wide(w, &s, &slab, &mut scratch.wide, |_, _, _| n += 1);
             return n;
@@ -393,11 +432,10 @@ impl MeshBvh {
         let mut t_best = s.t_max;
         let mut t_best32 = t_up(t_best);
         stack.clear();
-        stack.push((0, 0.0));
-        while let Some((m, lo)) = stack.pop() {
-            if lo > t_best32 {
-                continue;
-            }
+        // The lane to visit next: the nearest entered child goes straight here instead of
+        // through the stack (the order of visits is that of pushing it last and popping it).
+        let mut m = 0;
+        loop {
             match Child::decode(m) {
                 Child::Node(n) => {
                     let node = &nodes[n as usize];
@@ -406,7 +444,7 @@ impl MeshBvh {
                     let mut k = 0;
                     for i in 0..4 {
                         if hit[i] {
-                            // Insertion by descending entry: the nearest is pushed last.
+                            // Insertion by descending entry: the nearest comes last.
                             let mut j = k;
                             while j > 0 && near[j - 1].1 < lo4[i] {
                                 near[j] = near[j - 1];
@@ -416,7 +454,11 @@ impl MeshBvh {
                             k += 1;
                         }
                     }
-                    stack.extend_from_slice(&near[..k]);
+                    if k > 0 {
+                        stack.extend_from_slice(&near[..k - 1]);
+                        m = near[k - 1].0;
+                        continue;
+                    }
                 }
                 Child::Leaf(r) => {
                     for &f in &prims[r] {
@@ -432,8 +474,18 @@ impl MeshBvh {
                 }
                 Child::Empty => {}
             }
+            // Next: the nearest pending lane not entered beyond the best hit so far.
+            loop {
+                match stack.pop() {
+                    None => return best,
+                    Some((next, lo)) if lo <= t_best32 => {
+                        m = next;
+                        break;
+                    }
+                    Some(_) => {}
+                }
+            }
         }
-        best
     }
 
     /// Calls `hit(face, t, barycentric)` for every hit in `[t_min, t_max]`, in tree order.
@@ -588,6 +640,35 @@ mod tests {
                 prop_assert_eq!(first.map(|h| (h.t, h.face)), b.first().map(|h| (h.t, h.face)));
             }
         }
+    }
+
+    /// The buffer-reusing batch answers what the allocating one does, over batches of several
+    /// lengths (more than one rayon task each), and leaves the buffer empty on a bad ray.
+    #[test]
+    fn first_hits_into_reuses_and_matches() -> Result<()> {
+        let tree = MeshBvh::new(&shapes::torus(1.0, 0.3, 48, 24)?);
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        let all: Vec<Ray> = (0..3000)
+            .map(|_| {
+                let o = Point3::from([0; 3].map(|_| rng.random_range(-2.0..2.0)));
+                let d = Vector3::from([0; 3].map(|_| rng.random_range(-1.0..1.0)));
+                Ray::new(o, d)
+            })
+            .collect();
+        let mut out = Vec::new();
+        for n in [3000, 10, 1200, 0] {
+            tree.first_hits_into(&all[..n], &mut out)?;
+            assert_eq!(out, tree.first_hits(&all[..n])?);
+            let one: Vec<_> = all[..n].iter().map(|r| tree.first_hit(r)).collect::<Result<_>>()?;
+            assert_eq!(out, one);
+        }
+        let mut bad = all.clone();
+        bad[2500].direction = Vector3::zeros();
+        bad[2700].origin.x = f64::NAN;
+        let err = tree.first_hits_into(&bad, &mut out);
+        assert!(matches!(err, Err(MeshError::ZeroDirection { index: 2500 })), "{err:?}");
+        assert!(out.is_empty());
+        Ok(())
     }
 
     #[test]

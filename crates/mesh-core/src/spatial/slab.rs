@@ -38,13 +38,13 @@ pub(crate) struct RaySlab {
 }
 
 impl RaySlab {
-    /// Prepares `r`, or `None` when the `f32` test would not be provably conservative.
-    pub(crate) fn new(r: &Ray) -> Option<Self> {
+    /// Prepares `r`, given the `f64` reciprocals `inv = 1 / r.direction` per axis, or `None`
+    /// when the `f32` test would not be provably conservative.
+    pub(crate) fn new(r: &Ray, inv: &[f64; 3]) -> Option<Self> {
         if !(r.t_min >= 0.0 && r.t_min.is_finite()) {
             return None;
         }
         let o = [r.origin.x, r.origin.y, r.origin.z];
-        let d = [r.direction.x, r.direction.y, r.direction.z];
         let mut s = RaySlab {
             org: [0.0; 3],
             inv_near: [0.0; 3],
@@ -55,7 +55,7 @@ impl RaySlab {
             t_min: round_down_nonneg(r.t_min),
         };
         for a in 0..3 {
-            let inv = 1.0 / d[a];
+            let inv = inv[a];
             let inv32 = inv as f32;
             let o32 = o[a] as f32;
             if !(inv32.is_finite() && inv32.is_normal() && o32.is_finite()) {
@@ -122,6 +122,10 @@ mod tests {
     use nalgebra::{Point3, Vector3};
     use proptest::prelude::*;
 
+    fn inv_of(r: &Ray) -> [f64; 3] {
+        [r.direction.x, r.direction.y, r.direction.z].map(|x| 1.0 / x)
+    }
+
     /// Exact-enough reference: does the ray meet the box at some `t ≥ 0`? Uses `f64` on boxes
     /// shrunk by a relative 1e-9, so a box it reports is certainly touched.
     fn touches(o: [f64; 3], d: [f64; 3], min: [f64; 3], max: [f64; 3]) -> bool {
@@ -156,7 +160,7 @@ mod tests {
             let max = [0, 1, 2].map(|a| round_up(c[a] + h[a]));
             let (minf, maxf) = (min.map(f64::from), max.map(f64::from));
             let ray = Ray::new(Point3::from(o), Vector3::from(d));
-            let Some(s) = RaySlab::new(&ray) else { return Ok(()) };
+            let Some(s) = RaySlab::new(&ray, &inv_of(&ray)) else { return Ok(()) };
             let mut node = WideNode::VOID;
             for a in 0..3 {
                 node.bounds[2 * a][1] = min[a];
@@ -175,9 +179,9 @@ mod tests {
         // Origin not representable in f32, ray along the face y = 1 of the unit box.
         let o = Point3::new(-0.3, 1.0, 0.1 + 1e-12);
         let ray = Ray::new(o, Vector3::new(1.0, 1e-9, 0.0));
-        assert!(RaySlab::new(&ray).is_none(), "zero component: binary fallback");
+        assert!(RaySlab::new(&ray, &inv_of(&ray)).is_none(), "zero component: binary fallback");
         let ray = Ray::new(o, Vector3::new(1.0, -1e-9, 1e-9));
-        let s = RaySlab::new(&ray).unwrap_or_else(|| panic!("regular ray"));
+        let s = RaySlab::new(&ray, &inv_of(&ray)).unwrap_or_else(|| panic!("regular ray"));
         let mut node = WideNode::VOID;
         for a in 0..3 {
             node.bounds[2 * a][0] = 0.0;
