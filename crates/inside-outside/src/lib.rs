@@ -10,8 +10,9 @@
 //!   multipole (dipole) expansions of order 0, 1 or 2 per hierarchy node, with a per-query error
 //!   bound and accuracy parameter `β`; for triangle meshes and for oriented point clouds with
 //!   per-point areas ([`point_areas()`] estimates them when there are none);
-//! - **ray parity** and **multi-ray voting** ([`rays::RayTest`]) on the spatial layer's
-//!   watertight ray caster: exact on clean closed meshes, fooled by holes;
+//! - **ray parity** and **multi-ray voting** ([`rays::RayTest`]) with the spatial layer's
+//!   watertight ray–triangle test, cast through one 2D stabbing grid per fixed direction: exact
+//!   on clean closed meshes, fooled by holes;
 //! - [`segment`]: labels and fields for query batches and regular grids (voxelisation).
 //!
 //! On dev meshes with 1/5/10% of the faces removed (`examples/robustness.rs`), the winding
