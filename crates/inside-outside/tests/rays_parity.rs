@@ -91,10 +91,14 @@ fn exact_ties_on_a_planar_grid_match() {
         Vector3::new(0.0, -1.0, 1.0),
         Vector3::new(1.0, 0.0, 0.0),
         Vector3::new(0.5, 0.25, -1.0),
+        // Lengths far from 1: scaled to a largest component of ±1.
+        Vector3::new(0.0, 3e200, -1e200),
+        Vector3::new(2e-310, 0.0, 1e-310),
     ];
     for pos in [scaled, tilted] {
         let mesh = TriMesh::new(pos, flat.faces().to_vec()).expect("mesh");
         let t = RayTest::with_directions(&mesh, &dirs).expect("rays");
+        assert!(t.directions().iter().all(|d| d.amax() == 1.0));
         let mut q = Vec::new();
         for j in 0..=12 {
             for i in 0..=12 {

@@ -108,7 +108,8 @@ impl RayTest {
         Self::build(mesh, directions)
     }
 
-    /// A test with the given ray directions (any non-zero length; the first is the one of
+    /// A test with the given ray directions (any non-zero length; each is scaled so that its
+    /// largest component is `±1`, see [`RayTest::directions`]; the first is the one of
     /// [`RayTest::parities`]).
     ///
     /// ```
@@ -135,7 +136,9 @@ impl RayTest {
                 "ray direction {i} is zero or non-finite"
             )));
         }
-        Self::build(mesh, directions.to_vec())
+        // Largest component ±1, as the error bounds of the grids assume (`|1/d[kz]| ≥ 1`);
+        // the direction of a ray, hence its crossings, does not depend on its length.
+        Self::build(mesh, directions.iter().map(|d| d / d.amax()).collect())
     }
 
     fn build(mesh: &TriMesh, directions: Vec<Vector3<f64>>) -> Result<Self> {

@@ -24,7 +24,9 @@ pub(crate) struct Shear {
 }
 
 impl Shear {
-    /// The shear of direction `d` (non-zero, finite), chosen as the spatial layer chooses it.
+    /// The shear of direction `d` (finite, largest component at least `1/√3` in magnitude and
+    /// at most 1, as unit vectors and [`super::RayTest::with_directions`]'s scaled ones are), chosen
+    /// as the spatial layer chooses it.
     pub(crate) fn new(d: &Vector3<f64>) -> Self {
         let d = [d.x, d.y, d.z];
         let mut kz = 0;
