@@ -6,7 +6,7 @@
 //! cell lists its triangles by decreasing largest depth `sign·x[kz]`. A ray from `o` then reads
 //! the one cell under `o`'s projection and scans it until the depths fall behind `o` (every
 //! later triangle lies wholly behind the origin); a triangle whose box holds the projection is
-//! decided by [`Shear::crosses`], the spatial layer's own watertight test. No 3D box is tested.
+//! decided by [`ShearExt::crosses`], the spatial layer's own watertight test. No 3D box is tested.
 //!
 //! The rejections are conservative by construction ([`Bounds`]): the boxes are grown by the
 //! proven error of the watertight test and rounded outward to `f32`, the query is compared
@@ -21,7 +21,7 @@ use meridian_mesh_core::spatial::Aabb;
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
-use super::watertight::{Bounds, Shear, U};
+use super::watertight::{Bounds, Shear, ShearExt, U};
 
 /// A triangle in a cell: grown projected box and depth bound in `f32`, and its index.
 #[derive(Clone, Copy, Debug)]

@@ -3,103 +3,51 @@
 //! no, and the floating-point error bounds that let [`super::grid`] reject triangles without
 //! running it.
 //!
-//! [`Shear::crosses`] performs the same floating-point operations in the same order as
-//! `meridian_mesh_core::spatial::Ray` casting (`Sheared::triangle` in `spatial/ray.rs`), so it
-//! returns `true` exactly when that test reports a hit with `t ≥ 0`: the crossing counts, ties
-//! on shared edges and vertices included, are the same bits. `tests/rays_parity.rs` checks the
-//! two against each other.
+//! [`ShearExt::crosses`] is the spatial layer's own test ([`Shear::hit`], which its ray casting
+//! runs), so it returns `true` exactly when that test reports a hit with `t ≥ 0`: the crossing
+//! counts, ties on shared edges and vertices included, are the same bits.
+//! `tests/rays_parity.rs` checks the two paths against each other.
 
-use nalgebra::Vector3;
+pub(crate) use meridian_mesh_core::spatial::Shear;
 
 /// Unit roundoff of `f64`.
 pub(crate) const U: f64 = f64::EPSILON / 2.0;
 
-/// The shear that makes a ray direction the `+z` axis (section 3 of the paper).
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Shear {
-    /// Axes of the sheared x, y and z (the dominant axis of the direction is `k[2]`).
-    pub(crate) k: [usize; 3],
-    /// `d[kx]/d[kz]`, `d[ky]/d[kz]`, `1/d[kz]`.
-    pub(crate) s: [f64; 3],
-}
-
-impl Shear {
-    /// The shear of direction `d` (finite, largest component at least `1/√3` in magnitude and
-    /// at most 1, as unit vectors and [`super::RayTest::with_directions`]'s scaled ones are), chosen
-    /// as the spatial layer chooses it.
-    pub(crate) fn new(d: &Vector3<f64>) -> Self {
-        let d = [d.x, d.y, d.z];
-        let mut kz = 0;
-        for k in 1..3 {
-            if d[k].abs() > d[kz].abs() {
-                kz = k;
-            }
-        }
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
-        if d[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
-        Shear { k: [kx, ky, kz], s: [d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]] }
-    }
-
+/// What the grid asks of the spatial layer's [`Shear`] beyond its crossing test.
+pub(crate) trait ShearExt {
     /// `+1` when the direction points along its dominant axis, `−1` against it: `sign·x[kz]`
     /// grows along the ray.
-    pub(crate) fn depth_sign(&self) -> f64 {
+    fn depth_sign(&self) -> f64;
+    /// Whether the ray from `org` crosses triangle `t` at some `t ≥ 0`: the spatial layer's
+    /// watertight test itself, so the decisions are its bits.
+    fn crosses(&self, org: &[f64; 3], t: &[[f64; 3]; 3]) -> bool;
+    /// The projection of `p` onto the sheared plane, `(p[kx] − sx·p[kz], p[ky] − sy·p[kz])`,
+    /// rounded; within [`Bounds::project`] of the exact value.
+    fn project(&self, p: &[f64; 3]) -> [f64; 2];
+}
+
+impl ShearExt for Shear {
+    fn depth_sign(&self) -> f64 {
         self.s[2].signum()
     }
 
-    /// Whether the ray from `org` crosses triangle `t` at some `t ≥ 0`.
     #[inline]
-    pub(crate) fn crosses(&self, org: &[f64; 3], t: &[[f64; 3]; 3]) -> bool {
-        let [kx, ky, kz] = self.k;
-        let [sx, sy, sz] = self.s;
-        let v = |p: &[f64; 3]| {
-            let a = [p[0] - org[0], p[1] - org[1], p[2] - org[2]];
-            (a[kx] - sx * a[kz], a[ky] - sy * a[kz], sz * a[kz])
-        };
-        let (ax, ay, az) = v(&t[0]);
-        let (bx, by, bz) = v(&t[1]);
-        let (cx, cy, cz) = v(&t[2]);
-        let u = cx * by - cy * bx;
-        let vv = ax * cy - ay * cx;
-        let w = bx * ay - by * ax;
-        let det = u + vv + w;
-        if det == 0.0 || !det.is_finite() {
-            return false;
-        }
-        let sign = det.signum();
-        let edges = [(u, cx - bx, cy - by), (vv, ax - cx, ay - cy), (w, bx - ax, by - ay)];
-        for (e, dx, dy) in edges {
-            let e = e * sign;
-            if e < 0.0 {
-                return false;
-            }
-            if e == 0.0 {
-                let (dx, dy) = (dx * sign, dy * sign);
-                if !(dy > 0.0 || (dy == 0.0 && dx < 0.0)) {
-                    return false;
-                }
-            }
-        }
-        let tt = (u * az + vv * bz + w * cz) / det;
-        !(tt < 0.0 || tt.is_nan())
+    fn crosses(&self, org: &[f64; 3], t: &[[f64; 3]; 3]) -> bool {
+        self.hit(org, t[0], t[1], t[2]).is_some_and(|x| x.t >= 0.0)
     }
 
-    /// The projection of `p` onto the sheared plane, `(p[kx] − sx·p[kz], p[ky] − sy·p[kz])`,
-    /// rounded; within [`Bounds::project`] of the exact value.
     #[inline]
-    pub(crate) fn project(&self, p: &[f64; 3]) -> [f64; 2] {
+    fn project(&self, p: &[f64; 3]) -> [f64; 2] {
         let [kx, ky, kz] = self.k;
         [p[kx] - self.s[0] * p[kz], p[ky] - self.s[1] * p[kz]]
     }
 }
 
-/// Error bounds of [`Shear::crosses`] for rays whose origin and triangles lie in one box.
+/// Error bounds of [`ShearExt::crosses`] for rays whose origin and triangles lie in one box.
 ///
 /// With `S` the sum of the box's extents and `M` the sum of its largest absolute coordinates:
 ///
-/// - [`Shear::crosses`] works on vertex coordinates relative to the origin, each within
+/// - [`ShearExt::crosses`] works on vertex coordinates relative to the origin, each within
 ///   `η = 8u·S` of the exact sheared difference `P − O` (two subtractions, a product by
 ///   `|sx| ≤ 1` — the dominant axis is `kz` — and a subtraction, each of relative error `u`, on
 ///   values bounded by the extents).

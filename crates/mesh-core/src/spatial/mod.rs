@@ -25,6 +25,7 @@ pub mod ray;
 pub mod signed;
 mod slab;
 pub mod triangle;
+pub mod watertight;
 pub mod wide;
 
 pub use bvh::{Aabb, Bvh};
@@ -34,6 +35,7 @@ pub use morton::{MortonGrid, morton_order};
 pub use ray::{Ray, RayHit, RayScratch};
 pub use signed::SignedDistance;
 pub use triangle::{Feature, TrianglePoint, closest_on_triangle};
+pub use watertight::{Crossing, Shear};
 pub use wide::WideBvh;
 
 use crate::mesh::TriMesh;

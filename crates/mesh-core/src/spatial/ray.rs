@@ -23,6 +23,7 @@ use rayon::prelude::*;
 use super::MeshBvh;
 use super::bvh::Aabb;
 use super::slab::{RaySlab, t_up};
+use super::watertight::Shear;
 use super::wide::{Child, WideBvh};
 use crate::error::{MeshError, Result};
 
@@ -76,8 +77,7 @@ pub struct RayHit {
 /// Per-ray precomputation of the shear (section 3 of the paper).
 struct Sheared {
     org: [f64; 3],
-    k: [usize; 3],
-    s: [f64; 3],
+    shear: Shear,
     inv: [f64; 3],
     /// Whether some direction component is zero (its slab test is a containment test).
     zero_axis: bool,
@@ -87,24 +87,10 @@ struct Sheared {
 
 impl Sheared {
     fn new(r: &Ray) -> Self {
-        let d = [r.direction.x, r.direction.y, r.direction.z];
-        let mut kz = 0;
-        for k in 1..3 {
-            if d[k].abs() > d[kz].abs() {
-                kz = k;
-            }
-        }
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
-        if d[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
-        let inv = d.map(|x| 1.0 / x);
+        let inv = [r.direction.x, r.direction.y, r.direction.z].map(|x| 1.0 / x);
         Sheared {
             org: [r.origin.x, r.origin.y, r.origin.z],
-            k: [kx, ky, kz],
-            // `inv[kz]` is `1 / d[kz]` itself, so reusing it changes no bit.
-            s: [d[kx] / d[kz], d[ky] / d[kz], inv[kz]],
+            shear: Shear::new(&r.direction),
             inv,
             zero_axis: inv.iter().any(|x| x.is_infinite()),
             t_min: r.t_min,
@@ -163,43 +149,12 @@ impl Sheared {
     /// The watertight test against triangle `t`, within `[t_min, t_max_now]`.
     #[inline]
     fn triangle(&self, t: &[Point3<f64>; 3], t_max_now: f64) -> Option<(f64, [f64; 3])> {
-        let [kx, ky, kz] = self.k;
-        let [sx, sy, sz] = self.s;
-        let v = |p: &Point3<f64>| {
-            let a = [p.x - self.org[0], p.y - self.org[1], p.z - self.org[2]];
-            (a[kx] - sx * a[kz], a[ky] - sy * a[kz], sz * a[kz])
-        };
-        let (ax, ay, az) = v(&t[0]);
-        let (bx, by, bz) = v(&t[1]);
-        let (cx, cy, cz) = v(&t[2]);
-        let u = cx * by - cy * bx;
-        let vv = ax * cy - ay * cx;
-        let w = bx * ay - by * ax;
-        let det = u + vv + w;
-        if det == 0.0 || !det.is_finite() {
+        let p = |q: &Point3<f64>| [q.x, q.y, q.z];
+        let x = self.shear.hit(&self.org, p(&t[0]), p(&t[1]), p(&t[2]))?;
+        if x.t < self.t_min || x.t > t_max_now {
             return None;
         }
-        let sign = det.signum();
-        // Edge directions: U is edge b→c, V is c→a, W is a→b.
-        let edges = [(u, cx - bx, cy - by), (vv, ax - cx, ay - cy), (w, bx - ax, by - ay)];
-        for (e, dx, dy) in edges {
-            let e = e * sign;
-            if e < 0.0 {
-                return None;
-            }
-            if e == 0.0 {
-                // Symbolic perturbation: E(p + (ε, ε²)) = E + ε·dy − ε²·dx.
-                let (dx, dy) = (dx * sign, dy * sign);
-                if !(dy > 0.0 || (dy == 0.0 && dx < 0.0)) {
-                    return None;
-                }
-            }
-        }
-        let tt = (u * az + vv * bz + w * cz) / det;
-        if tt < self.t_min || tt > t_max_now || tt.is_nan() {
-            return None;
-        }
-        Some((tt, [u / det, vv / det, w / det]))
+        Some((x.t, x.edges.map(|e| e / x.det)))
     }
 }
 
