@@ -158,114 +158,25 @@ impl HeatSolver {
             });
         }
         // The Cholesky analysis needs only the pattern, which for the cotangent Laplacian is
-        // known from the edges: run it beside the operator assembly.
-        let (operators, early_symbolic) = rayon::join(
-            || -> Result<_> {
-                Ok(match params.laplacian {
-                    LaplacianKind::Cotan => {
-                        let l = laplacian::cotan_laplacian(mesh).map_err(op_err)?;
-                        let m = mass::vertex_areas(mesh, params.mass);
-                        let pos = mesh.positions();
-                        let lengths: Vec<[f64; 3]> = mesh
-                            .faces()
-                            .par_iter()
-                            .map(|t| {
-                                [0, 1, 2].map(|k| {
-                                    (pos[t[(k + 1) % 3] as usize] - pos[t[(k + 2) % 3] as usize])
-                                        .norm()
-                                })
-                            })
-                            .collect();
-                        (l, m, mesh.faces().to_vec(), lengths)
-                    }
-                    LaplacianKind::IntrinsicDelaunay => {
-                        let id = intrinsic_delaunay_laplacian(mesh).map_err(op_err)?;
-                        (id.laplacian, id.mass, id.faces, id.lengths)
-                    }
-                })
-            },
+        // known from the edges: run it beside the assembly of the operators and of both systems.
+        let (assembled, early_symbolic) = rayon::join(
+            || assemble(mesh, params),
             || (params.laplacian == LaplacianKind::Cotan).then(|| cotan_symbolic(mesh)).flatten(),
         );
-        let (l, m, faces, lengths) = operators?;
+        let Systems {
+            heat_mat,
+            poisson_mat,
+            dirichlet_system,
+            faces,
+            lengths,
+            time,
+            active,
+            n_active,
+            pins,
+            component,
+            n_components,
+        } = assembled?;
         let n = mesh.n_vertices();
-        let edges = mesh.edges();
-        let pos = mesh.positions();
-        let h = edges
-            .vertices()
-            .iter()
-            .map(|&[a, b]| (pos[a as usize] - pos[b as usize]).norm())
-            .sum::<f64>()
-            / edges.len() as f64;
-        let time = params.time_factor * h * h;
-
-        let mut used = vec![false; n];
-        for t in &faces {
-            for &v in t {
-                used[v as usize] = true;
-            }
-        }
-        let (active, n_active) = numbering(&used);
-        let mdiag = mass::diagonal(&m);
-        let heat_full = add_scaled(&mdiag, &l, -time).map_err(op_err)?;
-        let heat_mat = submatrix(&heat_full, &active, &active, n_active, n_active);
-
-        let boundary: Vec<bool> = {
-            let mut b = vec![false; n];
-            for e in edges.boundary() {
-                for v in edges.vertices()[e] {
-                    b[v as usize] = true;
-                }
-            }
-            b
-        };
-        // Heat with u = 0 on the boundary: its own pattern (the interior vertices).
-        let dirichlet_system =
-            if params.boundary != Boundary::Neumann && boundary.iter().any(|&b| b) {
-                let keep: Vec<bool> = (0..n).map(|v| used[v] && !boundary[v]).collect();
-                let (rows, k) = numbering(&keep);
-                (k > 0).then(|| {
-                    let mat = submatrix(&heat_full, &rows, &rows, k, k);
-                    // Rows relative to the active numbering, for scattering.
-                    let mut rel = vec![None; n_active];
-                    for v in 0..n {
-                        if let (Some(a), Some(r)) = (active[v], rows[v]) {
-                            rel[a as usize] = Some(r);
-                        }
-                    }
-                    (rel, k, mat)
-                })
-            } else {
-                None
-            };
-
-        // Components (over the triangulation's edges) and one pinned vertex in each.
-        let mut uf = UnionFind::new(n);
-        for t in &faces {
-            uf.union(t[0], t[1]);
-            uf.union(t[1], t[2]);
-        }
-        let mut comp_id = vec![u32::MAX; n];
-        let mut component = vec![0u32; n];
-        let mut n_components = 0usize;
-        let mut pins = Vec::new();
-        for v in 0..n {
-            let Some(a) = active[v] else { continue };
-            let r = uf.find(v as u32) as usize;
-            if comp_id[r] == u32::MAX {
-                comp_id[r] = n_components as u32;
-                n_components += 1;
-                pins.push(a);
-            }
-            component[v] = comp_id[r];
-        }
-        // Poisson: −L (positive semi-definite) on the heat system's pattern, with every pin's row
-        // and column replaced by the identity (explicit zeros keep the pattern), so that one
-        // symbolic analysis serves both factorisations and φ = 0 at the pins.
-        let zero = mass::diagonal(&vec![0.0; n]);
-        let neg_l = add_scaled(&zero, &l, -1.0).map_err(op_err)?;
-        let mut poisson_mat = submatrix(&neg_l, &active, &active, n_active, n_active);
-        pin_identity(&mut poisson_mat, &pins, n_active);
-
         let symbolic = match early_symbolic {
             Some(s) if s.matches(&heat_mat) => s,
             _ => SpdSymbolic::new(&heat_mat).map_err(op_err)?,
@@ -473,6 +384,138 @@ impl HeatSolver {
         }
         phi
     }
+}
+
+/// The operators and both systems of [`HeatSolver::new`], before any factorisation.
+struct Systems {
+    heat_mat: SparseMatrix,
+    poisson_mat: SparseMatrix,
+    /// Rows relative to the active numbering, size and matrix of the Dirichlet heat system.
+    dirichlet_system: Option<(Vec<Option<u32>>, usize, SparseMatrix)>,
+    faces: Vec<[u32; 3]>,
+    lengths: Vec<[f64; 3]>,
+    time: f64,
+    active: Vec<Option<u32>>,
+    n_active: usize,
+    pins: Vec<u32>,
+    component: Vec<u32>,
+    n_components: usize,
+}
+
+/// Assembles the Laplacian, the mass, the heat and Poisson systems and the components.
+fn assemble(mesh: &TriMesh, params: &HeatParams) -> Result<Systems> {
+    let (l, m, faces, lengths) = match params.laplacian {
+        LaplacianKind::Cotan => {
+            let l = laplacian::cotan_laplacian(mesh).map_err(op_err)?;
+            let m = mass::vertex_areas(mesh, params.mass);
+            let pos = mesh.positions();
+            let lengths: Vec<[f64; 3]> = mesh
+                .faces()
+                .par_iter()
+                .map(|t| {
+                    [0, 1, 2].map(|k| {
+                        (pos[t[(k + 1) % 3] as usize] - pos[t[(k + 2) % 3] as usize]).norm()
+                    })
+                })
+                .collect();
+            (l, m, mesh.faces().to_vec(), lengths)
+        }
+        LaplacianKind::IntrinsicDelaunay => {
+            let id = intrinsic_delaunay_laplacian(mesh).map_err(op_err)?;
+            (id.laplacian, id.mass, id.faces, id.lengths)
+        }
+    };
+    let n = mesh.n_vertices();
+    let edges = mesh.edges();
+    let pos = mesh.positions();
+    let h = edges
+        .vertices()
+        .iter()
+        .map(|&[a, b]| (pos[a as usize] - pos[b as usize]).norm())
+        .sum::<f64>()
+        / edges.len() as f64;
+    let time = params.time_factor * h * h;
+
+    let mut used = vec![false; n];
+    for t in &faces {
+        for &v in t {
+            used[v as usize] = true;
+        }
+    }
+    let (active, n_active) = numbering(&used);
+    let mdiag = mass::diagonal(&m);
+    let heat_full = add_scaled(&mdiag, &l, -time).map_err(op_err)?;
+    let heat_mat = submatrix(&heat_full, &active, &active, n_active, n_active);
+
+    let boundary: Vec<bool> = {
+        let mut b = vec![false; n];
+        for e in edges.boundary() {
+            for v in edges.vertices()[e] {
+                b[v as usize] = true;
+            }
+        }
+        b
+    };
+    // Heat with u = 0 on the boundary: its own pattern (the interior vertices).
+    let dirichlet_system = if params.boundary != Boundary::Neumann && boundary.iter().any(|&b| b) {
+        let keep: Vec<bool> = (0..n).map(|v| used[v] && !boundary[v]).collect();
+        let (rows, k) = numbering(&keep);
+        (k > 0).then(|| {
+            let mat = submatrix(&heat_full, &rows, &rows, k, k);
+            // Rows relative to the active numbering, for scattering.
+            let mut rel = vec![None; n_active];
+            for v in 0..n {
+                if let (Some(a), Some(r)) = (active[v], rows[v]) {
+                    rel[a as usize] = Some(r);
+                }
+            }
+            (rel, k, mat)
+        })
+    } else {
+        None
+    };
+
+    // Components (over the triangulation's edges) and one pinned vertex in each.
+    let mut uf = UnionFind::new(n);
+    for t in &faces {
+        uf.union(t[0], t[1]);
+        uf.union(t[1], t[2]);
+    }
+    let mut comp_id = vec![u32::MAX; n];
+    let mut component = vec![0u32; n];
+    let mut n_components = 0usize;
+    let mut pins = Vec::new();
+    for v in 0..n {
+        let Some(a) = active[v] else { continue };
+        let r = uf.find(v as u32) as usize;
+        if comp_id[r] == u32::MAX {
+            comp_id[r] = n_components as u32;
+            n_components += 1;
+            pins.push(a);
+        }
+        component[v] = comp_id[r];
+    }
+    // Poisson: −L (positive semi-definite) on the heat system's pattern, with every pin's row
+    // and column replaced by the identity (explicit zeros keep the pattern), so that one
+    // symbolic analysis serves both factorisations and φ = 0 at the pins.
+    let zero = mass::diagonal(&vec![0.0; n]);
+    let neg_l = add_scaled(&zero, &l, -1.0).map_err(op_err)?;
+    let mut poisson_mat = submatrix(&neg_l, &active, &active, n_active, n_active);
+    pin_identity(&mut poisson_mat, &pins, n_active);
+
+    Ok(Systems {
+        heat_mat,
+        poisson_mat,
+        dirichlet_system,
+        faces,
+        lengths,
+        time,
+        active,
+        n_active,
+        pins,
+        component,
+        n_components,
+    })
 }
 
 /// One-off heat distances from vertex sources with default settings.

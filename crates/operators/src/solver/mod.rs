@@ -1,13 +1,16 @@
 //! The sparse solver layer: the only place in Meridian that calls faer's sparse factorisations.
 //!
 //! - [`SpdSolver`]: sparse Cholesky `LLᵀ` for symmetric positive-definite systems. The symbolic
-//!   analysis (AMD ordering, elimination tree, supernodes) is done once and shared behind an
-//!   [`std::sync::Arc`] ([`SpdSymbolic`]); [`SpdSolver::refactor`] recomputes only the numeric
-//!   factor for new values on the same pattern, into buffers allocated once. Solves take `n × k`
-//!   right-hand sides and run sequentially: faer's supernodal multi-column solve under rayon
-//!   was 14–25× slower on the reference machine (see the workspace dependency notes), and its
-//!   sequential one pays a dense-kernel call per supernode, so supernodal factors are solved by
-//!   [`supernodal`]'s plain loops instead; parallelise over independent solves.
+//!   analysis (fill-reducing ordering, elimination tree, supernodes) is done once and shared
+//!   behind an [`std::sync::Arc`] ([`SpdSymbolic`]); [`SpdSolver::refactor`] recomputes only the
+//!   numeric factor for new values on the same pattern, into buffers allocated once. The
+//!   ordering ([`FillOrdering`]) is faer's AMD, or from [`ND_MIN_N`] unknowns our
+//!   [`nested_dissection`] (also usable on its own, through faer's
+//!   `SymmetricOrdering::Custom`). Solves take `n × k` right-hand sides: faer's supernodal
+//!   multi-column solve under rayon was 14–25× slower on the reference machine (see the
+//!   workspace dependency notes), and its sequential one pays a dense-kernel call per supernode,
+//!   so supernodal factors with few right-hand sides are solved by `supernodal`'s plain loops
+//!   instead, two independent subtrees of the elimination tree on two threads.
 //! - [`LuSolver`]: sparse LU for square systems that are not SPD.
 //! - [`MinQuadWithFixed`]: libigl's `min_quad_with_fixed`, `min ½xᵀAx + xᵀb` with fixed values
 //!   on chosen rows and optional linear equalities, factored once.
@@ -18,6 +21,7 @@
 
 mod lu;
 mod ops;
+mod ordering;
 mod quadratic;
 mod rotation;
 mod spd;
@@ -25,9 +29,10 @@ mod supernodal;
 
 pub use lu::LuSolver;
 pub use ops::{add_scaled, submatrix};
+pub use ordering::nested_dissection;
 pub use quadratic::MinQuadWithFixed;
 pub use rotation::closest_rotation;
-pub use spd::{SUPERNODAL_MIN_N, SpdSolver, SpdSymbolic};
+pub use spd::{FillOrdering, ND_MIN_N, SUPERNODAL_MIN_N, SpdSolver, SpdSymbolic};
 
 use faer::{MatMut, MatRef};
 

@@ -4,15 +4,17 @@ use std::sync::{Arc, Mutex};
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
+use faer::perm::PermRef;
 use faer::sparse::SymbolicSparseColMat;
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
 use faer::{Conj, Mat, MatMut, MatRef, Par, Side};
 
-use super::{check_solution, check_square};
+use super::supernodal::Split;
+use super::{check_solution, check_square, nested_dissection};
 use crate::error::{OperatorsError, Result};
 use crate::pattern::SparseMatrix;
 
@@ -22,11 +24,28 @@ pub const SUPERNODAL_MIN_N: usize = 2_000;
 /// Right-hand sides up to which a supernodal factor is solved by the plain column sweep.
 const SWEEP_MAX_COLUMNS: usize = 8;
 
+/// From this many unknowns on, [`FillOrdering::Auto`] is nested dissection.
+pub const ND_MIN_N: usize = 200_000;
+
+/// The fill-reducing ordering of a symbolic analysis.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FillOrdering {
+    /// Nested dissection from [`ND_MIN_N`] unknowns, AMD below.
+    #[default]
+    Auto,
+    /// faer's approximate minimum degree.
+    Amd,
+    /// [`super::nested_dissection`].
+    NestedDissection,
+}
+
 /// A symbolic Cholesky analysis of one sparsity pattern, cheap to clone and share across threads
 /// and solvers.
 #[derive(Clone, Debug)]
 pub struct SpdSymbolic {
     inner: Arc<SymbolicCholesky<u32>>,
+    /// Independent subtrees swept in parallel by the supernodal solve.
+    split: Option<Split>,
     pattern: Arc<SymbolicSparseColMat<u32>>,
 }
 
@@ -38,6 +57,14 @@ impl SpdSymbolic {
     /// [`OperatorsError::DimensionMismatch`] for a non-square matrix,
     /// [`OperatorsError::Resource`] on allocation failure.
     pub fn new(a: &SparseMatrix) -> Result<Self> {
+        Self::with_ordering(a, FillOrdering::default())
+    }
+
+    /// As [`SpdSymbolic::new`], with a chosen fill-reducing ordering.
+    ///
+    /// # Errors
+    /// As [`SpdSymbolic::new`].
+    pub fn with_ordering(a: &SparseMatrix, ordering: FillOrdering) -> Result<Self> {
         check_square(a)?;
         // faer's own choice keeps mesh Laplacians of ~40k vertices simplicial, but there the
         // supernodal numeric factorisation is about 1.5× faster and, with the solve below,
@@ -47,21 +74,67 @@ impl SpdSymbolic {
         } else {
             SupernodalThreshold::AUTO
         };
+        // Nested dissection halves the factorisation flops of a 537k-vertex mesh Laplacian
+        // (19 G instead of 36 G) but AMD has less fill below ~150k vertices.
+        let nd = match ordering {
+            FillOrdering::Amd => None,
+            FillOrdering::NestedDissection => Some(nested_dissection(a.symbolic().as_ref())?),
+            FillOrdering::Auto => (a.nrows() >= ND_MIN_N)
+                .then(|| nested_dissection(a.symbolic().as_ref()))
+                .transpose()?,
+        };
+        let ord = match &nd {
+            Some((fwd, inv)) => {
+                SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, a.nrows()))
+            }
+            None => SymmetricOrdering::Amd,
+        };
         let inner = factorize_symbolic_cholesky(
             a.symbolic(),
             Side::Lower,
-            Default::default(),
+            ord,
             CholeskySymbolicParams {
                 supernodal_flop_ratio_threshold: threshold,
                 ..Default::default()
             },
         )?;
-        Ok(Self { inner: Arc::new(inner), pattern: Arc::new(a.symbolic().to_owned()?) })
+        let split = match inner.raw() {
+            SymbolicCholeskyRaw::Supernodal(sym) => Split::plan(sym),
+            SymbolicCholeskyRaw::Simplicial(_) => None,
+        };
+        Ok(Self { inner: Arc::new(inner), split, pattern: Arc::new(a.symbolic().to_owned()?) })
     }
 
     /// Matrix size.
     pub fn n(&self) -> usize {
         self.inner.nrows()
+    }
+
+    /// Whether solves sweep two independent subtrees of the elimination tree in parallel.
+    pub fn parallel_solve(&self) -> bool {
+        self.split.is_some()
+    }
+
+    /// Multiply-adds of the numeric factorisation (`Σ c²` over the factor's column counts `c`,
+    /// supernodes counted as stored).
+    pub fn factor_flops(&self) -> f64 {
+        match self.inner.raw() {
+            SymbolicCholeskyRaw::Supernodal(s) => {
+                let (b, e) = (s.supernode_begin(), s.supernode_end());
+                let cp = s.col_ptr_for_val();
+                (0..s.n_supernodes())
+                    .map(|k| {
+                        let m = (e[k] - b[k]) as usize;
+                        let nr = (cp[k + 1] - cp[k]) as usize / m;
+                        (0..m).map(|c| ((nr - c) as f64).powi(2)).sum::<f64>()
+                    })
+                    .sum()
+            }
+            SymbolicCholeskyRaw::Simplicial(s) => {
+                let cp = s.col_ptr();
+                cp.windows(2).map(|w| ((w[1] - w[0]) as f64).powi(2)).sum()
+            }
+        }
     }
 
     /// Non-zeros of the Cholesky factor.
@@ -210,7 +283,7 @@ impl SpdSolver {
             (k < SWEEP_MAX_COLUMNS, self.symbolic.inner.raw())
         {
             let perm = self.symbolic.inner.perm().map(|p| p.arrays());
-            super::supernodal::solve(sym, perm, &self.l_values, rhs.as_mut());
+            super::supernodal::solve(sym, perm, &self.l_values, self.symbolic.split, rhs.as_mut());
             return check_solution(rhs);
         }
         let llt = LltRef::<'_, u32, f64>::new(&self.symbolic.inner, &self.l_values);
