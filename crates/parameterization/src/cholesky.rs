@@ -7,6 +7,7 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
 };
@@ -15,11 +16,13 @@ use faer::traits::ComplexField;
 use faer::{Conj, MatMut, Par, Side};
 use meridian_mesh_core::TriMesh;
 use meridian_operators::OperatorsError;
+use meridian_operators::solver::{ND_MIN_N, nested_dissection};
 
 use crate::error::Result;
 use crate::free_block::FreeBlock;
 
-/// The free block of the vertices not flagged in `is_fixed`, and its AMD-ordered analysis.
+/// The free block of the vertices not flagged in `is_fixed`, and its analysis (AMD, or nested
+/// dissection from `ND_MIN_N` free vertices).
 pub(crate) fn analysed_block(
     mesh: &TriMesh,
     is_fixed: &[bool],
@@ -31,11 +34,20 @@ pub(crate) fn analysed_block(
 
 fn analyse(block: &FreeBlock) -> Result<SymbolicCholesky<u32>> {
     // faer's default picks the supernodal factor for these meshes; the simplicial one was about
-    // 3× slower on the 90k-face cap.
+    // 3× slower on the 90k-face cap. Large blocks take the operators' nested dissection, as
+    // `SpdSolver` does (less fill and fewer flops than AMD on mesh graphs, and cheaper to find;
+    // on the 45k-unknown cap it cost CPU time, so AMD stays below `ND_MIN_N`).
+    let pattern = block.pattern.as_ref();
+    let n = pattern.nrows();
+    let perm = if n >= ND_MIN_N { Some(nested_dissection(pattern)?) } else { None };
+    let ordering = match &perm {
+        Some((fwd, inv)) => SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, n)),
+        None => SymmetricOrdering::Amd,
+    };
     Ok(factorize_symbolic_cholesky(
-        block.pattern.as_ref(),
+        pattern,
         Side::Lower,
-        SymmetricOrdering::Amd,
+        ordering,
         CholeskySymbolicParams::default(),
     )
     .map_err(OperatorsError::from)?)
