@@ -265,7 +265,7 @@ impl ExactField {
     }
 
     /// The most windows alive at any one time during the propagation: the memory it needed
-    /// (one window is 64 bytes).
+    /// (one window is 64 bytes in the pool and 16 in its edge's sorted list).
     pub fn peak_windows(&self) -> usize {
         self.peak_windows
     }

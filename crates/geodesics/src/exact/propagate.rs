@@ -1,6 +1,6 @@
-//! The window propagation loop: a binary heap of windows and pseudo-source vertices keyed by their
-//! smallest distance, with lazy deletion (stale entries are recognised by a generation stamp or a
-//! changed vertex distance and skipped when popped).
+//! The window propagation loop: a monotone radix heap of windows and pseudo-source vertices keyed
+//! by their smallest distance, with lazy deletion (stale entries are recognised by a generation
+//! stamp or a changed vertex distance and skipped when popped).
 
 use crate::surface::{NONE, Surface};
 
@@ -86,7 +86,6 @@ impl<'a> Propagation<'a> {
                 sigma: 0.0,
                 edge: self.surf.face_edges[f as usize][k],
                 from_face: f,
-                next: NONE,
                 generation: 0,
                 source,
                 alive: true,
@@ -135,12 +134,11 @@ impl<'a> Propagation<'a> {
             if w.propagated {
                 continue;
             }
-            // The window may have been trimmed since it was queued: requeue at its new key.
-            let key = w.min_dist();
-            if key > popped + 1e-12 * key {
-                self.heap.push(key, id, generation);
-                continue;
-            }
+            // A window trimmed since it was queued is propagated now rather than requeued at its
+            // new key: every order of propagation gives the exact distances, its children are no
+            // closer than its new key (so the queue stays monotone and sealed edges stay passed),
+            // and nearly every such window is propagated later anyway; requeueing cost a tenth
+            // of the instructions.
             self.pool.w[id as usize].propagated = true;
             let surf = self.surf;
             for &g in surf.faces_of_edge(w.edge) {
@@ -167,7 +165,6 @@ impl<'a> Propagation<'a> {
                 sigma: d,
                 edge: surf.face_edges[f as usize][k],
                 from_face: f,
-                next: NONE,
                 generation: 0,
                 source,
                 alive: true,
@@ -254,7 +251,6 @@ impl<'a> Propagation<'a> {
             sigma: w.sigma,
             edge: e,
             from_face: g,
-            next: NONE,
             generation: 0,
             source: w.source,
             alive: true,
@@ -265,17 +261,27 @@ impl<'a> Propagation<'a> {
     /// Updates the end vertices the window reaches, prunes it when a vertex already gives a shorter
     /// path everywhere on it, inserts it and queues the pieces that survive.
     fn add(&mut self, w: Window) {
-        if w.min_dist() > self.cutoff {
+        // The distances at the window's ends, evaluated once: the key, the vertex updates, the
+        // pruning test and the seal bound all read them (a square root each).
+        let (d0, d1) = (w.dist(w.b0), w.dist(w.b1));
+        let key = if w.sx < w.b0 {
+            d0
+        } else if w.sx > w.b1 {
+            d1
+        } else {
+            w.dist(w.sx)
+        };
+        if key > self.cutoff {
             return;
         }
         let e = w.edge as usize;
         let len = self.surf.edge_len[e];
         let [va, vb] = self.surf.edge_vertices[e];
         if w.b0 <= 0.0 {
-            self.touch(va, w.dist(0.0), w.source);
+            self.touch(va, if w.b0 == 0.0 { d0 } else { w.dist(0.0) }, w.source);
         }
         if w.b1 >= len {
-            self.touch(vb, w.dist(len), w.source);
+            self.touch(vb, if w.b1 == len { d1 } else { w.dist(len) }, w.source);
         }
         if w.b1 - w.b0 <= REL_EPS * len {
             return;
@@ -283,8 +289,8 @@ impl<'a> Propagation<'a> {
         // The window's distance has slope at most 1 along the edge, so a path through an end
         // vertex that wins at the window's far end wins on the whole window (Surazhsky et al. §4.2).
         let tol = 1e-12 * (w.sigma + len);
-        if self.dist[va as usize] + w.b1 < w.dist(w.b1) - tol
-            || self.dist[vb as usize] + (len - w.b0) < w.dist(w.b0) - tol
+        if self.dist[va as usize] + w.b1 < d1 - tol
+            || self.dist[vb as usize] + (len - w.b0) < d0 - tol
         {
             return;
         }
@@ -296,7 +302,7 @@ impl<'a> Propagation<'a> {
         }
         if self.distances_only && !self.pool.fresh.is_empty() {
             // The distance is convex along the window, so its largest value is at an end.
-            let m = self.edge_max[e].max(w.dist(w.b0)).max(w.dist(w.b1));
+            let m = self.edge_max[e].max(d0).max(d1);
             self.edge_max[e] = m;
             if !self.seal_queued[e] {
                 self.seal_queued[e] = true;

@@ -3,10 +3,8 @@
 //! the edge plus the distance `sigma` from the pseudo-source back to the source.
 //!
 //! Coordinates are in the edge's frame: origin at its first vertex (`a < b`), x along the edge.
-//! Each edge keeps a singly linked list of non-overlapping windows sorted by `b0`, stored in one
-//! pool (`Vec<Window>` plus a free list), so that no window allocates.
-
-use crate::surface::NONE;
+//! Windows live in one pool (`Vec<Window>` plus a free list), so that no window allocates; each
+//! edge keeps a sorted array of its non-overlapping windows' ids.
 
 /// One window on an edge.
 #[derive(Clone, Copy, Debug)]
@@ -21,8 +19,6 @@ pub(crate) struct Window {
     /// The face the pseudo-source lies behind; the window propagates into every other face of the
     /// edge.
     pub from_face: u32,
-    /// Next window on the same edge, or [`NONE`].
-    pub next: u32,
     /// Bumped whenever the slot dies, so that stale queue entries are recognised.
     pub generation: u32,
     /// Index of the source the window descends from.
@@ -52,7 +48,12 @@ impl Window {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Pool {
     pub w: Vec<Window>,
-    pub head: Vec<u32>,
+    /// Per edge, its windows as `(b1, id)` sorted along the edge: windows of an edge do not
+    /// overlap, so the ends are sorted too and an insertion finds its place by a binary search
+    /// in contiguous memory instead of walking a linked list through the pool.
+    lists: Vec<Vec<(f64, u32)>>,
+    /// Per edge, whether its windows were freed because the front has passed it entirely.
+    sealed: Vec<bool>,
     free: Vec<u32>,
     dead: Vec<u32>,
     /// Windows created by the last [`Pool::insert`] that still have to be propagated.
@@ -62,19 +63,21 @@ pub(crate) struct Pool {
     tmp: Vec<(f64, f64)>,
     keep: Vec<(f64, f64)>,
     order: Vec<u32>,
+    run: Vec<(f64, u32)>,
     /// The windows were given up after a `distances_only` propagation.
     pub released: bool,
 }
-
-/// `head` of an edge whose windows were freed because the front has passed it entirely.
-const SEALED: u32 = NONE - 1;
 
 /// Intervals shorter than this fraction of the edge length are dropped.
 pub(crate) const REL_EPS: f64 = 1e-12;
 
 impl Pool {
     pub fn new(n_edges: usize) -> Self {
-        Self { head: vec![NONE; n_edges], ..Default::default() }
+        Self {
+            lists: vec![Vec::new(); n_edges],
+            sealed: vec![false; n_edges],
+            ..Default::default()
+        }
     }
 
     /// An empty pool standing for windows that were released.
@@ -100,46 +103,38 @@ impl Pool {
         let w = &mut self.w[id as usize];
         w.alive = false;
         w.generation = w.generation.wrapping_add(1);
-        // Freed only after the list is relinked, so that a slot is never listed twice.
+        // Freed only after the list is rebuilt, so that a slot is never listed twice.
         self.dead.push(id);
     }
 
     /// Iterates the windows of edge `e`.
     pub fn on_edge(&self, e: u32) -> impl Iterator<Item = &Window> + '_ {
-        let mut id = self.head[e as usize];
-        std::iter::from_fn(move || {
-            if id == NONE || id == SEALED {
-                return None;
-            }
-            let w = &self.w[id as usize];
-            id = w.next;
-            Some(w)
-        })
+        self.lists.get(e as usize).into_iter().flatten().map(|&(_, id)| &self.w[id as usize])
     }
 
     /// Inserts `w` into its edge of length `len`, keeping at every point the smaller distance.
     /// Leaves in [`Pool::fresh`] every new window piece that must be propagated.
     ///
-    /// Only the run of windows overlapping `w` is visited and relinked, so an insertion costs
-    /// the size of that run, not of the edge's whole list.
+    /// Only the run of windows overlapping `w` is visited and replaced, so an insertion costs
+    /// a binary search plus the size of that run, not the edge's whole list.
     pub fn insert(&mut self, w: Window, len: f64) {
         let eps = REL_EPS * len;
         self.fresh.clear();
-        if self.head[w.edge as usize] == SEALED {
+        let e = w.edge as usize;
+        if self.sealed[e] {
             return;
         }
         self.wins.clear();
         self.wins.push((w.b0, w.b1));
         self.order.clear();
-        // `prev`: last window ending before `w` starts (its `next` is where the run is spliced).
-        let mut prev = NONE;
-        let mut id = self.head[w.edge as usize];
-        while id != NONE && self.w[id as usize].b1 <= w.b0 + eps {
-            prev = id;
-            id = self.w[id as usize].next;
-        }
-        while id != NONE && self.w[id as usize].b0 < w.b1 - eps {
-            let next = self.w[id as usize].next;
+        let list = std::mem::take(&mut self.lists[e]);
+        // The run: the windows from the first ending after `w` starts to the last starting
+        // before it ends.
+        let first = list.partition_point(|&(b1, _)| b1 <= w.b0 + eps);
+        let mut last = first;
+        while last < list.len() && self.w[list[last].1 as usize].b0 < w.b1 - eps {
+            let id = list[last].1;
+            last += 1;
             self.order.push(id);
             let u = self.w[id as usize];
             let (l, r) = (w.b0.max(u.b0), w.b1.min(u.b1));
@@ -157,7 +152,10 @@ impl Pool {
                     }
                 }
                 cuts[n] = r;
-                cuts[1..n].sort_by(f64::total_cmp);
+                // At most two crossings: one compare-and-swap sorts them.
+                if n == 3 && cuts[2] < cuts[1] {
+                    cuts.swap(1, 2);
+                }
                 for i in 0..n {
                     let (p, q) = (cuts[i], cuts[i + 1]);
                     if q - p <= 0.0 {
@@ -175,7 +173,6 @@ impl Pool {
                 }
                 self.apply_keep(id);
             }
-            id = next;
         }
         for i in 0..self.wins.len() {
             let (p, q) = self.wins[i];
@@ -185,8 +182,11 @@ impl Pool {
                 self.fresh.push(nid);
             }
         }
-        self.splice(w.edge, prev, id);
-        self.free.append(&mut self.dead);
+        self.lists[e] = list;
+        self.splice(e, first, last);
+        if !self.dead.is_empty() {
+            self.free.append(&mut self.dead);
+        }
     }
 
     /// Frees the windows of edge `e` (of length `len`) if they cover it without gaps longer than
@@ -205,13 +205,11 @@ impl Pool {
         if covered < len - eps {
             return false;
         }
-        let mut id = self.head[e as usize];
-        while id != NONE {
-            let next = self.w[id as usize].next;
+        let list = std::mem::take(&mut self.lists[e as usize]);
+        for &(_, id) in &list {
             self.kill(id);
-            id = next;
         }
-        self.head[e as usize] = SEALED;
+        self.sealed[e as usize] = true;
         self.free.append(&mut self.dead);
         true
     }
@@ -238,20 +236,29 @@ impl Pool {
         }
     }
 
-    /// Links the windows of `order` (sorted here) between `prev` (or the head) and `after`.
-    fn splice(&mut self, e: u32, prev: u32, after: u32) {
+    /// Replaces `first..last` of edge `e`'s list by the live windows of `order` (sorted here).
+    fn splice(&mut self, e: usize, first: usize, last: usize) {
         let mut order = std::mem::take(&mut self.order);
         order.retain(|&id| self.w[id as usize].alive);
-        order.sort_by(|&x, &y| self.w[x as usize].b0.total_cmp(&self.w[y as usize].b0));
-        let mut link = after;
-        for &id in order.iter().rev() {
-            self.w[id as usize].next = link;
-            link = id;
+        // A run holds a handful of windows: an insertion sort by start, on `(b0, b1, id)`.
+        self.run.clear();
+        for &id in &order {
+            let w = &self.w[id as usize];
+            let (b0, item) = (w.b0, (w.b1, id));
+            let mut i = self.run.len();
+            self.run.push(item);
+            while i > 0 && self.w[self.run[i - 1].1 as usize].b0.total_cmp(&b0).is_gt() {
+                self.run[i] = self.run[i - 1];
+                i -= 1;
+            }
+            self.run[i] = item;
         }
-        if prev == NONE {
-            self.head[e as usize] = link;
+        let list = &mut self.lists[e];
+        if self.run.len() == last - first {
+            // The common case: the run is replaced piece for piece, nothing moves.
+            list[first..last].copy_from_slice(&self.run);
         } else {
-            self.w[prev as usize].next = link;
+            list.splice(first..last, self.run.iter().copied());
         }
         self.order = order;
     }
@@ -340,7 +347,6 @@ mod tests {
             sigma,
             edge: 0,
             from_face: 0,
-            next: NONE,
             generation: 0,
             source: 0,
             alive: true,
