@@ -269,7 +269,7 @@ pub const CASES: &[Case] = &[
     },
     Case {
         name: "rays_vote_1m",
-        what: "inside test at 1M queries, tree/scene prebuilt (ours: 9-ray voting; trimesh: contains)",
+        what: "inside test at 1M queries, structures prebuilt (ours: 9-ray voting through one stabbing grid per direction; trimesh: contains, embree scene)",
         input: Input::Dev("armadillo.obj"),
         ours: Some(super::inside::rays_vote_1m),
         peers: &[super::inside::TRIMESH_CONTAINS],

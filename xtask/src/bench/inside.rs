@@ -56,7 +56,7 @@ pub fn fwn_1m(path: &Path) -> Result<Timed> {
     }))
 }
 
-/// Nine-ray voting, tree prebuilt.
+/// Nine-ray voting, its per-direction stabbing grids prebuilt (as the peer's embree scene is).
 pub fn rays_vote_1m(path: &Path) -> Result<Timed> {
     let m = mesh(path)?;
     let (q, _) = queries_n(&m, N);
