@@ -163,6 +163,20 @@ class Dump:
             f.write("\n")
 
 
+def run(area, dump, packages, only=None):
+    """The main of a refs_<area>.py script: `dump(mesh, out)` for every selected mesh (those in
+    `only`, when given), then the manifest entry naming `packages`."""
+    args = parse_args()
+    done = []
+    for mesh in meshes(args):
+        if only is not None and mesh.name not in only:
+            continue
+        print(f"  {area}: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)", flush=True)
+        dump(mesh, args.out)
+        done.append(mesh)
+    finish(area, args.out, packages, done)
+
+
 def finish(area, out, packages, meshes_done):
     """Merges this area's section into <out>/manifest.json."""
     path = os.path.join(out, "manifest.json")

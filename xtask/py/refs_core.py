@@ -107,13 +107,7 @@ def core(mesh, out):
 
 
 def main():
-    args = rc.parse_args()
-    done = []
-    for mesh in rc.meshes(args):
-        print(f"  core: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)")
-        core(mesh, args.out)
-        done.append(mesh)
-    rc.finish("core", args.out, ["libigl", "trimesh", "numpy", "scipy"], done)
+    rc.run("core", core, ["libigl", "trimesh", "numpy", "scipy"])
 
 
 if __name__ == "__main__":

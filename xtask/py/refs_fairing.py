@@ -61,15 +61,7 @@ def fairing(mesh, out):
 
 
 def main():
-    args = rc.parse_args()
-    done = []
-    for mesh in rc.meshes(args):
-        if mesh.name not in FAIRING_MESHES:
-            continue
-        print(f"  fairing: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)")
-        fairing(mesh, args.out)
-        done.append(mesh)
-    rc.finish("fairing", args.out, ["libigl", "trimesh", "numpy", "scipy"], done)
+    rc.run("fairing", fairing, ["libigl", "trimesh", "numpy", "scipy"], only=FAIRING_MESHES)
 
 
 if __name__ == "__main__":

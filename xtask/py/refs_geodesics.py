@@ -177,13 +177,7 @@ def geodesics(mesh, out):
 
 
 def main():
-    args = rc.parse_args()
-    done = []
-    for mesh in rc.meshes(args):
-        print(f"  geodesics: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)", flush=True)
-        geodesics(mesh, args.out)
-        done.append(mesh)
-    rc.finish("geodesics", args.out, ["potpourri3d", "pygeodesic", "libigl", "numpy"], done)
+    rc.run("geodesics", geodesics, ["potpourri3d", "pygeodesic", "libigl", "numpy"])
 
 
 if __name__ == "__main__":

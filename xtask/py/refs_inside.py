@@ -59,15 +59,7 @@ def inside(mesh, out):
 
 
 def main():
-    args = rc.parse_args()
-    done = []
-    for mesh in rc.meshes(args):
-        if mesh.name not in MESHES:
-            continue
-        print(f"  inside: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)")
-        inside(mesh, args.out)
-        done.append(mesh)
-    rc.finish("inside", args.out, ["libigl", "trimesh", "numpy", "embreex"], done)
+    rc.run("inside", inside, ["libigl", "trimesh", "numpy", "embreex"], only=MESHES)
 
 
 if __name__ == "__main__":

@@ -117,13 +117,7 @@ def operators(mesh, out):
 
 
 def main():
-    args = rc.parse_args()
-    done = []
-    for mesh in rc.meshes(args):
-        print(f"  operators: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)")
-        operators(mesh, args.out)
-        done.append(mesh)
-    rc.finish("operators", args.out, ["libigl", "robust-laplacian", "numpy", "scipy"], done)
+    rc.run("operators", operators, ["libigl", "robust-laplacian", "numpy", "scipy"])
 
 
 if __name__ == "__main__":

@@ -93,13 +93,7 @@ def param(mesh, out):
 
 
 def main():
-    args = rc.parse_args()
-    done = []
-    for mesh in rc.meshes(args):
-        print(f"  param: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)")
-        param(mesh, args.out)
-        done.append(mesh)
-    rc.finish("param", args.out, ["libigl", "numpy", "scipy"], done)
+    rc.run("param", param, ["libigl", "numpy", "scipy"])
 
 
 if __name__ == "__main__":

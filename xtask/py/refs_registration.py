@@ -31,23 +31,19 @@ def motion(axis, deg, centre, shift):
     return T
 
 
+def registration(mesh, out):
+    d = rc.Dump("registration", mesh, out)
+    lo, hi = mesh.V.min(0), mesh.V.max(0)
+    diag, centre = float(np.linalg.norm(hi - lo)), (lo + hi) / 2
+    sdir = np.array([1.0, -0.5, 0.5]) / np.linalg.norm([1.0, -0.5, 0.5])
+    for deg, shift in MOTIONS:
+        G = motion([0.3, 1.0, 0.2], deg, centre, sdir * shift * diag)
+        d.small_array(f"motion_{deg}deg", G.ravel(), peer="numpy (Rodrigues' formula)")
+    d.close()
+
+
 def main():
-    args = rc.parse_args()
-    done = []
-    for mesh in rc.meshes(args):
-        if mesh.name not in MESHES:
-            continue
-        print(f"  registration: {mesh.name}")
-        d = rc.Dump("registration", mesh, args.out)
-        lo, hi = mesh.V.min(0), mesh.V.max(0)
-        diag, centre = float(np.linalg.norm(hi - lo)), (lo + hi) / 2
-        sdir = np.array([1.0, -0.5, 0.5]) / np.linalg.norm([1.0, -0.5, 0.5])
-        for deg, shift in MOTIONS:
-            G = motion([0.3, 1.0, 0.2], deg, centre, sdir * shift * diag)
-            d.small_array(f"motion_{deg}deg", G.ravel(), peer="numpy (Rodrigues' formula)")
-        d.close()
-        done.append(mesh)
-    rc.finish("registration", args.out, ["numpy"], done)
+    rc.run("registration", registration, ["numpy"], only=MESHES)
 
 
 if __name__ == "__main__":

@@ -142,13 +142,7 @@ def spatial(mesh, out):
 
 
 def main():
-    args = rc.parse_args()
-    done = []
-    for mesh in rc.meshes(args):
-        print(f"  spatial: {mesh.name} ({len(mesh.V)} V, {len(mesh.F)} F)")
-        spatial(mesh, args.out)
-        done.append(mesh)
-    rc.finish("spatial", args.out, ["libigl", "trimesh", "numpy", "scikit-image", "rtree"], done)
+    rc.run("spatial", spatial, ["libigl", "trimesh", "numpy", "scikit-image", "rtree"])
 
 
 if __name__ == "__main__":
