@@ -198,10 +198,11 @@ fn dissect(g: Graph, ids: Vec<u32>, out: &mut [u32], hint: usize) -> Result<()> 
     for _ in 0..PERIPHERAL_TRIES {
         let depth = bounds.len();
         let last = &order[bounds[depth - 2]..];
-        let cand = *last
-            .iter()
-            .min_by_key(|&&v| (g.neighbours(v as usize).len(), v))
-            .expect("a level is never empty") as usize;
+        // A BFS level is never empty; the guard only keeps this path panic-free.
+        let Some(&cand) = last.iter().min_by_key(|&&v| (g.neighbours(v as usize).len(), v)) else {
+            break;
+        };
+        let cand = cand as usize;
         g.bfs(cand, &mut level, &mut order, &mut bounds);
         if bounds.len() <= depth {
             g.bfs(root, &mut level, &mut order, &mut bounds);

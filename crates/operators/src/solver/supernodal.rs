@@ -152,6 +152,29 @@ pub(crate) fn solve(
     }
 }
 
+/// The row-major work `x` cut at rows `c_lo`, `c_mid` and `c_top` (`k` values per row): the two
+/// subtrees' rows and the rows above both.
+#[inline(always)]
+fn split_rows(
+    x: &mut [f64],
+    c_lo: usize,
+    c_mid: usize,
+    c_top: usize,
+    k: usize,
+) -> (&mut [f64], &mut [f64], &mut [f64]) {
+    let (head, tail) = x.split_at_mut(c_top * k);
+    let (_, groups) = head.split_at_mut(c_lo * k);
+    let (g0, g1) = groups.split_at_mut((c_mid - c_lo) * k);
+    (g0, g1, tail)
+}
+
+/// Runs `f(k)`, with a literal 1 when `k == 1` so that the single-column loops stay
+/// specialised inside the closures that `rayon::join` runs.
+#[inline(always)]
+fn columns(k: usize, f: impl FnOnce(usize)) {
+    if k == 1 { f(1) } else { f(k) }
+}
+
 /// A supernodal factor: structure and values.
 #[derive(Clone, Copy)]
 struct Factor<'a> {
@@ -188,27 +211,12 @@ impl<'a> Factor<'a> {
         let (c_lo, c_mid, c_top) = (begin[lo] as usize, begin[mid] as usize, begin[top] as usize);
         self.forward(0..lo, x, 0, n, &mut [], n, k);
         {
-            let (head, tail) = x.split_at_mut(c_top * k);
-            let (_, groups) = head.split_at_mut(c_lo * k);
-            let (g0, g1) = groups.split_at_mut((c_mid - c_lo) * k);
+            let (g0, g1, tail) = split_rows(x, c_lo, c_mid, c_top, k);
             let mut buf = [vec![0.0; tail.len()], vec![0.0; tail.len()]];
             let [b0, b1] = &mut buf;
             rayon::join(
-                // A literal 1 keeps the single-column loops across the closures.
-                || {
-                    if k == 1 {
-                        self.forward(lo..mid, g0, c_lo, c_mid, b0, c_top, 1)
-                    } else {
-                        self.forward(lo..mid, g0, c_lo, c_mid, b0, c_top, k)
-                    }
-                },
-                || {
-                    if k == 1 {
-                        self.forward(mid..top, g1, c_mid, c_top, b1, c_top, 1)
-                    } else {
-                        self.forward(mid..top, g1, c_mid, c_top, b1, c_top, k)
-                    }
-                },
+                || columns(k, |k| self.forward(lo..mid, g0, c_lo, c_mid, b0, c_top, k)),
+                || columns(k, |k| self.forward(mid..top, g1, c_mid, c_top, b1, c_top, k)),
             );
             for b in &buf {
                 for (t, v) in tail.iter_mut().zip(b) {
@@ -219,24 +227,14 @@ impl<'a> Factor<'a> {
         self.forward(top..ns, x, 0, n, &mut [], n, k);
         self.backward_reading(top..ns, x, 0, n, &[], n, k);
         {
-            let (head, tail) = x.split_at_mut(c_top * k);
-            let (_, groups) = head.split_at_mut(c_lo * k);
-            let (g0, g1) = groups.split_at_mut((c_mid - c_lo) * k);
+            let (g0, g1, tail) = split_rows(x, c_lo, c_mid, c_top, k);
             let tail = &*tail;
             rayon::join(
+                || columns(k, |k| self.backward_reading(lo..mid, g0, c_lo, c_mid, tail, c_top, k)),
                 || {
-                    if k == 1 {
-                        self.backward_reading(lo..mid, g0, c_lo, c_mid, tail, c_top, 1)
-                    } else {
-                        self.backward_reading(lo..mid, g0, c_lo, c_mid, tail, c_top, k)
-                    }
-                },
-                || {
-                    if k == 1 {
-                        self.backward_reading(mid..top, g1, c_mid, c_top, tail, c_top, 1)
-                    } else {
+                    columns(k, |k| {
                         self.backward_reading(mid..top, g1, c_mid, c_top, tail, c_top, k)
-                    }
+                    })
                 },
             );
         }
