@@ -1,7 +1,5 @@
 //! Unique undirected edges and their incidence with faces.
 
-use rayon::prelude::*;
-
 /// Unique undirected edges of a triangle soup, with face–edge incidence.
 ///
 /// Conventions (shared by every crate that indexes edges, e.g. DEC's `d0`/`d1`):
@@ -22,38 +20,61 @@ pub struct Edges {
 
 impl Edges {
     /// Builds the edge structure of `faces` (indices must be valid; [`crate::TriMesh`] ensures it).
-    pub fn build(faces: &[[u32; 3]], _n_vertices: usize) -> Self {
-        // One key per face corner: the sorted edge opposite the corner in the high bits, so that a
-        // single sort groups equal edges; the corner id in the low bits keeps the sort stable and
-        // deterministic (face order within an edge).
-        let mut keys: Vec<(u64, u32)> = faces
-            .par_iter()
-            .enumerate()
-            .flat_map_iter(|(f, t)| {
-                (0..3).map(move |k| {
-                    let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-                    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-                    ((u64::from(lo) << 32) | u64::from(hi), (f * 3 + k) as u32)
-                })
-            })
-            .collect();
-        keys.par_sort_unstable();
+    pub fn build(faces: &[[u32; 3]], n_vertices: usize) -> Self {
+        // A counting sort by the lower endpoint, then a sort of each (short) bucket by the
+        // upper endpoint and corner id: the same order as one global sort of the keys
+        // `(lo, hi, corner)`, several times cheaper than a comparison sort of all 3F corners.
+        // The corner id keeps the order deterministic (face order within an edge).
+        let n = faces.iter().flatten().map(|&v| v as usize + 1).max().unwrap_or(0).max(n_vertices);
+        let ends = |t: &[u32; 3], k: usize| {
+            let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+            if a < b { (a, b) } else { (b, a) }
+        };
+        let mut start = vec![0u32; n + 1];
+        for t in faces {
+            for k in 0..3 {
+                start[ends(t, k).0 as usize + 1] += 1;
+            }
+        }
+        for v in 0..n {
+            start[v + 1] += start[v];
+        }
+        // Bucket entries: the upper endpoint in the high bits, the corner in the low bits.
+        let mut fill = start.clone();
+        let mut keys = vec![0u64; 3 * faces.len()];
+        for (f, t) in faces.iter().enumerate() {
+            for k in 0..3 {
+                let (lo, hi) = ends(t, k);
+                let slot = &mut fill[lo as usize];
+                keys[*slot as usize] = (u64::from(hi) << 32) | (f * 3 + k) as u64;
+                *slot += 1;
+            }
+        }
+        drop(fill);
 
         let mut vertices = Vec::with_capacity(keys.len() / 2 + 1);
         let mut offsets = Vec::with_capacity(keys.len() / 2 + 2);
         let mut incident = Vec::with_capacity(keys.len());
         let mut face_edges = vec![[0u32; 3]; faces.len()];
-        let mut last = u64::MAX;
-        for &(key, corner) in &keys {
-            if key != last {
-                offsets.push(incident.len() as u32);
-                vertices.push([(key >> 32) as u32, key as u32]);
-                last = key;
+        for lo in 0..n {
+            let bucket = &mut keys[start[lo] as usize..start[lo + 1] as usize];
+            // Placed in corner order, so a bucket is often sorted already.
+            if !bucket.is_sorted() {
+                bucket.sort_unstable();
             }
-            let e = (vertices.len() - 1) as u32;
-            let (f, k) = (corner as usize / 3, corner as usize % 3);
-            face_edges[f][k] = e;
-            incident.push(f as u32);
+            let mut last = u32::MAX;
+            for &key in bucket.iter() {
+                let (hi, corner) = ((key >> 32) as u32, key as u32 as usize);
+                if hi != last {
+                    offsets.push(incident.len() as u32);
+                    vertices.push([lo as u32, hi]);
+                    last = hi;
+                }
+                let e = (vertices.len() - 1) as u32;
+                let (f, k) = (corner / 3, corner % 3);
+                face_edges[f][k] = e;
+                incident.push(f as u32);
+            }
         }
         offsets.push(incident.len() as u32);
         Self { vertices, face_edges, offsets, incident }
@@ -118,6 +139,55 @@ impl Edges {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The structure by one global sort of the corner keys (the definition of the order).
+    fn by_global_sort(faces: &[[u32; 3]]) -> Edges {
+        let mut keys: Vec<(u64, u32)> = faces
+            .iter()
+            .enumerate()
+            .flat_map(|(f, t)| {
+                (0..3).map(move |k| {
+                    let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+                    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+                    ((u64::from(lo) << 32) | u64::from(hi), (f * 3 + k) as u32)
+                })
+            })
+            .collect();
+        keys.sort_unstable();
+        let (mut vertices, mut offsets, mut incident) = (Vec::new(), Vec::new(), Vec::new());
+        let mut face_edges = vec![[0u32; 3]; faces.len()];
+        let mut last = u64::MAX;
+        for &(key, corner) in &keys {
+            if key != last {
+                offsets.push(incident.len() as u32);
+                vertices.push([(key >> 32) as u32, key as u32]);
+                last = key;
+            }
+            let (f, k) = (corner as usize / 3, corner as usize % 3);
+            face_edges[f][k] = (vertices.len() - 1) as u32;
+            incident.push(f as u32);
+        }
+        offsets.push(incident.len() as u32);
+        Edges { vertices, face_edges, offsets, incident }
+    }
+
+    #[test]
+    fn bucket_build_equals_the_global_sort() {
+        // Shuffled vertex numbers (unsorted buckets), duplicate and non-manifold faces.
+        let s = crate::shapes::torus(1.0, 0.3, 24, 12).unwrap();
+        let n = s.n_vertices() as u32;
+        let relabel = |v: u32| (v * 7919 + 13) % n;
+        let mut faces: Vec<[u32; 3]> =
+            s.faces().iter().map(|t| [relabel(t[0]), relabel(t[1]), relabel(t[2])]).collect();
+        faces.push(faces[3]);
+        faces.push([faces[5][1], faces[5][0], faces[9][2]]);
+        assert_eq!(Edges::build(&faces, n as usize), by_global_sort(&faces));
+        let grid = crate::shapes::grid(9, 7).unwrap();
+        assert_eq!(Edges::build(grid.faces(), grid.n_vertices()), by_global_sort(grid.faces()));
+        // A vertex count below the largest index is tolerated.
+        assert_eq!(Edges::build(&faces, 0), by_global_sort(&faces));
+        assert!(Edges::build(&[], 5).is_empty());
+    }
 
     #[test]
     fn two_triangles() {

@@ -3,6 +3,7 @@
 use meridian_mesh_core::TriMesh;
 
 use crate::error::{ParameterizationError, Result};
+use crate::quick_check::quick_patches;
 
 /// One face-connected component with its (longest) boundary loop.
 #[derive(Clone, Debug)]
@@ -14,6 +15,44 @@ pub(crate) struct Patch {
 /// Checks that the mesh is a set of manifold disks-with-holes without unreferenced vertices,
 /// and returns one [`Patch`] per component.
 pub(crate) fn patches(mesh: &TriMesh) -> Result<Vec<Patch>> {
+    Ok(patches_and_components(mesh)?.0)
+}
+
+/// [`patches`] and the component of every vertex.
+pub(crate) fn patches_and_components(mesh: &TriMesh) -> Result<(Vec<Patch>, Vec<u32>)> {
+    if mesh.n_faces() == 0 {
+        return Err(ParameterizationError::Empty);
+    }
+    // Valid input passes the cheap checks; anything else takes the full topology, which names
+    // the defect.
+    if let Some(q) = quick_patches(mesh) {
+        let p = mesh.positions();
+        let patches = q
+            .loops
+            .into_iter()
+            .map(|loops| {
+                let mut best: Option<(f64, Vec<u32>)> = None;
+                for lp in loops {
+                    let len = loop_length(p, &lp);
+                    if best.as_ref().is_none_or(|(l, _)| len > *l) {
+                        best = Some((len, lp));
+                    }
+                }
+                Patch { boundary: best.map(|b| b.1).unwrap_or_default() }
+            })
+            .collect();
+        return Ok((patches, q.vertex_component));
+    }
+    full_patches(mesh)
+}
+
+fn loop_length(p: &[nalgebra::Point3<f64>], lp: &[u32]) -> f64 {
+    let n = lp.len();
+    (0..n).map(|i| (p[lp[(i + 1) % n] as usize] - p[lp[i] as usize]).norm()).sum()
+}
+
+/// [`patches_and_components`] through the full topology.
+pub(crate) fn full_patches(mesh: &TriMesh) -> Result<(Vec<Patch>, Vec<u32>)> {
     if mesh.n_faces() == 0 {
         return Err(ParameterizationError::Empty);
     }
@@ -58,23 +97,23 @@ pub(crate) fn patches(mesh: &TriMesh) -> Result<Vec<Patch>> {
                 vertex: lp.vertices[lp.vertices.len() - 1],
             });
         }
-        let n = lp.vertices.len();
-        let len: f64 = (0..n)
-            .map(|i| (p[lp.vertices[(i + 1) % n] as usize] - p[lp.vertices[i] as usize]).norm())
-            .sum();
+        let len = loop_length(p, &lp.vertices);
         let Some(c) = vcomp[lp.vertices[0] as usize] else { continue };
         let c = c as usize;
         if best[c].is_none_or(|(l, _)| len > l) {
             best[c] = Some((len, li));
         }
     }
-    best.iter()
+    let patches = best
+        .iter()
         .enumerate()
         .map(|(c, b)| match b {
             None => Err(ParameterizationError::Closed { component: c }),
             Some((_, li)) => Ok(Patch { boundary: topo.boundary_loops()[*li].vertices.clone() }),
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    // Every vertex is referenced (checked above), so every vertex has a component.
+    Ok((patches, vcomp.iter().map(|c| c.unwrap_or(0)).collect()))
 }
 
 /// The boundary loop each component is flattened along (its longest loop by edge length, in the

@@ -36,6 +36,7 @@ mod fixed;
 mod free_block;
 mod lscm;
 mod lscm_solve;
+mod quick_check;
 mod spectral;
 
 pub use boundary::{BoundaryShape, map_to_shape};

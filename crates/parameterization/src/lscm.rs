@@ -6,7 +6,7 @@ use meridian_mesh_core::TriMesh;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
 use meridian_operators::{OperatorsError, SparseMatrix};
 
-use crate::check::{Patch, patches};
+use crate::check::{Patch, patches, patches_and_components};
 use crate::error::{ParameterizationError, Result};
 
 /// The conformal energy's Hessian `Q = −L ⊕ −L − 2A` on `x = [u; v]` (`2n × 2n`), as libigl's
@@ -105,9 +105,9 @@ pub fn default_pins(mesh: &TriMesh) -> Result<Vec<(u32, [f64; 2])>> {
 /// # Errors
 /// The checks of [`crate::fixed_boundary`]; [`ParameterizationError::CoincidentPins`].
 pub fn lscm(mesh: &TriMesh) -> Result<Vec<[f64; 2]>> {
-    let patches = patches(mesh)?;
+    let (patches, vcomp) = patches_and_components(mesh)?;
     let pins = default_pins_of(mesh, &patches);
-    solve(mesh, &patches, &pins)
+    solve(mesh, &patches, &vcomp, &pins)
 }
 
 /// LSCM with given pins `(vertex, uv)`: at least two per component, at distinct positions. With
@@ -117,13 +117,17 @@ pub fn lscm(mesh: &TriMesh) -> Result<Vec<[f64; 2]>> {
 /// [`ParameterizationError::InvalidPins`] for out-of-range or repeated pins or fewer than two on
 /// some component, [`ParameterizationError::CoincidentPins`], and the checks of [`lscm`].
 pub fn lscm_with_pins(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64; 2]>> {
-    let patches = patches(mesh)?;
-    solve(mesh, &patches, pins)
+    let (patches, vcomp) = patches_and_components(mesh)?;
+    solve(mesh, &patches, &vcomp, pins)
 }
 
-fn check_pins(mesh: &TriMesh, patches: &[Patch], pins: &[(u32, [f64; 2])]) -> Result<()> {
+fn check_pins(
+    mesh: &TriMesh,
+    patches: &[Patch],
+    vcomp: &[u32],
+    pins: &[(u32, [f64; 2])],
+) -> Result<()> {
     let n = mesh.n_vertices();
-    let vcomp = mesh.topology().components().vertex_component();
     let mut count = vec![0usize; patches.len()];
     for (k, &(v, q)) in pins.iter().enumerate() {
         if v as usize >= n || !q.iter().all(|x| x.is_finite()) {
@@ -137,9 +141,7 @@ fn check_pins(mesh: &TriMesh, patches: &[Patch], pins: &[(u32, [f64; 2])]) -> Re
                 return Err(ParameterizationError::CoincidentPins(w, v));
             }
         }
-        if let Some(c) = vcomp[v as usize] {
-            count[c as usize] += 1;
-        }
+        count[vcomp[v as usize] as usize] += 1;
     }
     if let Some(c) = count.iter().position(|&k| k < 2) {
         return Err(ParameterizationError::InvalidPins(format!(
@@ -150,7 +152,12 @@ fn check_pins(mesh: &TriMesh, patches: &[Patch], pins: &[(u32, [f64; 2])]) -> Re
     Ok(())
 }
 
-fn solve(mesh: &TriMesh, patches: &[Patch], pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64; 2]>> {
-    check_pins(mesh, patches, pins)?;
+fn solve(
+    mesh: &TriMesh,
+    patches: &[Patch],
+    vcomp: &[u32],
+    pins: &[(u32, [f64; 2])],
+) -> Result<Vec<[f64; 2]>> {
+    check_pins(mesh, patches, vcomp, pins)?;
     crate::lscm_solve::solve(mesh, pins)
 }
