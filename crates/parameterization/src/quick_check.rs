@@ -22,37 +22,34 @@ pub(crate) struct QuickPatches {
     pub vertex_component: Vec<u32>,
 }
 
-/// The tail of edge `e` as face `f` (one of its faces) traverses it.
-fn tail(mesh: &TriMesh, f: usize, e: u32) -> u32 {
-    let fe = mesh.edges().face_edges()[f];
-    let k = (0..3).find(|&k| fe[k] == e).unwrap_or(0);
-    mesh.faces()[f][(k + 1) % 3]
+/// The corner of face `f` opposite edge `e` (one of its edges).
+fn corner_of(fe: &[[u32; 3]], f: usize, e: u32) -> usize {
+    3 * f + (0..3).find(|&k| fe[f][k] == e).unwrap_or(0)
 }
 
-/// The faces around `v` reached from face `f0` across its edge other than `from` (and so on),
-/// until a boundary edge (`true`) or `f0` again (`false`); `None` past `limit` faces.
-fn walk_fan(mesh: &TriMesh, v: u32, f0: usize, from: u32, limit: usize) -> Option<(usize, bool)> {
-    let edges = mesh.edges();
-    let (mut cur, mut from, mut count) = (f0, from, 1usize);
+/// The number of corners of one vertex reached from corner `c0` by rotating across the edge
+/// leaving the vertex (`opp` the twin corners), until a boundary (`true`) or `c0` again
+/// (`false`); `None` past `limit`.
+fn walk_fan(opp: &[u32], c0: usize, limit: usize) -> Option<(usize, bool)> {
+    let (mut c, mut count) = (c0, 1usize);
     loop {
-        let t = mesh.faces()[cur];
-        let k = (0..3).find(|&k| t[k] == v)?;
-        let fe = edges.face_edges()[cur];
-        let (ea, eb) = (fe[(k + 1) % 3], fe[(k + 2) % 3]);
-        let next = if ea == from { eb } else { ea };
-        let fs = edges.faces_of(next as usize);
-        if fs.len() == 1 {
+        // Corner k of v: the edge v → t[k + 1] is the one opposite corner k + 2. Its twin is
+        // opposite corner j of the next face, which runs it t[j + 1] → t[j + 2] = v (consistent
+        // orientation), so v is that face's corner j + 2.
+        let (f, k) = (c / 3, c % 3);
+        let o = opp[3 * f + (k + 2) % 3];
+        if o == u32::MAX {
             return Some((count, true));
         }
-        let g = if fs[0] as usize == cur { fs[1] } else { fs[0] } as usize;
-        if g == f0 {
+        let (g, j) = (o as usize / 3, o as usize % 3);
+        c = 3 * g + (j + 2) % 3;
+        if c == c0 {
             return Some((count, false));
         }
         count += 1;
         if count > limit {
             return None;
         }
-        (cur, from) = (g, next);
     }
 }
 
@@ -62,56 +59,62 @@ pub(crate) fn quick_patches(mesh: &TriMesh) -> Option<QuickPatches> {
     let n = mesh.n_vertices();
     let edges = mesh.edges();
     let faces = mesh.faces();
-    // Boundary edges directed as their face runs them: `out[v]` is the one leaving `v`.
+    let fe = edges.face_edges();
+    // Twin corners (the corner opposite the same edge in the other face; `u32::MAX` on the
+    // boundary), and boundary edges directed as their face runs them: `out[v]` leaves `v`,
+    // `into[v]` is the corner of `v` in the face of the edge entering it.
+    let mut opp = vec![u32::MAX; 3 * faces.len()];
     let mut out = vec![u32::MAX; n];
+    let mut into = vec![u32::MAX; n];
     let mut n_boundary = vec![0u8; n];
     for e in 0..edges.len() {
         let fs = edges.faces_of(e);
         match fs.len() {
             1 => {
-                let a = tail(mesh, fs[0] as usize, e as u32);
-                let [p, q] = edges.vertices()[e];
-                let b = if a == p { q } else { p };
-                if out[a as usize] != u32::MAX {
+                let c = corner_of(fe, fs[0] as usize, e as u32);
+                let t = faces[c / 3];
+                let (a, b) = (t[(c + 1) % 3] as usize, t[(c + 2) % 3] as usize);
+                if out[a] != u32::MAX || into[b] != u32::MAX {
                     return None;
                 }
-                out[a as usize] = e as u32;
-                n_boundary[a as usize] = n_boundary[a as usize].saturating_add(1);
-                n_boundary[b as usize] = n_boundary[b as usize].saturating_add(1);
+                out[a] = e as u32;
+                into[b] = (3 * (c / 3) + (c + 2) % 3) as u32;
+                n_boundary[a] = n_boundary[a].saturating_add(1);
+                n_boundary[b] = n_boundary[b].saturating_add(1);
             }
-            // Consistent orientation: the two faces run the edge in opposite directions.
-            2 if tail(mesh, fs[0] as usize, e as u32) != tail(mesh, fs[1] as usize, e as u32) => {}
+            2 => {
+                let (c, d) = (
+                    corner_of(fe, fs[0] as usize, e as u32),
+                    corner_of(fe, fs[1] as usize, e as u32),
+                );
+                // Consistent orientation: the two faces run the edge in opposite directions.
+                if faces[c / 3][(c + 1) % 3] == faces[d / 3][(d + 1) % 3] {
+                    return None;
+                }
+                opp[c] = d as u32;
+                opp[d] = c as u32;
+            }
             _ => return None,
         }
     }
     let mut degree = vec![0u32; n];
-    let mut a_face = vec![u32::MAX; n];
+    let mut a_corner = vec![u32::MAX; n];
     for (f, t) in faces.iter().enumerate() {
-        for &v in t {
+        for (k, &v) in t.iter().enumerate() {
             degree[v as usize] += 1;
-            a_face[v as usize] = f as u32;
+            a_corner[v as usize] = (3 * f + k) as u32;
         }
     }
-    // One fan per vertex: walking from one face around the vertex reaches all of its faces
-    // (from the outgoing boundary edge to the incoming one, or round to the start).
+    // One fan per vertex: rotating from one corner reaches all of the vertex's corners (from
+    // the entering boundary edge to the leaving one, or round to the start).
     let single_fan = (0..n).into_par_iter().all(|v| {
         let deg = degree[v] as usize;
-        let walked = match n_boundary[v] {
-            _ if deg == 0 => None,
-            0 => {
-                let f0 = a_face[v] as usize;
-                let k = faces[f0].iter().position(|&w| w as usize == v).unwrap_or(0);
-                walk_fan(mesh, v as u32, f0, edges.face_edges()[f0][(k + 1) % 3], deg)
-                    .filter(|&(count, open)| !open && count == deg)
-            }
-            2 if out[v] != u32::MAX => {
-                let e = out[v];
-                let f0 = edges.faces_of(e as usize)[0] as usize;
-                walk_fan(mesh, v as u32, f0, e, deg).filter(|&(count, open)| open && count == deg)
-            }
-            _ => None,
-        };
-        walked.is_some()
+        match n_boundary[v] {
+            _ if deg == 0 => false,
+            0 => walk_fan(&opp, a_corner[v] as usize, deg) == Some((deg, false)),
+            2 if into[v] != u32::MAX => walk_fan(&opp, into[v] as usize, deg) == Some((deg, true)),
+            _ => false,
+        }
     });
     if !single_fan {
         return None;
@@ -136,7 +139,8 @@ pub(crate) fn quick_patches(mesh: &TriMesh) -> Option<QuickPatches> {
     let mut loops = vec![Vec::new(); n_comp as usize];
     let mut used = vec![false; n];
     for e in edges.boundary() {
-        let v0 = tail(mesh, edges.faces_of(e)[0] as usize, e as u32);
+        let c = corner_of(fe, edges.faces_of(e)[0] as usize, e as u32);
+        let v0 = faces[c / 3][(c + 1) % 3];
         if used[v0 as usize] {
             continue;
         }
