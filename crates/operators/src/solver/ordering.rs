@@ -195,6 +195,9 @@ fn dissect(g: Graph, ids: Vec<u32>, out: &mut [u32], hint: usize) -> Result<()> 
         let other = (0..m).find(|&v| side[v] == 1).unwrap_or(0);
         return split(&g, &ids, &side, out, [hint, other]);
     }
+    // A trial structure goes into spare buffers, so that a root which does not deepen the
+    // levels is dropped without searching from the previous root again.
+    let mut spare = (vec![u32::MAX; m], Vec::with_capacity(m), Vec::new());
     for _ in 0..PERIPHERAL_TRIES {
         let depth = bounds.len();
         let last = &order[bounds[depth - 2]..];
@@ -203,13 +206,16 @@ fn dissect(g: Graph, ids: Vec<u32>, out: &mut [u32], hint: usize) -> Result<()> 
             break;
         };
         let cand = cand as usize;
-        g.bfs(cand, &mut level, &mut order, &mut bounds);
-        if bounds.len() <= depth {
-            g.bfs(root, &mut level, &mut order, &mut bounds);
+        g.bfs(cand, &mut spare.0, &mut spare.1, &mut spare.2);
+        if spare.2.len() <= depth {
             break;
         }
+        std::mem::swap(&mut level, &mut spare.0);
+        std::mem::swap(&mut order, &mut spare.1);
+        std::mem::swap(&mut bounds, &mut spare.2);
         root = cand;
     }
+    drop(spare);
     let far = order[order.len() - 1] as usize;
     let n_levels = bounds.len() - 1;
     if n_levels < 3 {
