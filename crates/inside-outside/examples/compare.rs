@@ -25,10 +25,17 @@ fn main() {
     let q: Vec<Point3<f64>> =
         read_f64(&args[2]).chunks(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
     let threads = rayon::current_num_threads();
-    // ONLY=exact|fast|cloud runs one method (for CPU-time measurements with `time`).
+    // ONLY=exact|fast|cloud runs one method (for CPU-time measurements with `time`); BETA, ORDER
+    // (0, 1, 2) and LEAF set the fast parameters.
     let only = std::env::var("ONLY").unwrap_or_default();
     let beta: f64 = std::env::var("BETA").ok().and_then(|b| b.parse().ok()).unwrap_or(2.0);
-    let params = FastParams { beta, ..Default::default() };
+    let order = match std::env::var("ORDER").as_deref() {
+        Ok("0") => meridian_inside_outside::ExpansionOrder::Zeroth,
+        Ok("1") => meridian_inside_outside::ExpansionOrder::First,
+        _ => meridian_inside_outside::ExpansionOrder::Second,
+    };
+    let leaf_size = std::env::var("LEAF").ok().and_then(|b| b.parse().ok()).unwrap_or(8);
+    let params = FastParams { beta, order, leaf_size };
     if only.is_empty() || only == "exact" {
         let t = Instant::now();
         let wn = WindingNumber::new(&mesh).expect("wn");

@@ -54,6 +54,7 @@ pub mod segment;
 pub mod solid_angle;
 mod turns;
 mod walk;
+mod zorder;
 
 pub use error::{InsideOutsideError, Result};
 pub use exact::{WindingNumber, winding_number, winding_number_direct};

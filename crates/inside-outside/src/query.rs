@@ -5,6 +5,7 @@ use nalgebra::Point3;
 use rayon::prelude::*;
 
 use crate::error::{InsideOutsideError, Result};
+use crate::zorder::z_order;
 
 /// Fails on the first query with a NaN or infinite coordinate.
 pub(crate) fn check_queries(queries: &[Point3<f64>]) -> Result<()> {
@@ -57,33 +58,40 @@ where
 /// Queries per block of [`map_blocks`].
 pub(crate) const BLOCK: usize = 16;
 
-/// `f` over blocks of up to [`BLOCK`] queries (consecutive in Morton order for large batches),
-/// writing one value per query. Blocks are fixed slices of a total order, so the output is the
-/// same for any thread count.
+/// `f` over blocks of up to [`BLOCK`] queries (consecutive in Z-order for large batches, see
+/// [`crate::zorder`]), writing one value per query. Blocks are fixed slices of a total order,
+/// so the output is the same for any thread count.
 pub(crate) fn map_blocks<F>(queries: &[Point3<f64>], f: F) -> Result<Vec<f64>>
 where
     F: Fn(&[[f64; 3]], &mut [f64]) + Sync,
 {
     check_queries(queries)?;
-    let order: Vec<u32> = if queries.len() < SORT_FROM {
-        (0..queries.len() as u32).collect()
-    } else {
-        morton_order(queries, MortonGrid::PerAxis)
-    };
-    let mut sorted = vec![0.0; queries.len()];
-    sorted.par_chunks_mut(QUERY_CHUNK).zip(order.par_chunks(QUERY_CHUNK)).for_each(|(o, idx)| {
-        let mut q = [[0.0; 3]; BLOCK];
-        for (o, idx) in o.chunks_mut(BLOCK).zip(idx.chunks(BLOCK)) {
-            for (q, &i) in q.iter_mut().zip(idx) {
-                let p = &queries[i as usize];
-                *q = [p.x, p.y, p.z];
+    let mut out = vec![0.0; queries.len()];
+    if queries.len() < SORT_FROM {
+        out.par_chunks_mut(QUERY_CHUNK).zip(queries.par_chunks(QUERY_CHUNK)).for_each(|(o, qs)| {
+            let mut q = [[0.0; 3]; BLOCK];
+            for (o, qs) in o.chunks_mut(BLOCK).zip(qs.chunks(BLOCK)) {
+                for (q, p) in q.iter_mut().zip(qs) {
+                    *q = [p.x, p.y, p.z];
+                }
+                f(&q[..qs.len()], o);
             }
-            f(&q[..idx.len()], o);
+        });
+        return Ok(out);
+    }
+    let keyed = z_order(queries);
+    let mut sorted = vec![0.0; queries.len()];
+    sorted.par_chunks_mut(QUERY_CHUNK).zip(keyed.par_chunks(QUERY_CHUNK)).for_each(|(o, ks)| {
+        let mut q = [[0.0; 3]; BLOCK];
+        for (o, ks) in o.chunks_mut(BLOCK).zip(ks.chunks(BLOCK)) {
+            for (q, k) in q.iter_mut().zip(ks) {
+                *q = k.p;
+            }
+            f(&q[..ks.len()], o);
         }
     });
-    let mut out = vec![0.0; queries.len()];
-    for (&i, v) in order.iter().zip(sorted) {
-        out[i as usize] = v;
+    for (k, v) in keyed.iter().zip(sorted) {
+        out[k.index as usize] = v;
     }
     Ok(out)
 }

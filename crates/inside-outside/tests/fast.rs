@@ -127,10 +127,14 @@ proptest! {
 fn batched_evaluation_equals_single_queries_bit_for_bit() {
     let mesh = shapes::torus(1.0, 0.3, 40, 20).expect("torus");
     let q = random_points(20_000, -1.5, 1.5, 13);
-    for order in [ExpansionOrder::Zeroth, ExpansionOrder::Second] {
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
+    for order in [ExpansionOrder::Zeroth, ExpansionOrder::First, ExpansionOrder::Second] {
         let f =
             FastWindingNumber::new(&mesh, &FastParams { order, ..Default::default() }).expect("f");
         let w = f.evaluate(&q).expect("eval");
         assert!(q.iter().zip(&w).all(|(q, w)| f.at(*q).to_bits() == w.to_bits()));
+        // Packets of Z-ordered queries, split over threads or not: the same bits.
+        let alone = one.install(|| f.evaluate(&q).expect("eval"));
+        assert!(alone.iter().zip(&w).all(|(a, b)| a.to_bits() == b.to_bits()));
     }
 }

@@ -170,8 +170,9 @@ where
 }
 
 impl Expansion {
-    /// `4π ×` the order-`P` far-field value at `q`, with `r = p̃ − q` and `r2 = |r|²`.
-    #[inline(always)]
+    /// `4π ×` the order-`P` far-field value at `q`, with `r = p̃ − q` and `r2 = |r|²`: the
+    /// reference in double precision of the evaluation ([`super::far32`]).
+    #[cfg(test)]
     pub fn far<const P: usize>(&self, r: [f64; 3], r2: f64) -> f64 {
         let ir2 = 1.0 / r2;
         let ir = ir2.sqrt();

@@ -6,8 +6,13 @@
 //! centre (`ρ` the radius of the node's ball), else descends; leaves are summed exactly (solid
 //! angles of triangles, dipoles of points). Larger `β` is slower and more accurate; libigl's
 //! default is `β = 2` with order 2, ours too.
+//!
+//! The series are summed in single precision, eight queries per vector ([`far32`](self) docs
+//! give why that costs nothing in accuracy); the acceptance test, the per-query sums and the
+//! exact near field stay in double precision.
 
 mod expansion;
+mod far32;
 mod points;
 
 use std::f64::consts::{PI, TAU};
@@ -23,6 +28,7 @@ use crate::solid_angle::TriangleSoa;
 use crate::turns::Turns;
 use crate::walk::{Mask, each, lanes, walk};
 use expansion::{Element, Expansion, Hot, expand};
+use far32::Far32;
 pub use points::OrientedPoints;
 
 /// Area, unit normal, centroid and covariance per unit area of one triangle.
@@ -58,8 +64,12 @@ impl Default for FastParams {
     }
 }
 
-/// Far lanes from which a node's expansion is evaluated for the whole packet at once.
-const VECTOR_FROM: usize = 6;
+/// Lanes per vector of the far-field evaluation (eight `f32` fill 256 bits).
+const WIDTH: usize = 8;
+
+/// Far lanes, of a group of [`WIDTH`], from which a node's expansion is evaluated for the whole
+/// group at once rather than lane by lane.
+const VECTOR_FROM: u32 = 2;
 
 /// Query coordinates of a packet, one array per axis.
 struct Lanes<const L: usize> {
@@ -114,6 +124,9 @@ enum Near {
 #[derive(Clone, Debug)]
 pub struct FastWindingNumber {
     hot: Vec<Hot>,
+    /// The moments in single precision, read by every far-field evaluation.
+    far: Vec<Far32>,
+    /// The moments in double precision, for the error bounds.
     nodes: Vec<Expansion>,
     near: Near,
     order: ExpansionOrder,
@@ -187,7 +200,7 @@ impl FastWindingNumber {
                 cov,
             })
         });
-        Ok(Self { hot, nodes, near: Near::Triangles(tris), order: params.order })
+        Ok(Self::assemble(hot, nodes, Near::Triangles(tris), params.order))
     }
 
     /// Builds the hierarchy and the expansions of an oriented point cloud.
@@ -217,7 +230,12 @@ impl FastWindingNumber {
                 cov: [0.0; 6],
             })
         });
-        Ok(Self { hot, nodes, near: Near::Points(soa), order: params.order })
+        Ok(Self::assemble(hot, nodes, Near::Points(soa), params.order))
+    }
+
+    fn assemble(hot: Vec<Hot>, nodes: Vec<Expansion>, near: Near, order: ExpansionOrder) -> Self {
+        let far = nodes.par_iter().map(Far32::new).collect();
+        Self { hot, far, nodes, near, order }
     }
 
     /// The fast winding number at `q`, without input checks.
@@ -331,20 +349,9 @@ impl FastWindingNumber {
                 }
                 far &= mask;
                 if far != 0 {
-                    let x = &self.nodes[index];
-                    if L > 1 && far.count_ones() as usize >= VECTOR_FROM {
-                        // Every lane, in straight vectorisable code; the others add zero (a sum that
-                        // starts at +0 never is −0, so adding +0 leaves its bits alone).
-                        for i in 0..L {
-                            let v = x.far::<P>([rx[i], ry[i], rz[i]], r2[i]);
-                            acc.far[i] += if far >> i & 1 != 0 { v } else { 0.0 };
-                        }
-                    } else {
-                        for i in each(far) {
-                            acc.far[i] += x.far::<P>([rx[i], ry[i], rz[i]], r2[i]);
-                        }
-                    }
+                    self.far_field::<P, L>(&self.far[index], [&rx, &ry, &rz], &r2, far, acc);
                     if BOUND {
+                        let x = &self.nodes[index];
                         for i in each(far) {
                             acc.bound[i] += x.bound(P, r2[i].sqrt());
                         }
@@ -361,6 +368,59 @@ impl FastWindingNumber {
                 (open, node.right)
             },
         );
+    }
+
+    /// Adds `4π ×` the far field of `x` to the lanes `far` of `acc`, at the offsets `r` (per axis)
+    /// with squared lengths `r2`. Groups of [`WIDTH`] lanes with a few far lanes run as one vector
+    /// loop (the others add zero: a sum that starts at +0 never is −0, so adding +0 leaves its
+    /// bits alone), the rest lane by lane; the same bits either way.
+    #[inline(always)]
+    // Index loops over fixed-size lane arrays are what the vectoriser reads best.
+    #[allow(clippy::needless_range_loop)]
+    fn far_field<const P: usize, const L: usize>(
+        &self,
+        x: &Far32,
+        r: [&[f64; L]; 3],
+        r2: &[f64; L],
+        far: Mask,
+        acc: &mut Acc<L>,
+    ) {
+        if L % WIDTH != 0 {
+            for i in each(far) {
+                let v = x.far::<P>(r[0][i] as f32, r[1][i] as f32, r[2][i] as f32, r2[i] as f32);
+                acc.far[i] += f64::from(v);
+            }
+            return;
+        }
+        for g in (0..L).step_by(WIDTH) {
+            let group = (far >> g) & lanes(WIDTH);
+            if group.count_ones() >= VECTOR_FROM {
+                // Rounded first, in a loop of its own, so that the series runs on full vectors.
+                let mut f = [[0.0f32; WIDTH]; 4];
+                for j in 0..WIDTH {
+                    let i = g + j;
+                    f[0][j] = r[0][i] as f32;
+                    f[1][j] = r[1][i] as f32;
+                    f[2][j] = r[2][i] as f32;
+                    f[3][j] = r2[i] as f32;
+                }
+                let mut v = [0.0f32; WIDTH];
+                for j in 0..WIDTH {
+                    v[j] = x.far::<P>(f[0][j], f[1][j], f[2][j], f[3][j]);
+                }
+                for j in 0..WIDTH {
+                    let keep = group >> j & 1 != 0;
+                    acc.far[g + j] += if keep { f64::from(v[j]) } else { 0.0 };
+                }
+            } else {
+                for j in each(group) {
+                    let i = g + j;
+                    let v =
+                        x.far::<P>(r[0][i] as f32, r[1][i] as f32, r[2][i] as f32, r2[i] as f32);
+                    acc.far[i] += f64::from(v);
+                }
+            }
+        }
     }
 
     /// Adds the exact winding number of the elements `start..end` to lane `i` of `acc`.
