@@ -100,73 +100,143 @@ fn monomial(i: usize, j: usize, k: usize) -> usize {
     }
 }
 
+/// The raw moments of a cluster about its centre `c`: what two children merge into their
+/// parent's. `sum` is `∫ x dA` (the centre before clamping), `s[i][jk] = ∫ n_i δ_j δ_k`.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Moments {
+    area: f64,
+    sum: [f64; 3],
+    c: [f64; 3],
+    n: [f64; 3],
+    m: [f64; 9],
+    s: [[f64; 6]; 3],
+}
+
+/// The area-weighted centre `sum / area`, clamped into the box `lo..hi` (rounding must not push
+/// it out); the box centre for a cluster of zero area.
+fn centre(area: f64, sum: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> [f64; 3] {
+    if area > 0.0 {
+        [0, 1, 2].map(|d| (sum[d] / area).clamp(lo[d], hi[d]))
+    } else {
+        [0, 1, 2].map(|d| 0.5 * (lo[d] + hi[d]))
+    }
+}
+
+impl Moments {
+    /// The moments of the elements (given twice: first for the centre, then for the moments) of
+    /// a node with box `lo..hi`.
+    pub(crate) fn of<I, F>(elements: F, lo: [f64; 3], hi: [f64; 3]) -> Self
+    where
+        I: Iterator<Item = Element>,
+        F: Fn() -> I,
+    {
+        let mut x = Self::default();
+        for e in elements() {
+            x.area += e.area;
+            for d in 0..3 {
+                x.sum[d] += e.area * e.centroid[d];
+            }
+        }
+        let c = centre(x.area, x.sum, lo, hi);
+        x.c = c;
+        for e in elements() {
+            let dl = [e.centroid[0] - c[0], e.centroid[1] - c[1], e.centroid[2] - c[2]];
+            let q = [
+                dl[0] * dl[0] + e.cov[0],
+                dl[1] * dl[1] + e.cov[1],
+                dl[2] * dl[2] + e.cov[2],
+                dl[0] * dl[1] + e.cov[3],
+                dl[0] * dl[2] + e.cov[4],
+                dl[1] * dl[2] + e.cov[5],
+            ];
+            for i in 0..3 {
+                let an = e.area * e.normal[i];
+                x.n[i] += an;
+                for j in 0..3 {
+                    x.m[3 * i + j] += an * dl[j];
+                }
+                for k in 0..6 {
+                    x.s[i][k] += an * q[k];
+                }
+            }
+        }
+        x
+    }
+
+    /// The moments of the union of two clusters, in the box `lo..hi`: each child's moments
+    /// moved from its centre `c'` to the new one `c` (with `d = c' − c`, `δ = δ' + d`):
+    /// `M_ij += N_i d_j` and `S_ijk += M_ij d_k + M_ik d_j + N_i d_j d_k`. The build is then
+    /// linear in the elements instead of summing every element at every level.
+    pub(crate) fn merge(a: &Self, b: &Self, lo: [f64; 3], hi: [f64; 3]) -> Self {
+        let area = a.area + b.area;
+        let sum = [0, 1, 2].map(|d| a.sum[d] + b.sum[d]);
+        let c = centre(area, sum, lo, hi);
+        let mut x = Self { area, sum, c, ..Self::default() };
+        for y in [a, b] {
+            let d = [y.c[0] - c[0], y.c[1] - c[1], y.c[2] - c[2]];
+            let dd = [d[0] * d[0], d[1] * d[1], d[2] * d[2], d[0] * d[1], d[0] * d[2], d[1] * d[2]];
+            for i in 0..3 {
+                let m = [y.m[3 * i], y.m[3 * i + 1], y.m[3 * i + 2]];
+                x.n[i] += y.n[i];
+                for j in 0..3 {
+                    x.m[3 * i + j] += m[j] + y.n[i] * d[j];
+                }
+                // Pair `jk` of `xx yy zz xy xz yz`: `M_ij d_k + M_ik d_j`.
+                let cross = [
+                    2.0 * m[0] * d[0],
+                    2.0 * m[1] * d[1],
+                    2.0 * m[2] * d[2],
+                    m[0] * d[1] + m[1] * d[0],
+                    m[0] * d[2] + m[2] * d[0],
+                    m[1] * d[2] + m[2] * d[1],
+                ];
+                for k in 0..6 {
+                    x.s[i][k] += y.s[i][k] + cross[k] + y.n[i] * dd[k];
+                }
+            }
+        }
+        x
+    }
+
+    /// The node's threshold and expansion, for the box `lo..hi` and accuracy `β`.
+    pub(crate) fn finish(&self, lo: [f64; 3], hi: [f64; 3], beta: f64) -> (Hot, Expansion) {
+        let (c, s) = (self.c, &self.s);
+        let mut x = Expansion { area: self.area, n: self.n, m: self.m, ..Default::default() };
+        x.tr_m = x.m[0] + x.m[4] + x.m[8];
+        for k in 0..3 {
+            // u_k = Σ_i S_i,ik and v_k = Σ_j S_k,jj.
+            let u = (0..3).map(|i| s[i][pair(i, k)]).sum::<f64>();
+            let v = s[k][0] + s[k][1] + s[k][2];
+            x.w[k] = 2.0 * u + v;
+        }
+        for i in 0..3 {
+            for j in 0..3 {
+                for k in 0..3 {
+                    x.s[monomial(i, j, k)] += s[i][pair(j, k)];
+                }
+            }
+        }
+        let mut rho2: f64 = 0.0;
+        for corner in 0..8 {
+            let p = [0, 1, 2].map(|d| if corner >> d & 1 == 0 { lo[d] } else { hi[d] });
+            let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            rho2 = rho2.max(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        }
+        x.rho = rho2.sqrt();
+        let hot = Hot { c, far2: beta * beta * rho2, ..Default::default() };
+        (hot, x)
+    }
+}
+
 /// The expansion of the elements (given twice: first for the centre, then for the moments) of a
 /// node with box `lo..hi`.
+#[cfg(test)]
 pub(crate) fn expand<I, F>(elements: F, lo: [f64; 3], hi: [f64; 3], beta: f64) -> (Hot, Expansion)
 where
     I: Iterator<Item = Element>,
     F: Fn() -> I,
 {
-    let mut area = 0.0;
-    let mut c = [0.0; 3];
-    for e in elements() {
-        area += e.area;
-        for d in 0..3 {
-            c[d] += e.area * e.centroid[d];
-        }
-    }
-    let c = if area > 0.0 {
-        // Clamped into the box: rounding must not push the centre out of it.
-        [0, 1, 2].map(|d| (c[d] / area).clamp(lo[d], hi[d]))
-    } else {
-        [0, 1, 2].map(|d| 0.5 * (lo[d] + hi[d]))
-    };
-    let mut x = Expansion { area, ..Default::default() };
-    let mut s = [[0.0; 6]; 3];
-    for e in elements() {
-        let dl = [e.centroid[0] - c[0], e.centroid[1] - c[1], e.centroid[2] - c[2]];
-        let q = [
-            dl[0] * dl[0] + e.cov[0],
-            dl[1] * dl[1] + e.cov[1],
-            dl[2] * dl[2] + e.cov[2],
-            dl[0] * dl[1] + e.cov[3],
-            dl[0] * dl[2] + e.cov[4],
-            dl[1] * dl[2] + e.cov[5],
-        ];
-        for i in 0..3 {
-            let an = e.area * e.normal[i];
-            x.n[i] += an;
-            for j in 0..3 {
-                x.m[3 * i + j] += an * dl[j];
-            }
-            for k in 0..6 {
-                s[i][k] += an * q[k];
-            }
-        }
-    }
-    x.tr_m = x.m[0] + x.m[4] + x.m[8];
-    for k in 0..3 {
-        // u_k = Σ_i S_i,ik and v_k = Σ_j S_k,jj.
-        let u = (0..3).map(|i| s[i][pair(i, k)]).sum::<f64>();
-        let v = s[k][0] + s[k][1] + s[k][2];
-        x.w[k] = 2.0 * u + v;
-    }
-    for i in 0..3 {
-        for j in 0..3 {
-            for k in 0..3 {
-                x.s[monomial(i, j, k)] += s[i][pair(j, k)];
-            }
-        }
-    }
-    let mut rho2: f64 = 0.0;
-    for corner in 0..8 {
-        let p = [0, 1, 2].map(|d| if corner >> d & 1 == 0 { lo[d] } else { hi[d] });
-        let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
-        rho2 = rho2.max(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    }
-    x.rho = rho2.sqrt();
-    let hot = Hot { c, far2: beta * beta * rho2, ..Default::default() };
-    (hot, x)
+    Moments::of(elements, lo, hi).finish(lo, hi, beta)
 }
 
 impl Expansion {
@@ -209,5 +279,56 @@ impl Expansion {
         }
         self.area * (p as f64 + 2.0) * self.rho.powi(p as i32 + 1)
             / (4.0 * PI * gap.powi(p as i32 + 3))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn elements(seed: u64, n: usize) -> Vec<Element> {
+        let mut s = seed;
+        let mut next = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        (0..n)
+            .map(|_| {
+                let n = [next(), next(), next()];
+                let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(1e-3);
+                let c = [next(), next(), next()];
+                let e = [0.1 * next(), 0.1 * next(), 0.1 * next()];
+                let cov =
+                    [e[0] * e[0], e[1] * e[1], e[2] * e[2], e[0] * e[1], e[0] * e[2], e[1] * e[2]];
+                Element { area: 0.1 + next().abs(), normal: n.map(|v| v / l), centroid: c, cov }
+            })
+            .collect()
+    }
+
+    fn copy(e: &Element) -> Element {
+        Element { ..*e }
+    }
+
+    /// Merging two clusters' moments gives the moments of their union, to rounding.
+    #[test]
+    fn merged_moments_are_the_direct_ones() {
+        let (lo, hi) = ([-0.6; 3], [0.6; 3]);
+        for seed in 1..20 {
+            let all = elements(seed, 13);
+            let (a, b) = all.split_at(5);
+            let left = Moments::of(|| a.iter().map(copy), [-0.6; 3], [0.0, 0.6, 0.6]);
+            let right = Moments::of(|| b.iter().map(copy), [0.0, -0.6, -0.6], [0.6; 3]);
+            let (h1, x1) = Moments::merge(&left, &right, lo, hi).finish(lo, hi, 2.0);
+            let (h2, x2) = expand(|| all.iter().map(copy), lo, hi, 2.0);
+            let close = |p: &[f64], q: &[f64]| {
+                p.iter().zip(q).all(|(u, v)| (u - v).abs() <= 1e-13 * (1.0 + v.abs()))
+            };
+            assert!(close(&h1.c, &h2.c) && close(&[h1.far2], &[h2.far2]));
+            assert!(close(&x1.n, &x2.n) && close(&x1.m, &x2.m) && close(&x1.s, &x2.s));
+            assert!(
+                close(&x1.w, &x2.w)
+                    && close(&[x1.tr_m, x1.rho, x1.area], &[x2.tr_m, x2.rho, x2.area])
+            );
+        }
     }
 }

@@ -27,7 +27,7 @@ use crate::query::{BLOCK, check_queries, map_blocks};
 use crate::solid_angle::TriangleSoa;
 use crate::turns::Turns;
 use crate::walk::{Mask, each, lanes, walk};
-use expansion::{Element, Expansion, Hot, expand};
+use expansion::{Element, Expansion, Hot, Moments};
 use far32::Far32;
 pub use points::OrientedPoints;
 
@@ -452,17 +452,36 @@ impl FastWindingNumber {
     }
 }
 
-/// One expansion per node, in parallel over nodes (each from its own element range).
+/// One expansion per node: the leaves' from their elements (in parallel), every other node's
+/// by merging its children's (children follow their parent in pre-order, so a reverse sweep
+/// meets them first), then thresholds and expansions in parallel.
 fn expansions<I, F>(bvh: &Bvh, beta: f64, elements: F) -> (Vec<Hot>, Vec<Expansion>)
 where
     I: Iterator<Item = Element>,
     F: Fn(usize, usize) -> I + Sync,
 {
-    bvh.nodes
+    let mut raw: Vec<Moments> = bvh
+        .nodes
         .par_iter()
         .map(|n| {
             let (s, e) = (n.start as usize, n.end as usize);
-            let (mut hot, x) = expand(|| elements(s, e), n.lo, n.hi, beta);
+            if n.is_leaf() {
+                Moments::of(|| elements(s, e), n.lo, n.hi)
+            } else {
+                Moments::default()
+            }
+        })
+        .collect();
+    for (i, n) in bvh.nodes.iter().enumerate().rev() {
+        if !n.is_leaf() {
+            raw[i] = Moments::merge(&raw[i + 1], &raw[n.right as usize], n.lo, n.hi);
+        }
+    }
+    bvh.nodes
+        .par_iter()
+        .zip(&raw)
+        .map(|(n, m)| {
+            let (mut hot, x) = m.finish(n.lo, n.hi, beta);
             hot.start = n.start;
             hot.end = n.end;
             hot.right = n.right;
