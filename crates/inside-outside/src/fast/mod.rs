@@ -64,12 +64,18 @@ impl Default for FastParams {
     }
 }
 
-/// Lanes per vector of the far-field evaluation (eight `f32` fill 256 bits).
+/// Lanes per vector of the far-field evaluation: eight `f32` fill 256 bits (AVX2), sixteen
+/// fill 512 (AVX-512, [`WIDE`]). Any width gives the same bits.
 const WIDTH: usize = 8;
+/// The AVX-512 width.
+#[cfg(target_arch = "x86_64")]
+const WIDE: usize = 16;
 
-/// Far lanes, of a group of [`WIDTH`], from which a node's expansion is evaluated for the whole
-/// group at once rather than lane by lane.
-const VECTOR_FROM: u32 = 2;
+/// Far lanes, of a group of `W`, from which a node's expansion is evaluated for the whole
+/// group at once rather than lane by lane. One: measured, a data-dependent branch on the count
+/// costs more than the idle lanes of a vector (1.2 far lanes per group of eight on average at
+/// the armadillo's queries).
+const VECTOR_FROM: u32 = 1;
 
 /// Query coordinates of a packet, one array per axis.
 struct Lanes<const L: usize> {
@@ -275,9 +281,9 @@ impl FastWindingNumber {
         let lanes = Lanes { x: [q.x], y: [q.y], z: [q.z] };
         let mut acc = Acc::<1>::default();
         match self.order {
-            ExpansionOrder::Zeroth => self.packet::<0, 1, BOUND>(&lanes, 1, &mut acc),
-            ExpansionOrder::First => self.packet::<1, 1, BOUND>(&lanes, 1, &mut acc),
-            ExpansionOrder::Second => self.packet::<2, 1, BOUND>(&lanes, 1, &mut acc),
+            ExpansionOrder::Zeroth => self.packet::<0, 1, WIDTH, BOUND>(&lanes, 1, &mut acc),
+            ExpansionOrder::First => self.packet::<1, 1, WIDTH, BOUND>(&lanes, 1, &mut acc),
+            ExpansionOrder::Second => self.packet::<2, 1, WIDTH, BOUND>(&lanes, 1, &mut acc),
         }
         (acc.value(0), acc.bound[0])
     }
@@ -287,6 +293,15 @@ impl FastWindingNumber {
     #[inline]
     fn dispatch<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F, checked just above.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.eval_block_avx512::<P>(qs, out)
+            };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2, checked just above.
             #[allow(unsafe_code)]
@@ -295,18 +310,24 @@ impl FastWindingNumber {
             };
             return;
         }
-        self.eval_block::<P>(qs, out)
+        self.eval_block::<P, WIDTH>(qs, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn eval_block_avx512<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+        self.eval_block::<P, WIDE>(qs, out)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn eval_block_avx2<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
-        self.eval_block::<P>(qs, out)
+        self.eval_block::<P, WIDTH>(qs, out)
     }
 
     /// A block of nearby queries walks the tree once (see [`crate::walk`]).
     #[inline(always)]
-    fn eval_block<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+    fn eval_block<const P: usize, const W: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
         let n = qs.len();
         if n == 0 {
             return;
@@ -318,7 +339,7 @@ impl FastWindingNumber {
             (lanes.x[i], lanes.y[i], lanes.z[i]) = (q[0], q[1], q[2]);
         }
         let mut acc = Acc::<BLOCK>::default();
-        self.packet::<P, BLOCK, false>(&lanes, n, &mut acc);
+        self.packet::<P, BLOCK, W, false>(&lanes, n, &mut acc);
         for (i, o) in out.iter_mut().enumerate() {
             *o = acc.value(i);
         }
@@ -327,7 +348,7 @@ impl FastWindingNumber {
     /// Adds the order-`P` winding number of lanes `0..n` of `q` to `acc`: at every node the lanes
     /// farther than `β ρ` take its expansion, the others open it (or sum a leaf exactly).
     #[inline(always)]
-    fn packet<const P: usize, const L: usize, const BOUND: bool>(
+    fn packet<const P: usize, const L: usize, const W: usize, const BOUND: bool>(
         &self,
         q: &Lanes<L>,
         n: usize,
@@ -349,7 +370,7 @@ impl FastWindingNumber {
                 }
                 far &= mask;
                 if far != 0 {
-                    self.far_field::<P, L>(&self.far[index], [&rx, &ry, &rz], &r2, far, acc);
+                    self.far_field::<P, L, W>(&self.far[index], [&rx, &ry, &rz], &r2, far, acc);
                     if BOUND {
                         let x = &self.nodes[index];
                         for i in each(far) {
@@ -371,13 +392,13 @@ impl FastWindingNumber {
     }
 
     /// Adds `4π ×` the far field of `x` to the lanes `far` of `acc`, at the offsets `r` (per axis)
-    /// with squared lengths `r2`. Groups of [`WIDTH`] lanes with a few far lanes run as one vector
+    /// with squared lengths `r2`. Groups of `W` lanes with a few far lanes run as one vector
     /// loop (the others add zero: a sum that starts at +0 never is −0, so adding +0 leaves its
     /// bits alone), the rest lane by lane; the same bits either way.
     #[inline(always)]
     // Index loops over fixed-size lane arrays are what the vectoriser reads best.
     #[allow(clippy::needless_range_loop)]
-    fn far_field<const P: usize, const L: usize>(
+    fn far_field<const P: usize, const L: usize, const W: usize>(
         &self,
         x: &Far32,
         r: [&[f64; L]; 3],
@@ -385,30 +406,30 @@ impl FastWindingNumber {
         far: Mask,
         acc: &mut Acc<L>,
     ) {
-        if L % WIDTH != 0 {
+        if L % W != 0 {
             for i in each(far) {
                 let v = x.far::<P>(r[0][i] as f32, r[1][i] as f32, r[2][i] as f32, r2[i] as f32);
                 acc.far[i] += f64::from(v);
             }
             return;
         }
-        for g in (0..L).step_by(WIDTH) {
-            let group = (far >> g) & lanes(WIDTH);
+        for g in (0..L).step_by(W) {
+            let group = (far >> g) & lanes(W);
             if group.count_ones() >= VECTOR_FROM {
                 // Rounded first, in a loop of its own, so that the series runs on full vectors.
-                let mut f = [[0.0f32; WIDTH]; 4];
-                for j in 0..WIDTH {
+                let mut f = [[0.0f32; W]; 4];
+                for j in 0..W {
                     let i = g + j;
                     f[0][j] = r[0][i] as f32;
                     f[1][j] = r[1][i] as f32;
                     f[2][j] = r[2][i] as f32;
                     f[3][j] = r2[i] as f32;
                 }
-                let mut v = [0.0f32; WIDTH];
-                for j in 0..WIDTH {
+                let mut v = [0.0f32; W];
+                for j in 0..W {
                     v[j] = x.far::<P>(f[0][j], f[1][j], f[2][j], f[3][j]);
                 }
-                for j in 0..WIDTH {
+                for j in 0..W {
                     let keep = group >> j & 1 != 0;
                     acc.far[g + j] += if keep { f64::from(v[j]) } else { 0.0 };
                 }
