@@ -73,7 +73,7 @@ const WIDE: usize = 16;
 
 /// Far lanes, of a group of `W`, from which a node's expansion is evaluated for the whole
 /// group at once rather than lane by lane. One: measured, a data-dependent branch on the count
-/// costs more than the idle lanes of a vector (1.2 far lanes per group of eight on average at
+/// costs more than the idle lanes of a vector (3.2 far lanes per group of eight on average at
 /// the armadillo's queries).
 const VECTOR_FROM: u32 = 1;
 
