@@ -6,8 +6,13 @@
 //! centre (`ρ` the radius of the node's ball), else descends; leaves are summed exactly (solid
 //! angles of triangles, dipoles of points). Larger `β` is slower and more accurate; libigl's
 //! default is `β = 2` with order 2, ours too.
+//!
+//! The series are summed in single precision, eight queries per vector ([`far32`](self) docs
+//! give why that costs nothing in accuracy); the acceptance test, the per-query sums and the
+//! exact near field stay in double precision.
 
 mod expansion;
+mod far32;
 mod points;
 
 use std::f64::consts::{PI, TAU};
@@ -22,7 +27,8 @@ use crate::query::{BLOCK, check_queries, map_blocks};
 use crate::solid_angle::TriangleSoa;
 use crate::turns::Turns;
 use crate::walk::{Mask, each, lanes, walk};
-use expansion::{Element, Expansion, Hot, expand};
+use expansion::{Element, Expansion, Hot, Moments};
+use far32::Far32;
 pub use points::OrientedPoints;
 
 /// Area, unit normal, centroid and covariance per unit area of one triangle.
@@ -58,8 +64,18 @@ impl Default for FastParams {
     }
 }
 
-/// Far lanes from which a node's expansion is evaluated for the whole packet at once.
-const VECTOR_FROM: usize = 6;
+/// Lanes per vector of the far-field evaluation: eight `f32` fill 256 bits (AVX2), sixteen
+/// fill 512 (AVX-512, [`WIDE`]). Any width gives the same bits.
+const WIDTH: usize = 8;
+/// The AVX-512 width.
+#[cfg(target_arch = "x86_64")]
+const WIDE: usize = 16;
+
+/// Far lanes, of a group of `W`, from which a node's expansion is evaluated for the whole
+/// group at once rather than lane by lane. One: measured, a data-dependent branch on the count
+/// costs more than the idle lanes of a vector (3.2 far lanes per group of eight on average at
+/// the armadillo's queries).
+const VECTOR_FROM: u32 = 1;
 
 /// Query coordinates of a packet, one array per axis.
 struct Lanes<const L: usize> {
@@ -114,6 +130,9 @@ enum Near {
 #[derive(Clone, Debug)]
 pub struct FastWindingNumber {
     hot: Vec<Hot>,
+    /// The moments in single precision, read by every far-field evaluation.
+    far: Vec<Far32>,
+    /// The moments in double precision, for the error bounds.
     nodes: Vec<Expansion>,
     near: Near,
     order: ExpansionOrder,
@@ -187,7 +206,7 @@ impl FastWindingNumber {
                 cov,
             })
         });
-        Ok(Self { hot, nodes, near: Near::Triangles(tris), order: params.order })
+        Ok(Self::assemble(hot, nodes, Near::Triangles(tris), params.order))
     }
 
     /// Builds the hierarchy and the expansions of an oriented point cloud.
@@ -217,7 +236,12 @@ impl FastWindingNumber {
                 cov: [0.0; 6],
             })
         });
-        Ok(Self { hot, nodes, near: Near::Points(soa), order: params.order })
+        Ok(Self::assemble(hot, nodes, Near::Points(soa), params.order))
+    }
+
+    fn assemble(hot: Vec<Hot>, nodes: Vec<Expansion>, near: Near, order: ExpansionOrder) -> Self {
+        let far = nodes.par_iter().map(Far32::new).collect();
+        Self { hot, far, nodes, near, order }
     }
 
     /// The fast winding number at `q`, without input checks.
@@ -257,9 +281,9 @@ impl FastWindingNumber {
         let lanes = Lanes { x: [q.x], y: [q.y], z: [q.z] };
         let mut acc = Acc::<1>::default();
         match self.order {
-            ExpansionOrder::Zeroth => self.packet::<0, 1, BOUND>(&lanes, 1, &mut acc),
-            ExpansionOrder::First => self.packet::<1, 1, BOUND>(&lanes, 1, &mut acc),
-            ExpansionOrder::Second => self.packet::<2, 1, BOUND>(&lanes, 1, &mut acc),
+            ExpansionOrder::Zeroth => self.packet::<0, 1, WIDTH, BOUND>(&lanes, 1, &mut acc),
+            ExpansionOrder::First => self.packet::<1, 1, WIDTH, BOUND>(&lanes, 1, &mut acc),
+            ExpansionOrder::Second => self.packet::<2, 1, WIDTH, BOUND>(&lanes, 1, &mut acc),
         }
         (acc.value(0), acc.bound[0])
     }
@@ -269,6 +293,15 @@ impl FastWindingNumber {
     #[inline]
     fn dispatch<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F, checked just above.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.eval_block_avx512::<P>(qs, out)
+            };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2, checked just above.
             #[allow(unsafe_code)]
@@ -277,18 +310,24 @@ impl FastWindingNumber {
             };
             return;
         }
-        self.eval_block::<P>(qs, out)
+        self.eval_block::<P, WIDTH>(qs, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn eval_block_avx512<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+        self.eval_block::<P, WIDE>(qs, out)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn eval_block_avx2<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
-        self.eval_block::<P>(qs, out)
+        self.eval_block::<P, WIDTH>(qs, out)
     }
 
     /// A block of nearby queries walks the tree once (see [`crate::walk`]).
     #[inline(always)]
-    fn eval_block<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
+    fn eval_block<const P: usize, const W: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
         let n = qs.len();
         if n == 0 {
             return;
@@ -300,7 +339,7 @@ impl FastWindingNumber {
             (lanes.x[i], lanes.y[i], lanes.z[i]) = (q[0], q[1], q[2]);
         }
         let mut acc = Acc::<BLOCK>::default();
-        self.packet::<P, BLOCK, false>(&lanes, n, &mut acc);
+        self.packet::<P, BLOCK, W, false>(&lanes, n, &mut acc);
         for (i, o) in out.iter_mut().enumerate() {
             *o = acc.value(i);
         }
@@ -309,7 +348,7 @@ impl FastWindingNumber {
     /// Adds the order-`P` winding number of lanes `0..n` of `q` to `acc`: at every node the lanes
     /// farther than `β ρ` take its expansion, the others open it (or sum a leaf exactly).
     #[inline(always)]
-    fn packet<const P: usize, const L: usize, const BOUND: bool>(
+    fn packet<const P: usize, const L: usize, const W: usize, const BOUND: bool>(
         &self,
         q: &Lanes<L>,
         n: usize,
@@ -331,20 +370,9 @@ impl FastWindingNumber {
                 }
                 far &= mask;
                 if far != 0 {
-                    let x = &self.nodes[index];
-                    if L > 1 && far.count_ones() as usize >= VECTOR_FROM {
-                        // Every lane, in straight vectorisable code; the others add zero (a sum that
-                        // starts at +0 never is −0, so adding +0 leaves its bits alone).
-                        for i in 0..L {
-                            let v = x.far::<P>([rx[i], ry[i], rz[i]], r2[i]);
-                            acc.far[i] += if far >> i & 1 != 0 { v } else { 0.0 };
-                        }
-                    } else {
-                        for i in each(far) {
-                            acc.far[i] += x.far::<P>([rx[i], ry[i], rz[i]], r2[i]);
-                        }
-                    }
+                    self.far_field::<P, L, W>(&self.far[index], [&rx, &ry, &rz], &r2, far, acc);
                     if BOUND {
+                        let x = &self.nodes[index];
                         for i in each(far) {
                             acc.bound[i] += x.bound(P, r2[i].sqrt());
                         }
@@ -361,6 +389,59 @@ impl FastWindingNumber {
                 (open, node.right)
             },
         );
+    }
+
+    /// Adds `4π ×` the far field of `x` to the lanes `far` of `acc`, at the offsets `r` (per axis)
+    /// with squared lengths `r2`. Groups of `W` lanes with a few far lanes run as one vector
+    /// loop (the others add zero: a sum that starts at +0 never is −0, so adding +0 leaves its
+    /// bits alone), the rest lane by lane; the same bits either way.
+    #[inline(always)]
+    // Index loops over fixed-size lane arrays are what the vectoriser reads best.
+    #[allow(clippy::needless_range_loop)]
+    fn far_field<const P: usize, const L: usize, const W: usize>(
+        &self,
+        x: &Far32,
+        r: [&[f64; L]; 3],
+        r2: &[f64; L],
+        far: Mask,
+        acc: &mut Acc<L>,
+    ) {
+        if L % W != 0 {
+            for i in each(far) {
+                let v = x.far::<P>(r[0][i] as f32, r[1][i] as f32, r[2][i] as f32, r2[i] as f32);
+                acc.far[i] += f64::from(v);
+            }
+            return;
+        }
+        for g in (0..L).step_by(W) {
+            let group = (far >> g) & lanes(W);
+            if group.count_ones() >= VECTOR_FROM {
+                // Rounded first, in a loop of its own, so that the series runs on full vectors.
+                let mut f = [[0.0f32; W]; 4];
+                for j in 0..W {
+                    let i = g + j;
+                    f[0][j] = r[0][i] as f32;
+                    f[1][j] = r[1][i] as f32;
+                    f[2][j] = r[2][i] as f32;
+                    f[3][j] = r2[i] as f32;
+                }
+                let mut v = [0.0f32; W];
+                for j in 0..W {
+                    v[j] = x.far::<P>(f[0][j], f[1][j], f[2][j], f[3][j]);
+                }
+                for j in 0..W {
+                    let keep = group >> j & 1 != 0;
+                    acc.far[g + j] += if keep { f64::from(v[j]) } else { 0.0 };
+                }
+            } else {
+                for j in each(group) {
+                    let i = g + j;
+                    let v =
+                        x.far::<P>(r[0][i] as f32, r[1][i] as f32, r[2][i] as f32, r2[i] as f32);
+                    acc.far[i] += f64::from(v);
+                }
+            }
+        }
     }
 
     /// Adds the exact winding number of the elements `start..end` to lane `i` of `acc`.
@@ -392,17 +473,36 @@ impl FastWindingNumber {
     }
 }
 
-/// One expansion per node, in parallel over nodes (each from its own element range).
+/// One expansion per node: the leaves' from their elements (in parallel), every other node's
+/// by merging its children's (children follow their parent in pre-order, so a reverse sweep
+/// meets them first), then thresholds and expansions in parallel.
 fn expansions<I, F>(bvh: &Bvh, beta: f64, elements: F) -> (Vec<Hot>, Vec<Expansion>)
 where
     I: Iterator<Item = Element>,
     F: Fn(usize, usize) -> I + Sync,
 {
-    bvh.nodes
+    let mut raw: Vec<Moments> = bvh
+        .nodes
         .par_iter()
         .map(|n| {
             let (s, e) = (n.start as usize, n.end as usize);
-            let (mut hot, x) = expand(|| elements(s, e), n.lo, n.hi, beta);
+            if n.is_leaf() {
+                Moments::of(|| elements(s, e), n.lo, n.hi)
+            } else {
+                Moments::default()
+            }
+        })
+        .collect();
+    for (i, n) in bvh.nodes.iter().enumerate().rev() {
+        if !n.is_leaf() {
+            raw[i] = Moments::merge(&raw[i + 1], &raw[n.right as usize], n.lo, n.hi);
+        }
+    }
+    bvh.nodes
+        .par_iter()
+        .zip(&raw)
+        .map(|(n, m)| {
+            let (mut hot, x) = m.finish(n.lo, n.hi, beta);
             hot.start = n.start;
             hot.end = n.end;
             hot.right = n.right;
