@@ -181,24 +181,30 @@ impl HeatSolver {
             Some(s) if s.matches(&heat_mat) => s,
             _ => SpdSymbolic::new(&heat_mat).map_err(op_err)?,
         };
-        // The factorisations are independent: run them side by side.
-        let ((heat, poisson), dirichlet) = rayon::join(
+        // The factorisations (and the face frames) are independent: run them side by side.
+        let (((heat, poisson), dirichlet), frames) = rayon::join(
             || {
                 rayon::join(
-                    || SpdSolver::with_symbolic(&symbolic, &heat_mat),
-                    || SpdSolver::with_symbolic(&symbolic, &poisson_mat),
+                    || {
+                        rayon::join(
+                            || SpdSolver::with_symbolic(&symbolic, &heat_mat),
+                            || SpdSolver::with_symbolic(&symbolic, &poisson_mat),
+                        )
+                    },
+                    || {
+                        dirichlet_system.map(|(rel, k, mat)| {
+                            SpdSolver::new(&mat).map(|solver| (rel, k, solver))
+                        })
+                    },
                 )
             },
-            || {
-                dirichlet_system
-                    .map(|(rel, k, mat)| SpdSolver::new(&mat).map(|solver| (rel, k, solver)))
-            },
+            || Frames::new(&faces, &lengths, n),
         );
         let (heat, poisson) = (heat.map_err(op_err)?, poisson.map_err(op_err)?);
         let dirichlet = dirichlet.transpose().map_err(op_err)?;
         Ok(Self {
             n_vertices: n,
-            frames: Frames::new(&faces, &lengths),
+            frames,
             faces,
             time,
             active,
@@ -245,8 +251,8 @@ impl HeatSolver {
             sets.iter().map(|s| self.source_weights(s)).collect::<Result<_>>()?;
         let u = self.heat(&weights)?;
         let k = sets.len();
-        // Divergence of the normalised field, one column per set, in parallel over columns
-        // (each column accumulates in face order: deterministic).
+        // Divergence of the normalised field, one column per set (each column accumulates in
+        // face order whatever the thread count: deterministic).
         let divs: Vec<Vec<f64>> = (0..k)
             .into_par_iter()
             .map(|j| {

@@ -10,7 +10,8 @@
 //!   multi-column solve under rayon was 14–25× slower on the reference machine (see the
 //!   workspace dependency notes), and its sequential one pays a dense-kernel call per supernode,
 //!   so supernodal factors with few right-hand sides are solved by `supernodal`'s plain loops
-//!   instead, two independent subtrees of the elimination tree on two threads.
+//!   instead: independent subtrees of the elimination tree in parallel (`sweep_plan`), and a
+//!   right-hand side with few non-zeros only sweeps forward along its elimination-tree paths.
 //! - [`LuSolver`]: sparse LU for square systems that are not SPD.
 //! - [`MinQuadWithFixed`]: libigl's `min_quad_with_fixed`, `min ½xᵀAx + xᵀb` with fixed values
 //!   on chosen rows and optional linear equalities, factored once.
@@ -26,6 +27,7 @@ mod quadratic;
 mod rotation;
 mod spd;
 mod supernodal;
+mod sweep_plan;
 
 pub use lu::LuSolver;
 pub use ops::{add_scaled, submatrix};

@@ -13,7 +13,7 @@ use faer::sparse::linalg::cholesky::{
 };
 use faer::{Conj, Mat, MatMut, MatRef, Par, Side};
 
-use super::supernodal::Split;
+use super::sweep_plan::SweepPlan;
 use super::{check_solution, check_square, nested_dissection};
 use crate::error::{OperatorsError, Result};
 use crate::pattern::SparseMatrix;
@@ -44,8 +44,8 @@ pub enum FillOrdering {
 #[derive(Clone, Debug)]
 pub struct SpdSymbolic {
     inner: Arc<SymbolicCholesky<u32>>,
-    /// Independent subtrees swept in parallel by the supernodal solve.
-    split: Option<Split>,
+    /// The schedule of the supernodal solve's sweeps (`None` for a simplicial factor).
+    plan: Option<Arc<SweepPlan>>,
     pattern: Arc<SymbolicSparseColMat<u32>>,
 }
 
@@ -98,11 +98,11 @@ impl SpdSymbolic {
                 ..Default::default()
             },
         )?;
-        let split = match inner.raw() {
-            SymbolicCholeskyRaw::Supernodal(sym) => Split::plan(sym),
+        let plan = match inner.raw() {
+            SymbolicCholeskyRaw::Supernodal(sym) => Some(Arc::new(SweepPlan::new(sym))),
             SymbolicCholeskyRaw::Simplicial(_) => None,
         };
-        Ok(Self { inner: Arc::new(inner), split, pattern: Arc::new(a.symbolic().to_owned()?) })
+        Ok(Self { inner: Arc::new(inner), plan, pattern: Arc::new(a.symbolic().to_owned()?) })
     }
 
     /// Matrix size.
@@ -110,9 +110,9 @@ impl SpdSymbolic {
         self.inner.nrows()
     }
 
-    /// Whether solves sweep two independent subtrees of the elimination tree in parallel.
+    /// Whether solves sweep independent subtrees of the elimination tree in parallel.
     pub fn parallel_solve(&self) -> bool {
-        self.split.is_some()
+        self.plan.as_ref().is_some_and(|p| p.parallel())
     }
 
     /// Multiply-adds of the numeric factorisation (`Σ c²` over the factor's column counts `c`,
@@ -252,6 +252,26 @@ impl SpdSolver {
         }
     }
 
+    /// The supernodal structure, permutation (forward, inverse), factor values and sweep plan
+    /// (`None` for a simplicial factor).
+    #[cfg(test)]
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn supernodal_parts(
+        &self,
+    ) -> Option<(
+        &faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky<u32>,
+        Option<(&[u32], &[u32])>,
+        &[f64],
+        &SweepPlan,
+    )> {
+        match (self.symbolic.inner.raw(), &self.symbolic.plan) {
+            (SymbolicCholeskyRaw::Supernodal(sym), Some(plan)) => {
+                Some((sym, self.symbolic.inner.perm().map(|p| p.arrays()), &self.l_values, plan))
+            }
+            _ => None,
+        }
+    }
+
     /// The shared symbolic analysis.
     pub fn symbolic(&self) -> &SpdSymbolic {
         &self.symbolic
@@ -279,11 +299,11 @@ impl SpdSolver {
         let k = rhs.ncols();
         // The column sweep wins for a few right-hand sides; for many, faer's blocked dense
         // kernels per supernode amortise their call overhead and win.
-        if let (true, SymbolicCholeskyRaw::Supernodal(sym)) =
-            (k < SWEEP_MAX_COLUMNS, self.symbolic.inner.raw())
+        if let (true, SymbolicCholeskyRaw::Supernodal(sym), Some(plan)) =
+            (k < SWEEP_MAX_COLUMNS, self.symbolic.inner.raw(), &self.symbolic.plan)
         {
             let perm = self.symbolic.inner.perm().map(|p| p.arrays());
-            super::supernodal::solve(sym, perm, &self.l_values, self.symbolic.split, rhs.as_mut());
+            super::supernodal::solve(sym, perm, &self.l_values, plan, rhs.as_mut());
             return check_solution(rhs);
         }
         let llt = LltRef::<'_, u32, f64>::new(&self.symbolic.inner, &self.l_values);

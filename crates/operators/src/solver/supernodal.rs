@@ -6,124 +6,35 @@
 //! supernode column is one contiguous slice of the factor, swept once for all right-hand sides:
 //! the work is held row-major (`x[i·k + j]`), so every factor entry updates `k` contiguous values.
 //!
-//! Two independent subtrees of the elimination tree ([`Split`]) are swept on two threads: in
-//! the forward sweep each accumulates its updates of the rows above both (their common
-//! ancestors) in its own buffer, added afterwards in a fixed order; the backward sweep only reads
-//! those rows. The arithmetic depends on the structure alone, not on the thread schedule:
-//! deterministic.
+//! Independent subtrees of the elimination tree ([`SweepPlan`]) are swept in parallel: in the
+//! forward sweep each accumulates its updates of the rows outside it (those of the rest, its
+//! ancestors) in its own buffer, added afterwards in a fixed order; the backward sweep only
+//! reads those rows. The arithmetic depends on the structure alone, not on the thread
+//! schedule: deterministic.
+//!
+//! A right-hand side with few non-zero rows (a heat source) only makes the supernodes on their
+//! paths to the root non-zero in the forward sweep: the others are skipped (their values would
+//! stay exact zeros, and so would their updates), in the serial sweep's order, so the result is
+//! the serial sweep's to the bit.
 
 use faer::MatMut;
 use faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky;
+use rayon::prelude::*;
 
-/// Below this many factor values per side, a split is not worth a thread.
-const SPLIT_MIN_VALUES: usize = 100_000;
+use super::sweep_plan::SweepPlan;
 
-/// Two independent groups of supernodes, `lo..mid` and `mid..top`: no supernode of the first has
-/// a row in the columns of the second, and both update only their own columns and those of
-/// supernodes `top..`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Split {
-    lo: usize,
-    mid: usize,
-    top: usize,
-}
-
-impl Split {
-    /// The most balanced split of the elimination tree into two groups of sibling subtrees,
-    /// or `None` when the tree has no two large independent parts (or is not postordered).
-    pub(crate) fn plan(symbolic: &SymbolicSupernodalCholesky<u32>) -> Option<Self> {
-        let ns = symbolic.n_supernodes();
-        let (begin, end) = (symbolic.supernode_begin(), symbolic.supernode_end());
-        let col_ptr_rows = symbolic.col_ptr_for_row_idx();
-        let col_ptr_vals = symbolic.col_ptr_for_val();
-        let row_idx = symbolic.row_idx();
-        let n = symbolic.nrows();
-        let mut super_of = vec![0u32; n];
-        for s in 0..ns {
-            super_of[begin[s] as usize..end[s] as usize].fill(s as u32);
-        }
-        let pattern = |s: usize| &row_idx[col_ptr_rows[s] as usize..col_ptr_rows[s + 1] as usize];
-        // Parent: the supernode of the first row below the diagonal block. Work: values.
-        let mut parent = vec![usize::MAX; ns];
-        let mut work = vec![0usize; ns];
-        let mut first = (0..ns).collect::<Vec<_>>();
-        for s in 0..ns {
-            work[s] += (col_ptr_vals[s + 1] - col_ptr_vals[s]) as usize;
-            if let Some(&r) = pattern(s).first() {
-                let p = super_of[r as usize] as usize;
-                parent[s] = p;
-                work[p] += work[s];
-                first[p] = first[p].min(first[s]);
-            }
-        }
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); ns];
-        for s in 0..ns {
-            if parent[s] != usize::MAX {
-                children[parent[s]].push(s);
-            }
-        }
-        // From the heaviest root, descend while one child carries most of the work.
-        let mut v = (0..ns).filter(|&s| parent[s] == usize::MAX).max_by_key(|&s| (work[s], s))?;
-        loop {
-            let ch = &children[v];
-            let total: usize = ch.iter().map(|&c| work[c]).sum();
-            let heavy = *ch.iter().max_by_key(|&&c| (work[c], c))?;
-            if ch.len() > 1 && 3 * work[heavy] <= 2 * total {
-                // Sibling subtrees in index order; cut where the prefix is nearest half.
-                let mut acc = 0usize;
-                let mut cut = 1;
-                let mut best = usize::MAX;
-                for (i, &c) in ch.iter().enumerate().take(ch.len() - 1) {
-                    acc += work[c];
-                    let gap = acc.abs_diff(total - acc);
-                    if gap < best {
-                        (best, cut) = (gap, i + 1);
-                    }
-                }
-                let left: usize = ch[..cut].iter().map(|&c| work[c]).sum();
-                if left.min(total - left) < SPLIT_MIN_VALUES {
-                    return None;
-                }
-                let split =
-                    Self { lo: first[ch[0]], mid: first[ch[cut]], top: ch[ch.len() - 1] + 1 };
-                return split.is_valid(symbolic, &first, ch).then_some(split);
-            }
-            if work[heavy] < 2 * SPLIT_MIN_VALUES {
-                return None;
-            }
-            v = heavy;
-        }
-    }
-
-    /// The subtrees are contiguous ranges (postorder) and the first group has no row in the
-    /// second's columns.
-    fn is_valid(
-        &self,
-        symbolic: &SymbolicSupernodalCholesky<u32>,
-        first: &[usize],
-        children: &[usize],
-    ) -> bool {
-        let contiguous = children.windows(2).all(|w| first[w[1]] == w[0] + 1);
-        if !contiguous || self.lo >= self.mid || self.mid >= self.top {
-            return false;
-        }
-        let begin = symbolic.supernode_begin();
-        let (c_mid, c_top) = (begin[self.mid], begin[self.top]);
-        let col_ptr_rows = symbolic.col_ptr_for_row_idx();
-        let rows =
-            &symbolic.row_idx()[col_ptr_rows[self.lo] as usize..col_ptr_rows[self.mid] as usize];
-        rows.iter().all(|&r| r < c_mid || r >= c_top)
-    }
-}
+/// A forward sweep is restricted to the reach of the right-hand side's non-zero rows when these
+/// are at most one in this many rows and the reach holds at most this fraction of the factor.
+const SPARSE_RHS_FRACTION: usize = 4;
 
 /// Solves `A X = B` in place, with `A = P⁻¹ L Lᵀ P` given by the supernodal `symbolic`
 /// structure, the factor `values` and the fill-reducing permutation `perm` (forward, inverse);
-/// `split` (from [`Split::plan`] on the same structure) runs two subtrees in parallel.
+/// `plan` (from [`SweepPlan::new`] on the same structure) schedules the sweeps.
 pub(crate) fn solve(
     symbolic: &SymbolicSupernodalCholesky<u32>,
     perm: Option<(&[u32], &[u32])>,
     values: &[f64],
-    split: Option<Split>,
+    plan: &SweepPlan,
     mut rhs: MatMut<'_, f64>,
 ) {
     let (n, k) = (rhs.nrows(), rhs.ncols());
@@ -131,19 +42,26 @@ pub(crate) fn solve(
         return;
     }
     let mut x = vec![0.0; n * k];
-    for j in 0..k {
-        for i in 0..n {
-            let src = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
-            x[i * k + j] = rhs[(src, j)];
+    let mut nonzero = Vec::new();
+    for i in 0..n {
+        let src = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
+        let mut any = false;
+        for j in 0..k {
+            let v = rhs[(src, j)];
+            x[i * k + j] = v;
+            any |= v != 0.0;
+        }
+        if any && nonzero.len() <= n / SPARSE_RHS_FRACTION {
+            nonzero.push(i);
         }
     }
+    let reach = (nonzero.len() <= n / SPARSE_RHS_FRACTION)
+        .then(|| plan.reach(nonzero.iter().copied(), values.len() / SPARSE_RHS_FRACTION))
+        .flatten();
     let f = Factor { symbolic, values };
     // Constant propagation gives the single-column case its own scalar loops.
-    if k == 1 {
-        f.sweep(&mut x, 1, split)
-    } else {
-        f.sweep(&mut x, k, split)
-    }
+    f.forward_sweep(&mut x, k, plan, reach.as_deref());
+    f.backward_sweep(&mut x, k, plan);
     for j in 0..k {
         for i in 0..n {
             let src = perm.map_or(i, |(_, inv)| inv[i] as usize);
@@ -152,27 +70,42 @@ pub(crate) fn solve(
     }
 }
 
-/// The row-major work `x` cut at rows `c_lo`, `c_mid` and `c_top` (`k` values per row): the two
-/// subtrees' rows and the rows above both.
-#[inline(always)]
-fn split_rows(
+/// The serial sweeps `L y = b` then `Lᵀ x = y` on the row-major work `x` (`k` values per row),
+/// the forward one restricted to `reach` if given: the reference of the scheduled sweeps.
+#[cfg(test)]
+pub(crate) fn solve_serial(
+    symbolic: &SymbolicSupernodalCholesky<u32>,
+    values: &[f64],
     x: &mut [f64],
-    c_lo: usize,
-    c_mid: usize,
-    c_top: usize,
     k: usize,
-) -> (&mut [f64], &mut [f64], &mut [f64]) {
-    let (head, tail) = x.split_at_mut(c_top * k);
-    let (_, groups) = head.split_at_mut(c_lo * k);
-    let (g0, g1) = groups.split_at_mut((c_mid - c_lo) * k);
-    (g0, g1, tail)
+    reach: Option<&[u32]>,
+) {
+    let f = Factor { symbolic, values };
+    let (ns, n) = (symbolic.n_supernodes(), x.len() / k);
+    match reach {
+        Some(r) => f.forward(r.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k),
+        None => f.forward(0..ns, x, 0, n, &mut [], &[], k),
+    }
+    f.backward((0..ns).rev(), x, 0, n, &[], &[], k);
 }
 
-/// Runs `f(k)`, with a literal 1 when `k == 1` so that the single-column loops stay
-/// specialised inside the closures that `rayon::join` runs.
-#[inline(always)]
-fn columns(k: usize, f: impl FnOnce(usize)) {
-    if k == 1 { f(1) } else { f(k) }
+/// The row-major work `x` (`k` values per row) cut into the columns of each group of `plan`.
+fn group_rows<'x>(
+    x: &'x mut [f64],
+    plan: &SweepPlan,
+    k: usize,
+) -> Vec<(super::sweep_plan::Group, &'x mut [f64])> {
+    let mut parts = Vec::with_capacity(plan.groups.len());
+    let mut left = x;
+    let mut at = 0;
+    for g in &plan.groups {
+        let (_, tail) = std::mem::take(&mut left).split_at_mut((g.c_lo - at) * k);
+        let (own, tail) = tail.split_at_mut((g.c_hi - g.c_lo) * k);
+        parts.push((*g, own));
+        left = tail;
+        at = g.c_hi;
+    }
+    parts
 }
 
 /// A supernodal factor: structure and values.
@@ -197,66 +130,107 @@ impl<'a> Factor<'a> {
         (b, m, nr, vals, &sym.row_idx()[p0..p0 + (nr - m)])
     }
 
-    /// Forward (`L y = b`) then backward (`Lᵀ x = y`) substitution on the row-major work `x`.
-    #[inline(always)]
-    fn sweep(&self, x: &mut [f64], k: usize, split: Option<Split>) {
-        let ns = self.symbolic.n_supernodes();
+    /// `L y = b` on the row-major work `x`: over `reach` alone if given, else the plan's
+    /// groups in parallel, then the rest.
+    fn forward_sweep(&self, x: &mut [f64], k: usize, plan: &SweepPlan, reach: Option<&[u32]>) {
         let n = x.len() / k;
-        let Some(Split { lo, mid, top }) = split else {
-            self.forward(0..ns, x, 0, n, &mut [], n, k);
-            self.backward_reading(0..ns, x, 0, n, &[], n, k);
-            return;
-        };
-        let begin = self.symbolic.supernode_begin();
-        let (c_lo, c_mid, c_top) = (begin[lo] as usize, begin[mid] as usize, begin[top] as usize);
-        self.forward(0..lo, x, 0, n, &mut [], n, k);
-        {
-            let (g0, g1, tail) = split_rows(x, c_lo, c_mid, c_top, k);
-            let mut buf = [vec![0.0; tail.len()], vec![0.0; tail.len()]];
-            let [b0, b1] = &mut buf;
-            rayon::join(
-                || columns(k, |k| self.forward(lo..mid, g0, c_lo, c_mid, b0, c_top, k)),
-                || columns(k, |k| self.forward(mid..top, g1, c_mid, c_top, b1, c_top, k)),
-            );
-            for b in &buf {
-                for (t, v) in tail.iter_mut().zip(b) {
+        if let Some(r) = reach {
+            return self.forward(r.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k);
+        }
+        if !plan.parallel() {
+            return self.forward(0..self.symbolic.n_supernodes(), x, 0, n, &mut [], &[], k);
+        }
+        let len = plan.rest_cols.len() * k;
+        let bufs: Vec<Vec<f64>> = group_rows(x, plan, k)
+            .into_par_iter()
+            .map(|(g, own)| {
+                let mut buf = vec![0.0; len];
+                self.forward(g.lo..g.hi, own, g.c_lo, g.c_hi, &mut buf, &plan.rest_index, k);
+                buf
+            })
+            .collect();
+        for buf in &bufs {
+            for (&c, b) in plan.rest_cols.iter().zip(buf.chunks_exact(k)) {
+                let c = c as usize;
+                for (t, v) in x[c * k..(c + 1) * k].iter_mut().zip(b) {
                     *t += v;
                 }
             }
         }
-        self.forward(top..ns, x, 0, n, &mut [], n, k);
-        self.backward_reading(top..ns, x, 0, n, &[], n, k);
-        {
-            let (g0, g1, tail) = split_rows(x, c_lo, c_mid, c_top, k);
-            let tail = &*tail;
-            rayon::join(
-                || columns(k, |k| self.backward_reading(lo..mid, g0, c_lo, c_mid, tail, c_top, k)),
-                || {
-                    columns(k, |k| {
-                        self.backward_reading(mid..top, g1, c_mid, c_top, tail, c_top, k)
-                    })
-                },
-            );
-        }
-        self.backward_reading(0..lo, x, 0, n, &[], n, k);
+        self.forward(plan.rest.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k);
     }
 
-    /// `L y = b` over the supernodes `range`, on rows `c0..c1` held in `own`; updates of rows
-    /// from `top` on are subtracted into `tail` (rows in between are never touched).
-    #[inline(always)]
+    /// `Lᵀ x = y` on the row-major work `x`: the rest, then the plan's groups in parallel.
+    fn backward_sweep(&self, x: &mut [f64], k: usize, plan: &SweepPlan) {
+        let n = x.len() / k;
+        if !plan.parallel() {
+            return self.backward((0..self.symbolic.n_supernodes()).rev(), x, 0, n, &[], &[], k);
+        }
+        self.backward(plan.rest.iter().rev().map(|&s| s as usize), x, 0, n, &[], &[], k);
+        let mut tail = Vec::with_capacity(plan.rest_cols.len() * k);
+        for &c in &plan.rest_cols {
+            tail.extend_from_slice(&x[c as usize * k..(c as usize + 1) * k]);
+        }
+        let tail = &tail[..];
+        group_rows(x, plan, k).into_par_iter().for_each(|(g, own)| {
+            self.backward((g.lo..g.hi).rev(), own, g.c_lo, g.c_hi, tail, &plan.rest_index, k)
+        });
+    }
+
+    /// [`Factor::forward_k`] with its loops specialised for a single column.
     #[allow(clippy::too_many_arguments)]
     fn forward(
         &self,
-        range: std::ops::Range<usize>,
+        order: impl Iterator<Item = usize>,
         own: &mut [f64],
         c0: usize,
         c1: usize,
         tail: &mut [f64],
-        top: usize,
+        rest_index: &[u32],
+        k: usize,
+    ) {
+        if k == 1 {
+            self.forward_k(order, own, c0, c1, tail, rest_index, 1)
+        } else {
+            self.forward_k(order, own, c0, c1, tail, rest_index, k)
+        }
+    }
+
+    /// [`Factor::backward_k`] with its loops specialised for a single column.
+    #[allow(clippy::too_many_arguments)]
+    fn backward(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [f64],
+        c0: usize,
+        c1: usize,
+        tail: &[f64],
+        rest_index: &[u32],
+        k: usize,
+    ) {
+        if k == 1 {
+            self.backward_k(order, own, c0, c1, tail, rest_index, 1)
+        } else {
+            self.backward_k(order, own, c0, c1, tail, rest_index, k)
+        }
+    }
+
+    /// `L y = b` over the supernodes `order` (ascending), on rows `c0..c1` held in `own`; updates
+    /// of rows from `c1` on (the rest's) are subtracted into `tail` at their `rest_index`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn forward_k(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [f64],
+        c0: usize,
+        c1: usize,
+        tail: &mut [f64],
+        rest_index: &[u32],
         k: usize,
     ) {
         let mut tmp = vec![0.0; k];
-        for s in range {
+        for s in order {
             let (b, m, nr, vals, pattern) = self.block(s);
             let bl = b - c0;
             for c in 0..m {
@@ -278,7 +252,10 @@ impl<'a> Factor<'a> {
                     let dst = if row < c1 {
                         &mut own[(row - c0) * k..(row - c0 + 1) * k]
                     } else {
-                        &mut tail[(row - top) * k..(row - top + 1) * k]
+                        {
+                            let t = rest_index[row] as usize;
+                            &mut tail[t * k..(t + 1) * k]
+                        }
                     };
                     for (v, t) in dst.iter_mut().zip(&tmp) {
                         *v -= l * t;
@@ -288,22 +265,22 @@ impl<'a> Factor<'a> {
         }
     }
 
-    /// `Lᵀ x = y` over the supernodes `range` (descending), writing rows `c0..c1` held in `own`
-    /// and reading rows from `top` on in `tail` (rows in between are never read).
+    /// `Lᵀ x = y` over the supernodes `order` (descending), writing rows `c0..c1` held in `own`
+    /// and reading rows from `c1` on (the rest's) in `tail` at their `rest_index`.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn backward_reading(
+    fn backward_k(
         &self,
-        range: std::ops::Range<usize>,
+        order: impl Iterator<Item = usize>,
         own: &mut [f64],
         c0: usize,
         c1: usize,
         tail: &[f64],
-        top: usize,
+        rest_index: &[u32],
         k: usize,
     ) {
         let mut tmp = vec![0.0; k];
-        for s in range.rev() {
+        for s in order {
             let (b, m, nr, vals, pattern) = self.block(s);
             let bl = b - c0;
             for c in (0..m).rev() {
@@ -320,7 +297,10 @@ impl<'a> Factor<'a> {
                     let src = if row < c1 {
                         &own[(row - c0) * k..(row - c0 + 1) * k]
                     } else {
-                        &tail[(row - top) * k..(row - top + 1) * k]
+                        {
+                            let t = rest_index[row] as usize;
+                            &tail[t * k..(t + 1) * k]
+                        }
                     };
                     for (t, v) in tmp.iter_mut().zip(src) {
                         *t -= l * v;
@@ -381,6 +361,95 @@ mod tests {
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
                 let y = pool.install(|| solver.solve(b.as_ref()).unwrap());
                 assert_eq!(x, y, "{ordering:?}, k = {k}: depends on the thread count");
+            }
+        }
+    }
+
+    /// The heat system of a 20,000-vertex torus (large enough for a parallel plan).
+    fn torus_system() -> crate::SparseMatrix {
+        let s = meridian_mesh_core::shapes::torus(1.0, 0.3, 200, 100).unwrap();
+        let l = cotan_laplacian(&s).unwrap();
+        let m = mass::diagonal(&mass::vertex_areas(&s, mass::MassKind::Barycentric));
+        add_scaled(&m, &l, -1e-3).unwrap()
+    }
+
+    #[test]
+    fn sparse_right_hand_sides_give_the_serial_sweep_bit_for_bit() {
+        let a = torus_system();
+        let n = a.nrows();
+        for ordering in [FillOrdering::Amd, FillOrdering::NestedDissection] {
+            let sym = SpdSymbolic::with_ordering(&a, ordering).unwrap();
+            let solver = SpdSolver::with_symbolic(&sym, &a).unwrap();
+            let (structure, perm, values, plan) = solver.supernodal_parts().unwrap();
+            assert!(plan.parallel(), "{ordering:?}: no parallel plan");
+            let (fwd, inv) = perm.unwrap();
+            // A vertex source, a face point's three corners, and two sources as two columns.
+            let cases: [&[(usize, usize, f64)]; 3] = [
+                &[(0, 0, 1.0)],
+                &[(12_345, 0, 0.2), (12_346, 0, 0.3), (12_545, 0, 0.5)],
+                &[(7, 0, 1.0), (19_000, 1, 1.0)],
+            ];
+            for entries in cases {
+                let k = 1 + entries.iter().map(|e| e.1).max().unwrap();
+                let mut b = Mat::<f64>::zeros(n, k);
+                for &(i, j, v) in entries {
+                    b[(i, j)] = v;
+                }
+                let rows: Vec<usize> = entries.iter().map(|e| inv[e.0] as usize).collect();
+                let reach = plan.reach(rows, usize::MAX).unwrap();
+                assert!(
+                    reach.len() * 20 < structure.n_supernodes(),
+                    "{ordering:?}: reach too wide"
+                );
+                let ours = solver.solve(b.as_ref()).unwrap();
+                // The serial sweep over every supernode, the forward one included.
+                let mut x = vec![0.0; n * k];
+                for i in 0..n {
+                    for j in 0..k {
+                        x[i * k + j] = b[(fwd[i] as usize, j)];
+                    }
+                }
+                super::solve_serial(structure, values, &mut x, k, None);
+                for i in 0..n {
+                    for j in 0..k {
+                        let want = x[inv[i] as usize * k + j];
+                        assert_eq!(ours[(i, j)].to_bits(), want.to_bits(), "{ordering:?}: row {i}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn plan_groups_are_whole_subtrees_below_the_rest() {
+        let a = torus_system();
+        for ordering in [FillOrdering::Amd, FillOrdering::NestedDissection] {
+            let sym = SpdSymbolic::with_ordering(&a, ordering).unwrap();
+            let solver = SpdSolver::with_symbolic(&sym, &a).unwrap();
+            let (structure, _, _, plan) = solver.supernodal_parts().unwrap();
+            assert!(plan.groups.len() >= 2);
+            let ns = structure.n_supernodes();
+            let mut group_of = vec![usize::MAX; ns];
+            for (i, g) in plan.groups.iter().enumerate() {
+                group_of[g.lo..g.hi].fill(i);
+            }
+            let (cp, rows) = (structure.col_ptr_for_row_idx(), structure.row_idx());
+            for s in 0..ns {
+                let p = plan.parent[s];
+                let pattern = &rows[cp[s] as usize..cp[s + 1] as usize];
+                match group_of[s] {
+                    // The rest is closed under parents, and so is every row it updates.
+                    usize::MAX => {
+                        assert!(p == u32::MAX || group_of[p as usize] == usize::MAX);
+                        assert!(pattern.iter().all(|&r| plan.rest_index[r as usize] != u32::MAX));
+                    }
+                    // A group's rows outside it are the rest's.
+                    g => {
+                        let own = plan.groups[g].c_lo..plan.groups[g].c_hi;
+                        assert!(pattern.iter().all(|&r| own.contains(&(r as usize))
+                            || plan.rest_index[r as usize] != u32::MAX));
+                    }
+                }
             }
         }
     }
