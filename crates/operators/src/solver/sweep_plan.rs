@@ -12,9 +12,12 @@ use faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky;
 /// Below this many factor values in all, one thread sweeps the whole factor.
 const PARALLEL_MIN_VALUES: usize = 200_000;
 
-/// Subtrees are expanded into their children until each carries at most this fraction of the
-/// factor (`1 / GROUP_FRACTION`): enough tasks for two threads to balance dynamically.
-const GROUP_FRACTION: usize = 8;
+/// Subtrees are expanded into their children at most until each carries this fraction of the
+/// factor (`1 / GROUP_FRACTION`), or [`MAX_EXPANSIONS`] times.
+const GROUP_FRACTION: usize = 16;
+
+/// The most subtrees expanded when looking for the best cut.
+const MAX_EXPANSIONS: usize = 64;
 
 /// Subtrees below this fraction of the factor (`1 / TINY_FRACTION`) are swept with the rest
 /// rather than as a task of their own.
@@ -113,17 +116,44 @@ impl SweepPlan {
         if total < PARALLEL_MIN_VALUES {
             return None;
         }
-        // Expand the heaviest subtree into its children while it is too large a task.
+        // Expand the heaviest subtree into its children (its root joins the serial rest), and
+        // keep the cut whose estimated time on two threads is least.
+        let tiny = |s: usize| TINY_FRACTION * work[s] < total;
+        let span = |cand: &[usize], rest: usize| {
+            let mut w: Vec<usize> = cand.iter().map(|&s| work[s]).collect();
+            w.sort_unstable_by(|a, b| b.cmp(a));
+            let mut bins = [0usize; 2];
+            let mut serial = rest;
+            for x in w {
+                if TINY_FRACTION * x < total {
+                    serial += x;
+                } else {
+                    let b = if bins[0] <= bins[1] { 0 } else { 1 };
+                    bins[b] += x;
+                }
+            }
+            serial + bins[0].max(bins[1])
+        };
         let mut cand: Vec<usize> = (0..ns).filter(|&s| self.parent[s] == u32::MAX).collect();
-        loop {
+        let mut rest = 0usize;
+        let mut best = (span(&cand, 0), cand.clone());
+        for _ in 0..MAX_EXPANSIONS {
             let (i, &h) = cand.iter().enumerate().max_by_key(|&(_, &s)| (work[s], s))?;
             if GROUP_FRACTION * work[h] <= total || children[h].is_empty() {
                 break;
             }
             cand.swap_remove(i);
             cand.extend_from_slice(&children[h]);
+            rest += self.values[h];
+            let t = span(&cand, rest);
+            if t < best.0 {
+                best = (t, cand.clone());
+            }
         }
-        cand.retain(|&s| TINY_FRACTION * work[s] >= total);
+        let mut cand = best.1;
+        cand.retain(|&s| !tiny(s));
+        // Merging adjacent siblings never makes a task larger than the largest one.
+        let cap = cand.iter().map(|&s| work[s]).max().unwrap_or(0);
         cand.sort_unstable_by_key(|&s| first[s]);
         // Adjacent siblings merge into one task up to the group size.
         let mut groups: Vec<(usize, usize, usize)> = Vec::new();
@@ -135,7 +165,7 @@ impl SweepPlan {
                 return None;
             }
             match groups.last_mut() {
-                Some((_, hi, w)) if *hi == first[s] && GROUP_FRACTION * (*w + work[s]) <= total => {
+                Some((_, hi, w)) if *hi == first[s] && *w + work[s] <= cap => {
                     *hi = s + 1;
                     *w += work[s];
                 }
