@@ -82,15 +82,8 @@ impl Frames {
         u: ColRef<'_, f64>,
         n: usize,
     ) -> Vec<f64> {
-        // A plain slice: faer's strided indexing costs more than the arithmetic here.
-        let owned: Vec<f64>;
-        let u: &[f64] = match u.try_as_col_major() {
-            Some(c) => c.as_slice(),
-            None => {
-                owned = u.iter().copied().collect();
-                &owned
-            }
-        };
+        let mut owned = Vec::new();
+        let u = as_slice(u, &mut owned);
         let mut terms = vec![0.0; 3 * faces.len()];
         terms
             .par_chunks_mut(3)
@@ -118,25 +111,38 @@ impl Frames {
             .collect()
     }
 
-    /// The serial face loop that [`Frames::divergence_of_unit_gradient`] reproduces.
-    #[cfg(test)]
+    /// The same divergence by one serial loop over the faces, the same bits: the cheaper form
+    /// when many columns already run in parallel (no per-face buffer).
     pub fn divergence_in_face_order(
         &self,
         faces: &[[u32; 3]],
         u: ColRef<'_, f64>,
         n: usize,
     ) -> Vec<f64> {
-        let u: Vec<f64> = u.iter().copied().collect();
+        let mut owned = Vec::new();
+        let u = as_slice(u, &mut owned);
         let mut div = vec![0.0; n];
         for (f, t) in faces.iter().enumerate() {
             let g = &self.grads[f];
-            let Some([xx, xy]) = unit_direction(t, g, &u) else { continue };
+            let Some([xx, xy]) = unit_direction(t, g, u) else { continue };
             let a = self.areas[f];
             for k in 0..3 {
                 div[t[k] as usize] -= a * (g[k][0] * xx + g[k][1] * xy);
             }
         }
         div
+    }
+}
+
+/// The column as a plain slice (faer's strided indexing costs more than the arithmetic here),
+/// copied into `owned` only when it is not contiguous.
+fn as_slice<'a>(u: ColRef<'a, f64>, owned: &'a mut Vec<f64>) -> &'a [f64] {
+    match u.try_as_col_major() {
+        Some(c) => c.as_slice(),
+        None => {
+            *owned = u.iter().copied().collect();
+            owned
+        }
     }
 }
 

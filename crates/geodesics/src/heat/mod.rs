@@ -251,12 +251,18 @@ impl HeatSolver {
             sets.iter().map(|s| self.source_weights(s)).collect::<Result<_>>()?;
         let u = self.heat(&weights)?;
         let k = sets.len();
-        // Divergence of the normalised field, one column per set (each column accumulates in
-        // face order whatever the thread count: deterministic).
+        // Divergence of the normalised field, one column per set: parallel within a single
+        // column, else over the columns; both sum in face order (the same bits, whatever the
+        // thread count).
         let divs: Vec<Vec<f64>> = (0..k)
             .into_par_iter()
             .map(|j| {
-                self.frames.divergence_of_unit_gradient(&self.faces, u.col(j), self.n_vertices)
+                let (faces, n) = (&self.faces, self.n_vertices);
+                if k == 1 {
+                    self.frames.divergence_of_unit_gradient(faces, u.col(j), n)
+                } else {
+                    self.frames.divergence_in_face_order(faces, u.col(j), n)
+                }
             })
             .collect();
         let mut rhs = Mat::<f64>::zeros(self.n_active, k);
