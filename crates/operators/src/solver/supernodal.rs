@@ -59,7 +59,6 @@ pub(crate) fn solve(
         .then(|| plan.reach(nonzero.iter().copied(), values.len() / SPARSE_RHS_FRACTION))
         .flatten();
     let f = Factor { symbolic, values };
-    // Constant propagation gives the single-column case its own scalar loops.
     f.forward_sweep(&mut x, k, plan, reach.as_deref());
     f.backward_sweep(&mut x, k, plan);
     for j in 0..k {
