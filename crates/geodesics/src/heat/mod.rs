@@ -181,24 +181,30 @@ impl HeatSolver {
             Some(s) if s.matches(&heat_mat) => s,
             _ => SpdSymbolic::new(&heat_mat).map_err(op_err)?,
         };
-        // The factorisations are independent: run them side by side.
-        let ((heat, poisson), dirichlet) = rayon::join(
+        // The factorisations (and the face frames) are independent: run them side by side.
+        let (((heat, poisson), dirichlet), frames) = rayon::join(
             || {
                 rayon::join(
-                    || SpdSolver::with_symbolic(&symbolic, &heat_mat),
-                    || SpdSolver::with_symbolic(&symbolic, &poisson_mat),
+                    || {
+                        rayon::join(
+                            || SpdSolver::with_symbolic(&symbolic, &heat_mat),
+                            || SpdSolver::with_symbolic(&symbolic, &poisson_mat),
+                        )
+                    },
+                    || {
+                        dirichlet_system.map(|(rel, k, mat)| {
+                            SpdSolver::new(&mat).map(|solver| (rel, k, solver))
+                        })
+                    },
                 )
             },
-            || {
-                dirichlet_system
-                    .map(|(rel, k, mat)| SpdSolver::new(&mat).map(|solver| (rel, k, solver)))
-            },
+            || Frames::new(&faces, &lengths, n),
         );
         let (heat, poisson) = (heat.map_err(op_err)?, poisson.map_err(op_err)?);
         let dirichlet = dirichlet.transpose().map_err(op_err)?;
         Ok(Self {
             n_vertices: n,
-            frames: Frames::new(&faces, &lengths),
+            frames,
             faces,
             time,
             active,
@@ -245,12 +251,18 @@ impl HeatSolver {
             sets.iter().map(|s| self.source_weights(s)).collect::<Result<_>>()?;
         let u = self.heat(&weights)?;
         let k = sets.len();
-        // Divergence of the normalised field, one column per set, in parallel over columns
-        // (each column accumulates in face order: deterministic).
+        // Divergence of the normalised field, one column per set: parallel within a single
+        // column, else over the columns; both sum in face order (the same bits, whatever the
+        // thread count).
         let divs: Vec<Vec<f64>> = (0..k)
             .into_par_iter()
             .map(|j| {
-                self.frames.divergence_of_unit_gradient(&self.faces, u.col(j), self.n_vertices)
+                let (faces, n) = (&self.faces, self.n_vertices);
+                if k == 1 {
+                    self.frames.divergence_of_unit_gradient(faces, u.col(j), n)
+                } else {
+                    self.frames.divergence_in_face_order(faces, u.col(j), n)
+                }
             })
             .collect();
         let mut rhs = Mat::<f64>::zeros(self.n_active, k);
