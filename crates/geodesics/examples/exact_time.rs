@@ -18,6 +18,7 @@ fn main() {
     let src: u32 = args[2].parse().unwrap();
     let runs: usize = args[3].parse().unwrap();
     let ex = ExactGeodesics::new(&mesh).unwrap();
+    println!("after setup: {}", memory());
     let params = ExactParams { distances_only: true, ..Default::default() };
     let mut times = Vec::new();
     let mut last = None;
@@ -29,10 +30,22 @@ fn main() {
     }
     let f = last.unwrap();
     println!("times {times:?} peak_windows {}", f.peak_windows());
+    println!("after propagation: {}", memory());
     if let Some(out) = args.get(4) {
         let mut w = std::io::BufWriter::new(std::fs::File::create(out).unwrap());
         for d in f.distances() {
             w.write_all(&d.to_le_bytes()).unwrap();
         }
     }
+}
+
+/// The process's current and peak resident memory (Linux), to see what the propagation adds.
+fn memory() -> String {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .filter(|l| l.starts_with("VmRSS") || l.starts_with("VmHWM"))
+        .map(|l| l.split_whitespace().collect::<Vec<_>>().join(" "))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -134,6 +134,7 @@ impl<'a> Propagation<'a> {
             if w.propagated {
                 continue;
             }
+            self.read_ahead();
             // A window trimmed since it was queued is propagated now rather than requeued at its
             // new key: every order of propagation gives the exact distances, its children are no
             // closer than its new key (so the queue stays monotone and sealed edges stay passed),
@@ -146,6 +147,34 @@ impl<'a> Propagation<'a> {
                     self.propagate_into(&w, g);
                 }
             }
+        }
+    }
+
+    /// Prefetches the window the queue will most likely give next, so that its cache line is
+    /// loaded while this one is propagated: that load was the largest single stall (a window is
+    /// written long before it is popped). A hint only: a wrong guess costs nothing but the hint.
+    #[inline]
+    fn read_ahead(&self) {
+        if let Some(tag) = self.heap.peek_tag() {
+            if tag & (VERTEX_BIT | EDGE_BIT) == 0 {
+                if let Some(w) = self.pool.w.get(tag as usize) {
+                    prefetch(w);
+                }
+            }
+        }
+    }
+
+    /// Prefetches what adding a window to edge `e` reads first: its length, ends and list.
+    #[inline]
+    fn prefetch_edge(&self, e: u32) {
+        let e = e as usize;
+        if let (Some(l), Some(v)) = (self.surf.edge_len.get(e), self.surf.edge_vertices.get(e)) {
+            prefetch(l);
+            prefetch(v);
+        }
+        if let Some((list, sealed)) = self.pool.edge_slots(e) {
+            prefetch(list);
+            prefetch(sealed);
         }
     }
 
@@ -178,6 +207,10 @@ impl<'a> Propagation<'a> {
     fn propagate_into(&mut self, w: &Window, g: u32) {
         let surf = self.surf;
         let u = surf.unfold(g, surf.slot(g, w.edge));
+        // The two edges' data is read only after the geometry below: start loading it now.
+        for e in [u.e_ac, u.e_bc] {
+            self.prefetch_edge(e);
+        }
         let s = (w.sx, -w.sy);
         let a = (0.0, 0.0);
         let b = (u.len, 0.0);
@@ -321,6 +354,21 @@ impl<'a> Propagation<'a> {
             }
         }
     }
+}
+
+/// Asks the CPU to load the cache line of `x` (a no-op on other architectures).
+#[inline]
+fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE is part of the x86_64 baseline, and a prefetch never faults nor writes; the
+    // pointer comes from a live reference anyway.
+    #[allow(unsafe_code)]
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>(std::ptr::from_ref(x).cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
 }
 
 /// Where the line from `s` through `b` crosses the segment `p → q` (clamped to the segment).

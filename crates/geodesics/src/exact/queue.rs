@@ -16,6 +16,10 @@
 /// Levels of byte digits of a `u64` key.
 const LEVELS: usize = 8;
 
+/// Largest bucket buffer (in items) kept for reuse once its bucket is emptied: 2 KiB, so that the
+/// buffers kept total at most 4 MiB whatever the run.
+const KEEP_CAPACITY: usize = 128;
+
 /// Items are `(key bits, tag, generation)`.
 #[derive(Clone, Debug)]
 pub(crate) struct RadixHeap {
@@ -67,6 +71,20 @@ impl RadixHeap {
         self.len += 1;
     }
 
+    /// A guess of the tag the next [`RadixHeap::pop`] returns if nothing is pushed meanwhile:
+    /// exact when the smallest key's bucket holds one item or equal keys (the common case),
+    /// otherwise one of the candidates. The caller reads ahead with it (a cache hint only).
+    #[inline]
+    pub fn peek_tag(&self) -> Option<u32> {
+        if let Some(it) = self.buckets[0].last() {
+            return Some(it.1);
+        }
+        let level = self.full.iter().position(|m| m.iter().any(|&w| w != 0))?;
+        let word = self.full[level].iter().position(|&w| w != 0)?;
+        let digit = word * 64 + self.full[level][word].trailing_zeros() as usize;
+        self.buckets[1 + level * 256 + digit].last().map(|it| it.1)
+    }
+
     /// Pops an item of smallest key.
     pub fn pop(&mut self) -> Option<(f64, u32, u32)> {
         if self.len == 0 {
@@ -86,9 +104,13 @@ impl RadixHeap {
             for &it in &items {
                 self.place(it);
             }
-            // Give the emptied bucket its buffer back so that it does not reallocate.
+            // Give the emptied bucket its buffer back so that it does not reallocate, unless it is
+            // large: every bucket kept its largest buffer ever, and over a whole propagation the
+            // 2,049 of them held ~90 times the most items queued at once (29 MB against 0.3 MB
+            // on icosphere(6)). Large buffers are rare, and regrowing one is cheap next to
+            // filling it.
             items.clear();
-            if self.buckets[i].is_empty() {
+            if items.capacity() <= KEEP_CAPACITY && self.buckets[i].is_empty() {
                 self.buckets[i] = items;
             }
         }
@@ -119,6 +141,38 @@ mod tests {
             }
         }
         assert_eq!(n, keys.len() + 1);
+    }
+
+    #[test]
+    fn emptied_buckets_keep_only_small_buffers() {
+        // Large batches that land in one bucket and are then spread: every big buffer must be
+        // released once its bucket is emptied.
+        let mut h = RadixHeap::new();
+        for round in 0..4u32 {
+            for i in 0..20_000u32 {
+                h.push(f64::from(round) + 1.0 + f64::from(i) * 1e-6, i, 0);
+            }
+            for _ in 0..20_000 {
+                assert!(h.pop().is_some());
+            }
+        }
+        assert!(h.pop().is_none());
+        // Bucket 0 holds only keys equal to the last popped one; every other bucket is emptied by
+        // spreading it, and must not hold on to a large buffer afterwards.
+        let largest = h.buckets[1..].iter().map(Vec::capacity).max().unwrap_or(0);
+        assert!(largest <= KEEP_CAPACITY, "a bucket kept {largest} items of buffer");
+    }
+
+    #[test]
+    fn peek_names_the_next_item_when_it_is_alone() {
+        let mut h = RadixHeap::new();
+        h.push(2.0, 7, 0);
+        h.push(1.0, 3, 0);
+        assert_eq!(h.peek_tag(), Some(3));
+        assert_eq!(h.pop().map(|it| it.1), Some(3));
+        assert_eq!(h.peek_tag(), Some(7));
+        assert_eq!(h.pop().map(|it| it.1), Some(7));
+        assert_eq!(h.peek_tag(), None);
     }
 
     #[test]

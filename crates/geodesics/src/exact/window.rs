@@ -6,8 +6,11 @@
 //! Windows live in one pool (`Vec<Window>` plus a free list), so that no window allocates; each
 //! edge keeps a sorted array of its non-overlapping windows' ids.
 
-/// One window on an edge.
+/// One window on an edge: 58 bytes of fields padded to one 64-byte cache line, and aligned to
+/// it, so that reading a window popped from the queue (a cache miss: it was written long before)
+/// costs one line instead of two.
 #[derive(Clone, Copy, Debug)]
+#[repr(align(64))]
 pub(crate) struct Window {
     pub b0: f64,
     pub b1: f64,
@@ -105,6 +108,12 @@ impl Pool {
         w.generation = w.generation.wrapping_add(1);
         // Freed only after the list is rebuilt, so that a slot is never listed twice.
         self.dead.push(id);
+    }
+
+    /// The addresses [`Pool::insert`] reads first for edge `e`, to prefetch.
+    #[inline]
+    pub fn edge_slots(&self, e: usize) -> Option<(&Vec<(f64, u32)>, &bool)> {
+        Some((self.lists.get(e)?, self.sealed.get(e)?))
     }
 
     /// Iterates the windows of edge `e`.
