@@ -24,27 +24,19 @@ pub(crate) struct Propagation<'a> {
     cutoff: f64,
     /// Free each edge's windows once the front has passed it (see `ExactParams::distances_only`).
     distances_only: bool,
-    /// Per edge, an upper bound of the distance over its windows (`distances_only` only).
-    edge_max: Vec<f64>,
-    /// Per edge, whether a seal event is queued (one at a time: it is requeued at `edge_max`
-    /// if that grew meanwhile, as trimmed windows are).
-    seal_queued: Vec<bool>,
 }
 
 impl<'a> Propagation<'a> {
     pub fn new(surf: &'a Surface, n_vertices: usize, cutoff: f64, distances_only: bool) -> Self {
-        let n_seal = if distances_only { surf.edge_len.len() } else { 0 };
         Self {
             surf,
-            pool: Pool::new(surf.edge_len.len()),
+            pool: Pool::new(&surf.edge_len, &surf.edge_vertices),
             dist: vec![f64::INFINITY; n_vertices],
             nearest: vec![NONE; n_vertices],
             spread_at: vec![f64::INFINITY; n_vertices],
             heap: RadixHeap::new(),
             cutoff,
             distances_only,
-            edge_max: vec![0.0; n_seal],
-            seal_queued: vec![false; n_seal],
         }
     }
 
@@ -116,12 +108,13 @@ impl<'a> Propagation<'a> {
                 // Every window queued from now on is at least `popped` away, and no point of
                 // this edge is farther than that: its windows can only reject newcomers.
                 let e = tag & !EDGE_BIT;
-                let m = self.edge_max[e as usize];
+                let slot = &mut self.pool.edges[e as usize];
+                let m = slot.max;
                 if m > popped {
                     self.heap.push(m, tag, 0);
                 } else {
-                    self.seal_queued[e as usize] = false;
-                    self.pool.seal(e, self.surf.edge_len[e as usize]);
+                    slot.seal_queued = false;
+                    self.pool.seal(e);
                 }
                 continue;
             }
@@ -167,14 +160,8 @@ impl<'a> Propagation<'a> {
     /// Prefetches what adding a window to edge `e` reads first: its length, ends and list.
     #[inline]
     fn prefetch_edge(&self, e: u32) {
-        let e = e as usize;
-        if let (Some(l), Some(v)) = (self.surf.edge_len.get(e), self.surf.edge_vertices.get(e)) {
-            prefetch(l);
-            prefetch(v);
-        }
-        if let Some((list, sealed)) = self.pool.edge_slots(e) {
-            prefetch(list);
-            prefetch(sealed);
+        if let Some(slot) = self.pool.edges.get(e as usize) {
+            prefetch(slot);
         }
     }
 
@@ -258,7 +245,7 @@ impl<'a> Propagation<'a> {
         q: (f64, f64),
         s: (f64, f64),
     ) {
-        let len = self.surf.edge_len[e as usize];
+        let len = self.pool.edges[e as usize].len;
         let (o, other) = if v0 < v1 { (p0, p1) } else { (p1, p0) };
         let dir = ((other.0 - o.0) / len, (other.1 - o.1) / len);
         let along = |x: (f64, f64)| (x.0 - o.0) * dir.0 + (x.1 - o.1) * dir.1;
@@ -308,8 +295,7 @@ impl<'a> Propagation<'a> {
             return;
         }
         let e = w.edge as usize;
-        let len = self.surf.edge_len[e];
-        let [va, vb] = self.surf.edge_vertices[e];
+        let (len, [va, vb]) = (self.pool.edges[e].len, self.pool.edges[e].ends);
         if w.b0 <= 0.0 {
             self.touch(va, if w.b0 == 0.0 { d0 } else { w.dist(0.0) }, w.source);
         }
@@ -327,7 +313,7 @@ impl<'a> Propagation<'a> {
         {
             return;
         }
-        self.pool.insert(w, len);
+        self.pool.insert(w);
         for i in 0..self.pool.fresh.len() {
             let id = self.pool.fresh[i];
             let nw = &self.pool.w[id as usize];
@@ -335,10 +321,11 @@ impl<'a> Propagation<'a> {
         }
         if self.distances_only && !self.pool.fresh.is_empty() {
             // The distance is convex along the window, so its largest value is at an end.
-            let m = self.edge_max[e].max(d0).max(d1);
-            self.edge_max[e] = m;
-            if !self.seal_queued[e] {
-                self.seal_queued[e] = true;
+            let slot = &mut self.pool.edges[e];
+            let m = slot.max.max(d0).max(d1);
+            slot.max = m;
+            if !slot.seal_queued {
+                slot.seal_queued = true;
                 self.heap.push(m, w.edge | EDGE_BIT, 0);
             }
         }

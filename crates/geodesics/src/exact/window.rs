@@ -47,16 +47,34 @@ impl Window {
     }
 }
 
+/// What a propagation reads and writes about one edge, in one cache line: adding a window to an
+/// edge touched six separate arrays before (length, ends, list, sealed flag, seal bound and
+/// flag), each a cache miss of its own.
+#[derive(Clone, Debug, Default)]
+#[repr(align(64))]
+pub(crate) struct EdgeSlot {
+    /// The edge's windows as `(b1, id)` sorted along the edge: windows of an edge do not overlap,
+    /// so the ends are sorted too and an insertion finds its place by a binary search in
+    /// contiguous memory instead of walking a linked list through the pool.
+    list: Vec<(f64, u32)>,
+    /// Length of the edge.
+    pub len: f64,
+    /// End vertices, `a < b`.
+    pub ends: [u32; 2],
+    /// An upper bound of the distance over the edge's windows (`distances_only` only).
+    pub max: f64,
+    /// Whether its windows were freed because the front has passed it entirely.
+    sealed: bool,
+    /// Whether a seal event is queued for it (`distances_only` only).
+    pub seal_queued: bool,
+}
+
 /// The window pool and the per-edge lists.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Pool {
     pub w: Vec<Window>,
-    /// Per edge, its windows as `(b1, id)` sorted along the edge: windows of an edge do not
-    /// overlap, so the ends are sorted too and an insertion finds its place by a binary search
-    /// in contiguous memory instead of walking a linked list through the pool.
-    lists: Vec<Vec<(f64, u32)>>,
-    /// Per edge, whether its windows were freed because the front has passed it entirely.
-    sealed: Vec<bool>,
+    /// Per edge, its windows and state.
+    pub edges: Vec<EdgeSlot>,
     free: Vec<u32>,
     dead: Vec<u32>,
     /// Windows created by the last [`Pool::insert`] that still have to be propagated.
@@ -75,12 +93,14 @@ pub(crate) struct Pool {
 pub(crate) const REL_EPS: f64 = 1e-12;
 
 impl Pool {
-    pub fn new(n_edges: usize) -> Self {
-        Self {
-            lists: vec![Vec::new(); n_edges],
-            sealed: vec![false; n_edges],
-            ..Default::default()
-        }
+    /// An empty pool for the edges of lengths `len` and ends `ends`.
+    pub fn new(len: &[f64], ends: &[[u32; 2]]) -> Self {
+        let edges = len
+            .iter()
+            .zip(ends)
+            .map(|(&len, &ends)| EdgeSlot { len, ends, ..Default::default() })
+            .collect();
+        Self { edges, ..Default::default() }
     }
 
     /// An empty pool standing for windows that were released.
@@ -110,15 +130,13 @@ impl Pool {
         self.dead.push(id);
     }
 
-    /// The addresses [`Pool::insert`] reads first for edge `e`, to prefetch.
-    #[inline]
-    pub fn edge_slots(&self, e: usize) -> Option<(&Vec<(f64, u32)>, &bool)> {
-        Some((self.lists.get(e)?, self.sealed.get(e)?))
-    }
-
     /// Iterates the windows of edge `e`.
     pub fn on_edge(&self, e: u32) -> impl Iterator<Item = &Window> + '_ {
-        self.lists.get(e as usize).into_iter().flatten().map(|&(_, id)| &self.w[id as usize])
+        self.edges
+            .get(e as usize)
+            .into_iter()
+            .flat_map(|s| &s.list)
+            .map(|&(_, id)| &self.w[id as usize])
     }
 
     /// Inserts `w` into its edge of length `len`, keeping at every point the smaller distance.
@@ -126,17 +144,18 @@ impl Pool {
     ///
     /// Only the run of windows overlapping `w` is visited and replaced, so an insertion costs
     /// a binary search plus the size of that run, not the edge's whole list.
-    pub fn insert(&mut self, w: Window, len: f64) {
+    pub fn insert(&mut self, w: Window) {
+        let len = self.edges[w.edge as usize].len;
         let eps = REL_EPS * len;
         self.fresh.clear();
         let e = w.edge as usize;
-        if self.sealed[e] {
+        if self.edges[e].sealed {
             return;
         }
         self.wins.clear();
         self.wins.push((w.b0, w.b1));
         self.order.clear();
-        let list = std::mem::take(&mut self.lists[e]);
+        let list = std::mem::take(&mut self.edges[e].list);
         // The run: the windows from the first ending after `w` starts to the last starting
         // before it ends.
         let first = list.partition_point(|&(b1, _)| b1 <= w.b0 + eps);
@@ -191,18 +210,19 @@ impl Pool {
                 self.fresh.push(nid);
             }
         }
-        self.lists[e] = list;
+        self.edges[e].list = list;
         self.splice(e, first, last);
         if !self.dead.is_empty() {
             self.free.append(&mut self.dead);
         }
     }
 
-    /// Frees the windows of edge `e` (of length `len`) if they cover it without gaps longer than
+    /// Frees the windows of edge `e` if they cover it without gaps longer than
     /// the drop tolerance, and marks it sealed so that later windows are rejected. The caller
     /// guarantees that every later window is at least as far as every point of these ones (the
     /// front has passed the edge), so a covered edge can only reject them anyway.
-    pub fn seal(&mut self, e: u32, len: f64) -> bool {
+    pub fn seal(&mut self, e: u32) -> bool {
+        let len = self.edges[e as usize].len;
         let eps = REL_EPS * len;
         let mut covered = 0.0_f64;
         for w in self.on_edge(e) {
@@ -214,11 +234,11 @@ impl Pool {
         if covered < len - eps {
             return false;
         }
-        let list = std::mem::take(&mut self.lists[e as usize]);
+        let list = std::mem::take(&mut self.edges[e as usize].list);
         for &(_, id) in &list {
             self.kill(id);
         }
-        self.sealed[e as usize] = true;
+        self.edges[e as usize].sealed = true;
         self.free.append(&mut self.dead);
         true
     }
@@ -262,7 +282,7 @@ impl Pool {
             }
             self.run[i] = item;
         }
-        let list = &mut self.lists[e];
+        let list = &mut self.edges[e].list;
         if self.run.len() == last - first {
             // The common case: the run is replaced piece for piece, nothing moves.
             list[first..last].copy_from_slice(&self.run);
@@ -373,19 +393,19 @@ mod tests {
 
     #[test]
     fn insertion_keeps_the_minimum() {
-        let mut pool = Pool::new(1);
-        pool.insert(win(0.0, 1.0, 0.0, 1.0, 0.0), 1.0);
+        let mut pool = Pool::new(&[1.0], &[[0, 1]]);
+        pool.insert(win(0.0, 1.0, 0.0, 1.0, 0.0));
         assert_eq!(pool.fresh.len(), 1);
-        pool.insert(win(0.0, 1.0, 1.0, 1.0, 0.0), 1.0);
+        pool.insert(win(0.0, 1.0, 1.0, 1.0, 0.0));
         assert_eq!(pool.fresh.len(), 1);
         let ws: Vec<Window> = pool.on_edge(0).copied().collect();
         assert_eq!(ws.len(), 2);
         assert!((ws[0].b1 - 0.5).abs() < 1e-12 && (ws[1].b0 - 0.5).abs() < 1e-12);
         // A window worse everywhere creates nothing.
-        pool.insert(win(0.0, 1.0, 0.5, 5.0, 0.0), 1.0);
+        pool.insert(win(0.0, 1.0, 0.5, 5.0, 0.0));
         assert!(pool.fresh.is_empty());
         // A window better in the middle trims both neighbours.
-        pool.insert(win(0.3, 0.7, 0.5, 0.1, 0.0), 1.0);
+        pool.insert(win(0.3, 0.7, 0.5, 0.1, 0.0));
         assert_eq!(pool.fresh.len(), 1);
         let ws: Vec<Window> = pool.on_edge(0).copied().collect();
         for pair in ws.windows(2) {
