@@ -23,6 +23,7 @@
 
 mod propagate;
 mod queue;
+mod slab;
 mod trace;
 mod window;
 

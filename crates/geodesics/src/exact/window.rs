@@ -6,6 +6,8 @@
 //! Windows live in one pool (`Vec<Window>` plus a free list), so that no window allocates; each
 //! edge keeps a sorted array of its non-overlapping windows' ids.
 
+use super::slab::Slab;
+
 /// One window on an edge: 58 bytes of fields padded to one 64-byte cache line, and aligned to
 /// it, so that reading a window popped from the queue (a cache miss: it was written long before)
 /// costs one line instead of two.
@@ -72,7 +74,7 @@ pub(crate) struct EdgeSlot {
 /// The window pool and the per-edge lists.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Pool {
-    pub w: Vec<Window>,
+    pub w: Slab<Window>,
     /// Per edge, its windows and state.
     pub edges: Vec<EdgeSlot>,
     free: Vec<u32>,
