@@ -9,6 +9,9 @@ use rayon::prelude::*;
 const FACE_CHUNK: usize = 4096;
 /// Vertices per parallel task of the per-vertex gather.
 const VERTEX_CHUNK: usize = 2048;
+/// Below this, `gx² + gy²` may have lost bits to underflow, so the direction is normalised
+/// after scaling by the larger component instead.
+const NORMAL_SQUARES: f64 = 1e-280;
 
 /// Hat-function gradients (2D, in each face's own frame) and areas, and the corners around
 /// every vertex.
@@ -156,6 +159,13 @@ fn unit_direction(t: &[u32; 3], g: &[[f64; 2]; 3], u: &[f64]) -> Option<[f64; 2]
         let uk = u[t[k] as usize];
         gx += uk * g[k][0];
         gy += uk * g[k][1];
+    }
+    // The common case: squares far from underflow and overflow, one square root and one
+    // division (four divisions per face were a fifth of a one-source solve).
+    let q = gx * gx + gy * gy;
+    if (NORMAL_SQUARES..f64::INFINITY).contains(&q) {
+        let inv = 1.0 / q.sqrt();
+        return Some([-gx * inv, -gy * inv]);
     }
     // Scale by the largest component first: |∇u| of heat that decayed to 1e-300 would
     // underflow when squared.

@@ -216,6 +216,10 @@ impl<'a> Factor<'a> {
 
     /// `L y = b` over the supernodes `order` (ascending), on rows `c0..c1` held in `own`; updates
     /// of rows from `c1` on (the rest's) are subtracted into `tail` at their `rest_index`.
+    ///
+    /// A supernode's whole update of its rows below is summed first in a contiguous buffer and
+    /// scattered once: one indirect read-modify-write per row instead of one per column, and the
+    /// summing loop is a plain vectorisable axpy over the column.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn forward_k(
@@ -229,6 +233,7 @@ impl<'a> Factor<'a> {
         k: usize,
     ) {
         let mut tmp = vec![0.0; k];
+        let mut upd: Vec<f64> = Vec::new();
         for s in order {
             let (b, m, nr, vals, pattern) = self.block(s);
             let bl = b - c0;
@@ -246,19 +251,38 @@ impl<'a> Factor<'a> {
                         *v -= l * t;
                     }
                 }
-                for (&l, &row) in col[m..].iter().zip(pattern) {
-                    let row = row as usize;
-                    let dst = if row < c1 {
-                        &mut own[(row - c0) * k..(row - c0 + 1) * k]
-                    } else {
-                        {
-                            let t = rest_index[row] as usize;
-                            &mut tail[t * k..(t + 1) * k]
-                        }
-                    };
-                    for (v, t) in dst.iter_mut().zip(&tmp) {
-                        *v -= l * t;
+            }
+            if pattern.is_empty() {
+                continue;
+            }
+            upd.clear();
+            upd.resize(pattern.len() * k, 0.0);
+            for c in 0..m {
+                let below = &vals[c * nr + m..(c + 1) * nr];
+                let xc = &own[(bl + c) * k..(bl + c + 1) * k];
+                if k == 1 {
+                    let x = xc[0];
+                    for (u, &l) in upd.iter_mut().zip(below) {
+                        *u += l * x;
                     }
+                } else {
+                    for (u, &l) in upd.chunks_exact_mut(k).zip(below) {
+                        for (u, &x) in u.iter_mut().zip(xc) {
+                            *u += l * x;
+                        }
+                    }
+                }
+            }
+            for (u, &row) in upd.chunks_exact(k).zip(pattern) {
+                let row = row as usize;
+                let dst = if row < c1 {
+                    &mut own[(row - c0) * k..(row - c0 + 1) * k]
+                } else {
+                    let t = rest_index[row] as usize;
+                    &mut tail[t * k..(t + 1) * k]
+                };
+                for (v, u) in dst.iter_mut().zip(u) {
+                    *v -= u;
                 }
             }
         }
@@ -266,6 +290,9 @@ impl<'a> Factor<'a> {
 
     /// `Lᵀ x = y` over the supernodes `order` (descending), writing rows `c0..c1` held in `own`
     /// and reading rows from `c1` on (the rest's) in `tail` at their `rest_index`.
+    ///
+    /// A supernode's rows below are gathered once into a contiguous buffer, so each column's
+    /// product with them is a contiguous dot product instead of one indirect read per entry.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn backward_k(
@@ -279,9 +306,21 @@ impl<'a> Factor<'a> {
         k: usize,
     ) {
         let mut tmp = vec![0.0; k];
+        let mut gathered: Vec<f64> = Vec::new();
         for s in order {
             let (b, m, nr, vals, pattern) = self.block(s);
             let bl = b - c0;
+            gathered.clear();
+            for &row in pattern {
+                let row = row as usize;
+                let src = if row < c1 {
+                    &own[(row - c0) * k..(row - c0 + 1) * k]
+                } else {
+                    let t = rest_index[row] as usize;
+                    &tail[t * k..(t + 1) * k]
+                };
+                gathered.extend_from_slice(src);
+            }
             for c in (0..m).rev() {
                 let col = &vals[c * nr..(c + 1) * nr];
                 tmp.copy_from_slice(&own[(bl + c) * k..(bl + c + 1) * k]);
@@ -291,18 +330,14 @@ impl<'a> Factor<'a> {
                         *t -= l * v;
                     }
                 }
-                for (&l, &row) in col[m..].iter().zip(pattern) {
-                    let row = row as usize;
-                    let src = if row < c1 {
-                        &own[(row - c0) * k..(row - c0 + 1) * k]
-                    } else {
-                        {
-                            let t = rest_index[row] as usize;
-                            &tail[t * k..(t + 1) * k]
+                let below = &col[m..];
+                if k == 1 {
+                    tmp[0] -= dot(below, &gathered);
+                } else {
+                    for (g, &l) in gathered.chunks_exact(k).zip(below) {
+                        for (t, v) in tmp.iter_mut().zip(g) {
+                            *t -= l * v;
                         }
-                    };
-                    for (t, v) in tmp.iter_mut().zip(src) {
-                        *t -= l * v;
                     }
                 }
                 let d = col[c];
@@ -312,6 +347,24 @@ impl<'a> Factor<'a> {
             }
         }
     }
+}
+
+/// `Σ aᵢ bᵢ` in four interleaved partial sums (a fixed order, so deterministic), which lets the
+/// compiler keep the loop in vector registers.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ar, br) = (ac.remainder(), bc.remainder());
+    for (x, y) in ac.zip(bc) {
+        for j in 0..4 {
+            acc[j] += x[j] * y[j];
+        }
+    }
+    let mut tail = 0.0;
+    for (x, y) in ar.iter().zip(br) {
+        tail += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 #[cfg(test)]
