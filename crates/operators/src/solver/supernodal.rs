@@ -371,6 +371,17 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 mod tests {
     use faer::Mat;
 
+    #[test]
+    fn four_way_dot_equals_the_plain_sum_for_every_remainder() {
+        for n in 0..13 {
+            let a: Vec<f64> = (0..n).map(|i| 1.0 + i as f64 * 0.5).collect();
+            let b: Vec<f64> = (0..n).map(|i| 2.0 - i as f64 * 0.25).collect();
+            let plain: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            // Small integers and halves: every partial sum is exact, so any order agrees.
+            assert_eq!(super::dot(&a, &b), plain, "length {n}");
+        }
+    }
+
     use crate::solver::{FillOrdering, SUPERNODAL_MIN_N, SpdSolver, SpdSymbolic, add_scaled};
     use crate::{laplacian::cotan_laplacian, mass};
 
