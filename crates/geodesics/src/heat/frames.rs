@@ -3,6 +3,7 @@
 //! intrinsic Delaunay triangulation.
 
 use faer::ColRef;
+use meridian_mesh_core::topology::VertexFaces;
 use rayon::prelude::*;
 
 /// Faces per parallel task of the per-face pass.
@@ -19,10 +20,9 @@ const NORMAL_SQUARES: f64 = 1e-280;
 pub(crate) struct Frames {
     grads: Vec<[[f64; 2]; 3]>,
     areas: Vec<f64>,
-    /// Corners (`3·face + k`) at vertex `v`: `corners[corner_ptr[v]..corner_ptr[v + 1]]`,
-    /// ascending, so that a vertex gathers its faces' terms in face order.
-    corner_ptr: Vec<u32>,
-    corners: Vec<u32>,
+    /// Corners (`3·face + k`) at every vertex, ascending, so that a vertex gathers its faces'
+    /// terms in face order.
+    incidence: VertexFaces,
 }
 
 impl Frames {
@@ -30,25 +30,7 @@ impl Frames {
     /// number of vertices.
     pub fn new(faces: &[[u32; 3]], lengths: &[[f64; 3]], n: usize) -> Self {
         let (grads, areas) = Self::gradients(faces, lengths);
-        let mut corner_ptr = vec![0u32; n + 1];
-        for t in faces {
-            for &v in t {
-                corner_ptr[v as usize + 1] += 1;
-            }
-        }
-        for v in 0..n {
-            corner_ptr[v + 1] += corner_ptr[v];
-        }
-        let mut next: Vec<u32> = corner_ptr[..n].to_vec();
-        let mut corners = vec![0u32; 3 * faces.len()];
-        for (f, t) in faces.iter().enumerate() {
-            for (k, &v) in t.iter().enumerate() {
-                let at = &mut next[v as usize];
-                corners[*at as usize] = (3 * f + k) as u32;
-                *at += 1;
-            }
-        }
-        Self { grads, areas, corner_ptr, corners }
+        Self { grads, areas, incidence: VertexFaces::build(faces, n) }
     }
 
     fn gradients(faces: &[[u32; 3]], lengths: &[[f64; 3]]) -> (Vec<[[f64; 2]; 3]>, Vec<f64>) {
@@ -104,9 +86,8 @@ impl Frames {
             .into_par_iter()
             .with_min_len(VERTEX_CHUNK)
             .map(|v| {
-                let range = self.corner_ptr[v] as usize..self.corner_ptr[v + 1] as usize;
                 let mut div = 0.0;
-                for &c in &self.corners[range] {
+                for &c in self.incidence.corners_of(v) {
                     div -= terms[c as usize];
                 }
                 div
