@@ -18,6 +18,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let n = a.nrows();
         let b = Mat::<f64>::from_fn(n, 1, |i, _| (i % 7) as f64);
         eprintln!("{path}: n = {n}, nnz(A) = {}", a.compute_nnz());
+        if std::env::var("REFACTOR").is_ok() {
+            let mut s = SpdSolver::new(&a)?;
+            let mut v = Vec::new();
+            for _ in 0..21 {
+                let t = Instant::now();
+                s.refactor(&a)?;
+                v.push(t.elapsed().as_secs_f64() * 1e3);
+            }
+            v.sort_by(f64::total_cmp);
+            eprintln!("refactor: min {:.2} / median {:.2} ms", v[0], v[10]);
+            continue;
+        }
         if std::env::var("SOLVE_ONLY").is_ok() {
             let s = SpdSolver::new(&a)?;
             let mut v = Vec::new();

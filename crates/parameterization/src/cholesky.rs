@@ -9,14 +9,14 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::traits::ComplexField;
 use faer::{Conj, MatMut, Par, Side};
 use meridian_mesh_core::TriMesh;
 use meridian_operators::OperatorsError;
-use meridian_operators::solver::{ND_MIN_N, nested_dissection};
+use meridian_operators::solver::{FactorScalar, ND_MIN_N, SupernodalNumeric, nested_dissection};
 
 use crate::error::Result;
 use crate::free_block::FreeBlock;
@@ -55,21 +55,36 @@ fn analyse(block: &FreeBlock) -> Result<SymbolicCholesky<u32>> {
 
 /// Factors the Hermitian positive-definite matrix with lower triangle `values` on `pattern`
 /// (analysed by `symbolic`) and solves `A X = B` in place in `rhs`. `l` holds the factor: any
-/// `symbolic.len_val()` values (faer clears it); `vec![0.0; len]` gets lazily zeroed pages, so
-/// the factor's memory is written once.
-pub(crate) fn factor_solve<T: ComplexField>(
+/// `symbolic.len_val()` values (every value is overwritten); `vec![0.0; len]` gets lazily
+/// zeroed pages, so the factor's memory is written once. A supernodal analysis is factored by
+/// the operators' [`SupernodalNumeric`] (independent subtrees in parallel, far less overhead
+/// per supernode than faer's), a simplicial one by faer.
+pub(crate) fn factor_solve<T: FactorScalar>(
     symbolic: &SymbolicCholesky<u32>,
     pattern: SymbolicSparseColMatRef<'_, u32>,
     values: &[T],
     mut l: Vec<T>,
     rhs: MatMut<'_, T>,
 ) -> Result<()> {
+    l.resize(symbolic.len_val(), T::ZERO);
+    if let Some(numeric) = SupernodalNumeric::new(symbolic, pattern) {
+        numeric.factor(symbolic, values, &mut l)?;
+        let mut mem =
+            MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(rhs.ncols(), Par::Seq))
+                .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
+        LltRef::<'_, u32, T>::new(symbolic, &l).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut mem),
+        );
+        return Ok(());
+    }
     let req = symbolic
         .factorize_numeric_llt_scratch::<T>(Par::Seq, Default::default())
         .or(symbolic.solve_in_place_scratch::<T>(rhs.ncols(), Par::Seq));
     let mut mem = MemBuffer::try_new(req)
         .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
-    l.resize(symbolic.len_val(), T::zero_impl());
     let a = SparseColMatRef::new(pattern, values);
     let llt = symbolic
         .factorize_numeric_llt::<T>(

@@ -21,6 +21,7 @@
 //! [`crate::OperatorsError::Singular`]); a solve never returns NaN or infinity.
 
 mod lu;
+mod numeric;
 mod ops;
 mod ordering;
 mod quadratic;
@@ -30,6 +31,7 @@ mod supernodal;
 mod sweep_plan;
 
 pub use lu::LuSolver;
+pub use numeric::{FactorScalar, FactorScratch, SupernodalNumeric};
 pub use ops::{add_scaled, submatrix};
 pub use ordering::nested_dissection;
 pub use quadratic::MinQuadWithFixed;

@@ -27,7 +27,7 @@ use crate::error::{OperatorsError, Result};
 use crate::pattern::SparseMatrix;
 
 enum Factor {
-    Spd(SpdSolver),
+    Spd(Box<SpdSolver>),
     /// Cholesky of `A_uu` with the equalities eliminated through their Schur complement.
     Schur(Box<SchurEq>),
     Lu(Box<LuSolver>),
@@ -176,7 +176,7 @@ impl MinQuadWithFixed {
         }
         let a_uk = submatrix_cols_permuted(a, &umap, &kmap, nu, nk);
         let (factor, aeq_k, n_eq) = match aeq {
-            None => (Factor::Spd(SpdSolver::new(&a_uu)?), None, 0),
+            None => (Factor::Spd(Box::new(SpdSolver::new(&a_uu)?)), None, 0),
             Some(aeq) => {
                 if aeq.ncols() != n {
                     return Err(OperatorsError::DimensionMismatch {

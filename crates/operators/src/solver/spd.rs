@@ -13,6 +13,7 @@ use faer::sparse::linalg::cholesky::{
 };
 use faer::{Conj, Mat, MatMut, MatRef, Par, Side};
 
+use super::numeric::{FactorScratch, SupernodalNumeric};
 use super::sweep_plan::SweepPlan;
 use super::{check_solution, check_square, nested_dissection};
 use crate::error::{OperatorsError, Result};
@@ -46,6 +47,8 @@ pub struct SpdSymbolic {
     inner: Arc<SymbolicCholesky<u32>>,
     /// The schedule of the supernodal solve's sweeps (`None` for a simplicial factor).
     plan: Option<Arc<SweepPlan>>,
+    /// The supernodal numeric factorisation's scatter map and schedule.
+    numeric: Option<Arc<SupernodalNumeric>>,
     pattern: Arc<SymbolicSparseColMat<u32>>,
 }
 
@@ -102,7 +105,13 @@ impl SpdSymbolic {
             SymbolicCholeskyRaw::Supernodal(sym) => Some(Arc::new(SweepPlan::new(sym))),
             SymbolicCholeskyRaw::Simplicial(_) => None,
         };
-        Ok(Self { inner: Arc::new(inner), plan, pattern: Arc::new(a.symbolic().to_owned()?) })
+        let numeric = SupernodalNumeric::new(&inner, a.symbolic()).map(Arc::new);
+        Ok(Self {
+            inner: Arc::new(inner),
+            plan,
+            numeric,
+            pattern: Arc::new(a.symbolic().to_owned()?),
+        })
     }
 
     /// Matrix size.
@@ -174,6 +183,8 @@ pub struct SpdSolver {
     symbolic: SpdSymbolic,
     l_values: Vec<f64>,
     factor_mem: MemBuffer,
+    /// Scratch of our supernodal numeric factorisation, kept across refactorisations.
+    factor_scratch: FactorScratch<f64>,
     /// Scratch of the last solve, reused when not contended.
     solve_mem: Mutex<Option<(usize, MemBuffer)>>,
 }
@@ -204,13 +215,19 @@ impl SpdSolver {
     /// # Errors
     /// As [`SpdSolver::new`], plus [`OperatorsError::InvalidArgument`] when the pattern differs.
     pub fn with_symbolic(symbolic: &SpdSymbolic, a: &SparseMatrix) -> Result<Self> {
-        let req = symbolic.inner.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        let req = match symbolic.numeric {
+            Some(_) => faer::dyn_stack::StackReq::EMPTY,
+            None => {
+                symbolic.inner.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+            }
+        };
         let factor_mem = MemBuffer::try_new(req)
             .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
         let mut solver = Self {
             symbolic: symbolic.clone(),
             l_values: vec![0.0; symbolic.inner.len_val()],
             factor_mem,
+            factor_scratch: FactorScratch::default(),
             solve_mem: Mutex::new(None),
         };
         solver.refactor(a)?;
@@ -230,6 +247,18 @@ impl SpdSolver {
             return Err(OperatorsError::InvalidArgument(
                 "refactor needs the pattern the solver was analysed with".into(),
             ));
+        }
+        if let Some(numeric) = &self.symbolic.numeric {
+            let res = numeric.factor_with(
+                &self.symbolic.inner,
+                a.val(),
+                &mut self.l_values,
+                &mut self.factor_scratch,
+            );
+            if res.is_err() {
+                self.l_values.iter_mut().for_each(|v| *v = f64::NAN);
+            }
+            return res;
         }
         let stack = MemStack::new(&mut self.factor_mem);
         let res = self.symbolic.inner.factorize_numeric_llt::<f64>(

@@ -53,8 +53,18 @@ pub(crate) struct SweepPlan {
 }
 
 impl SweepPlan {
-    /// The tree of `symbolic` and its cut into parallel groups.
+    /// The tree of `symbolic` and its cut into parallel groups, balanced by factor values (the
+    /// sweeps' work).
     pub(crate) fn new(symbolic: &SymbolicSupernodalCholesky<u32>) -> Self {
+        Self::build(symbolic, None)
+    }
+
+    /// As [`SweepPlan::new`], the cut balanced by `work` per supernode instead.
+    pub(crate) fn weighted(symbolic: &SymbolicSupernodalCholesky<u32>, work: &[usize]) -> Self {
+        Self::build(symbolic, Some(work))
+    }
+
+    fn build(symbolic: &SymbolicSupernodalCholesky<u32>, work: Option<&[usize]>) -> Self {
         let ns = symbolic.n_supernodes();
         let (begin, end) = (symbolic.supernode_begin(), symbolic.supernode_end());
         let col_ptr_rows = symbolic.col_ptr_for_row_idx();
@@ -85,7 +95,7 @@ impl SweepPlan {
             rest_index: (0..n as u32).collect(),
             rest_cols: (0..n as u32).collect(),
         };
-        if let Some(groups) = plan.cut(symbolic) {
+        if let Some(groups) = plan.cut(symbolic, work) {
             plan.set_groups(groups, begin, end);
         }
         plan
@@ -93,11 +103,16 @@ impl SweepPlan {
 
     /// Disjoint subtrees to sweep in parallel, or `None` when the factor is small, the tree is
     /// not postordered, or it has no two large independent parts.
-    fn cut(&self, symbolic: &SymbolicSupernodalCholesky<u32>) -> Option<Vec<Group>> {
+    fn cut(
+        &self,
+        symbolic: &SymbolicSupernodalCholesky<u32>,
+        own_work: Option<&[usize]>,
+    ) -> Option<Vec<Group>> {
         let ns = self.parent.len();
         let begin = symbolic.supernode_begin();
         // Subtree work and first (lowest) supernode; children lists.
-        let mut work = self.values.clone();
+        let own = own_work.unwrap_or(&self.values);
+        let mut work = own.to_vec();
         let mut first: Vec<usize> = (0..ns).collect();
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); ns];
         for s in 0..ns {
@@ -144,7 +159,7 @@ impl SweepPlan {
             }
             cand.swap_remove(i);
             cand.extend_from_slice(&children[h]);
-            rest += self.values[h];
+            rest += own[h];
             let t = span(&cand, rest);
             if t < best.0 {
                 best = (t, cand.clone());

@@ -1,0 +1,884 @@
+//! The numeric phase of a supernodal Cholesky factorisation `A = P⁻¹ L Lᴴ P`, written into
+//! faer's supernodal value layout (so faer's and our solves read the result unchanged).
+//!
+//! faer's own numeric phase pays, for every pair of a supernode and a descendant that updates
+//! it, a binary search, two scratch index lists and a call of a general sparse-indexed matrix
+//! product; mesh Laplacians have about ten thousand supernodes of a few columns and many
+//! times more such pairs, and there that overhead, not the arithmetic, set the time (81 M
+//! multiply-adds in 30 ms on the armadillo's heat system). Here the factorisation is
+//! left-looking with CHOLMOD's linked lists: each finished supernode waits in the list of the
+//! next supernode its rows reach, so the pairs are found without search. Small updates and
+//! panels are plain loops compiled for AVX2 with fused multiply-adds where the CPU has them;
+//! large ones go to faer's dense kernels.
+//!
+//! Independent subtrees of the elimination tree (a [`SweepPlan`] cut weighted by flops)
+//! factor in parallel, then the rest (their ancestors) in order. Every update is summed in an
+//! order fixed by the structure alone: the factor's bits do not depend on the thread count.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltError;
+use faer::sparse::SymbolicSparseColMatRef;
+use faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky;
+use faer::sparse::linalg::cholesky::{SymbolicCholesky, SymbolicCholeskyRaw};
+use faer::traits::ComplexField;
+use faer::{Accum, Conj, MatMut, MatRef, Par, c64};
+use rayon::prelude::*;
+
+use super::sweep_plan::SweepPlan;
+use crate::error::{OperatorsError, Result};
+
+/// Updates (rows × columns × inner) from this size on, and panels from this many columns on,
+/// go to faer's blocked dense kernels.
+const DENSE_UPDATE: usize = 24 * 24 * 24;
+const DENSE_PANEL: usize = 48;
+
+/// No supernode (list terminator).
+const NONE: u32 = u32::MAX;
+
+/// Marks a stored entry that the permutation moves above the diagonal: its conjugate lands in
+/// the factor's lower triangle.
+const CONJ: u32 = 1 << 31;
+
+/// The scalars the factorisation handles: `f64` (symmetric) and [`c64`] (Hermitian).
+pub trait FactorScalar: ComplexField + Copy + Send + Sync + 'static + private::Sealed {
+    /// Zero.
+    const ZERO: Self;
+    /// The real part.
+    fn re(self) -> f64;
+    /// A real number.
+    fn from_re(x: f64) -> Self;
+    /// The complex conjugate.
+    fn conj(self) -> Self;
+    /// Times a real number.
+    fn scale(self, s: f64) -> Self;
+    /// `self + x·a`, with fused multiply-adds when `FMA`.
+    fn mul_acc<const FMA: bool>(self, x: Self, a: Self) -> Self;
+    /// `self − x`.
+    fn minus(self, x: Self) -> Self;
+    /// `self + x`.
+    fn plus(self, x: Self) -> Self;
+    /// The squared modulus.
+    fn abs2(self) -> f64;
+}
+
+mod private {
+    pub trait Sealed {}
+    impl Sealed for f64 {}
+    impl Sealed for faer::c64 {}
+}
+
+#[inline(always)]
+fn fma<const FMA: bool>(x: f64, a: f64, c: f64) -> f64 {
+    if FMA { x.mul_add(a, c) } else { x * a + c }
+}
+
+impl FactorScalar for f64 {
+    const ZERO: Self = 0.0;
+    #[inline(always)]
+    fn re(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn from_re(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn conj(self) -> Self {
+        self
+    }
+    #[inline(always)]
+    fn scale(self, s: f64) -> Self {
+        self * s
+    }
+    #[inline(always)]
+    fn mul_acc<const FMA: bool>(self, x: Self, a: Self) -> Self {
+        fma::<FMA>(x, a, self)
+    }
+    #[inline(always)]
+    fn minus(self, x: Self) -> Self {
+        self - x
+    }
+    #[inline(always)]
+    fn plus(self, x: Self) -> Self {
+        self + x
+    }
+    #[inline(always)]
+    fn abs2(self) -> f64 {
+        self * self
+    }
+}
+
+impl FactorScalar for c64 {
+    const ZERO: Self = c64 { re: 0.0, im: 0.0 };
+    #[inline(always)]
+    fn re(self) -> f64 {
+        self.re
+    }
+    #[inline(always)]
+    fn from_re(x: f64) -> Self {
+        c64 { re: x, im: 0.0 }
+    }
+    #[inline(always)]
+    fn conj(self) -> Self {
+        c64 { re: self.re, im: -self.im }
+    }
+    #[inline(always)]
+    fn scale(self, s: f64) -> Self {
+        c64 { re: self.re * s, im: self.im * s }
+    }
+    #[inline(always)]
+    fn mul_acc<const FMA: bool>(self, x: Self, a: Self) -> Self {
+        c64 {
+            re: fma::<FMA>(-x.im, a.im, fma::<FMA>(x.re, a.re, self.re)),
+            im: fma::<FMA>(x.im, a.re, fma::<FMA>(x.re, a.im, self.im)),
+        }
+    }
+    #[inline(always)]
+    fn minus(self, x: Self) -> Self {
+        c64 { re: self.re - x.re, im: self.im - x.im }
+    }
+    #[inline(always)]
+    fn plus(self, x: Self) -> Self {
+        c64 { re: self.re + x.re, im: self.im + x.im }
+    }
+    #[inline(always)]
+    fn abs2(self) -> f64 {
+        self.re * self.re + self.im * self.im
+    }
+}
+
+/// What the numeric factorisation of one supernodal structure reuses across matrices with the
+/// analysed pattern: where each stored entry of `A` lands in the factor, and the parallel
+/// schedule.
+#[derive(Clone, Debug)]
+pub struct SupernodalNumeric {
+    /// `(position in the factor values, index of the stored entry of A, or'ed with [`CONJ`])`,
+    /// by supernode:
+    /// supernode `s` owns `entries[entry_ptr[s]..entry_ptr[s + 1]]`.
+    entries: Vec<(u32, u32)>,
+    entry_ptr: Vec<u32>,
+    plan: SweepPlan,
+    n: usize,
+    n_values: usize,
+    len_val: usize,
+}
+
+/// Scratch of [`SupernodalNumeric::factor_with`], kept to factor again without allocating.
+pub struct FactorScratch<T> {
+    workers: Vec<Worker<T>>,
+    lists: Lists,
+}
+
+impl<T> Default for FactorScratch<T> {
+    fn default() -> Self {
+        Self {
+            workers: Vec::new(),
+            lists: Lists { head: Vec::new(), next: Vec::new(), ptr: Vec::new() },
+        }
+    }
+}
+
+impl<T> std::fmt::Debug for FactorScratch<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FactorScratch").field("workers", &self.workers.len()).finish()
+    }
+}
+
+impl SupernodalNumeric {
+    /// The plan for `symbolic` (the analysis of `pattern`), or `None` when the analysis is
+    /// simplicial, the factor has more than `u32::MAX` values, or `pattern` is not the analysed
+    /// one.
+    pub fn new(
+        symbolic: &SymbolicCholesky<u32>,
+        pattern: SymbolicSparseColMatRef<'_, u32>,
+    ) -> Option<Self> {
+        let SymbolicCholeskyRaw::Supernodal(sym) = symbolic.raw() else { return None };
+        let n = sym.nrows();
+        let n_values = pattern.row_idx().len();
+        if pattern.nrows() != n
+            || pattern.ncols() != n
+            || sym.len_val() >= NONE as usize
+            || n_values >= CONJ as usize
+        {
+            return None;
+        }
+        let plan = SweepPlan::weighted(sym, &supernode_flops(sym));
+        let inv = symbolic.perm().map(|p| p.arrays().1);
+        let pinv = |i: usize| inv.map_or(i, |inv| inv[i] as usize);
+        // The permuted lower triangle by column: (row, stored entry).
+        let mut col_ptr = vec![0u32; n + 1];
+        for c in 0..n {
+            for &r in pattern.row_idx_of_col_raw(c) {
+                if r as usize >= c {
+                    col_ptr[pinv(r as usize).min(pinv(c)) + 1] += 1;
+                }
+            }
+        }
+        for j in 0..n {
+            col_ptr[j + 1] += col_ptr[j];
+        }
+        let mut fill = col_ptr[..n].to_vec();
+        let mut entries = vec![(0u32, 0u32); col_ptr[n] as usize];
+        let mut e = 0u32;
+        for c in 0..n {
+            for &r in pattern.row_idx_of_col_raw(c) {
+                if r as usize >= c {
+                    let (pr, pc) = (pinv(r as usize), pinv(c));
+                    let j = pr.min(pc);
+                    let flag = if pr < pc { CONJ } else { 0 };
+                    entries[fill[j] as usize] = (pr.max(pc) as u32, e | flag);
+                    fill[j] += 1;
+                }
+                e += 1;
+            }
+        }
+        drop(fill);
+        // Rows → positions in the factor, supernode by supernode (the columns of a supernode
+        // are contiguous, so its entries are too).
+        let (begin, end) = (sym.supernode_begin(), sym.supernode_end());
+        let (cp_val, cp_row, row_idx) =
+            (sym.col_ptr_for_val(), sym.col_ptr_for_row_idx(), sym.row_idx());
+        let ns = sym.n_supernodes();
+        let mut local = vec![0u32; n];
+        let mut owner = vec![NONE; n];
+        let mut entry_ptr = vec![0u32; ns + 1];
+        for s in 0..ns {
+            let (b, e) = (begin[s] as usize, end[s] as usize);
+            let rows = &row_idx[cp_row[s] as usize..cp_row[s + 1] as usize];
+            let (m, nr) = (e - b, e - b + rows.len());
+            for t in 0..m {
+                local[b + t] = t as u32;
+                owner[b + t] = s as u32;
+            }
+            for (t, &r) in rows.iter().enumerate() {
+                local[r as usize] = (m + t) as u32;
+                owner[r as usize] = s as u32;
+            }
+            for j in b..e {
+                let base = cp_val[s] as usize + (j - b) * nr;
+                for en in &mut entries[col_ptr[j] as usize..col_ptr[j + 1] as usize] {
+                    let i = en.0 as usize;
+                    if owner[i] != s as u32 || i < j {
+                        return None;
+                    }
+                    en.0 = (base + local[i] as usize) as u32;
+                }
+            }
+            entry_ptr[s + 1] = col_ptr[e];
+        }
+        Some(Self { entries, entry_ptr, plan, n, n_values, len_val: sym.len_val() })
+    }
+
+    /// Whether independent subtrees are factored in parallel.
+    pub fn parallel(&self) -> bool {
+        self.plan.parallel()
+    }
+
+    /// Factors the Hermitian positive-definite matrix whose stored values (on the analysed
+    /// pattern, lower triangle read) are `values` into `l` (`symbolic.len_val()` values).
+    ///
+    /// # Errors
+    /// [`OperatorsError::NotPositiveDefinite`] with the failing elimination step,
+    /// [`OperatorsError::DimensionMismatch`] for slices of the wrong length or another
+    /// structure, [`OperatorsError::Resource`] when scratch cannot be allocated.
+    pub fn factor<T: FactorScalar>(
+        &self,
+        symbolic: &SymbolicCholesky<u32>,
+        values: &[T],
+        l: &mut [T],
+    ) -> Result<()> {
+        self.factor_with(symbolic, values, l, &mut FactorScratch::default())
+    }
+
+    /// As [`SupernodalNumeric::factor`], with scratch kept from an earlier call.
+    ///
+    /// # Errors
+    /// As [`SupernodalNumeric::factor`].
+    pub fn factor_with<T: FactorScalar>(
+        &self,
+        symbolic: &SymbolicCholesky<u32>,
+        values: &[T],
+        l: &mut [T],
+        scratch: &mut FactorScratch<T>,
+    ) -> Result<()> {
+        let SymbolicCholeskyRaw::Supernodal(sym) = symbolic.raw() else {
+            return Err(OperatorsError::InvalidArgument("simplicial analysis".into()));
+        };
+        for (what, expected, got) in [
+            ("matrix values", self.n_values, values.len()),
+            ("factor values", self.len_val, l.len()),
+            ("factor size", self.n, sym.nrows()),
+            ("factor values", self.len_val, sym.len_val()),
+        ] {
+            if expected != got {
+                return Err(OperatorsError::DimensionMismatch { what, expected, got });
+            }
+        }
+        let ns = sym.n_supernodes();
+        let f = Structure {
+            sym,
+            super_of: &self.plan.super_of,
+            entries: &self.entries,
+            entry_ptr: &self.entry_ptr,
+            values,
+        };
+        let n_workers = self.plan.groups.len() + 1;
+        while scratch.workers.len() < n_workers {
+            scratch.workers.push(Worker::new(self.n, &f)?);
+        }
+        let lists = &mut scratch.lists;
+        for v in [&mut lists.head, &mut lists.next] {
+            v.clear();
+            v.resize(ns, NONE);
+        }
+        lists.ptr.clear();
+        lists.ptr.resize(ns, 0);
+        let (rest_worker, group_workers) = scratch.workers.split_first_mut().expect("one worker");
+        if self.plan.parallel() {
+            let cp = sym.col_ptr_for_val();
+            let tasks = split_groups(&self.plan, cp, l, lists);
+            tasks
+                .into_par_iter()
+                .zip(group_workers.par_iter_mut())
+                .map(|((g, vals, lists), w)| {
+                    let range = Range { lo: g.lo, hi: g.hi, vbase: cp[g.lo] as usize };
+                    w.run(&f, g.lo..g.hi, vals, lists, range)
+                })
+                .collect::<Result<Vec<()>>>()?;
+            // The groups' supernodes still owe updates to the rest: queue them.
+            for g in &self.plan.groups {
+                for d in g.lo..g.hi {
+                    let rows = f.rows(d);
+                    let p = lists.ptr[d] as usize;
+                    if p < rows.len() {
+                        let t = f.super_of[rows[p] as usize] as usize;
+                        lists.next[d] = lists.head[t];
+                        lists.head[t] = d as u32;
+                    }
+                }
+            }
+        }
+        let order = self.plan.rest.iter().map(|&s| s as usize);
+        let (head, next, ptr) = (&mut lists.head[..], &mut lists.next[..], &mut lists.ptr[..]);
+        rest_worker.run(
+            &f,
+            order,
+            l,
+            ListsMut { head, next, ptr },
+            Range { lo: 0, hi: ns, vbase: 0 },
+        )
+    }
+}
+
+/// Multiply-adds of every supernode's own panel and of the updates it sends (`Σ c²` over its
+/// columns' counts): the weight of the parallel cut.
+fn supernode_flops(sym: &SymbolicSupernodalCholesky<u32>) -> Vec<usize> {
+    let (b, e) = (sym.supernode_begin(), sym.supernode_end());
+    let cp = sym.col_ptr_for_val();
+    (0..sym.n_supernodes())
+        .map(|s| {
+            let m = (e[s] - b[s]) as usize;
+            let nr = (cp[s + 1] - cp[s]) as usize / m;
+            (0..m).map(|c| (nr - c) * (nr - c)).sum::<usize>().max(1)
+        })
+        .collect()
+}
+
+/// The waiting lists: `head[s]` the first finished supernode with an update pending for `s`,
+/// `next[d]` the one after `d`, `ptr[d]` the index in `d`'s row pattern of its first row not
+/// yet applied.
+struct Lists {
+    head: Vec<u32>,
+    next: Vec<u32>,
+    ptr: Vec<u32>,
+}
+
+/// A window of the lists (supernodes `lo..hi` of [`Range`]).
+struct ListsMut<'a> {
+    head: &'a mut [u32],
+    next: &'a mut [u32],
+    ptr: &'a mut [u32],
+}
+
+/// The supernodes `lo..hi` a worker owns and the first factor value its slice holds.
+#[derive(Clone, Copy)]
+struct Range {
+    lo: usize,
+    hi: usize,
+    vbase: usize,
+}
+
+type Task<'a, T> = (super::sweep_plan::Group, &'a mut [T], ListsMut<'a>);
+
+/// The factor values and lists cut into the plan's groups.
+fn split_groups<'a, T>(
+    plan: &SweepPlan,
+    cp: &[u32],
+    l: &'a mut [T],
+    lists: &'a mut Lists,
+) -> Vec<Task<'a, T>> {
+    let mut out = Vec::with_capacity(plan.groups.len());
+    let (mut vals, mut head, mut next, mut ptr) =
+        (l, &mut lists.head[..], &mut lists.next[..], &mut lists.ptr[..]);
+    let (mut at_v, mut at_s) = (0usize, 0usize);
+    for g in &plan.groups {
+        let (v0, v1) = (cp[g.lo] as usize, cp[g.hi] as usize);
+        let (_, t) = std::mem::take(&mut vals).split_at_mut(v0 - at_v);
+        let (own_v, t) = t.split_at_mut(v1 - v0);
+        vals = t;
+        at_v = v1;
+        let cut = |x: &mut &'a mut [u32]| {
+            let (_, t) = std::mem::take(x).split_at_mut(g.lo - at_s);
+            let (own, t) = t.split_at_mut(g.hi - g.lo);
+            *x = t;
+            own
+        };
+        let (h, nx, p) = (cut(&mut head), cut(&mut next), cut(&mut ptr));
+        at_s = g.hi;
+        out.push((*g, own_v, ListsMut { head: h, next: nx, ptr: p }));
+    }
+    out
+}
+
+/// The supernodal structure, the supernode of every column, and the matrix's entries by
+/// supernode.
+struct Structure<'a, T> {
+    sym: &'a SymbolicSupernodalCholesky<u32>,
+    super_of: &'a [u32],
+    entries: &'a [(u32, u32)],
+    entry_ptr: &'a [u32],
+    values: &'a [T],
+}
+
+impl<T> Structure<'_, T> {
+    /// The rows below supernode `s`'s diagonal block.
+    #[inline(always)]
+    fn rows(&self, s: usize) -> &[u32] {
+        let cp = self.sym.col_ptr_for_row_idx();
+        &self.sym.row_idx()[cp[s] as usize..cp[s + 1] as usize]
+    }
+
+    /// First column, columns, and the first factor value of supernode `s`.
+    #[inline(always)]
+    fn cols(&self, s: usize) -> (usize, usize, usize, usize) {
+        let b = self.sym.supernode_begin()[s] as usize;
+        let e = self.sym.supernode_end()[s] as usize;
+        let cp = self.sym.col_ptr_for_val();
+        (b, e - b, cp[s] as usize, cp[s + 1] as usize)
+    }
+}
+
+/// One thread's scratch.
+struct Worker<T> {
+    /// Row → its index among the rows of the supernode being factored.
+    map: Vec<u32>,
+    /// An update before it is scattered.
+    buf: Vec<T>,
+    /// The update's rows as indices into the target supernode.
+    rel: Vec<u32>,
+    /// faer's dense Cholesky scratch.
+    dense: MemBuffer,
+}
+
+impl<T: FactorScalar> Worker<T> {
+    fn new(n: usize, f: &Structure<'_, T>) -> Result<Self> {
+        let max_m = (0..f.sym.n_supernodes()).map(|s| f.cols(s).1).max().unwrap_or(0);
+        let req = faer::linalg::cholesky::llt::factor::cholesky_in_place_scratch::<T>(
+            max_m,
+            Par::Seq,
+            Default::default(),
+        );
+        let dense = MemBuffer::try_new(req)
+            .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
+        Ok(Self { map: vec![0; n], buf: Vec::new(), rel: Vec::new(), dense })
+    }
+
+    /// Factors the supernodes `order` (ascending); `vals` holds the factor values from
+    /// `range.vbase` on, and `lists` the lists of `range.lo..range.hi`, the only supernodes
+    /// linked into.
+    fn run(
+        &mut self,
+        f: &Structure<'_, T>,
+        order: impl Iterator<Item = usize>,
+        vals: &mut [T],
+        lists: ListsMut<'_>,
+        range: Range,
+    ) -> Result<()> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+            #[allow(unsafe_code)]
+            return unsafe { self.run_avx2(f, order, vals, lists, range) };
+        }
+        self.run_with::<false>(f, order, vals, lists, range)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn run_avx2(
+        &mut self,
+        f: &Structure<'_, T>,
+        order: impl Iterator<Item = usize>,
+        vals: &mut [T],
+        lists: ListsMut<'_>,
+        range: Range,
+    ) -> Result<()> {
+        self.run_with::<true>(f, order, vals, lists, range)
+    }
+
+    #[inline(always)]
+    fn run_with<const FMA: bool>(
+        &mut self,
+        f: &Structure<'_, T>,
+        order: impl Iterator<Item = usize>,
+        vals: &mut [T],
+        lists: ListsMut<'_>,
+        range: Range,
+    ) -> Result<()> {
+        let ListsMut { head, next, ptr } = lists;
+        let lo = range.lo;
+        for s in order {
+            let (b, m, v0, v1) = f.cols(s);
+            let rows_s = f.rows(s);
+            let nr = m + rows_s.len();
+            for t in 0..m {
+                self.map[b + t] = t as u32;
+            }
+            for (i, &r) in rows_s.iter().enumerate() {
+                self.map[r as usize] = (m + i) as u32;
+            }
+            let (done, cur) = vals.split_at_mut(v0 - range.vbase);
+            let cur = &mut cur[..v1 - v0];
+            cur.fill(T::ZERO);
+            for &(pos, e) in &f.entries[f.entry_ptr[s] as usize..f.entry_ptr[s + 1] as usize] {
+                let t = pos as usize - v0;
+                let v = f.values[(e & !CONJ) as usize];
+                cur[t] = cur[t].plus(if e & CONJ != 0 { v.conj() } else { v });
+            }
+            let mut d = std::mem::replace(&mut head[s - lo], NONE);
+            while d != NONE {
+                let du = d as usize;
+                let dn = next[du - lo];
+                let (_, md, dv0, dv1) = f.cols(du);
+                let rows_d = f.rows(du);
+                let nrd = md + rows_d.len();
+                let p1 = ptr[du - lo] as usize;
+                let mut p2 = p1;
+                while p2 < rows_d.len() && (rows_d[p2] as usize) < b + m {
+                    p2 += 1;
+                }
+                let ld = &done[dv0 - range.vbase..dv1 - range.vbase];
+                self.update::<FMA>(ld, nrd, md, md + p1, p2 - p1, &rows_d[p1..], b, cur, nr);
+                ptr[du - lo] = p2 as u32;
+                if p2 < rows_d.len() {
+                    let t = f.super_of[rows_d[p2] as usize] as usize;
+                    if t < range.hi {
+                        next[du - lo] = head[t - lo];
+                        head[t - lo] = d;
+                    }
+                }
+                d = dn;
+            }
+            self.panel::<FMA>(cur, nr, m)
+                .map_err(|k| OperatorsError::NotPositiveDefinite { pivot: b + k })?;
+            ptr[s - lo] = 0;
+            if let Some(&r) = rows_s.first() {
+                let t = f.super_of[r as usize] as usize;
+                if t < range.hi {
+                    next[s - lo] = head[t - lo];
+                    head[t - lo] = s as u32;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Subtracts from the target panel `cur` (`nr` rows, first column `b`) the update of the
+    /// descendant panel `ld` (`nrd × md`): `X Yᴴ` with `X` the descendant's rows from `p` on
+    /// (global rows `rows`) and `Y` their first `w`, the ones in the target's columns.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn update<const FMA: bool>(
+        &mut self,
+        ld: &[T],
+        nrd: usize,
+        md: usize,
+        p: usize,
+        w: usize,
+        rows: &[u32],
+        b: usize,
+        cur: &mut [T],
+        nr: usize,
+    ) {
+        let len = nrd - p;
+        self.rel.clear();
+        self.rel.extend(rows.iter().map(|&r| self.map[r as usize]));
+        if self.buf.len() < len * w {
+            self.buf.resize(len * w, T::ZERO);
+        }
+        let c = &mut self.buf[..len * w];
+        if len * w * md >= DENSE_UPDATE {
+            let x = MatRef::from_column_major_slice_with_stride(&ld[p..], len, md, nrd);
+            let y = x.subrows(0, w);
+            faer::linalg::matmul::matmul_with_conj(
+                MatMut::from_column_major_slice_mut(c, len, w),
+                Accum::Replace,
+                x,
+                Conj::No,
+                y.transpose(),
+                Conj::Yes,
+                T::from_re(1.0),
+                Par::Seq,
+            );
+        } else {
+            for jj in 0..w {
+                let col = &mut c[jj * len..(jj + 1) * len];
+                col[jj..].fill(T::ZERO);
+                for k in 0..md {
+                    let a = ld[k * nrd + p + jj].conj();
+                    let x = &ld[k * nrd + p..k * nrd + p + len];
+                    for (ci, &xi) in col[jj..].iter_mut().zip(&x[jj..]) {
+                        *ci = ci.mul_acc::<FMA>(xi, a);
+                    }
+                }
+            }
+        }
+        for jj in 0..w {
+            let base = (rows[jj] as usize - b) * nr;
+            let target = &mut cur[base..base + nr];
+            for (i, &ci) in c[jj * len..(jj + 1) * len].iter().enumerate().skip(jj) {
+                let t = self.rel[i] as usize;
+                target[t] = target[t].minus(ci);
+            }
+        }
+    }
+
+    /// Factors the panel `cur` (`nr × m`, its top `m × m` the diagonal block) in place:
+    /// `L₁₁ L₁₁ᴴ = A₁₁`, `L₂₁ = A₂₁ L₁₁⁻ᴴ`. `Err(k)` when pivot `k` is not positive.
+    #[inline(always)]
+    fn panel<const FMA: bool>(
+        &mut self,
+        cur: &mut [T],
+        nr: usize,
+        m: usize,
+    ) -> std::result::Result<(), usize> {
+        if m >= DENSE_PANEL {
+            let a = MatMut::from_column_major_slice_mut(cur, nr, m);
+            let (mut top, bot) = a.split_at_row_mut(m);
+            faer::linalg::cholesky::llt::factor::cholesky_in_place(
+                top.as_mut(),
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.dense),
+                Default::default(),
+            )
+            .map_err(|LltError::NonPositivePivot { index }| index)?;
+            faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+                top.as_ref().conjugate(),
+                bot.transpose_mut(),
+                Par::Seq,
+            );
+            return Ok(());
+        }
+        for k in 0..m {
+            let (left, right) = cur.split_at_mut((k + 1) * nr);
+            let colk = &mut left[k * nr..];
+            let piv = colk[k].re();
+            if !(piv > 0.0 && piv.is_finite()) {
+                return Err(k);
+            }
+            let d = piv.sqrt();
+            colk[k] = T::from_re(d);
+            let inv = 1.0 / d;
+            for v in &mut colk[k + 1..] {
+                *v = v.scale(inv);
+            }
+            let colk = &left[k * nr..];
+            for j in k + 1..m {
+                let a = colk[j].conj();
+                let colj = &mut right[(j - k - 1) * nr..(j - k) * nr];
+                for (t, &x) in colj[j..].iter_mut().zip(&colk[j..]) {
+                    *t = t.mul_acc::<FMA>(x, T::ZERO.minus(a));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use faer::c64;
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::perm::PermRef;
+    use faer::sparse::linalg::SupernodalThreshold;
+    use faer::sparse::linalg::cholesky::{
+        CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+    };
+    use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+    use faer::{Par, Side};
+
+    use super::{FactorScalar, FactorScratch, SupernodalNumeric};
+    use crate::error::OperatorsError;
+    use crate::solver::{add_scaled, nested_dissection};
+    use crate::{laplacian::cotan_laplacian, mass};
+
+    /// A heat system `M − tL` on a torus (7,200 vertices): its pattern and values.
+    fn heat_system() -> (SymbolicSparseColMat<u32>, Vec<f64>) {
+        let s = meridian_mesh_core::shapes::torus(1.0, 0.3, 120, 60).unwrap();
+        let l = cotan_laplacian(&s).unwrap();
+        let m = mass::diagonal(&mass::vertex_areas(&s, mass::MassKind::Voronoi));
+        let a = add_scaled(&m, &l, -1e-3).unwrap();
+        (a.symbolic().to_owned().unwrap(), a.val().to_vec())
+    }
+
+    fn analyse(
+        p: &SymbolicSparseColMat<u32>,
+        nd: Option<&(Vec<u32>, Vec<u32>)>,
+    ) -> SymbolicCholesky<u32> {
+        let ord = match nd {
+            Some((f, i)) => SymmetricOrdering::Custom(PermRef::new_checked(f, i, p.nrows())),
+            None => SymmetricOrdering::Amd,
+        };
+        factorize_symbolic_cholesky(
+            p.as_ref(),
+            Side::Lower,
+            ord,
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    }
+
+    /// faer's numeric factor of the same analysis.
+    fn faer_factor<T: FactorScalar>(
+        sym: &SymbolicCholesky<u32>,
+        p: &SymbolicSparseColMat<u32>,
+        vals: &[T],
+    ) -> Vec<T> {
+        let mut l = vec![T::ZERO; sym.len_val()];
+        let req = sym.factorize_numeric_llt_scratch::<T>(Par::Seq, Default::default());
+        let mut mem = MemBuffer::new(req);
+        sym.factorize_numeric_llt::<T>(
+            &mut l,
+            SparseColMatRef::new(p.as_ref(), vals),
+            Side::Lower,
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut mem),
+            Default::default(),
+        )
+        .unwrap();
+        l
+    }
+
+    /// The largest difference on the factor's lower triangles, relative to its largest entry.
+    fn lower_difference<T: FactorScalar>(sym: &SymbolicCholesky<u32>, a: &[T], b: &[T]) -> f64 {
+        let faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(s) = sym.raw() else {
+            panic!("supernodal expected")
+        };
+        let (begin, end, cp) = (s.supernode_begin(), s.supernode_end(), s.col_ptr_for_val());
+        let (mut diff, mut big) = (0.0f64, 0.0f64);
+        for k in 0..s.n_supernodes() {
+            let m = (end[k] - begin[k]) as usize;
+            let nr = (cp[k + 1] - cp[k]) as usize / m;
+            for j in 0..m {
+                for i in j..nr {
+                    let at = cp[k] as usize + j * nr + i;
+                    diff = diff.max(a[at].minus(b[at]).abs2().sqrt());
+                    big = big.max(a[at].abs2().sqrt());
+                }
+            }
+        }
+        diff / big
+    }
+
+    #[test]
+    fn real_factor_equals_faers_with_amd_and_nested_dissection() {
+        let (p, vals) = heat_system();
+        let nd = nested_dissection(p.as_ref()).unwrap();
+        for order in [None, Some(&nd)] {
+            let sym = analyse(&p, order);
+            let num = SupernodalNumeric::new(&sym, p.as_ref()).unwrap();
+            assert!(num.parallel(), "the torus factor is large enough for two subtrees");
+            let mut l = vec![f64::NAN; sym.len_val()];
+            num.factor(&sym, &vals, &mut l).unwrap();
+            let reference = faer_factor(&sym, &p, &vals);
+            let d = lower_difference(&sym, &l, &reference);
+            assert!(d < 1e-12, "relative difference {d:e}");
+        }
+    }
+
+    #[test]
+    fn complex_hermitian_factor_equals_faers() {
+        let (p, vals) = heat_system();
+        // Lower entries l·(1 + 0.3i): Hermitian, and the diagonal kept dominant.
+        let mut cvals: Vec<c64> = Vec::with_capacity(vals.len());
+        for c in 0..p.ncols() {
+            let rows = p.row_idx_of_col_raw(c);
+            let (lo, hi) = (p.col_ptr()[c] as usize, p.col_ptr()[c + 1] as usize);
+            let off: f64 = rows
+                .iter()
+                .zip(&vals[lo..hi])
+                .filter(|(r, _)| **r as usize != c)
+                .map(|(_, v)| 2.0 * v.abs())
+                .sum();
+            for (&r, &v) in rows.iter().zip(&vals[lo..hi]) {
+                cvals.push(if r as usize == c {
+                    c64::new(v + off, 0.0)
+                } else {
+                    c64::new(v, 0.3 * v)
+                });
+            }
+        }
+        let sym = analyse(&p, None);
+        let num = SupernodalNumeric::new(&sym, p.as_ref()).unwrap();
+        let mut l = vec![c64::new(0.0, 0.0); sym.len_val()];
+        num.factor(&sym, &cvals, &mut l).unwrap();
+        let reference = faer_factor(&sym, &p, &cvals);
+        let d = lower_difference(&sym, &l, &reference);
+        assert!(d < 1e-12, "relative difference {d:e}");
+    }
+
+    #[test]
+    fn bits_do_not_depend_on_the_thread_count_and_scratch_is_reusable() {
+        let (p, vals) = heat_system();
+        let sym = analyse(&p, None);
+        let num = SupernodalNumeric::new(&sym, p.as_ref()).unwrap();
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut l = vec![0.0; sym.len_val()];
+                let mut scratch = FactorScratch::default();
+                num.factor_with(&sym, &vals, &mut l, &mut scratch).unwrap();
+                let first = l.clone();
+                num.factor_with(&sym, &vals, &mut l, &mut scratch).unwrap();
+                assert_eq!(first, l, "refactoring with kept scratch");
+                l
+            })
+        };
+        assert_eq!(run(1), run(2));
+    }
+
+    #[test]
+    fn indefinite_and_mismatched_input_are_errors() {
+        let (p, vals) = heat_system();
+        let sym = analyse(&p, None);
+        let num = SupernodalNumeric::new(&sym, p.as_ref()).unwrap();
+        let neg: Vec<f64> = vals.iter().map(|v| -v).collect();
+        let mut l = vec![0.0; sym.len_val()];
+        assert!(matches!(
+            num.factor(&sym, &neg, &mut l),
+            Err(OperatorsError::NotPositiveDefinite { .. })
+        ));
+        assert!(matches!(
+            num.factor(&sym, &vals[1..], &mut l),
+            Err(OperatorsError::DimensionMismatch { .. })
+        ));
+        let small = SymbolicSparseColMat::<u32>::new_checked(2, 2, vec![0, 1, 2], None, vec![0, 1]);
+        assert!(SupernodalNumeric::new(&sym, small.as_ref()).is_none());
+    }
+}
