@@ -9,8 +9,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
-    factorize_symbolic_cholesky,
+    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
@@ -58,7 +57,7 @@ fn analyse(block: &FreeBlock) -> Result<SymbolicCholesky<u32>> {
 /// `symbolic.len_val()` values (every value is overwritten); `vec![0.0; len]` gets lazily
 /// zeroed pages, so the factor's memory is written once. A supernodal analysis is factored by
 /// the operators' [`SupernodalNumeric`] (independent subtrees in parallel, far less overhead
-/// per supernode than faer's), a simplicial one by faer.
+/// per supernode than faer's) and solved by its plain sweeps, a simplicial one by faer.
 pub(crate) fn factor_solve<T: FactorScalar>(
     symbolic: &SymbolicCholesky<u32>,
     pattern: SymbolicSparseColMatRef<'_, u32>,
@@ -69,15 +68,7 @@ pub(crate) fn factor_solve<T: FactorScalar>(
     l.resize(symbolic.len_val(), T::ZERO);
     if let Some(numeric) = SupernodalNumeric::new(symbolic, pattern) {
         numeric.factor(symbolic, values, &mut l)?;
-        let mut mem =
-            MemBuffer::try_new(symbolic.solve_in_place_scratch::<T>(rhs.ncols(), Par::Seq))
-                .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
-        LltRef::<'_, u32, T>::new(symbolic, &l).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut mem),
-        );
+        numeric.solve_in_place(symbolic, &l, rhs)?;
         return Ok(());
     }
     let req = symbolic

@@ -133,7 +133,7 @@ fn laplace_solve(
         }
     }
     if block.len() > 0 {
-        let l = vec![0.0; symbolic.len_val()];
+        let l = meridian_operators::solver::factor_values::<f64>(symbolic.len_val());
         cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, l, rhs.as_mut())?;
     }
     for (j, &v) in block.free.iter().enumerate() {

@@ -66,7 +66,7 @@ pub(crate) fn solve(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64
         }
     }
     if block.len() > 0 {
-        let l = vec![c64::new(0.0, 0.0); symbolic.len_val()];
+        let l = meridian_operators::solver::factor_values::<c64>(symbolic.len_val());
         cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, l, rhs.as_mut())?;
     }
     for (j, &v) in block.free.iter().enumerate() {

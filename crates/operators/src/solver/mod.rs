@@ -20,6 +20,7 @@
 //! Failures are typed ([`crate::OperatorsError::NotPositiveDefinite`],
 //! [`crate::OperatorsError::Singular`]); a solve never returns NaN or infinity.
 
+mod buffer;
 mod lu;
 mod numeric;
 mod ops;
@@ -30,6 +31,7 @@ mod spd;
 mod supernodal;
 mod sweep_plan;
 
+pub use buffer::factor_values;
 pub use lu::LuSolver;
 pub use numeric::{FactorScalar, FactorScratch, SupernodalNumeric};
 pub use ops::{add_scaled, submatrix};

@@ -27,9 +27,7 @@ use rayon::prelude::*;
 use super::sweep_plan::SweepPlan;
 use crate::error::{OperatorsError, Result};
 
-/// Updates (rows × columns × inner) from this size on, and panels from this many columns on,
-/// go to faer's blocked dense kernels.
-const DENSE_UPDATE: usize = 24 * 24 * 24;
+/// Panels from this many columns on go to faer's blocked dense Cholesky and triangular solve.
 const DENSE_PANEL: usize = 48;
 
 /// No supernode (list terminator).
@@ -43,6 +41,10 @@ const CONJ: u32 = 1 << 31;
 pub trait FactorScalar: ComplexField + Copy + Send + Sync + 'static + private::Sealed {
     /// Zero.
     const ZERO: Self;
+    /// Updates of at least this many multiply-adds (rows × columns × inner) go to faer's
+    /// matrix product: its SIMD kernels win earlier for complex numbers, whose plain loops
+    /// vectorise poorly.
+    const DENSE_UPDATE: usize;
     /// The real part.
     fn re(self) -> f64;
     /// A real number.
@@ -74,6 +76,7 @@ fn fma<const FMA: bool>(x: f64, a: f64, c: f64) -> f64 {
 
 impl FactorScalar for f64 {
     const ZERO: Self = 0.0;
+    const DENSE_UPDATE: usize = 2048;
     #[inline(always)]
     fn re(self) -> f64 {
         self
@@ -110,6 +113,7 @@ impl FactorScalar for f64 {
 
 impl FactorScalar for c64 {
     const ZERO: Self = c64 { re: 0.0, im: 0.0 };
+    const DENSE_UPDATE: usize = 256;
     #[inline(always)]
     fn re(self) -> f64 {
         self.re
@@ -158,6 +162,10 @@ pub struct SupernodalNumeric {
     entries: Vec<(u32, u32)>,
     entry_ptr: Vec<u32>,
     plan: SweepPlan,
+    /// Where each rest supernode's block starts in a group's buffer of updates to the rest
+    /// (`NONE` for a group's supernode), and the buffer's length.
+    rest_off: Vec<u32>,
+    rest_len: usize,
     n: usize,
     n_values: usize,
     len_val: usize,
@@ -266,7 +274,24 @@ impl SupernodalNumeric {
             }
             entry_ptr[s + 1] = col_ptr[e];
         }
-        Some(Self { entries, entry_ptr, plan, n, n_values, len_val: sym.len_val() })
+        let mut rest_off = vec![NONE; ns];
+        let mut rest_len = 0usize;
+        if plan.parallel() {
+            for &r in &plan.rest {
+                rest_off[r as usize] = rest_len as u32;
+                rest_len += (cp_val[r as usize + 1] - cp_val[r as usize]) as usize;
+            }
+        }
+        Some(Self {
+            entries,
+            entry_ptr,
+            plan,
+            rest_off,
+            rest_len,
+            n,
+            n_values,
+            len_val: sym.len_val(),
+        })
     }
 
     /// Whether independent subtrees are factored in parallel.
@@ -321,11 +346,15 @@ impl SupernodalNumeric {
             entries: &self.entries,
             entry_ptr: &self.entry_ptr,
             values,
+            rest: &self.plan.rest,
+            rest_off: &self.rest_off,
         };
         let n_workers = self.plan.groups.len() + 1;
         while scratch.workers.len() < n_workers {
             scratch.workers.push(Worker::new(self.n, &f)?);
         }
+        // Large dense blocks at the top of the tree use both threads once the groups are done.
+        let par_rest = if self.plan.parallel() { Par::rayon(0) } else { Par::Seq };
         let lists = &mut scratch.lists;
         for v in [&mut lists.head, &mut lists.next] {
             v.clear();
@@ -341,23 +370,16 @@ impl SupernodalNumeric {
                 .into_par_iter()
                 .zip(group_workers.par_iter_mut())
                 .map(|((g, vals, lists), w)| {
-                    let range = Range { lo: g.lo, hi: g.hi, vbase: cp[g.lo] as usize };
-                    w.run(&f, g.lo..g.hi, vals, lists, range)
+                    let scope =
+                        Scope { lo: g.lo, hi: g.hi, vbase: cp[g.lo] as usize, par: Par::Seq };
+                    w.rest_buf.clear();
+                    w.rest_buf.resize(self.rest_len, T::ZERO);
+                    w.run(&f, g.lo..g.hi, vals, lists, scope, Phase::Group)
                 })
                 .collect::<Result<Vec<()>>>()?;
-            // The groups' supernodes still owe updates to the rest: queue them.
-            for g in &self.plan.groups {
-                for d in g.lo..g.hi {
-                    let rows = f.rows(d);
-                    let p = lists.ptr[d] as usize;
-                    if p < rows.len() {
-                        let t = f.super_of[rows[p] as usize] as usize;
-                        lists.next[d] = lists.head[t];
-                        lists.head[t] = d as u32;
-                    }
-                }
-            }
         }
+        let bufs: Vec<&[T]> =
+            group_workers[..self.plan.groups.len()].iter().map(|w| &w.rest_buf[..]).collect();
         let order = self.plan.rest.iter().map(|&s| s as usize);
         let (head, next, ptr) = (&mut lists.head[..], &mut lists.next[..], &mut lists.ptr[..]);
         rest_worker.run(
@@ -365,8 +387,98 @@ impl SupernodalNumeric {
             order,
             l,
             ListsMut { head, next, ptr },
-            Range { lo: 0, hi: ns, vbase: 0 },
+            Scope { lo: 0, hi: ns, vbase: 0, par: par_rest },
+            Phase::Rest(&bufs),
         )
+    }
+}
+
+impl SupernodalNumeric {
+    /// Solves `A X = B` in place (`rhs` is `n × k`) with the factor `l` from
+    /// [`SupernodalNumeric::factor`] on `symbolic`: one column at a time, forward then
+    /// backward over the supernodes, each panel's column a contiguous slice (faer's supernodal
+    /// solve pays two dense-kernel calls per supernode, most of a one-column solve on meshes).
+    ///
+    /// # Errors
+    /// [`OperatorsError::DimensionMismatch`] for a factor or right-hand side of the wrong size.
+    pub fn solve_in_place<T: FactorScalar>(
+        &self,
+        symbolic: &SymbolicCholesky<u32>,
+        l: &[T],
+        mut rhs: MatMut<'_, T>,
+    ) -> Result<()> {
+        let SymbolicCholeskyRaw::Supernodal(sym) = symbolic.raw() else {
+            return Err(OperatorsError::InvalidArgument("simplicial analysis".into()));
+        };
+        for (what, expected, got) in [
+            ("factor values", self.len_val, l.len()),
+            ("right-hand side rows", self.n, rhs.nrows()),
+            ("factor size", self.n, sym.nrows()),
+        ] {
+            if expected != got {
+                return Err(OperatorsError::DimensionMismatch { what, expected, got });
+            }
+        }
+        let perm = symbolic.perm().map(|p| p.arrays());
+        let f = Structure {
+            sym,
+            super_of: &self.plan.super_of,
+            entries: &self.entries,
+            entry_ptr: &self.entry_ptr,
+            values: l,
+            rest: &self.plan.rest,
+            rest_off: &self.rest_off,
+        };
+        let mut x = vec![T::ZERO; self.n];
+        for c in 0..rhs.ncols() {
+            for (i, xi) in x.iter_mut().enumerate() {
+                *xi = rhs[(perm.map_or(i, |(fwd, _)| fwd[i] as usize), c)];
+            }
+            sweep(&f, l, &mut x);
+            for (i, xi) in x.iter().enumerate() {
+                rhs[(perm.map_or(i, |(fwd, _)| fwd[i] as usize), c)] = *xi;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `L Lᴴ y = x` in place on the permuted `x`.
+fn sweep<T: FactorScalar>(f: &Structure<'_, T>, l: &[T], x: &mut [T]) {
+    let ns = f.sym.n_supernodes();
+    for s in 0..ns {
+        let (b, m, v0, v1) = f.cols(s);
+        let rows = f.rows(s);
+        let nr = m + rows.len();
+        let blk = &l[v0..v1];
+        for j in 0..m {
+            let col = &blk[j * nr..(j + 1) * nr];
+            let xj = x[b + j].scale(1.0 / col[j].re());
+            x[b + j] = xj;
+            for i in j + 1..m {
+                x[b + i] = x[b + i].minus(T::ZERO.mul_acc::<false>(col[i], xj));
+            }
+            for (&r, &v) in rows.iter().zip(&col[m..]) {
+                x[r as usize] = x[r as usize].minus(T::ZERO.mul_acc::<false>(v, xj));
+            }
+        }
+    }
+    for s in (0..ns).rev() {
+        let (b, m, v0, v1) = f.cols(s);
+        let rows = f.rows(s);
+        let nr = m + rows.len();
+        let blk = &l[v0..v1];
+        for j in (0..m).rev() {
+            let col = &blk[j * nr..(j + 1) * nr];
+            let mut acc = T::ZERO;
+            for (&r, &v) in rows.iter().zip(&col[m..]) {
+                acc = acc.mul_acc::<false>(v.conj(), x[r as usize]);
+            }
+            for i in j + 1..m {
+                acc = acc.mul_acc::<false>(col[i].conj(), x[b + i]);
+            }
+            x[b + j] = x[b + j].minus(acc).scale(1.0 / col[j].re());
+        }
     }
 }
 
@@ -400,12 +512,23 @@ struct ListsMut<'a> {
     ptr: &'a mut [u32],
 }
 
-/// The supernodes `lo..hi` a worker owns and the first factor value its slice holds.
+/// The supernodes `lo..hi` a worker owns, the first factor value its slice holds, and the
+/// parallelism of its dense kernels.
 #[derive(Clone, Copy)]
-struct Range {
+struct Scope {
     lo: usize,
     hi: usize,
     vbase: usize,
+    par: Par,
+}
+
+/// What a worker does besides factoring its supernodes.
+#[derive(Clone, Copy)]
+enum Phase<'a, T> {
+    /// A group's: then sums its supernodes' updates of the rest into its rest buffer.
+    Group,
+    /// The rest's: adds the groups' rest buffers (in group order) to each supernode first.
+    Rest(&'a [&'a [T]]),
 }
 
 type Task<'a, T> = (super::sweep_plan::Group, &'a mut [T], ListsMut<'a>);
@@ -448,6 +571,9 @@ struct Structure<'a, T> {
     entries: &'a [(u32, u32)],
     entry_ptr: &'a [u32],
     values: &'a [T],
+    /// The plan's rest, ascending, and each rest supernode's offset in a rest buffer.
+    rest: &'a [u32],
+    rest_off: &'a [u32],
 }
 
 impl<T> Structure<'_, T> {
@@ -478,6 +604,9 @@ struct Worker<T> {
     rel: Vec<u32>,
     /// faer's dense Cholesky scratch.
     dense: MemBuffer,
+    /// A group's updates of the rest's blocks, and its lists of them by rest supernode.
+    rest_buf: Vec<T>,
+    rest_head: Vec<u32>,
 }
 
 impl<T: FactorScalar> Worker<T> {
@@ -490,7 +619,15 @@ impl<T: FactorScalar> Worker<T> {
         );
         let dense = MemBuffer::try_new(req)
             .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
-        Ok(Self { map: vec![0; n], buf: Vec::new(), rel: Vec::new(), dense })
+        let ns = f.sym.n_supernodes();
+        Ok(Self {
+            map: vec![0; n],
+            buf: Vec::new(),
+            rel: Vec::new(),
+            dense,
+            rest_buf: Vec::new(),
+            rest_head: vec![NONE; ns],
+        })
     }
 
     /// Factors the supernodes `order` (ascending); `vals` holds the factor values from
@@ -502,16 +639,17 @@ impl<T: FactorScalar> Worker<T> {
         order: impl Iterator<Item = usize>,
         vals: &mut [T],
         lists: ListsMut<'_>,
-        range: Range,
+        range: Scope,
+        phase: Phase<'_, T>,
     ) -> Result<()> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU has AVX2 and FMA, checked just above.
             #[allow(unsafe_code)]
-            return unsafe { self.run_avx2(f, order, vals, lists, range) };
+            return unsafe { self.run_avx2(f, order, vals, lists, range, phase) };
         }
-        self.run_with::<false>(f, order, vals, lists, range)
+        self.run_with::<false>(f, order, vals, lists, range, phase)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -522,9 +660,10 @@ impl<T: FactorScalar> Worker<T> {
         order: impl Iterator<Item = usize>,
         vals: &mut [T],
         lists: ListsMut<'_>,
-        range: Range,
+        range: Scope,
+        phase: Phase<'_, T>,
     ) -> Result<()> {
-        self.run_with::<true>(f, order, vals, lists, range)
+        self.run_with::<true>(f, order, vals, lists, range, phase)
     }
 
     #[inline(always)]
@@ -534,7 +673,8 @@ impl<T: FactorScalar> Worker<T> {
         order: impl Iterator<Item = usize>,
         vals: &mut [T],
         lists: ListsMut<'_>,
-        range: Range,
+        range: Scope,
+        phase: Phase<'_, T>,
     ) -> Result<()> {
         let ListsMut { head, next, ptr } = lists;
         let lo = range.lo;
@@ -556,6 +696,14 @@ impl<T: FactorScalar> Worker<T> {
                 let v = f.values[(e & !CONJ) as usize];
                 cur[t] = cur[t].plus(if e & CONJ != 0 { v.conj() } else { v });
             }
+            if let Phase::Rest(bufs) = phase {
+                let off = f.rest_off[s] as usize;
+                for buf in bufs {
+                    for (c, &u) in cur.iter_mut().zip(&buf[off..off + (v1 - v0)]) {
+                        *c = c.plus(u);
+                    }
+                }
+            }
             let mut d = std::mem::replace(&mut head[s - lo], NONE);
             while d != NONE {
                 let du = d as usize;
@@ -569,7 +717,15 @@ impl<T: FactorScalar> Worker<T> {
                     p2 += 1;
                 }
                 let ld = &done[dv0 - range.vbase..dv1 - range.vbase];
-                self.update::<FMA>(ld, nrd, md, md + p1, p2 - p1, &rows_d[p1..], b, cur, nr);
+                self.update::<FMA>(
+                    ld,
+                    (nrd, md, md + p1, p2 - p1),
+                    &rows_d[p1..],
+                    b,
+                    cur,
+                    nr,
+                    range.par,
+                );
                 ptr[du - lo] = p2 as u32;
                 if p2 < rows_d.len() {
                     let t = f.super_of[rows_d[p2] as usize] as usize;
@@ -580,7 +736,7 @@ impl<T: FactorScalar> Worker<T> {
                 }
                 d = dn;
             }
-            self.panel::<FMA>(cur, nr, m)
+            self.panel::<FMA>(cur, nr, m, range.par)
                 .map_err(|k| OperatorsError::NotPositiveDefinite { pivot: b + k })?;
             ptr[s - lo] = 0;
             if let Some(&r) = rows_s.first() {
@@ -591,7 +747,82 @@ impl<T: FactorScalar> Worker<T> {
                 }
             }
         }
+        if let Phase::Group = phase {
+            self.push_rest::<FMA>(f, vals, next, ptr, range);
+        }
         Ok(())
+    }
+
+    /// A group's updates of the rest, summed into its rest buffer: the rest's left-looking
+    /// pulls, with the group's supernodes as the only descendants.
+    #[inline(always)]
+    fn push_rest<const FMA: bool>(
+        &mut self,
+        f: &Structure<'_, T>,
+        vals: &[T],
+        next: &mut [u32],
+        ptr: &mut [u32],
+        range: Scope,
+    ) {
+        let lo = range.lo;
+        for d in range.lo..range.hi {
+            let rows = f.rows(d);
+            let p = ptr[d - lo] as usize;
+            if p < rows.len() {
+                let t = f.super_of[rows[p] as usize] as usize;
+                next[d - lo] = self.rest_head[t];
+                self.rest_head[t] = d as u32;
+            }
+        }
+        let mut rest_buf = std::mem::take(&mut self.rest_buf);
+        for &t in f.rest {
+            let t = t as usize;
+            let mut d = std::mem::replace(&mut self.rest_head[t], NONE);
+            if d == NONE {
+                continue;
+            }
+            let (b, m, v0, v1) = f.cols(t);
+            let rows_t = f.rows(t);
+            let nr = m + rows_t.len();
+            for k in 0..m {
+                self.map[b + k] = k as u32;
+            }
+            for (i, &r) in rows_t.iter().enumerate() {
+                self.map[r as usize] = (m + i) as u32;
+            }
+            let off = f.rest_off[t] as usize;
+            let cur = &mut rest_buf[off..off + (v1 - v0)];
+            while d != NONE {
+                let du = d as usize;
+                let dn = next[du - lo];
+                let (_, md, dv0, dv1) = f.cols(du);
+                let rows_d = f.rows(du);
+                let nrd = md + rows_d.len();
+                let p1 = ptr[du - lo] as usize;
+                let mut p2 = p1;
+                while p2 < rows_d.len() && (rows_d[p2] as usize) < b + m {
+                    p2 += 1;
+                }
+                let ld = &vals[dv0 - range.vbase..dv1 - range.vbase];
+                self.update::<FMA>(
+                    ld,
+                    (nrd, md, md + p1, p2 - p1),
+                    &rows_d[p1..],
+                    b,
+                    cur,
+                    nr,
+                    Par::Seq,
+                );
+                ptr[du - lo] = p2 as u32;
+                if p2 < rows_d.len() {
+                    let t2 = f.super_of[rows_d[p2] as usize] as usize;
+                    next[du - lo] = self.rest_head[t2];
+                    self.rest_head[t2] = d;
+                }
+                d = dn;
+            }
+        }
+        self.rest_buf = rest_buf;
     }
 
     /// Subtracts from the target panel `cur` (`nr` rows, first column `b`) the update of the
@@ -602,14 +833,12 @@ impl<T: FactorScalar> Worker<T> {
     fn update<const FMA: bool>(
         &mut self,
         ld: &[T],
-        nrd: usize,
-        md: usize,
-        p: usize,
-        w: usize,
+        (nrd, md, p, w): (usize, usize, usize, usize),
         rows: &[u32],
         b: usize,
         cur: &mut [T],
         nr: usize,
+        par: Par,
     ) {
         let len = nrd - p;
         self.rel.clear();
@@ -618,7 +847,7 @@ impl<T: FactorScalar> Worker<T> {
             self.buf.resize(len * w, T::ZERO);
         }
         let c = &mut self.buf[..len * w];
-        if len * w * md >= DENSE_UPDATE {
+        if len * w * md >= T::DENSE_UPDATE {
             let x = MatRef::from_column_major_slice_with_stride(&ld[p..], len, md, nrd);
             let y = x.subrows(0, w);
             faer::linalg::matmul::matmul_with_conj(
@@ -629,7 +858,7 @@ impl<T: FactorScalar> Worker<T> {
                 y.transpose(),
                 Conj::Yes,
                 T::from_re(1.0),
-                Par::Seq,
+                par,
             );
         } else {
             for jj in 0..w {
@@ -662,6 +891,7 @@ impl<T: FactorScalar> Worker<T> {
         cur: &mut [T],
         nr: usize,
         m: usize,
+        par: Par,
     ) -> std::result::Result<(), usize> {
         if m >= DENSE_PANEL {
             let a = MatMut::from_column_major_slice_mut(cur, nr, m);
@@ -669,7 +899,7 @@ impl<T: FactorScalar> Worker<T> {
             faer::linalg::cholesky::llt::factor::cholesky_in_place(
                 top.as_mut(),
                 Default::default(),
-                Par::Seq,
+                par,
                 MemStack::new(&mut self.dense),
                 Default::default(),
             )
@@ -677,7 +907,7 @@ impl<T: FactorScalar> Worker<T> {
             faer::linalg::triangular_solve::solve_lower_triangular_in_place(
                 top.as_ref().conjugate(),
                 bot.transpose_mut(),
-                Par::Seq,
+                par,
             );
             return Ok(());
         }
@@ -809,6 +1039,14 @@ mod tests {
             let reference = faer_factor(&sym, &p, &vals);
             let d = lower_difference(&sym, &l, &reference);
             assert!(d < 1e-12, "relative difference {d:e}");
+            let n = p.nrows();
+            let b = faer::Mat::<f64>::from_fn(n, 1, |i, _| (i % 11) as f64 - 5.0);
+            let mut x = b.clone();
+            num.solve_in_place(&sym, &l, x.as_mut()).unwrap();
+            let a = faer::sparse::SparseColMatRef::new(p.as_ref(), &vals);
+            // The stored pattern is symmetric (both triangles), so A x is the plain product.
+            let r = a * &x - &b;
+            assert!(r.norm_l2() < 1e-10 * b.norm_l2(), "residual {:e}", r.norm_l2() / b.norm_l2());
         }
     }
 
@@ -841,6 +1079,31 @@ mod tests {
         let reference = faer_factor(&sym, &p, &cvals);
         let d = lower_difference(&sym, &l, &reference);
         assert!(d < 1e-12, "relative difference {d:e}");
+        // The sweeps solve the system: residual of A x = b with A's upper triangle the
+        // conjugate of the stored lower one.
+        let n = p.nrows();
+        let b = faer::Mat::<c64>::from_fn(n, 2, |i, j| {
+            c64::new((i % 7) as f64 - 3.0, (j + i % 3) as f64)
+        });
+        let mut x = b.clone();
+        num.solve_in_place(&sym, &l, x.as_mut()).unwrap();
+        let mut r = b.clone();
+        for c in 0..n {
+            let (lo, hi) = (p.col_ptr()[c] as usize, p.col_ptr()[c + 1] as usize);
+            for (&row, &v) in p.row_idx_of_col_raw(c).iter().zip(&cvals[lo..hi]) {
+                let row = row as usize;
+                if row < c {
+                    continue;
+                }
+                for j in 0..2 {
+                    r[(row, j)] -= v * x[(c, j)];
+                    if row != c {
+                        r[(c, j)] -= v.conj() * x[(row, j)];
+                    }
+                }
+            }
+        }
+        assert!(r.norm_l2() < 1e-10 * b.norm_l2(), "residual {:e}", r.norm_l2() / b.norm_l2());
     }
 
     #[test]

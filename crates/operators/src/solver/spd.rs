@@ -225,7 +225,7 @@ impl SpdSolver {
             .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
         let mut solver = Self {
             symbolic: symbolic.clone(),
-            l_values: vec![0.0; symbolic.inner.len_val()],
+            l_values: super::factor_values(symbolic.inner.len_val()),
             factor_mem,
             factor_scratch: FactorScratch::default(),
             solve_mem: Mutex::new(None),

@@ -1,0 +1,56 @@
+//! Large factor buffers backed by huge pages where the OS offers them.
+//!
+//! A mesh factor of tens of megabytes is written once, page by page: with 4 KiB pages that is
+//! thousands of page faults, each clearing its page, and they showed as 5–10 % of a one-shot
+//! factor-and-solve. Asking Linux for transparent huge pages (`madvise(MADV_HUGEPAGE)`, the
+//! machines' setting being "madvise") before the first write makes it a few dozen 2 MiB faults.
+//! Elsewhere, or when the call fails, the buffer is an ordinary vector.
+
+use super::numeric::FactorScalar;
+
+/// Below this many bytes a buffer is left to the allocator's ordinary pages.
+const HUGE_MIN_BYTES: usize = 4 << 20;
+
+/// A vector of `len` zeros for a factor's values, its pages huge where the OS supports it.
+pub fn factor_values<T: FactorScalar>(len: usize) -> Vec<T> {
+    let mut v: Vec<T> = Vec::with_capacity(len);
+    let bytes = len * std::mem::size_of::<T>();
+    if bytes >= HUGE_MIN_BYTES {
+        advise_huge(v.as_mut_ptr().cast::<u8>(), bytes);
+    }
+    v.resize(len, T::ZERO);
+    v
+}
+
+#[cfg(target_os = "linux")]
+fn advise_huge(ptr: *mut u8, bytes: usize) {
+    const PAGE: usize = 4096;
+    let start = (ptr as usize).next_multiple_of(PAGE);
+    let end = (ptr as usize + bytes) / PAGE * PAGE;
+    if end > start {
+        // SAFETY: the range lies inside the vector's own allocation (rounded inwards to whole
+        // pages); MADV_HUGEPAGE only changes how its pages are backed, never their contents,
+        // and a failure (EINVAL where THP is unavailable) leaves the mapping as it was.
+        #[allow(unsafe_code)]
+        unsafe {
+            libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
+        }
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn advise_huge(_ptr: *mut u8, _bytes: usize) {}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn buffers_are_zeroed_at_any_size() {
+        for len in [0, 1, 1000, 1 << 20] {
+            let v = super::factor_values::<f64>(len);
+            assert_eq!(v.len(), len);
+            assert!(v.iter().all(|&x| x == 0.0));
+        }
+        let c = super::factor_values::<faer::c64>(1 << 19);
+        assert!(c.iter().all(|x| x.re == 0.0 && x.im == 0.0));
+    }
+}
