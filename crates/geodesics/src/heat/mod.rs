@@ -159,46 +159,50 @@ impl HeatSolver {
         }
         // The Cholesky analysis needs only the pattern, which for the cotangent Laplacian is
         // known from the edges: run it beside the assembly of the operators and of both systems.
+        // The face frames need only the assembly's faces and lengths: they finish on its thread
+        // while the analysis (the longer of the two) runs.
+        let n = mesh.n_vertices();
         let (assembled, early_symbolic) = rayon::join(
-            || assemble(mesh, params),
+            || {
+                assemble(mesh, params).map(|s| {
+                    let frames = Frames::new(&s.faces, &s.lengths, n);
+                    (s, frames)
+                })
+            },
             || (params.laplacian == LaplacianKind::Cotan).then(|| cotan_symbolic(mesh)).flatten(),
         );
-        let Systems {
-            heat_mat,
-            poisson_mat,
-            dirichlet_system,
-            faces,
-            lengths,
-            time,
-            active,
-            n_active,
-            pins,
-            component,
-            n_components,
-        } = assembled?;
-        let n = mesh.n_vertices();
+        let (
+            Systems {
+                heat_mat,
+                poisson_mat,
+                dirichlet_system,
+                faces,
+                lengths: _,
+                time,
+                active,
+                n_active,
+                pins,
+                component,
+                n_components,
+            },
+            frames,
+        ) = assembled?;
         let symbolic = match early_symbolic {
             Some(s) if s.matches(&heat_mat) => s,
             _ => SpdSymbolic::new(&heat_mat).map_err(op_err)?,
         };
-        // The factorisations (and the face frames) are independent: run them side by side.
-        let (((heat, poisson), dirichlet), frames) = rayon::join(
+        // The factorisations are independent: run them side by side.
+        let ((heat, poisson), dirichlet) = rayon::join(
             || {
                 rayon::join(
-                    || {
-                        rayon::join(
-                            || SpdSolver::with_symbolic(&symbolic, &heat_mat),
-                            || SpdSolver::with_symbolic(&symbolic, &poisson_mat),
-                        )
-                    },
-                    || {
-                        dirichlet_system.map(|(rel, k, mat)| {
-                            SpdSolver::new(&mat).map(|solver| (rel, k, solver))
-                        })
-                    },
+                    || SpdSolver::with_symbolic(&symbolic, &heat_mat),
+                    || SpdSolver::with_symbolic(&symbolic, &poisson_mat),
                 )
             },
-            || Frames::new(&faces, &lengths, n),
+            || {
+                dirichlet_system
+                    .map(|(rel, k, mat)| SpdSolver::new(&mat).map(|solver| (rel, k, solver)))
+            },
         );
         let (heat, poisson) = (heat.map_err(op_err)?, poisson.map_err(op_err)?);
         let dirichlet = dirichlet.transpose().map_err(op_err)?;
@@ -457,7 +461,8 @@ fn assemble(mesh: &TriMesh, params: &HeatParams) -> Result<Systems> {
     let (active, n_active) = numbering(&used);
     let mdiag = mass::diagonal(&m);
     let heat_full = add_scaled(&mdiag, &l, -time).map_err(op_err)?;
-    let heat_mat = submatrix(&heat_full, &active, &active, n_active, n_active);
+    // Every vertex is referenced on almost every mesh: the restriction is then the identity.
+    let all_active = n_active == n;
 
     let boundary: Vec<bool> = {
         let mut b = vec![false; n];
@@ -487,6 +492,12 @@ fn assemble(mesh: &TriMesh, params: &HeatParams) -> Result<Systems> {
         None
     };
 
+    let heat_mat = if all_active {
+        heat_full
+    } else {
+        submatrix(&heat_full, &active, &active, n_active, n_active)
+    };
+
     // Components (over the triangulation's edges) and one pinned vertex in each.
     let mut uf = UnionFind::new(n);
     for t in &faces {
@@ -512,7 +523,8 @@ fn assemble(mesh: &TriMesh, params: &HeatParams) -> Result<Systems> {
     // symbolic analysis serves both factorisations and φ = 0 at the pins.
     let zero = mass::diagonal(&vec![0.0; n]);
     let neg_l = add_scaled(&zero, &l, -1.0).map_err(op_err)?;
-    let mut poisson_mat = submatrix(&neg_l, &active, &active, n_active, n_active);
+    let mut poisson_mat =
+        if all_active { neg_l } else { submatrix(&neg_l, &active, &active, n_active, n_active) };
     pin_identity(&mut poisson_mat, &pins, n_active);
 
     Ok(Systems {
