@@ -63,10 +63,46 @@ pub trait FactorScalar: ComplexField + Copy + Send + Sync + 'static + private::S
     fn abs2(self) -> f64;
 }
 
+#[allow(private_interfaces)]
 mod private {
-    pub trait Sealed {}
-    impl Sealed for f64 {}
-    impl Sealed for faer::c64 {}
+    use super::{MatMut, Structure, SweepPlan, SymbolicSupernodalCholesky};
+
+    /// Seals [`super::FactorScalar`] and carries what differs by scalar type.
+    pub trait Sealed: Sized {
+        /// Solves with a factor of this scalar type: real factors take the tuned, tree-parallel
+        /// sweeps of `supernodal`, complex ones the plain sweeps here.
+        fn solve_factor(
+            sym: &SymbolicSupernodalCholesky<u32>,
+            perm: Option<(&[u32], &[u32])>,
+            plan: &SweepPlan,
+            f: &Structure<'_, Self>,
+            rhs: MatMut<'_, Self>,
+        );
+    }
+
+    impl Sealed for f64 {
+        fn solve_factor(
+            sym: &SymbolicSupernodalCholesky<u32>,
+            perm: Option<(&[u32], &[u32])>,
+            plan: &SweepPlan,
+            f: &Structure<'_, Self>,
+            rhs: MatMut<'_, Self>,
+        ) {
+            crate::solver::supernodal::solve(sym, perm, f.values, plan, rhs);
+        }
+    }
+
+    impl Sealed for faer::c64 {
+        fn solve_factor(
+            _sym: &SymbolicSupernodalCholesky<u32>,
+            perm: Option<(&[u32], &[u32])>,
+            _plan: &SweepPlan,
+            f: &Structure<'_, Self>,
+            rhs: MatMut<'_, Self>,
+        ) {
+            super::generic_solve(f, perm, rhs);
+        }
+    }
 }
 
 #[inline(always)]
@@ -405,7 +441,7 @@ impl SupernodalNumeric {
         &self,
         symbolic: &SymbolicCholesky<u32>,
         l: &[T],
-        mut rhs: MatMut<'_, T>,
+        rhs: MatMut<'_, T>,
     ) -> Result<()> {
         let SymbolicCholeskyRaw::Supernodal(sym) = symbolic.raw() else {
             return Err(OperatorsError::InvalidArgument("simplicial analysis".into()));
@@ -429,37 +465,87 @@ impl SupernodalNumeric {
             rest: &self.plan.rest,
             rest_off: &self.rest_off,
         };
-        let mut x = vec![T::ZERO; self.n];
-        for c in 0..rhs.ncols() {
-            for (i, xi) in x.iter_mut().enumerate() {
-                *xi = rhs[(perm.map_or(i, |(fwd, _)| fwd[i] as usize), c)];
-            }
-            sweep(&f, l, &mut x);
-            for (i, xi) in x.iter().enumerate() {
-                rhs[(perm.map_or(i, |(fwd, _)| fwd[i] as usize), c)] = *xi;
-            }
-        }
+        T::solve_factor(sym, perm, &self.plan, &f, rhs);
         Ok(())
     }
 }
 
-/// `L Lᴴ y = x` in place on the permuted `x`.
-fn sweep<T: FactorScalar>(f: &Structure<'_, T>, l: &[T], x: &mut [T]) {
+/// Solves with the factor in `f.values`, permuting in and out of row-major work.
+fn generic_solve<T: FactorScalar>(
+    f: &Structure<'_, T>,
+    perm: Option<(&[u32], &[u32])>,
+    mut rhs: MatMut<'_, T>,
+) {
+    // Row-major work: every factor entry updates the k values of a row, read once.
+    let (n, k) = (rhs.nrows(), rhs.ncols());
+    if n == 0 || k == 0 {
+        return;
+    }
+    let mut x = vec![T::ZERO; n * k];
+    for i in 0..n {
+        let src = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
+        for c in 0..k {
+            x[i * k + c] = rhs[(src, c)];
+        }
+    }
+    if k == 1 {
+        sweep(f, f.values, &mut x, 1);
+    } else {
+        sweep(f, f.values, &mut x, k);
+    }
+    for i in 0..n {
+        let dst = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
+        for c in 0..k {
+            rhs[(dst, c)] = x[i * k + c];
+        }
+    }
+}
+
+/// `L Lᴴ y = x` in place on the permuted row-major `x` (`k` values per row). Each supernode's
+/// rows below its diagonal block are touched once: the forward sweep sums their update in a
+/// contiguous buffer and scatters it, the backward one gathers them first.
+#[inline(always)]
+fn sweep<T: FactorScalar>(f: &Structure<'_, T>, l: &[T], x: &mut [T], k: usize) {
     let ns = f.sym.n_supernodes();
+    let mut xj = vec![T::ZERO; k];
+    let mut tmp: Vec<T> = Vec::new();
     for s in 0..ns {
         let (b, m, v0, v1) = f.cols(s);
         let rows = f.rows(s);
         let nr = m + rows.len();
         let blk = &l[v0..v1];
+        tmp.clear();
+        tmp.resize(rows.len() * k, T::ZERO);
         for j in 0..m {
             let col = &blk[j * nr..(j + 1) * nr];
-            let xj = x[b + j].scale(1.0 / col[j].re());
-            x[b + j] = xj;
-            for i in j + 1..m {
-                x[b + i] = x[b + i].minus(T::ZERO.mul_acc::<false>(col[i], xj));
+            let inv = 1.0 / col[j].re();
+            for (t, v) in xj.iter_mut().zip(&mut x[(b + j) * k..(b + j + 1) * k]) {
+                *v = v.scale(inv);
+                *t = *v;
             }
-            for (&r, &v) in rows.iter().zip(&col[m..]) {
-                x[r as usize] = x[r as usize].minus(T::ZERO.mul_acc::<false>(v, xj));
+            for i in j + 1..m {
+                let v = col[i];
+                for (t, &y) in x[(b + i) * k..(b + i + 1) * k].iter_mut().zip(&xj) {
+                    *t = t.minus(T::ZERO.mul_acc::<false>(v, y));
+                }
+            }
+            if k == 1 {
+                let y = xj[0];
+                for (t, &v) in tmp.iter_mut().zip(&col[m..]) {
+                    *t = t.mul_acc::<false>(v, y);
+                }
+            } else {
+                for (t, &v) in tmp.chunks_exact_mut(k).zip(&col[m..]) {
+                    for (a, &y) in t.iter_mut().zip(&xj) {
+                        *a = a.mul_acc::<false>(v, y);
+                    }
+                }
+            }
+        }
+        for (&r, t) in rows.iter().zip(tmp.chunks_exact(k)) {
+            let r = r as usize;
+            for (a, &u) in x[r * k..(r + 1) * k].iter_mut().zip(t) {
+                *a = a.minus(u);
             }
         }
     }
@@ -468,16 +554,37 @@ fn sweep<T: FactorScalar>(f: &Structure<'_, T>, l: &[T], x: &mut [T]) {
         let rows = f.rows(s);
         let nr = m + rows.len();
         let blk = &l[v0..v1];
+        tmp.clear();
+        for &r in rows {
+            tmp.extend_from_slice(&x[r as usize * k..(r as usize + 1) * k]);
+        }
         for j in (0..m).rev() {
             let col = &blk[j * nr..(j + 1) * nr];
-            let mut acc = T::ZERO;
-            for (&r, &v) in rows.iter().zip(&col[m..]) {
-                acc = acc.mul_acc::<false>(v.conj(), x[r as usize]);
+            xj.iter_mut().for_each(|a| *a = T::ZERO);
+            if k == 1 {
+                let mut acc = T::ZERO;
+                for (&v, &y) in col[m..].iter().zip(&tmp) {
+                    acc = acc.mul_acc::<false>(v.conj(), y);
+                }
+                xj[0] = acc;
+            } else {
+                for (&v, t) in col[m..].iter().zip(tmp.chunks_exact(k)) {
+                    let v = v.conj();
+                    for (a, &y) in xj.iter_mut().zip(t) {
+                        *a = a.mul_acc::<false>(v, y);
+                    }
+                }
             }
             for i in j + 1..m {
-                acc = acc.mul_acc::<false>(col[i].conj(), x[b + i]);
+                let v = col[i].conj();
+                for (a, &y) in xj.iter_mut().zip(&x[(b + i) * k..(b + i + 1) * k]) {
+                    *a = a.mul_acc::<false>(v, y);
+                }
             }
-            x[b + j] = x[b + j].minus(acc).scale(1.0 / col[j].re());
+            let inv = 1.0 / col[j].re();
+            for (t, &a) in x[(b + j) * k..(b + j + 1) * k].iter_mut().zip(&xj) {
+                *t = t.minus(a).scale(inv);
+            }
         }
     }
 }
