@@ -950,6 +950,36 @@ impl<T: FactorScalar> Worker<T> {
         let len = nrd - p;
         self.rel.clear();
         self.rel.extend(rows.iter().map(|&r| self.map[r as usize]));
+        // Rows and columns landing on contiguous ranges of the target (usual between the large
+        // separators at the top of the tree): the product goes straight into it, without a
+        // temporary as large as the update. The part above the target's diagonal it also writes
+        // is storage no kernel reads.
+        let contiguous = w > 0
+            && rows[w - 1] - rows[0] == (w - 1) as u32
+            && self.rel[len - 1] - self.rel[0] == (len - 1) as u32;
+        if contiguous && len * w * md >= T::DENSE_UPDATE {
+            let x = MatRef::from_column_major_slice_with_stride(&ld[p..], len, md, nrd);
+            let y = x.subrows(0, w);
+            let c0 = rows[0] as usize - b;
+            let dst = MatMut::from_column_major_slice_with_stride_mut(
+                &mut cur[c0 * nr..],
+                nr,
+                w,
+                nr,
+            )
+            .subrows_mut(self.rel[0] as usize, len);
+            faer::linalg::matmul::matmul_with_conj(
+                dst,
+                Accum::Add,
+                x,
+                Conj::No,
+                y.transpose(),
+                Conj::Yes,
+                T::from_re(-1.0),
+                par,
+            );
+            return;
+        }
         if self.buf.len() < len * w {
             self.buf.resize(len * w, T::ZERO);
         }
