@@ -6,7 +6,9 @@
 //!   numeric factor for new values on the same pattern, into buffers allocated once. The
 //!   ordering ([`FillOrdering`]) is faer's AMD, or from [`ND_MIN_N`] unknowns our
 //!   [`nested_dissection`] (also usable on its own, through faer's
-//!   `SymmetricOrdering::Custom`). Solves take `n × k` right-hand sides: faer's supernodal
+//!   `SymmetricOrdering::Custom`). The numeric factorisation is [`SupernodalNumeric`]'s
+//!   (ours, into faer's supernodal layout; also usable on its own with a faer analysis, real or
+//!   complex). Solves take `n × k` right-hand sides: faer's supernodal
 //!   multi-column solve under rayon was 14–25× slower on the reference machine (see the
 //!   workspace dependency notes), and its sequential one pays a dense-kernel call per supernode,
 //!   so supernodal factors with few right-hand sides are solved by `supernodal`'s plain loops
