@@ -786,15 +786,8 @@ impl<T: FactorScalar> Worker<T> {
         let ListsMut { head, next, ptr } = lists;
         let lo = range.lo;
         for s in order {
-            let (b, m, v0, v1) = f.cols(s);
+            let (b, m, nr, v0, v1) = self.target(f, s);
             let rows_s = f.rows(s);
-            let nr = m + rows_s.len();
-            for t in 0..m {
-                self.map[b + t] = t as u32;
-            }
-            for (i, &r) in rows_s.iter().enumerate() {
-                self.map[r as usize] = (m + i) as u32;
-            }
             let (done, cur) = vals.split_at_mut(v0 - range.vbase);
             let cur = &mut cur[..v1 - v0];
             cur.fill(T::ZERO);
@@ -815,27 +808,10 @@ impl<T: FactorScalar> Worker<T> {
             while d != NONE {
                 let du = d as usize;
                 let dn = next[du - lo];
-                let (_, md, dv0, dv1) = f.cols(du);
-                let rows_d = f.rows(du);
-                let nrd = md + rows_d.len();
-                let p1 = ptr[du - lo] as usize;
-                let mut p2 = p1;
-                while p2 < rows_d.len() && (rows_d[p2] as usize) < b + m {
-                    p2 += 1;
-                }
-                let ld = &done[dv0 - range.vbase..dv1 - range.vbase];
-                self.update::<FMA>(
-                    ld,
-                    (nrd, md, md + p1, p2 - p1),
-                    &rows_d[p1..],
-                    b,
-                    cur,
-                    nr,
-                    range.par,
-                );
-                ptr[du - lo] = p2 as u32;
-                if p2 < rows_d.len() {
-                    let t = f.super_of[rows_d[p2] as usize] as usize;
+                let target = (b, m, nr, range.par);
+                let after =
+                    self.apply::<FMA>(f, (done, range.vbase), du, &mut ptr[du - lo], target, cur);
+                if let Some(t) = after {
                     if t < range.hi {
                         next[du - lo] = head[t - lo];
                         head[t - lo] = d;
@@ -888,41 +864,16 @@ impl<T: FactorScalar> Worker<T> {
             if d == NONE {
                 continue;
             }
-            let (b, m, v0, v1) = f.cols(t);
-            let rows_t = f.rows(t);
-            let nr = m + rows_t.len();
-            for k in 0..m {
-                self.map[b + k] = k as u32;
-            }
-            for (i, &r) in rows_t.iter().enumerate() {
-                self.map[r as usize] = (m + i) as u32;
-            }
+            let (b, m, nr, v0, v1) = self.target(f, t);
             let off = f.rest_off[t] as usize;
             let cur = &mut rest_buf[off..off + (v1 - v0)];
             while d != NONE {
                 let du = d as usize;
                 let dn = next[du - lo];
-                let (_, md, dv0, dv1) = f.cols(du);
-                let rows_d = f.rows(du);
-                let nrd = md + rows_d.len();
-                let p1 = ptr[du - lo] as usize;
-                let mut p2 = p1;
-                while p2 < rows_d.len() && (rows_d[p2] as usize) < b + m {
-                    p2 += 1;
-                }
-                let ld = &vals[dv0 - range.vbase..dv1 - range.vbase];
-                self.update::<FMA>(
-                    ld,
-                    (nrd, md, md + p1, p2 - p1),
-                    &rows_d[p1..],
-                    b,
-                    cur,
-                    nr,
-                    Par::Seq,
-                );
-                ptr[du - lo] = p2 as u32;
-                if p2 < rows_d.len() {
-                    let t2 = f.super_of[rows_d[p2] as usize] as usize;
+                let target = (b, m, nr, Par::Seq);
+                let after =
+                    self.apply::<FMA>(f, (vals, range.vbase), du, &mut ptr[du - lo], target, cur);
+                if let Some(t2) = after {
                     next[du - lo] = self.rest_head[t2];
                     self.rest_head[t2] = d;
                 }
@@ -930,6 +881,48 @@ impl<T: FactorScalar> Worker<T> {
             }
         }
         self.rest_buf = rest_buf;
+    }
+
+    /// Points the row map at supernode `s`'s rows; its first column, columns, rows and value
+    /// range.
+    #[inline(always)]
+    fn target(&mut self, f: &Structure<'_, T>, s: usize) -> (usize, usize, usize, usize, usize) {
+        let (b, m, v0, v1) = f.cols(s);
+        let rows = f.rows(s);
+        for t in 0..m {
+            self.map[b + t] = t as u32;
+        }
+        for (i, &r) in rows.iter().enumerate() {
+            self.map[r as usize] = (m + i) as u32;
+        }
+        (b, m, m + rows.len(), v0, v1)
+    }
+
+    /// Applies descendant `d`'s pending update to the target `(b, m, nr, par)` whose panel is
+    /// `cur` (`vals` holds the factor values from `vbase` on), advances its row pointer `ptr`,
+    /// and returns the supernode its next row belongs to.
+    #[inline(always)]
+    fn apply<const FMA: bool>(
+        &mut self,
+        f: &Structure<'_, T>,
+        (vals, vbase): (&[T], usize),
+        d: usize,
+        ptr: &mut u32,
+        (b, m, nr, par): (usize, usize, usize, Par),
+        cur: &mut [T],
+    ) -> Option<usize> {
+        let (_, md, dv0, dv1) = f.cols(d);
+        let rows_d = f.rows(d);
+        let nrd = md + rows_d.len();
+        let p1 = *ptr as usize;
+        let mut p2 = p1;
+        while p2 < rows_d.len() && (rows_d[p2] as usize) < b + m {
+            p2 += 1;
+        }
+        let ld = &vals[dv0 - vbase..dv1 - vbase];
+        self.update::<FMA>(ld, (nrd, md, md + p1, p2 - p1), &rows_d[p1..], b, cur, nr, par);
+        *ptr = p2 as u32;
+        rows_d.get(p2).map(|&r| f.super_of[r as usize] as usize)
     }
 
     /// Subtracts from the target panel `cur` (`nr` rows, first column `b`) the update of the
@@ -961,13 +954,9 @@ impl<T: FactorScalar> Worker<T> {
             let x = MatRef::from_column_major_slice_with_stride(&ld[p..], len, md, nrd);
             let y = x.subrows(0, w);
             let c0 = rows[0] as usize - b;
-            let dst = MatMut::from_column_major_slice_with_stride_mut(
-                &mut cur[c0 * nr..],
-                nr,
-                w,
-                nr,
-            )
-            .subrows_mut(self.rel[0] as usize, len);
+            let dst =
+                MatMut::from_column_major_slice_with_stride_mut(&mut cur[c0 * nr..], nr, w, nr)
+                    .subrows_mut(self.rel[0] as usize, len);
             faer::linalg::matmul::matmul_with_conj(
                 dst,
                 Accum::Add,
