@@ -54,8 +54,8 @@ fn analyse(block: &FreeBlock) -> Result<SymbolicCholesky<u32>> {
 
 /// Factors the Hermitian positive-definite matrix with lower triangle `values` on `pattern`
 /// (analysed by `symbolic`) and solves `A X = B` in place in `rhs`. `l` holds the factor: any
-/// `symbolic.len_val()` values (every value is overwritten); `vec![0.0; len]` gets lazily
-/// zeroed pages, so the factor's memory is written once. A supernodal analysis is factored by
+/// `symbolic.len_val()` values (every value is overwritten; the callers take
+/// `meridian_operators::solver::factor_values`, huge pages for a large factor). A supernodal analysis is factored by
 /// the operators' [`SupernodalNumeric`] (independent subtrees in parallel, far less overhead
 /// per supernode than faer's) and solved by its plain sweeps, a simplicial one by faer.
 pub(crate) fn factor_solve<T: FactorScalar>(

@@ -202,6 +202,8 @@ pub struct SupernodalNumeric {
     /// (`NONE` for a group's supernode), and the buffer's length.
     rest_off: Vec<u32>,
     rest_len: usize,
+    /// Columns of the widest supernode (the dense Cholesky scratch's size).
+    max_cols: usize,
     n: usize,
     n_values: usize,
     len_val: usize,
@@ -318,12 +320,14 @@ impl SupernodalNumeric {
                 rest_len += (cp_val[r as usize + 1] - cp_val[r as usize]) as usize;
             }
         }
+        let max_cols = (0..ns).map(|s| (end[s] - begin[s]) as usize).max().unwrap_or(0);
         Some(Self {
             entries,
             entry_ptr,
             plan,
             rest_off,
             rest_len,
+            max_cols,
             n,
             n_values,
             len_val: sym.len_val(),
@@ -362,32 +366,12 @@ impl SupernodalNumeric {
         l: &mut [T],
         scratch: &mut FactorScratch<T>,
     ) -> Result<()> {
-        let SymbolicCholeskyRaw::Supernodal(sym) = symbolic.raw() else {
-            return Err(OperatorsError::InvalidArgument("simplicial analysis".into()));
-        };
-        for (what, expected, got) in [
-            ("matrix values", self.n_values, values.len()),
-            ("factor values", self.len_val, l.len()),
-            ("factor size", self.n, sym.nrows()),
-            ("factor values", self.len_val, sym.len_val()),
-        ] {
-            if expected != got {
-                return Err(OperatorsError::DimensionMismatch { what, expected, got });
-            }
-        }
-        let ns = sym.n_supernodes();
-        let f = Structure {
-            sym,
-            super_of: &self.plan.super_of,
-            entries: &self.entries,
-            entry_ptr: &self.entry_ptr,
-            values,
-            rest: &self.plan.rest,
-            rest_off: &self.rest_off,
-        };
+        check_length("matrix values", self.n_values, values.len())?;
+        let f = self.structure(symbolic, values, l.len())?;
+        let (sym, ns) = (f.sym, f.sym.n_supernodes());
         let n_workers = self.plan.groups.len() + 1;
         while scratch.workers.len() < n_workers {
-            scratch.workers.push(Worker::new(self.n, &f)?);
+            scratch.workers.push(Worker::new(self.n, ns, self.max_cols)?);
         }
         // Large dense blocks at the top of the tree use both threads once the groups are done.
         let par_rest = if self.plan.parallel() { Par::rayon(0) } else { Par::Seq };
@@ -398,7 +382,9 @@ impl SupernodalNumeric {
         }
         lists.ptr.clear();
         lists.ptr.resize(ns, 0);
-        let (rest_worker, group_workers) = scratch.workers.split_first_mut().expect("one worker");
+        let Some((rest_worker, group_workers)) = scratch.workers.split_first_mut() else {
+            return Err(OperatorsError::InvalidArgument("no factorisation worker".into()));
+        };
         if self.plan.parallel() {
             let cp = sym.col_ptr_for_val();
             let tasks = split_groups(&self.plan, cp, l, lists);
@@ -431,9 +417,10 @@ impl SupernodalNumeric {
 
 impl SupernodalNumeric {
     /// Solves `A X = B` in place (`rhs` is `n × k`) with the factor `l` from
-    /// [`SupernodalNumeric::factor`] on `symbolic`: one column at a time, forward then
-    /// backward over the supernodes, each panel's column a contiguous slice (faer's supernodal
-    /// solve pays two dense-kernel calls per supernode, most of a one-column solve on meshes).
+    /// [`SupernodalNumeric::factor`] on `symbolic`, all columns in one forward and one backward
+    /// pass over the factor: real factors by the tree-parallel sweeps `SpdSolver` uses, complex
+    /// ones by plain sweeps that touch a supernode's rows below its diagonal block once (faer's
+    /// supernodal solve pays two dense-kernel calls per supernode, most of a solve on meshes).
     ///
     /// # Errors
     /// [`OperatorsError::DimensionMismatch`] for a factor or right-hand side of the wrong size.
@@ -443,30 +430,44 @@ impl SupernodalNumeric {
         l: &[T],
         rhs: MatMut<'_, T>,
     ) -> Result<()> {
+        check_length("right-hand side rows", self.n, rhs.nrows())?;
+        let f = self.structure(symbolic, l, l.len())?;
+        let perm = symbolic.perm().map(|p| p.arrays());
+        T::solve_factor(f.sym, perm, &self.plan, &f, rhs);
+        Ok(())
+    }
+
+    /// The structure of `symbolic` with `values`, after checking that it is the analysed one
+    /// and that the factor holds `factor_len` values.
+    fn structure<'a, T>(
+        &'a self,
+        symbolic: &'a SymbolicCholesky<u32>,
+        values: &'a [T],
+        factor_len: usize,
+    ) -> Result<Structure<'a, T>> {
         let SymbolicCholeskyRaw::Supernodal(sym) = symbolic.raw() else {
             return Err(OperatorsError::InvalidArgument("simplicial analysis".into()));
         };
-        for (what, expected, got) in [
-            ("factor values", self.len_val, l.len()),
-            ("right-hand side rows", self.n, rhs.nrows()),
-            ("factor size", self.n, sym.nrows()),
-        ] {
-            if expected != got {
-                return Err(OperatorsError::DimensionMismatch { what, expected, got });
-            }
-        }
-        let perm = symbolic.perm().map(|p| p.arrays());
-        let f = Structure {
+        check_length("factor values", self.len_val, factor_len)?;
+        check_length("factor size", self.n, sym.nrows())?;
+        check_length("factor values", self.len_val, sym.len_val())?;
+        Ok(Structure {
             sym,
             super_of: &self.plan.super_of,
             entries: &self.entries,
             entry_ptr: &self.entry_ptr,
-            values: l,
+            values,
             rest: &self.plan.rest,
             rest_off: &self.rest_off,
-        };
-        T::solve_factor(sym, perm, &self.plan, &f, rhs);
+        })
+    }
+}
+
+fn check_length(what: &'static str, expected: usize, got: usize) -> Result<()> {
+    if expected == got {
         Ok(())
+    } else {
+        Err(OperatorsError::DimensionMismatch { what, expected, got })
     }
 }
 
@@ -717,16 +718,15 @@ struct Worker<T> {
 }
 
 impl<T: FactorScalar> Worker<T> {
-    fn new(n: usize, f: &Structure<'_, T>) -> Result<Self> {
-        let max_m = (0..f.sym.n_supernodes()).map(|s| f.cols(s).1).max().unwrap_or(0);
+    /// Scratch for `n` rows, `ns` supernodes, supernodes of at most `max_cols` columns.
+    fn new(n: usize, ns: usize, max_cols: usize) -> Result<Self> {
         let req = faer::linalg::cholesky::llt::factor::cholesky_in_place_scratch::<T>(
-            max_m,
+            max_cols,
             Par::Seq,
             Default::default(),
         );
         let dense = MemBuffer::try_new(req)
             .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
-        let ns = f.sym.n_supernodes();
         Ok(Self {
             map: vec![0; n],
             buf: Vec::new(),
