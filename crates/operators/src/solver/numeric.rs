@@ -21,7 +21,7 @@ use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky;
 use faer::sparse::linalg::cholesky::{SymbolicCholesky, SymbolicCholeskyRaw};
 use faer::traits::ComplexField;
-use faer::{Accum, Conj, MatMut, MatRef, Par, c64};
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, c64};
 use rayon::prelude::*;
 
 use super::sweep_plan::SweepPlan;
@@ -435,6 +435,83 @@ impl SupernodalNumeric {
         let perm = symbolic.perm().map(|p| p.arrays());
         T::solve_factor(f.sym, perm, &self.plan, &f, rhs);
         Ok(())
+    }
+
+    /// The Schur complement `S = A₂₂ − A₂₁ A₁₁⁻¹ A₁₂` of the last `t` unknowns of the permuted
+    /// matrix `P A Pᵀ = [A₁₁ A₁₂; A₂₁ A₂₂]` (`A₂₂` is `t × t`; its rows are the original rows
+    /// `fwd[n − t..n]` of `symbolic.perm()`), from the real factor `l`: `S = L₂₂ L₂₂ᵀ`. Dense,
+    /// both triangles. With [`SupernodalNumeric::solve_in_place_with_schur`] it lets a caller
+    /// replace `S` (a real factor with a complex or low-rank trailing correction).
+    ///
+    /// # Errors
+    /// [`OperatorsError::DimensionMismatch`] for a factor of the wrong size or `t > n`.
+    pub fn trailing_schur(
+        &self,
+        symbolic: &SymbolicCholesky<u32>,
+        l: &[f64],
+        t: usize,
+    ) -> Result<Mat<f64>> {
+        let l22 = self.trailing_factor(symbolic, l, t)?;
+        Ok(&l22 * l22.transpose())
+    }
+
+    /// Solves `M X = B` in place (`rhs` is `n × k`), where `M` is the factored matrix `A` with
+    /// its trailing Schur complement (see [`SupernodalNumeric::trailing_schur`]) replaced by a
+    /// matrix `S'` that `schur` inverts: `schur` receives `W` (`t × k`, rows in the factor's
+    /// trailing order) and overwrites it with `S'⁻¹ W`. In block form `M = A + Pᵀ [0 0; 0 S' − S] P`:
+    /// the leading block is eliminated with the factor, the trailing unknowns solved by
+    /// `schur`, and the leading ones recovered with the factor again. `schur` solving with `S`
+    /// itself gives [`SupernodalNumeric::solve_in_place`]'s solution.
+    ///
+    /// # Errors
+    /// [`OperatorsError::DimensionMismatch`] for a factor or right-hand side of the wrong size
+    /// or `t > n`; an error of `schur`.
+    pub fn solve_in_place_with_schur(
+        &self,
+        symbolic: &SymbolicCholesky<u32>,
+        l: &[f64],
+        rhs: MatMut<'_, f64>,
+        t: usize,
+        schur: impl FnOnce(MatMut<'_, f64>) -> Result<()>,
+    ) -> Result<()> {
+        check_length("right-hand side rows", self.n, rhs.nrows())?;
+        let l22 = self.trailing_factor(symbolic, l, t)?;
+        let f = self.structure(symbolic, l, l.len())?;
+        let perm = symbolic.perm().map(|p| p.arrays());
+        let n = self.n;
+        super::supernodal::solve_with(f.sym, perm, l, &self.plan, rhs, |x, k| {
+            // After the forward sweep the trailing rows hold L₂₂⁻¹ W; the backward sweep
+            // starts by applying L₂₂⁻ᵀ to them.
+            let tail = &mut x[(n - t) * k..];
+            let y = MatRef::from_row_major_slice(&*tail, t, k);
+            let mut w = &l22 * y;
+            schur(w.as_mut())?;
+            let back = l22.transpose() * &w;
+            for (i, row) in tail.chunks_exact_mut(k).enumerate() {
+                for (j, v) in row.iter_mut().enumerate() {
+                    *v = back[(i, j)];
+                }
+            }
+            Ok(())
+        })
+    }
+
+    /// Rows and columns `n − t..n` of the real factor `l`, dense lower-triangular.
+    fn trailing_factor(
+        &self,
+        symbolic: &SymbolicCholesky<u32>,
+        l: &[f64],
+        t: usize,
+    ) -> Result<Mat<f64>> {
+        let f = self.structure(symbolic, l, l.len())?;
+        if t > self.n {
+            return Err(OperatorsError::DimensionMismatch {
+                what: "trailing block size",
+                expected: self.n,
+                got: t,
+            });
+        }
+        Ok(super::supernodal::trailing_block(f.sym, l, t))
     }
 
     /// The structure of `symbolic` with `values`, after checking that it is the analysed one
@@ -1067,6 +1144,7 @@ impl<T: FactorScalar> Worker<T> {
 mod tests {
     use faer::c64;
     use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::solvers::Solve;
     use faer::perm::PermRef;
     use faer::sparse::linalg::SupernodalThreshold;
     use faer::sparse::linalg::cholesky::{
@@ -1269,5 +1347,91 @@ mod tests {
         ));
         let small = SymbolicSparseColMat::<u32>::new_checked(2, 2, vec![0, 1, 2], None, vec![0, 1]);
         assert!(SupernodalNumeric::new(&sym, small.as_ref()).is_none());
+    }
+
+    /// A small heat system (a 24 × 12 torus, 288 unknowns) as a dense matrix too.
+    fn small_system() -> (SymbolicSparseColMat<u32>, Vec<f64>, faer::Mat<f64>) {
+        let s = meridian_mesh_core::shapes::torus(1.0, 0.3, 24, 12).unwrap();
+        let l = cotan_laplacian(&s).unwrap();
+        let m = mass::diagonal(&mass::vertex_areas(&s, mass::MassKind::Voronoi));
+        let a = add_scaled(&m, &l, -1e-2).unwrap();
+        let n = a.nrows();
+        let mut dense = faer::Mat::<f64>::zeros(n, n);
+        for c in 0..n {
+            let (lo, hi) = (a.col_ptr()[c] as usize, a.col_ptr()[c + 1] as usize);
+            for (&r, &v) in a.row_idx_of_col_raw(c).iter().zip(&a.val()[lo..hi]) {
+                dense[(r as usize, c)] = v;
+            }
+        }
+        (a.symbolic().to_owned().unwrap(), a.val().to_vec(), dense)
+    }
+
+    #[test]
+    fn trailing_schur_is_the_dense_schur_complement() {
+        let (p, vals, dense) = small_system();
+        let sym = analyse(&p, None);
+        let num = SupernodalNumeric::new(&sym, p.as_ref()).unwrap();
+        let mut l = vec![0.0; sym.len_val()];
+        num.factor(&sym, &vals, &mut l).unwrap();
+        let (n, t) = (p.nrows(), 20);
+        let fwd = sym.perm().unwrap().arrays().0;
+        let pa = faer::Mat::from_fn(n, n, |i, j| dense[(fwd[i] as usize, fwd[j] as usize)]);
+        let a11 = pa.submatrix(0, 0, n - t, n - t).to_owned();
+        let a12 = pa.submatrix(0, n - t, n - t, t).to_owned();
+        let x = a11.llt(Side::Lower).unwrap().solve(&a12);
+        let expected = pa.submatrix(n - t, n - t, t, t) - a12.transpose() * &x;
+        let s = num.trailing_schur(&sym, &l, t).unwrap();
+        let d = (&s - &expected).norm_max() / expected.norm_max();
+        assert!(d < 1e-12, "relative difference {d:e}");
+        assert!(num.trailing_schur(&sym, &l, n + 1).is_err());
+    }
+
+    #[test]
+    fn schur_solve_solves_the_corrected_system() {
+        let (p, vals, dense) = small_system();
+        let sym = analyse(&p, None);
+        let num = SupernodalNumeric::new(&sym, p.as_ref()).unwrap();
+        let mut l = vec![0.0; sym.len_val()];
+        num.factor(&sym, &vals, &mut l).unwrap();
+        let (n, t) = (p.nrows(), 17);
+        let fwd = sym.perm().unwrap().arrays().0;
+        let b = faer::Mat::<f64>::from_fn(n, 2, |i, j| ((i * 5 + j * 3) % 13) as f64 - 6.0);
+        // S' = S + D with D symmetric positive definite: M = A + Pᵀ [0 0; 0 D] P.
+        let d = faer::Mat::<f64>::from_fn(t, t, |i, j| {
+            if i == j { 2.0 + i as f64 } else { 0.5 / (1.0 + (i + j) as f64) }
+        });
+        let s = num.trailing_schur(&sym, &l, t).unwrap();
+        let sp = (&s + &d).llt(Side::Lower).unwrap();
+        let mut x = b.clone();
+        num.solve_in_place_with_schur(&sym, &l, x.as_mut(), t, |mut w| {
+            let z = sp.solve(&w);
+            w.copy_from(&z);
+            Ok(())
+        })
+        .unwrap();
+        let mut m = dense.clone();
+        for i in 0..t {
+            for j in 0..t {
+                m[(fwd[n - t + i] as usize, fwd[n - t + j] as usize)] += d[(i, j)];
+            }
+        }
+        let r = &m * &x - &b;
+        assert!(r.norm_l2() < 1e-10 * b.norm_l2(), "residual {:e}", r.norm_l2() / b.norm_l2());
+        // Solving with S itself is the plain solve; an error of the hook ends the solve.
+        let exact = s.llt(Side::Lower).unwrap();
+        let mut y = b.clone();
+        num.solve_in_place_with_schur(&sym, &l, y.as_mut(), t, |mut w| {
+            let z = exact.solve(&w);
+            w.copy_from(&z);
+            Ok(())
+        })
+        .unwrap();
+        let mut plain = b.clone();
+        num.solve_in_place(&sym, &l, plain.as_mut()).unwrap();
+        assert!((&y - &plain).norm_max() < 1e-10 * plain.norm_max());
+        let failed = num.solve_in_place_with_schur(&sym, &l, y.as_mut(), t, |_| {
+            Err(OperatorsError::InvalidArgument("hook".into()))
+        });
+        assert!(matches!(failed, Err(OperatorsError::InvalidArgument(_))));
     }
 }

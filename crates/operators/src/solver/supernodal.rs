@@ -35,11 +35,26 @@ pub(crate) fn solve(
     perm: Option<(&[u32], &[u32])>,
     values: &[f64],
     plan: &SweepPlan,
-    mut rhs: MatMut<'_, f64>,
+    rhs: MatMut<'_, f64>,
 ) {
+    let done: Result<(), std::convert::Infallible> =
+        solve_with(symbolic, perm, values, plan, rhs, |_, _| Ok(()));
+    let Ok(()) = done;
+}
+
+/// [`solve`] with `between` run on the row-major work (`k` values per row, the factor's
+/// order) after the forward sweep and before the backward one; its error ends the solve.
+pub(crate) fn solve_with<E>(
+    symbolic: &SymbolicSupernodalCholesky<u32>,
+    perm: Option<(&[u32], &[u32])>,
+    values: &[f64],
+    plan: &SweepPlan,
+    mut rhs: MatMut<'_, f64>,
+    between: impl FnOnce(&mut [f64], usize) -> Result<(), E>,
+) -> Result<(), E> {
     let (n, k) = (rhs.nrows(), rhs.ncols());
     if n == 0 || k == 0 {
-        return;
+        return Ok(());
     }
     let mut x = vec![0.0; n * k];
     let mut nonzero = Vec::new();
@@ -60,6 +75,7 @@ pub(crate) fn solve(
         .flatten();
     let f = Factor { symbolic, values };
     f.forward_sweep(&mut x, k, plan, reach.as_deref());
+    between(&mut x, k)?;
     f.backward_sweep(&mut x, k, plan);
     for j in 0..k {
         for i in 0..n {
@@ -67,6 +83,36 @@ pub(crate) fn solve(
             rhs[(i, j)] = x[src * k + j];
         }
     }
+    Ok(())
+}
+
+/// Rows and columns `n − t..n` of the factor `L`, as a dense `t × t` lower-triangular matrix
+/// (zeros above the diagonal).
+pub(crate) fn trailing_block(
+    symbolic: &SymbolicSupernodalCholesky<u32>,
+    values: &[f64],
+    t: usize,
+) -> faer::Mat<f64> {
+    let f = Factor { symbolic, values };
+    let n = symbolic.nrows();
+    let start = n - t.min(n);
+    let mut out = faer::Mat::<f64>::zeros(n - start, n - start);
+    let end = symbolic.supernode_end();
+    // The supernodes holding columns from `start` on: the last ones.
+    let first = end.partition_point(|&e| (e as usize) <= start);
+    for s in first..symbolic.n_supernodes() {
+        let (b, m, nr, vals, pattern) = f.block(s);
+        for c in b.max(start) - b..m {
+            let col = &vals[c * nr..(c + 1) * nr];
+            for (r, &v) in col[c..m].iter().enumerate() {
+                out[(b + c + r - start, b + c - start)] = v;
+            }
+            for (&row, &v) in pattern.iter().zip(&col[m..]) {
+                out[(row as usize - start, b + c - start)] = v;
+            }
+        }
+    }
+    out
 }
 
 /// The serial sweeps `L y = b` then `Lᵀ x = y` on the row-major work `x` (`k` values per row),
