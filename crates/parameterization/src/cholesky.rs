@@ -8,6 +8,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::perm::PermRef;
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
 };
@@ -15,41 +16,57 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use meridian_mesh_core::TriMesh;
 use meridian_operators::OperatorsError;
-use meridian_operators::solver::{FactorScalar, ND_MIN_N, SupernodalNumeric, nested_dissection};
+use meridian_operators::solver::{
+    FactorScalar, ND_MIN_N, SupernodalNumeric, nested_dissection, order_last,
+};
 
 use crate::error::Result;
 use crate::free_block::FreeBlock;
 
 /// The free block of the vertices not flagged in `is_fixed`, and its analysis (AMD, or nested
-/// dissection from `ND_MIN_N` free vertices).
+/// dissection from `ND_MIN_N` free vertices). With `last`, the free vertices it flags are
+/// ordered after all the others ([`order_last`]), so the factor's trailing block is their
+/// Schur complement.
 pub(crate) fn analysed_block(
     mesh: &TriMesh,
     is_fixed: &[bool],
+    last: Option<&[bool]>,
 ) -> Result<(FreeBlock, SymbolicCholesky<u32>)> {
     let block = FreeBlock::new(mesh, is_fixed)?;
-    let symbolic = analyse(&block)?;
+    let symbolic = analyse(&block, last)?;
     Ok((block, symbolic))
 }
 
-fn analyse(block: &FreeBlock) -> Result<SymbolicCholesky<u32>> {
+fn analyse(block: &FreeBlock, last: Option<&[bool]>) -> Result<SymbolicCholesky<u32>> {
     // faer's default picks the supernodal factor for these meshes; the simplicial one was about
     // 3× slower on the 90k-face cap. Large blocks take the operators' nested dissection, as
     // `SpdSolver` does (less fill and fewer flops than AMD on mesh graphs, and cheaper to find;
     // on the 45k-unknown cap it cost CPU time, so AMD stays below `ND_MIN_N`).
     let pattern = block.pattern.as_ref();
     let n = pattern.nrows();
-    let perm = if n >= ND_MIN_N { Some(nested_dissection(pattern)?) } else { None };
+    let perm = match last {
+        Some(last) => {
+            let flags: Vec<bool> = block.free.iter().map(|&v| last[v as usize]).collect();
+            Some(order_last(pattern, &flags)?)
+        }
+        None if n >= ND_MIN_N => Some(nested_dissection(pattern)?),
+        None => None,
+    };
     let ordering = match &perm {
         Some((fwd, inv)) => SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, n)),
         None => SymmetricOrdering::Amd,
     };
-    Ok(factorize_symbolic_cholesky(
-        pattern,
-        Side::Lower,
-        ordering,
-        CholeskySymbolicParams::default(),
-    )
-    .map_err(OperatorsError::from)?)
+    // The trailing Schur complement is read from a supernodal factor, so a `last` analysis is
+    // supernodal at any size.
+    let params = match last {
+        Some(_) => CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        },
+        None => CholeskySymbolicParams::default(),
+    };
+    Ok(factorize_symbolic_cholesky(pattern, Side::Lower, ordering, params)
+        .map_err(OperatorsError::from)?)
 }
 
 /// Factors the Hermitian positive-definite matrix with lower triangle `values` on `pattern`

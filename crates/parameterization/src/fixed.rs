@@ -103,7 +103,7 @@ fn laplace_solve(
 ) -> Result<Mat<f64>> {
     let n = mesh.n_vertices();
     let (analysed, w) = rayon::join(
-        || cholesky::analysed_block(mesh, is_fixed),
+        || cholesky::analysed_block(mesh, is_fixed, None),
         || match uniform {
             true => Ok(vec![1.0; mesh.edges().len()]),
             false => edge_cotan_weights(mesh, Degenerate::Error),

@@ -8,13 +8,19 @@
 //! edges), so the fill-reducing analysis runs on the `n`-vertex graph, and the complex factor
 //! costs about half the flops of the interleaved real `2n` one.
 
-use faer::{Mat, c64};
+use faer::linalg::cholesky::llt::factor::LltError;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::cholesky::SymbolicCholesky;
+use faer::{Mat, MatMut, Side, c64};
 use meridian_mesh_core::TriMesh;
 use meridian_operators::OperatorsError;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
 
+use meridian_operators::solver::SupernodalNumeric;
+
 use crate::cholesky;
 use crate::error::Result;
+use crate::free_block::FreeBlock;
 
 /// For every edge `[a, b]` (`a < b`), the entry `H[b, a]`: `−w` plus, on a boundary edge, `∓½ i`
 /// (`−` when its face runs `a → b`).
@@ -34,9 +40,43 @@ fn edge_entries(mesh: &TriMesh) -> Result<Vec<c64>> {
     Ok(h)
 }
 
+/// The free vertices on a boundary edge whose two ends are free: the rows and columns of `H`
+/// with an imaginary part, and their number.
+fn coupled_vertices(mesh: &TriMesh, is_fixed: &[bool]) -> (Vec<bool>, usize) {
+    let edges = mesh.edges();
+    let mut coupled = vec![false; mesh.n_vertices()];
+    for (e, &[a, b]) in edges.vertices().iter().enumerate() {
+        if edges.valence(e) == 1 && !is_fixed[a as usize] && !is_fixed[b as usize] {
+            coupled[a as usize] = true;
+            coupled[b as usize] = true;
+        }
+    }
+    let t = coupled.iter().filter(|&&c| c).count();
+    (coupled, t)
+}
+
+/// Whether `t` coupled vertices among `n_free` are few enough to take the real factor with a
+/// dense complex Schur complement: its `t × t` block costs `O(t³)` and ordering them last adds
+/// fill, against half the arithmetic of the complex factor (on the subdivided camel head,
+/// `t = 110` of 45,463: the real factor had 22 % more flops and took half the complex one's
+/// time). At `t ≈ √n` the dense block's flops reach a few percent of a mesh factor's.
+fn split_pays(t: usize, n_free: usize) -> bool {
+    t * t <= n_free
+}
+
 /// Minimises the conformal energy with `pins` (vertex, uv) fixed, the pins already checked
 /// (in range, distinct, two per component).
 pub(crate) fn solve(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64; 2]>> {
+    Ok(solve_as(mesh, pins, None)?.0)
+}
+
+/// [`solve`], the real-factor path asked for or not by `split` (tests), else chosen by
+/// [`split_pays`]; also whether that path was taken (it needs a supernodal analysis).
+fn solve_as(
+    mesh: &TriMesh,
+    pins: &[(u32, [f64; 2])],
+    split: Option<bool>,
+) -> Result<(Vec<[f64; 2]>, bool)> {
     let n = mesh.n_vertices();
     let mut is_fixed = vec![false; n];
     let mut z = vec![c64::new(0.0, 0.0); n];
@@ -44,18 +84,18 @@ pub(crate) fn solve(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64
         is_fixed[v as usize] = true;
         z[v as usize] = c64::new(q[0], q[1]);
     }
+    let (coupled, t) = coupled_vertices(mesh, &is_fixed);
+    let n_free = is_fixed.iter().filter(|&&f| !f).count();
+    let split = split.unwrap_or_else(|| split_pays(t, n_free));
+    let last = split.then_some(&coupled[..]);
     let (analysed, h) =
-        rayon::join(|| cholesky::analysed_block(mesh, &is_fixed), || edge_entries(mesh));
+        rayon::join(|| cholesky::analysed_block(mesh, &is_fixed, last), || edge_entries(mesh));
     let ((block, symbolic), h) = (analysed?, h?);
     let nb = mesh.vertex_neighbours();
     let ev = mesh.edges().vertices();
     // H[r, c] for the edge e joining r and c.
     let entry = |r: usize, e: usize| if ev[e][1] as usize == r { h[e] } else { h[e].conj() };
-    let values = block.values(
-        mesh,
-        |v| c64::new(-nb.edges_of(v).iter().map(|&e| h[e as usize].re).sum::<f64>(), 0.0),
-        |_, w, e| entry(w, e),
-    );
+    let diag = |v: usize| -nb.edges_of(v).iter().map(|&e| h[e as usize].re).sum::<f64>();
     let mut rhs = Mat::<c64>::zeros(block.len(), 1);
     for (j, &v) in block.free.iter().enumerate() {
         let v = v as usize;
@@ -65,9 +105,23 @@ pub(crate) fn solve(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64
             }
         }
     }
+    let mut took_split = false;
     if block.len() > 0 {
-        let l = meridian_operators::solver::factor_values::<c64>(symbolic.len_val());
-        cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, l, rhs.as_mut())?;
+        let real = split
+            .then(|| SupernodalNumeric::new(&symbolic, block.pattern.as_ref()))
+            .flatten()
+            .filter(|_| trailing_is(&symbolic, &block, &coupled, t));
+        if let Some(numeric) = real {
+            let values = block.values(mesh, diag, |_, _, e| h[e].re);
+            let imaginary = |v: usize, e: usize| entry(v, e).im;
+            let split = Split { symbolic: &symbolic, block: &block, numeric: &numeric, t };
+            split.solve(mesh, &values, imaginary, rhs.as_mut())?;
+            took_split = true;
+        } else {
+            let values = block.values(mesh, |v| c64::new(diag(v), 0.0), |_, w, e| entry(w, e));
+            let l = meridian_operators::solver::factor_values::<c64>(symbolic.len_val());
+            cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, l, rhs.as_mut())?;
+        }
     }
     for (j, &v) in block.free.iter().enumerate() {
         z[v as usize] = rhs[(j, 0)];
@@ -75,7 +129,92 @@ pub(crate) fn solve(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64
     if z.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
         return Err(OperatorsError::Singular { reason: "non-finite LSCM solution".into() }.into());
     }
-    Ok(z.iter().map(|c| [c.re, c.im]).collect())
+    Ok((z.iter().map(|c| [c.re, c.im]).collect(), took_split))
+}
+
+/// Whether the analysis orders exactly the `t` coupled free vertices last.
+fn trailing_is(
+    symbolic: &SymbolicCholesky<u32>,
+    block: &FreeBlock,
+    coupled: &[bool],
+    t: usize,
+) -> bool {
+    let Some(perm) = symbolic.perm() else { return t == 0 };
+    let fwd = perm.arrays().0;
+    let start = block.len() - t;
+    fwd[start..].iter().all(|&j| coupled[block.free[j as usize] as usize])
+}
+
+/// The real-factor path: `H_ff = K_ff − iB` with `B` non-zero only among the `t` coupled
+/// vertices, ordered last. The real `K_ff` is factored (real arithmetic, half the memory of the
+/// complex factor); eliminating its leading block leaves the real Schur complement `S` of the
+/// coupled vertices, and `H_ff`'s is `S − iB_cc` (the leading block and its coupling to them are
+/// real), factored dense. The solve eliminates the leading block on the real and imaginary
+/// parts as two real columns and solves the coupled vertices with the complex dense factor.
+struct Split<'a> {
+    symbolic: &'a SymbolicCholesky<u32>,
+    block: &'a FreeBlock,
+    numeric: &'a SupernodalNumeric,
+    t: usize,
+}
+
+impl Split<'_> {
+    /// Solves `H_ff z = rhs` in place; `values` are `K_ff`'s on the block's pattern and
+    /// `imaginary(v, e)` is `Im H[v, w]` for the edge `e` joining `v` to `w`.
+    fn solve(
+        &self,
+        mesh: &TriMesh,
+        values: &[f64],
+        imaginary: impl Fn(usize, usize) -> f64,
+        mut rhs: MatMut<'_, c64>,
+    ) -> Result<()> {
+        let (symbolic, block, numeric, t) = (self.symbolic, self.block, self.numeric, self.t);
+        let mut l = meridian_operators::solver::factor_values::<f64>(symbolic.len_val());
+        numeric.factor(symbolic, values, &mut l)?;
+        let start = block.len() - t;
+        let schur = if t > 0 {
+            let s = numeric.trailing_schur(symbolic, &l, t)?;
+            let mut sc = Mat::<c64>::from_fn(t, t, |i, j| c64::new(s[(i, j)], 0.0));
+            let (fwd, inv) = symbolic.perm().map(|p| p.arrays()).unwrap_or((&[], &[]));
+            let nb = mesh.vertex_neighbours();
+            for i in 0..t {
+                let v = block.free[fwd[start + i] as usize] as usize;
+                for (&w, &e) in nb.of(v).iter().zip(nb.edges_of(v)) {
+                    let lw = block.local[w as usize];
+                    if lw == u32::MAX || (inv[lw as usize] as usize) < start {
+                        continue;
+                    }
+                    sc[(i, inv[lw as usize] as usize - start)].im += imaginary(v, e as usize);
+                }
+            }
+            let llt = sc.llt(Side::Lower).map_err(|e| match e {
+                LltError::NonPositivePivot { index } => {
+                    OperatorsError::NotPositiveDefinite { pivot: start + index }
+                }
+            })?;
+            Some(llt)
+        } else {
+            None
+        };
+        let nf = block.len();
+        let mut x =
+            Mat::<f64>::from_fn(nf, 2, |i, j| if j == 0 { rhs[(i, 0)].re } else { rhs[(i, 0)].im });
+        numeric.solve_in_place_with_schur(symbolic, &l, x.as_mut(), t, |mut w| {
+            if let Some(llt) = &schur {
+                let wc = Mat::<c64>::from_fn(t, 1, |i, _| c64::new(w[(i, 0)], w[(i, 1)]));
+                let y = llt.solve(&wc);
+                for i in 0..t {
+                    w[(i, 0)] = y[(i, 0)].re;
+                    w[(i, 1)] = y[(i, 0)].im;
+                }
+            }
+            Ok(())
+        })?;
+        for i in 0..nf {
+            rhs[(i, 0)] = c64::new(x[(i, 0)], x[(i, 1)]);
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -125,12 +264,15 @@ mod tests {
             vec![(0, [0.3, -0.2]), (lp[3], [1.0, 0.25])],
             vec![(lp[1], [0.0, 0.0]), (lp[9], [0.5, 0.8]), (lp[17], [-0.4, 0.6])],
         ] {
-            let ours = solve(&mesh, &pins).expect("complex solve");
             let reference = real_reference(&mesh, &pins);
-            let err = max_difference(&ours, &reference);
-            assert!(err < 1e-10, "pins {pins:?}: max difference {err}");
-            for &(v, q) in &pins {
-                assert_eq!(ours[v as usize], q);
+            for split in [false, true] {
+                let (ours, took) = solve_as(&mesh, &pins, Some(split)).expect("solve");
+                assert_eq!(took, split);
+                let err = max_difference(&ours, &reference);
+                assert!(err < 1e-10, "split {split}, pins {pins:?}: max difference {err}");
+                for &(v, q) in &pins {
+                    assert_eq!(ours[v as usize], q);
+                }
             }
         }
     }
@@ -153,8 +295,12 @@ mod tests {
             (lp[2] + nv, [3.0, 0.0]),
             (lp[15] + nv, [3.0, 1.5]),
         ];
-        let err =
-            max_difference(&solve(&mesh, &pins).expect("solve"), &real_reference(&mesh, &pins));
-        assert!(err < 1e-10, "max difference {err}");
+        let reference = real_reference(&mesh, &pins);
+        for split in [false, true] {
+            let (ours, took) = solve_as(&mesh, &pins, Some(split)).expect("solve");
+            assert_eq!(took, split);
+            let err = max_difference(&ours, &reference);
+            assert!(err < 1e-10, "split {split}: max difference {err}");
+        }
     }
 }

@@ -37,7 +37,7 @@ pub use buffer::factor_values;
 pub use lu::LuSolver;
 pub use numeric::{FactorScalar, FactorScratch, SupernodalNumeric};
 pub use ops::{add_scaled, submatrix};
-pub use ordering::nested_dissection;
+pub use ordering::{nested_dissection, order_last};
 pub use quadratic::MinQuadWithFixed;
 pub use rotation::closest_rotation;
 pub use spd::{FillOrdering, ND_MIN_N, SUPERNODAL_MIN_N, SpdSolver, SpdSymbolic};

@@ -55,6 +55,68 @@ pub fn nested_dissection(a: SymbolicSparseColMatRef<'_, u32>) -> Result<(Vec<u32
     Ok((fwd, inv))
 }
 
+/// A fill-reducing permutation `(fwd, inv)` of the symmetric pattern `a` (as for
+/// [`nested_dissection`]) that orders the unknowns flagged in `last` after all the others, in
+/// increasing index order, and the others by faer's approximate minimum degree on the graph
+/// they induce (by [`nested_dissection`] from [`super::ND_MIN_N`] of them). Eliminating the
+/// others first leaves the Schur complement of the flagged ones as the factor's trailing block
+/// (see [`super::SupernodalNumeric::trailing_schur`]).
+///
+/// # Errors
+/// [`OperatorsError::DimensionMismatch`] for a non-square pattern or a `last` of another
+/// length, [`OperatorsError::Resource`] when the minimum-degree scratch cannot be allocated.
+pub fn order_last(
+    a: SymbolicSparseColMatRef<'_, u32>,
+    last: &[bool],
+) -> Result<(Vec<u32>, Vec<u32>)> {
+    let n = a.nrows();
+    for (what, got) in [("square pattern columns", a.ncols()), ("flags of unknowns", last.len())] {
+        if got != n {
+            return Err(OperatorsError::DimensionMismatch { what, expected: n, got });
+        }
+    }
+    let mut local = vec![u32::MAX; n];
+    let kept: Vec<u32> = (0..n as u32).filter(|&j| !last[j as usize]).collect();
+    for (k, &j) in kept.iter().enumerate() {
+        local[j as usize] = k as u32;
+    }
+    // The induced pattern: local indices increase with the original ones, so rows stay sorted.
+    let mut col_ptr = Vec::with_capacity(kept.len() + 1);
+    let mut row_idx = Vec::with_capacity(a.row_idx().len());
+    col_ptr.push(0u32);
+    for &j in &kept {
+        row_idx.extend(
+            a.row_idx_of_col_raw(j as usize)
+                .iter()
+                .map(|&r| local[r as usize])
+                .filter(|&r| r != u32::MAX),
+        );
+        col_ptr.push(row_idx.len() as u32);
+    }
+    let m = kept.len();
+    let sub = SymbolicSparseColMatRef::new_checked(m, m, &col_ptr, None, &row_idx);
+    let perm = if m >= super::ND_MIN_N {
+        nested_dissection(sub)?.0
+    } else {
+        let mut out = vec![0u32; m];
+        if m > 0 {
+            let (mut perm, mut perm_inv) = (vec![0u32; m], vec![0u32; m]);
+            let mut mem = MemBuffer::try_new(amd::order_scratch::<u32>(m, row_idx.len()))
+                .map_err(|_| OperatorsError::Resource(faer::sparse::FaerError::OutOfMemory))?;
+            amd::order(&mut perm, &mut perm_inv, sub, Default::default(), MemStack::new(&mut mem))?;
+            out = perm;
+        }
+        out
+    };
+    let mut fwd: Vec<u32> = perm.iter().map(|&k| kept[k as usize]).collect();
+    fwd.extend((0..n as u32).filter(|&j| last[j as usize]));
+    let mut inv = vec![0u32; n];
+    for (i, &f) in fwd.iter().enumerate() {
+        inv[f as usize] = i as u32;
+    }
+    Ok((fwd, inv))
+}
+
 /// An undirected graph without self-loops in compressed rows (sorted neighbours).
 struct Graph {
     xadj: Vec<u32>,
@@ -321,7 +383,7 @@ fn leaf(g: &Graph, ids: &[u32], out: &mut [u32]) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::nested_dissection;
+    use super::{nested_dissection, order_last};
     use crate::laplacian::cotan_laplacian;
 
     #[test]
@@ -339,5 +401,24 @@ mod tests {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
         let again = pool.install(|| nested_dissection(l.symbolic()).unwrap());
         assert_eq!(again.0, fwd);
+    }
+
+    #[test]
+    fn order_last_puts_the_flagged_unknowns_last() {
+        let s = meridian_mesh_core::shapes::torus(1.0, 0.3, 40, 20).unwrap();
+        let l = cotan_laplacian(&s).unwrap();
+        let n = s.n_vertices();
+        let last: Vec<bool> = (0..n).map(|i| i % 37 == 3).collect();
+        let t = last.iter().filter(|&&b| b).count();
+        let (fwd, inv) = order_last(l.symbolic(), &last).unwrap();
+        let mut seen = vec![false; n];
+        for (i, &f) in fwd.iter().enumerate() {
+            assert!(!seen[f as usize]);
+            seen[f as usize] = true;
+            assert_eq!(inv[f as usize] as usize, i);
+            assert_eq!(last[f as usize], i >= n - t, "position {i}");
+        }
+        assert!(fwd[n - t..].windows(2).all(|w| w[0] < w[1]));
+        assert!(order_last(l.symbolic(), &last[1..]).is_err());
     }
 }
