@@ -12,14 +12,32 @@ use super::numeric::FactorScalar;
 const HUGE_MIN_BYTES: usize = 4 << 20;
 
 /// A vector of `len` zeros for a factor's values, its pages huge where the OS supports it.
+///
+/// The zeros come from the allocator's zeroed allocation: a buffer this large is a fresh
+/// mapping whose pages the OS zeroes on first touch, so no pass writes zeros ahead of the
+/// factor (on the 1M-face LSCM factor that pass was hundreds of megabytes).
 pub fn factor_values<T: FactorScalar>(len: usize) -> Vec<T> {
-    let mut v: Vec<T> = Vec::with_capacity(len);
-    let bytes = len * std::mem::size_of::<T>();
-    if bytes >= HUGE_MIN_BYTES {
-        advise_huge(v.as_mut_ptr().cast::<u8>(), bytes);
+    let Ok(layout) = std::alloc::Layout::array::<T>(len) else {
+        // Too large to allocate at all: let the vector report it.
+        return vec![T::ZERO; len];
+    };
+    if layout.size() == 0 {
+        return Vec::new();
     }
-    v.resize(len, T::ZERO);
-    v
+    // SAFETY: `layout` has a non-zero size. `FactorScalar` is sealed to `f64` and `c64`, for
+    // which all-zero bytes are the value zero, so the zeroed allocation holds `len` valid
+    // values, allocated by the global allocator with `T`'s layout as `Vec` requires.
+    #[allow(unsafe_code)]
+    unsafe {
+        let ptr = std::alloc::alloc_zeroed(layout);
+        if ptr.is_null() {
+            std::alloc::handle_alloc_error(layout);
+        }
+        if layout.size() >= HUGE_MIN_BYTES {
+            advise_huge(ptr, layout.size());
+        }
+        Vec::from_raw_parts(ptr.cast::<T>(), len, len)
+    }
 }
 
 #[cfg(target_os = "linux")]

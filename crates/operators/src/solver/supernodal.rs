@@ -234,10 +234,10 @@ impl<'a> Factor<'a> {
         rest_index: &[u32],
         k: usize,
     ) {
-        if k == 1 {
-            self.forward_k(order, own, c0, c1, tail, rest_index, 1)
-        } else {
-            self.forward_k(order, own, c0, c1, tail, rest_index, k)
+        match k {
+            1 => self.forward_k(order, own, c0, c1, tail, rest_index, 1),
+            2 => self.forward_k(order, own, c0, c1, tail, rest_index, 2),
+            _ => self.forward_k(order, own, c0, c1, tail, rest_index, k),
         }
     }
 
@@ -253,10 +253,10 @@ impl<'a> Factor<'a> {
         rest_index: &[u32],
         k: usize,
     ) {
-        if k == 1 {
-            self.backward_k(order, own, c0, c1, tail, rest_index, 1)
-        } else {
-            self.backward_k(order, own, c0, c1, tail, rest_index, k)
+        match k {
+            1 => self.backward_k(order, own, c0, c1, tail, rest_index, 1),
+            2 => self.backward_k(order, own, c0, c1, tail, rest_index, 2),
+            _ => self.backward_k(order, own, c0, c1, tail, rest_index, k),
         }
     }
 
@@ -379,6 +379,10 @@ impl<'a> Factor<'a> {
                 let below = &col[m..];
                 if k == 1 {
                     tmp[0] -= dot(below, &gathered);
+                } else if k == 2 {
+                    let [a, b] = dot2(below, &gathered);
+                    tmp[0] -= a;
+                    tmp[1] -= b;
                 } else {
                     for (g, &l) in gathered.chunks_exact(k).zip(below) {
                         for (t, v) in tmp.iter_mut().zip(g) {
@@ -413,9 +417,40 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
+/// `Σ aᵢ bᵢ` for the two interleaved columns of `b` (`b[2i]`, `b[2i + 1]`), four rows at a time
+/// in separate partial sums as in [`dot`]: the real and imaginary parts of a complex
+/// right-hand side.
+fn dot2(a: &[f64], b: &[f64]) -> [f64; 2] {
+    let mut acc = [[0.0; 2]; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(8));
+    let (ar, br) = (ac.remainder(), bc.remainder());
+    for (x, y) in ac.zip(bc) {
+        for j in 0..4 {
+            acc[j][0] += x[j] * y[2 * j];
+            acc[j][1] += x[j] * y[2 * j + 1];
+        }
+    }
+    let mut tail = [0.0; 2];
+    for (x, y) in ar.iter().zip(br.chunks_exact(2)) {
+        tail[0] += x * y[0];
+        tail[1] += x * y[1];
+    }
+    [0, 1].map(|c| (acc[0][c] + acc[1][c]) + (acc[2][c] + acc[3][c]) + tail[c])
+}
+
 #[cfg(test)]
 mod tests {
     use faer::Mat;
+
+    #[test]
+    fn paired_dot_equals_the_plain_sums_for_every_remainder() {
+        for n in 0..13 {
+            let a: Vec<f64> = (0..n).map(|i| 1.0 + i as f64 * 0.5).collect();
+            let b: Vec<f64> = (0..2 * n).map(|i| 2.0 - i as f64 * 0.25).collect();
+            let plain = [0, 1].map(|c| (0..n).map(|i| a[i] * b[2 * i + c]).sum::<f64>());
+            assert_eq!(super::dot2(&a, &b), plain, "length {n}");
+        }
+    }
 
     #[test]
     fn four_way_dot_equals_the_plain_sum_for_every_remainder() {
@@ -441,7 +476,7 @@ mod tests {
         let a = add_scaled(&m, &l, -1e-2).unwrap();
         let solver = SpdSolver::new(&a).unwrap();
         let n = s.n_vertices();
-        for k in [1, 3] {
+        for k in [1, 2, 3] {
             let b = Mat::<f64>::from_fn(n, k, |i, j| ((i * 7 + j * 13) % 11) as f64 - 5.0);
             let x = solver.solve(b.as_ref()).unwrap();
             let r = &a * &x - &b;
@@ -462,7 +497,7 @@ mod tests {
             assert!(sym.parallel_solve(), "{ordering:?}: no split");
             let solver = SpdSolver::with_symbolic(&sym, &a).unwrap();
             let n = s.n_vertices();
-            for k in [1, 3] {
+            for k in [1, 2, 3] {
                 let b = Mat::<f64>::from_fn(n, k, |i, j| ((i * 7 + j * 13) % 11) as f64 - 5.0);
                 let x = solver.solve(b.as_ref()).unwrap();
                 let rel = (&a * &x - &b).norm_l2() / b.norm_l2();
