@@ -117,8 +117,22 @@ pub fn lscm(mesh: &TriMesh) -> Result<Vec<[f64; 2]>> {
 /// [`ParameterizationError::InvalidPins`] for out-of-range or repeated pins or fewer than two on
 /// some component, [`ParameterizationError::CoincidentPins`], and the checks of [`lscm`].
 pub fn lscm_with_pins(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64; 2]>> {
-    let (patches, vcomp) = patches_and_components(mesh)?;
-    solve(mesh, &patches, &vcomp, pins)
+    let n = mesh.n_vertices();
+    if mesh.n_faces() == 0 || pins.iter().any(|&(v, _)| v as usize >= n) {
+        let (patches, vcomp) = patches_and_components(mesh)?;
+        return solve(mesh, &patches, &vcomp, pins);
+    }
+    // The pattern work needs the pins' vertices alone, so it runs beside the input checks;
+    // a failed check is reported first, as without the overlap.
+    let (checked, prepared) = rayon::join(
+        || {
+            let (patches, vcomp) = patches_and_components(mesh)?;
+            check_pins(mesh, &patches, &vcomp, pins)
+        },
+        || crate::lscm_solve::prepare(mesh, pins, None),
+    );
+    checked?;
+    Ok(crate::lscm_solve::finish(mesh, prepared?)?.0)
 }
 
 fn check_pins(

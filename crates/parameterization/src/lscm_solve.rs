@@ -67,16 +67,30 @@ fn split_pays(t: usize, n_free: usize) -> bool {
 /// Minimises the conformal energy with `pins` (vertex, uv) fixed, the pins already checked
 /// (in range, distinct, two per component).
 pub(crate) fn solve(mesh: &TriMesh, pins: &[(u32, [f64; 2])]) -> Result<Vec<[f64; 2]>> {
-    Ok(solve_as(mesh, pins, None)?.0)
+    Ok(finish(mesh, prepare(mesh, pins, None)?)?.0)
 }
 
-/// [`solve`], the real-factor path asked for or not by `split` (tests), else chosen by
-/// [`split_pays`]; also whether that path was taken (it needs a supernodal analysis).
-fn solve_as(
+/// The pattern work of a solve (the free block, its analysis and the edge entries of `H`),
+/// which depends on the pins' vertices and the mesh alone: [`crate::lscm_with_pins`] runs it
+/// beside the input checks.
+pub(crate) struct Prepared {
+    is_fixed: Vec<bool>,
+    z: Vec<c64>,
+    coupled: Vec<bool>,
+    t: usize,
+    split: bool,
+    block: FreeBlock,
+    symbolic: SymbolicCholesky<u32>,
+    h: Vec<c64>,
+}
+
+/// [`Prepared`] for `pins` (in range); the real-factor path asked for or not by `split`
+/// (tests), else chosen by [`split_pays`].
+pub(crate) fn prepare(
     mesh: &TriMesh,
     pins: &[(u32, [f64; 2])],
     split: Option<bool>,
-) -> Result<(Vec<[f64; 2]>, bool)> {
+) -> Result<Prepared> {
     let n = mesh.n_vertices();
     let mut is_fixed = vec![false; n];
     let mut z = vec![c64::new(0.0, 0.0); n];
@@ -91,6 +105,13 @@ fn solve_as(
     let (analysed, h) =
         rayon::join(|| cholesky::analysed_block(mesh, &is_fixed, last), || edge_entries(mesh));
     let ((block, symbolic), h) = (analysed?, h?);
+    Ok(Prepared { is_fixed, z, coupled, t, split, block, symbolic, h })
+}
+
+/// Solves with the pattern work done, the pins checked; also whether the real-factor path was
+/// taken (it needs a supernodal analysis).
+pub(crate) fn finish(mesh: &TriMesh, prepared: Prepared) -> Result<(Vec<[f64; 2]>, bool)> {
+    let Prepared { is_fixed, mut z, coupled, t, split, block, symbolic, h } = prepared;
     let nb = mesh.vertex_neighbours();
     let ev = mesh.edges().vertices();
     // H[r, c] for the edge e joining r and c.
@@ -266,7 +287,8 @@ mod tests {
         ] {
             let reference = real_reference(&mesh, &pins);
             for split in [false, true] {
-                let (ours, took) = solve_as(&mesh, &pins, Some(split)).expect("solve");
+                let prepared = prepare(&mesh, &pins, Some(split)).expect("prepare");
+                let (ours, took) = finish(&mesh, prepared).expect("solve");
                 assert_eq!(took, split);
                 let err = max_difference(&ours, &reference);
                 assert!(err < 1e-10, "split {split}, pins {pins:?}: max difference {err}");
@@ -297,7 +319,8 @@ mod tests {
         ];
         let reference = real_reference(&mesh, &pins);
         for split in [false, true] {
-            let (ours, took) = solve_as(&mesh, &pins, Some(split)).expect("solve");
+            let prepared = prepare(&mesh, &pins, Some(split)).expect("prepare");
+            let (ours, took) = finish(&mesh, prepared).expect("solve");
             assert_eq!(took, split);
             let err = max_difference(&ours, &reference);
             assert!(err < 1e-10, "split {split}: max difference {err}");
