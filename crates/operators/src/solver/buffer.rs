@@ -4,12 +4,18 @@
 //! thousands of page faults, each clearing its page, and they showed as 5–10 % of a one-shot
 //! factor-and-solve. Asking Linux for transparent huge pages (`madvise(MADV_HUGEPAGE)`, the
 //! machines' setting being "madvise") before the first write makes it a few dozen 2 MiB faults.
-//! Elsewhere, or when the call fails, the buffer is an ordinary vector.
+//! Buffers beyond [`HUGE_MAX_BYTES`] keep ordinary pages (see there). Elsewhere, or when the
+//! call fails, the buffer is an ordinary vector.
 
 use super::numeric::FactorScalar;
 
 /// Below this many bytes a buffer is left to the allocator's ordinary pages.
 const HUGE_MIN_BYTES: usize = 4 << 20;
+/// Above this many bytes too: with the machines' `defrag` setting ("madvise") a fault in an
+/// advised range compacts memory synchronously when no huge page is free, and a factor of
+/// hundreds of megabytes met that often. The 1M-face LSCM factor (549 MB) took 0.76–2.2 s with
+/// huge pages and a steady 0.9–1.2 s without; the 24–44 MB cap factors gain from them.
+const HUGE_MAX_BYTES: usize = 64 << 20;
 
 /// A vector of `len` zeros for a factor's values, its pages huge where the OS supports it.
 ///
@@ -33,7 +39,7 @@ pub fn factor_values<T: FactorScalar>(len: usize) -> Vec<T> {
         if ptr.is_null() {
             std::alloc::handle_alloc_error(layout);
         }
-        if layout.size() >= HUGE_MIN_BYTES {
+        if (HUGE_MIN_BYTES..=HUGE_MAX_BYTES).contains(&layout.size()) {
             advise_huge(ptr, layout.size());
         }
         Vec::from_raw_parts(ptr.cast::<T>(), len, len)
