@@ -72,18 +72,21 @@ fn analyse(block: &FreeBlock, last: Option<&[bool]>) -> Result<SymbolicCholesky<
 /// Factors the Hermitian positive-definite matrix with lower triangle `values` on `pattern`
 /// (analysed by `symbolic`) and solves `A X = B` in place in `rhs`. `l` holds the factor: any
 /// `symbolic.len_val()` values (every value is overwritten; the callers take
-/// `meridian_operators::solver::factor_values`, huge pages for a large factor). A supernodal analysis is factored by
-/// the operators' [`SupernodalNumeric`] (independent subtrees in parallel, far less overhead
-/// per supernode than faer's) and solved by its plain sweeps, a simplicial one by faer.
+/// `meridian_operators::solver::factor_values`, huge pages for a large factor). With
+/// `numeric`, the plan [`SupernodalNumeric::new`] gives for a supernodal analysis (the callers
+/// build it beside the values), the operators' factor (independent subtrees in parallel, far
+/// less overhead per supernode than faer's) and its plain sweeps are used; without, faer's
+/// simplicial factor.
 pub(crate) fn factor_solve<T: FactorScalar>(
     symbolic: &SymbolicCholesky<u32>,
     pattern: SymbolicSparseColMatRef<'_, u32>,
+    numeric: Option<&SupernodalNumeric>,
     values: &[T],
     mut l: Vec<T>,
     rhs: MatMut<'_, T>,
 ) -> Result<()> {
     l.resize(symbolic.len_val(), T::ZERO);
-    if let Some(numeric) = SupernodalNumeric::new(symbolic, pattern) {
+    if let Some(numeric) = numeric {
         numeric.factor(symbolic, values, &mut l)?;
         numeric.solve_in_place(symbolic, &l, rhs)?;
         return Ok(());

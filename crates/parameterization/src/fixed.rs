@@ -6,10 +6,11 @@ use faer::sparse::Triplet;
 use meridian_mesh_core::TriMesh;
 use meridian_operators::SparseMatrix;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
-use meridian_operators::solver::LuSolver;
+use meridian_operators::solver::{LuSolver, SupernodalNumeric};
 
 use crate::boundary::{BoundaryShape, map_to_shape, shape_width};
 use crate::check::patches;
+
 use crate::cholesky;
 use crate::error::{ParameterizationError, Result};
 
@@ -112,10 +113,16 @@ fn laplace_solve(
     let ((block, symbolic), w) = (analysed?, w?);
     let nb = mesh.vertex_neighbours();
     // Positive semi-definite, definite on the free rows once every component has a fixed vertex.
-    let values = block.values(
-        mesh,
-        |v| nb.edges_of(v).iter().map(|&e| w[e as usize]).sum::<f64>(),
-        |_, _, e| -w[e],
+    // The factorisation plan and the values are independent: built side by side.
+    let (numeric, values) = rayon::join(
+        || SupernodalNumeric::new(&symbolic, block.pattern.as_ref()),
+        || {
+            block.values(
+                mesh,
+                |v| nb.edges_of(v).iter().map(|&e| w[e as usize]).sum::<f64>(),
+                |_, _, e| -w[e],
+            )
+        },
     );
     let mut x = Mat::<f64>::zeros(n, 2);
     for &(v, q) in fixed {
@@ -134,7 +141,8 @@ fn laplace_solve(
     }
     if block.len() > 0 {
         let l = meridian_operators::solver::factor_values::<f64>(symbolic.len_val());
-        cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, l, rhs.as_mut())?;
+        let (pattern, numeric) = (block.pattern.as_ref(), numeric.as_ref());
+        cholesky::factor_solve(&symbolic, pattern, numeric, &values, l, rhs.as_mut())?;
     }
     for (j, &v) in block.free.iter().enumerate() {
         let (a, b) = (rhs[(j, 0)], rhs[(j, 1)]);

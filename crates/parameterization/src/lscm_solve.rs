@@ -128,20 +128,31 @@ pub(crate) fn finish(mesh: &TriMesh, prepared: Prepared) -> Result<(Vec<[f64; 2]
     }
     let mut took_split = false;
     if block.len() > 0 {
-        let real = split
-            .then(|| SupernodalNumeric::new(&symbolic, block.pattern.as_ref()))
-            .flatten()
-            .filter(|_| trailing_is(&symbolic, &block, &coupled, t));
-        if let Some(numeric) = real {
-            let values = block.values(mesh, diag, |_, _, e| h[e].re);
-            let imaginary = |v: usize, e: usize| entry(v, e).im;
-            let split = Split { symbolic: &symbolic, block: &block, numeric: &numeric, t };
-            split.solve(mesh, &values, imaginary, rhs.as_mut())?;
-            took_split = true;
-        } else {
-            let values = block.values(mesh, |v| c64::new(diag(v), 0.0), |_, w, e| entry(w, e));
-            let l = meridian_operators::solver::factor_values::<c64>(symbolic.len_val());
-            cholesky::factor_solve(&symbolic, block.pattern.as_ref(), &values, l, rhs.as_mut())?;
+        let pattern = block.pattern.as_ref();
+        let real = split && trailing_is(&symbolic, &block, &coupled, t);
+        let complex_values =
+            || block.values(mesh, |v| c64::new(diag(v), 0.0), |_, w, e| entry(w, e));
+        // The factorisation plan and the values are independent: built side by side.
+        let (numeric, (real_values, mut values)) = rayon::join(
+            || SupernodalNumeric::new(&symbolic, pattern),
+            || match real {
+                true => (Some(block.values(mesh, diag, |_, _, e| h[e].re)), None),
+                false => (None, Some(complex_values())),
+            },
+        );
+        match (&numeric, real_values) {
+            (Some(numeric), Some(real_values)) => {
+                let imaginary = |v: usize, e: usize| entry(v, e).im;
+                let split = Split { symbolic: &symbolic, block: &block, numeric, t };
+                split.solve(mesh, &real_values, imaginary, rhs.as_mut())?;
+                took_split = true;
+            }
+            _ => {
+                let values = values.get_or_insert_with(complex_values);
+                let l = meridian_operators::solver::factor_values::<c64>(symbolic.len_val());
+                let numeric = numeric.as_ref();
+                cholesky::factor_solve(&symbolic, pattern, numeric, values, l, rhs.as_mut())?;
+            }
         }
     }
     for (j, &v) in block.free.iter().enumerate() {
