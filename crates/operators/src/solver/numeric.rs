@@ -96,11 +96,11 @@ mod private {
         fn solve_factor(
             _sym: &SymbolicSupernodalCholesky<u32>,
             perm: Option<(&[u32], &[u32])>,
-            _plan: &SweepPlan,
+            plan: &SweepPlan,
             f: &Structure<'_, Self>,
             rhs: MatMut<'_, Self>,
         ) {
-            super::generic_solve(f, perm, rhs);
+            super::generic_solve(f, plan, perm, rhs);
         }
     }
 }
@@ -551,6 +551,7 @@ fn check_length(what: &'static str, expected: usize, got: usize) -> Result<()> {
 /// Solves with the factor in `f.values`, permuting in and out of row-major work.
 fn generic_solve<T: FactorScalar>(
     f: &Structure<'_, T>,
+    plan: &SweepPlan,
     perm: Option<(&[u32], &[u32])>,
     mut rhs: MatMut<'_, T>,
 ) {
@@ -567,9 +568,9 @@ fn generic_solve<T: FactorScalar>(
         }
     }
     if k == 1 {
-        sweep(f, f.values, &mut x, 1);
+        sweeps(f, plan, &mut x, 1);
     } else {
-        sweep(f, f.values, &mut x, k);
+        sweeps(f, plan, &mut x, k);
     }
     for i in 0..n {
         let dst = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
@@ -579,16 +580,88 @@ fn generic_solve<T: FactorScalar>(
     }
 }
 
-/// `L Lᴴ y = x` in place on the permuted row-major `x` (`k` values per row). Each supernode's
-/// rows below its diagonal block are touched once: the forward sweep sums their update in a
-/// contiguous buffer and scatters it, the backward one gathers them first.
+/// `L Lᴴ y = x` in place on the permuted row-major `x` (`k` values per row). With a parallel
+/// `plan`, its independent subtrees are swept on their own rows in parallel, each summing its
+/// updates of the rest's rows in its own buffer (added in group order, so the result does not
+/// depend on the schedule); the rest is swept after them forward and before them backward.
 #[inline(always)]
-fn sweep<T: FactorScalar>(f: &Structure<'_, T>, l: &[T], x: &mut [T], k: usize) {
+fn sweeps<T: FactorScalar>(f: &Structure<'_, T>, plan: &SweepPlan, x: &mut [T], k: usize) {
     let ns = f.sym.n_supernodes();
+    let n = x.len() / k;
+    if !plan.parallel() {
+        forward(f, 0..ns, x, 0, n, &mut [], &[], k);
+        backward(f, (0..ns).rev(), x, 0, n, &[], &[], k);
+        return;
+    }
+    let len = plan.rest_cols.len() * k;
+    let bufs: Vec<Vec<T>> = group_rows(x, plan, k)
+        .into_par_iter()
+        .map(|(g, own)| {
+            let mut buf = vec![T::ZERO; len];
+            forward(f, g.lo..g.hi, own, g.c_lo, g.c_hi, &mut buf, &plan.rest_index, k);
+            buf
+        })
+        .collect();
+    for buf in &bufs {
+        for (&c, b) in plan.rest_cols.iter().zip(buf.chunks_exact(k)) {
+            let c = c as usize;
+            for (t, &v) in x[c * k..(c + 1) * k].iter_mut().zip(b) {
+                *t = t.minus(v);
+            }
+        }
+    }
+    forward(f, plan.rest.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k);
+    backward(f, plan.rest.iter().rev().map(|&s| s as usize), x, 0, n, &[], &[], k);
+    let mut tail = Vec::with_capacity(len);
+    for &c in &plan.rest_cols {
+        tail.extend_from_slice(&x[c as usize * k..(c as usize + 1) * k]);
+    }
+    let tail = &tail[..];
+    group_rows(x, plan, k).into_par_iter().for_each(|(g, own)| {
+        backward(f, (g.lo..g.hi).rev(), own, g.c_lo, g.c_hi, tail, &plan.rest_index, k)
+    });
+}
+
+/// The row-major work `x` (`k` values per row) cut into the columns of each group of `plan`.
+fn group_rows<'x, T>(
+    x: &'x mut [T],
+    plan: &SweepPlan,
+    k: usize,
+) -> Vec<(super::sweep_plan::Group, &'x mut [T])> {
+    let mut parts = Vec::with_capacity(plan.groups.len());
+    let mut left = x;
+    let mut at = 0;
+    for g in &plan.groups {
+        let (_, tail) = std::mem::take(&mut left).split_at_mut((g.c_lo - at) * k);
+        let (own, tail) = tail.split_at_mut((g.c_hi - g.c_lo) * k);
+        parts.push((*g, own));
+        left = tail;
+        at = g.c_hi;
+    }
+    parts
+}
+
+/// `L y = b` over the supernodes `order` (ascending) on rows `c0..c1` held in `own`; updates of
+/// rows from `c1` on (the rest's) are summed into `tail` at their `rest_index`. Each
+/// supernode's update of its rows below is summed in a contiguous buffer and scattered once.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn forward<T: FactorScalar>(
+    f: &Structure<'_, T>,
+    order: impl Iterator<Item = usize>,
+    own: &mut [T],
+    c0: usize,
+    c1: usize,
+    tail: &mut [T],
+    rest_index: &[u32],
+    k: usize,
+) {
+    let l = f.values;
     let mut xj = vec![T::ZERO; k];
     let mut tmp: Vec<T> = Vec::new();
-    for s in 0..ns {
+    for s in order {
         let (b, m, v0, v1) = f.cols(s);
+        let b = b - c0;
         let rows = f.rows(s);
         let nr = m + rows.len();
         let blk = &l[v0..v1];
@@ -597,13 +670,13 @@ fn sweep<T: FactorScalar>(f: &Structure<'_, T>, l: &[T], x: &mut [T], k: usize) 
         for j in 0..m {
             let col = &blk[j * nr..(j + 1) * nr];
             let inv = 1.0 / col[j].re();
-            for (t, v) in xj.iter_mut().zip(&mut x[(b + j) * k..(b + j + 1) * k]) {
+            for (t, v) in xj.iter_mut().zip(&mut own[(b + j) * k..(b + j + 1) * k]) {
                 *v = v.scale(inv);
                 *t = *v;
             }
             for i in j + 1..m {
                 let v = col[i];
-                for (t, &y) in x[(b + i) * k..(b + i + 1) * k].iter_mut().zip(&xj) {
+                for (t, &y) in own[(b + i) * k..(b + i + 1) * k].iter_mut().zip(&xj) {
                     *t = t.minus(T::ZERO.mul_acc::<false>(v, y));
                 }
             }
@@ -622,19 +695,60 @@ fn sweep<T: FactorScalar>(f: &Structure<'_, T>, l: &[T], x: &mut [T], k: usize) 
         }
         for (&r, t) in rows.iter().zip(tmp.chunks_exact(k)) {
             let r = r as usize;
-            for (a, &u) in x[r * k..(r + 1) * k].iter_mut().zip(t) {
-                *a = a.minus(u);
+            let dst = if r < c1 {
+                &mut own[(r - c0) * k..(r - c0 + 1) * k]
+            } else {
+                let i = rest_index[r] as usize;
+                &mut tail[i * k..(i + 1) * k]
+            };
+            if r < c1 {
+                for (a, &u) in dst.iter_mut().zip(t) {
+                    *a = a.minus(u);
+                }
+            } else {
+                // The rest's buffer sums updates; they are subtracted when it is added.
+                for (a, &u) in dst.iter_mut().zip(t) {
+                    *a = a.plus(u);
+                }
             }
         }
     }
-    for s in (0..ns).rev() {
+}
+
+/// `Lᴴ x = y` over the supernodes `order` (descending), writing rows `c0..c1` held in `own` and
+/// reading rows from `c1` on (the rest's, already solved) in `tail` at their `rest_index`.
+/// Each supernode's rows below are gathered once into a contiguous buffer.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn backward<T: FactorScalar>(
+    f: &Structure<'_, T>,
+    order: impl Iterator<Item = usize>,
+    own: &mut [T],
+    c0: usize,
+    c1: usize,
+    tail: &[T],
+    rest_index: &[u32],
+    k: usize,
+) {
+    let l = f.values;
+    let mut xj = vec![T::ZERO; k];
+    let mut tmp: Vec<T> = Vec::new();
+    for s in order {
         let (b, m, v0, v1) = f.cols(s);
+        let b = b - c0;
         let rows = f.rows(s);
         let nr = m + rows.len();
         let blk = &l[v0..v1];
         tmp.clear();
         for &r in rows {
-            tmp.extend_from_slice(&x[r as usize * k..(r as usize + 1) * k]);
+            let r = r as usize;
+            let src = if r < c1 {
+                &own[(r - c0) * k..(r - c0 + 1) * k]
+            } else {
+                let i = rest_index[r] as usize;
+                &tail[i * k..(i + 1) * k]
+            };
+            tmp.extend_from_slice(src);
         }
         for j in (0..m).rev() {
             let col = &blk[j * nr..(j + 1) * nr];
@@ -655,12 +769,12 @@ fn sweep<T: FactorScalar>(f: &Structure<'_, T>, l: &[T], x: &mut [T], k: usize) 
             }
             for i in j + 1..m {
                 let v = col[i].conj();
-                for (a, &y) in xj.iter_mut().zip(&x[(b + i) * k..(b + i + 1) * k]) {
+                for (a, &y) in xj.iter_mut().zip(&own[(b + i) * k..(b + i + 1) * k]) {
                     *a = a.mul_acc::<false>(v, y);
                 }
             }
             let inv = 1.0 / col[j].re();
-            for (t, &a) in x[(b + j) * k..(b + j + 1) * k].iter_mut().zip(&xj) {
+            for (t, &a) in own[(b + j) * k..(b + j + 1) * k].iter_mut().zip(&xj) {
                 *t = t.minus(a).scale(inv);
             }
         }
@@ -1308,6 +1422,21 @@ mod tests {
             }
         }
         assert!(r.norm_l2() < 1e-10 * b.norm_l2(), "residual {:e}", r.norm_l2() / b.norm_l2());
+        // One column at a time (its own specialised sweep), on one thread or two: the same bits
+        // (the subtree sweeps' buffers are added in a fixed order).
+        assert!(num.parallel());
+        let single = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut y = b.subcols(1, 1).to_owned();
+                num.solve_in_place(&sym, &l, y.as_mut()).unwrap();
+                y
+            })
+        };
+        let (one, two) = (single(1), single(2));
+        assert!(one == two, "thread count changed the solve");
+        let d = (0..n).map(|i| (one[(i, 0)] - x[(i, 1)]).abs2().sqrt()).fold(0.0, f64::max);
+        assert!(d < 1e-12 * x.norm_max(), "one column vs two: {d:e}");
     }
 
     #[test]
