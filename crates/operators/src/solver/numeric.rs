@@ -394,14 +394,15 @@ impl SupernodalNumeric {
                 .map(|((g, vals, lists), w)| {
                     let scope =
                         Scope { lo: g.lo, hi: g.hi, vbase: cp[g.lo] as usize, par: Par::Seq };
-                    w.rest_buf.clear();
-                    w.rest_buf.resize(self.rest_len, T::ZERO);
+                    w.clear_rest(&f, self.rest_len);
                     w.run(&f, g.lo..g.hi, vals, lists, scope, Phase::Group)
                 })
                 .collect::<Result<Vec<()>>>()?;
         }
-        let bufs: Vec<&[T]> =
-            group_workers[..self.plan.groups.len()].iter().map(|w| &w.rest_buf[..]).collect();
+        let bufs: Vec<(&[T], &[bool])> = group_workers[..self.plan.groups.len()]
+            .iter()
+            .map(|w| (&w.rest_buf[..], &w.rest_touched[..]))
+            .collect();
         let order = self.plan.rest.iter().map(|&s| s as usize);
         let (head, next, ptr) = (&mut lists.head[..], &mut lists.next[..], &mut lists.ptr[..]);
         rest_worker.run(
@@ -826,8 +827,9 @@ struct Scope {
 enum Phase<'a, T> {
     /// A group's: then sums its supernodes' updates of the rest into its rest buffer.
     Group,
-    /// The rest's: adds the groups' rest buffers (in group order) to each supernode first.
-    Rest(&'a [&'a [T]]),
+    /// The rest's: adds the groups' rest buffers (in group order) to each supernode first,
+    /// where a group updated it.
+    Rest(&'a [(&'a [T], &'a [bool])]),
 }
 
 type Task<'a, T> = (super::sweep_plan::Group, &'a mut [T], ListsMut<'a>);
@@ -906,6 +908,9 @@ struct Worker<T> {
     /// A group's updates of the rest's blocks, and its lists of them by rest supernode.
     rest_buf: Vec<T>,
     rest_head: Vec<u32>,
+    /// The rest supernodes a group's updates reached: the only blocks of `rest_buf` written
+    /// (and, from a fresh zeroed buffer, the only pages touched).
+    rest_touched: Vec<bool>,
 }
 
 impl<T: FactorScalar> Worker<T> {
@@ -925,7 +930,27 @@ impl<T: FactorScalar> Worker<T> {
             dense,
             rest_buf: Vec::new(),
             rest_head: vec![NONE; ns],
+            rest_touched: vec![false; ns],
         })
+    }
+
+    /// A zero rest buffer of `len` values for a group: fresh from the allocator's zeroed pages
+    /// (a group updates only its ancestors, and the pages of the other blocks are never
+    /// touched), or the last factorisation's with the blocks it wrote cleared.
+    fn clear_rest(&mut self, f: &Structure<'_, T>, len: usize) {
+        if self.rest_buf.len() != len {
+            self.rest_buf = super::buffer::factor_values(len);
+            self.rest_touched.iter_mut().for_each(|t| *t = false);
+            return;
+        }
+        for &t in f.rest {
+            let t = t as usize;
+            if std::mem::take(&mut self.rest_touched[t]) {
+                let (_, _, v0, v1) = f.cols(t);
+                let off = f.rest_off[t] as usize;
+                self.rest_buf[off..off + (v1 - v0)].fill(T::ZERO);
+            }
+        }
     }
 
     /// Factors the supernodes `order` (ascending); `vals` holds the factor values from
@@ -989,7 +1014,7 @@ impl<T: FactorScalar> Worker<T> {
             }
             if let Phase::Rest(bufs) = phase {
                 let off = f.rest_off[s] as usize;
-                for buf in bufs {
+                for &(buf, _) in bufs.iter().filter(|(_, touched)| touched[s]) {
                     for (c, &u) in cur.iter_mut().zip(&buf[off..off + (v1 - v0)]) {
                         *c = c.plus(u);
                     }
@@ -1058,6 +1083,7 @@ impl<T: FactorScalar> Worker<T> {
             let (b, m, nr, v0, v1) = self.target(f, t);
             let off = f.rest_off[t] as usize;
             let cur = &mut rest_buf[off..off + (v1 - v0)];
+            self.rest_touched[t] = true;
             while d != NONE {
                 let du = d as usize;
                 let dn = next[du - lo];
