@@ -286,6 +286,24 @@ mod tests {
             .fold(0.0, f64::max)
     }
 
+    /// The complex and the real-factor paths' maps, each checked against `reference`.
+    fn both_paths(
+        mesh: &TriMesh,
+        pins: &[(u32, [f64; 2])],
+        reference: &[[f64; 2]],
+    ) -> Vec<Vec<[f64; 2]>> {
+        [false, true]
+            .map(|split| {
+                let prepared = prepare(mesh, pins, Some(split)).expect("prepare");
+                let (ours, took) = finish(mesh, prepared).expect("solve");
+                assert_eq!(took, split);
+                let err = max_difference(&ours, reference);
+                assert!(err < 1e-10, "split {split}, pins {pins:?}: max difference {err}");
+                ours
+            })
+            .into()
+    }
+
     #[test]
     fn complex_solve_equals_the_real_formulation() {
         let mesh = bent_disk();
@@ -297,12 +315,7 @@ mod tests {
             vec![(lp[1], [0.0, 0.0]), (lp[9], [0.5, 0.8]), (lp[17], [-0.4, 0.6])],
         ] {
             let reference = real_reference(&mesh, &pins);
-            for split in [false, true] {
-                let prepared = prepare(&mesh, &pins, Some(split)).expect("prepare");
-                let (ours, took) = finish(&mesh, prepared).expect("solve");
-                assert_eq!(took, split);
-                let err = max_difference(&ours, &reference);
-                assert!(err < 1e-10, "split {split}, pins {pins:?}: max difference {err}");
+            for ours in both_paths(&mesh, &pins, &reference) {
                 for &(v, q) in &pins {
                     assert_eq!(ours[v as usize], q);
                 }
@@ -329,12 +342,6 @@ mod tests {
             (lp[15] + nv, [3.0, 1.5]),
         ];
         let reference = real_reference(&mesh, &pins);
-        for split in [false, true] {
-            let prepared = prepare(&mesh, &pins, Some(split)).expect("prepare");
-            let (ours, took) = finish(&mesh, prepared).expect("solve");
-            assert_eq!(took, split);
-            let err = max_difference(&ours, &reference);
-            assert!(err < 1e-10, "split {split}: max difference {err}");
-        }
+        both_paths(&mesh, &pins, &reference);
     }
 }

@@ -568,11 +568,7 @@ fn generic_solve<T: FactorScalar>(
             x[i * k + c] = rhs[(src, c)];
         }
     }
-    if k == 1 {
-        sweeps(f, plan, &mut x, 1);
-    } else {
-        sweeps(f, plan, &mut x, k);
-    }
+    sweeps(f, plan, &mut x, k);
     for i in 0..n {
         let dst = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
         for c in 0..k {
@@ -581,69 +577,62 @@ fn generic_solve<T: FactorScalar>(
     }
 }
 
-/// `L Lᴴ y = x` in place on the permuted row-major `x` (`k` values per row). With a parallel
-/// `plan`, its independent subtrees are swept on their own rows in parallel, each summing its
-/// updates of the rest's rows in its own buffer (added in group order, so the result does not
-/// depend on the schedule); the rest is swept after them forward and before them backward.
-#[inline(always)]
+/// `L Lᴴ y = x` in place on the permuted row-major `x` (`k` values per row), scheduled by
+/// `plan` as the real sweeps are.
 fn sweeps<T: FactorScalar>(f: &Structure<'_, T>, plan: &SweepPlan, x: &mut [T], k: usize) {
-    let ns = f.sym.n_supernodes();
-    let n = x.len() / k;
-    if !plan.parallel() {
-        forward(f, 0..ns, x, 0, n, &mut [], &[], k);
-        backward(f, (0..ns).rev(), x, 0, n, &[], &[], k);
-        return;
-    }
-    let len = plan.rest_cols.len() * k;
-    let bufs: Vec<Vec<T>> = group_rows(x, plan, k)
-        .into_par_iter()
-        .map(|(g, own)| {
-            let mut buf = vec![T::ZERO; len];
-            forward(f, g.lo..g.hi, own, g.c_lo, g.c_hi, &mut buf, &plan.rest_index, k);
-            buf
-        })
-        .collect();
-    for buf in &bufs {
-        for (&c, b) in plan.rest_cols.iter().zip(buf.chunks_exact(k)) {
-            let c = c as usize;
-            for (t, &v) in x[c * k..(c + 1) * k].iter_mut().zip(b) {
-                *t = t.minus(v);
-            }
-        }
-    }
-    forward(f, plan.rest.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k);
-    backward(f, plan.rest.iter().rev().map(|&s| s as usize), x, 0, n, &[], &[], k);
-    let mut tail = Vec::with_capacity(len);
-    for &c in &plan.rest_cols {
-        tail.extend_from_slice(&x[c as usize * k..(c as usize + 1) * k]);
-    }
-    let tail = &tail[..];
-    group_rows(x, plan, k).into_par_iter().for_each(|(g, own)| {
-        backward(f, (g.lo..g.hi).rev(), own, g.c_lo, g.c_hi, tail, &plan.rest_index, k)
-    });
+    let sweeper = PlainSweeps(f);
+    super::supernodal::forward_scheduled(&sweeper, x, k, plan);
+    super::supernodal::backward_scheduled(&sweeper, x, k, plan);
 }
 
-/// The row-major work `x` (`k` values per row) cut into the columns of each group of `plan`.
-fn group_rows<'x, T>(
-    x: &'x mut [T],
-    plan: &SweepPlan,
-    k: usize,
-) -> Vec<(super::sweep_plan::Group, &'x mut [T])> {
-    let mut parts = Vec::with_capacity(plan.groups.len());
-    let mut left = x;
-    let mut at = 0;
-    for g in &plan.groups {
-        let (_, tail) = std::mem::take(&mut left).split_at_mut((g.c_lo - at) * k);
-        let (own, tail) = tail.split_at_mut((g.c_hi - g.c_lo) * k);
-        parts.push((*g, own));
-        left = tail;
-        at = g.c_hi;
+/// The sweeps of a factor of any [`FactorScalar`] as plain loops (the complex factors'; real
+/// ones take `supernodal`'s tuned loops).
+struct PlainSweeps<'a, 'f, T>(&'a Structure<'f, T>);
+
+impl<T: FactorScalar> super::supernodal::Sweeps for PlainSweeps<'_, '_, T> {
+    type T = T;
+
+    fn n_supernodes(&self) -> usize {
+        self.0.sym.n_supernodes()
     }
-    parts
+
+    fn forward(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [T],
+        c0: usize,
+        c1: usize,
+        tail: &mut [T],
+        rest_index: &[u32],
+        k: usize,
+    ) {
+        if k == 1 {
+            forward(self.0, order, own, c0, c1, tail, rest_index, 1)
+        } else {
+            forward(self.0, order, own, c0, c1, tail, rest_index, k)
+        }
+    }
+
+    fn backward(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [T],
+        c0: usize,
+        c1: usize,
+        tail: &[T],
+        rest_index: &[u32],
+        k: usize,
+    ) {
+        if k == 1 {
+            backward(self.0, order, own, c0, c1, tail, rest_index, 1)
+        } else {
+            backward(self.0, order, own, c0, c1, tail, rest_index, k)
+        }
+    }
 }
 
 /// `L y = b` over the supernodes `order` (ascending) on rows `c0..c1` held in `own`; updates of
-/// rows from `c1` on (the rest's) are summed into `tail` at their `rest_index`. Each
+/// rows from `c1` on (the rest's) are subtracted from `tail` at their `rest_index`. Each
 /// supernode's update of its rows below is summed in a contiguous buffer and scattered once.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -702,15 +691,8 @@ fn forward<T: FactorScalar>(
                 let i = rest_index[r] as usize;
                 &mut tail[i * k..(i + 1) * k]
             };
-            if r < c1 {
-                for (a, &u) in dst.iter_mut().zip(t) {
-                    *a = a.minus(u);
-                }
-            } else {
-                // The rest's buffer sums updates; they are subtracted when it is added.
-                for (a, &u) in dst.iter_mut().zip(t) {
-                    *a = a.plus(u);
-                }
+            for (a, &u) in dst.iter_mut().zip(t) {
+                *a = a.minus(u);
             }
         }
     }
@@ -1521,13 +1503,25 @@ mod tests {
         (a.symbolic().to_owned().unwrap(), a.val().to_vec(), dense)
     }
 
-    #[test]
-    fn trailing_schur_is_the_dense_schur_complement() {
+    /// [`small_system`] factored: its pattern, dense matrix, analysis, plan and factor.
+    fn small_factored() -> (
+        SymbolicSparseColMat<u32>,
+        faer::Mat<f64>,
+        SymbolicCholesky<u32>,
+        SupernodalNumeric,
+        Vec<f64>,
+    ) {
         let (p, vals, dense) = small_system();
         let sym = analyse(&p, None);
         let num = SupernodalNumeric::new(&sym, p.as_ref()).unwrap();
         let mut l = vec![0.0; sym.len_val()];
         num.factor(&sym, &vals, &mut l).unwrap();
+        (p, dense, sym, num, l)
+    }
+
+    #[test]
+    fn trailing_schur_is_the_dense_schur_complement() {
+        let (p, dense, sym, num, l) = small_factored();
         let (n, t) = (p.nrows(), 20);
         let fwd = sym.perm().unwrap().arrays().0;
         let pa = faer::Mat::from_fn(n, n, |i, j| dense[(fwd[i] as usize, fwd[j] as usize)]);
@@ -1541,13 +1535,20 @@ mod tests {
         assert!(num.trailing_schur(&sym, &l, n + 1).is_err());
     }
 
+    /// A Schur hook that solves with the dense factor `llt` in place.
+    fn solving_with(
+        llt: &faer::linalg::solvers::Llt<f64>,
+    ) -> impl FnOnce(faer::MatMut<'_, f64>) -> crate::error::Result<()> + '_ {
+        move |mut w| {
+            let z = llt.solve(&w);
+            w.copy_from(&z);
+            Ok(())
+        }
+    }
+
     #[test]
     fn schur_solve_solves_the_corrected_system() {
-        let (p, vals, dense) = small_system();
-        let sym = analyse(&p, None);
-        let num = SupernodalNumeric::new(&sym, p.as_ref()).unwrap();
-        let mut l = vec![0.0; sym.len_val()];
-        num.factor(&sym, &vals, &mut l).unwrap();
+        let (p, dense, sym, num, l) = small_factored();
         let (n, t) = (p.nrows(), 17);
         let fwd = sym.perm().unwrap().arrays().0;
         let b = faer::Mat::<f64>::from_fn(n, 2, |i, j| ((i * 5 + j * 3) % 13) as f64 - 6.0);
@@ -1558,12 +1559,7 @@ mod tests {
         let s = num.trailing_schur(&sym, &l, t).unwrap();
         let sp = (&s + &d).llt(Side::Lower).unwrap();
         let mut x = b.clone();
-        num.solve_in_place_with_schur(&sym, &l, x.as_mut(), t, |mut w| {
-            let z = sp.solve(&w);
-            w.copy_from(&z);
-            Ok(())
-        })
-        .unwrap();
+        num.solve_in_place_with_schur(&sym, &l, x.as_mut(), t, solving_with(&sp)).unwrap();
         let mut m = dense.clone();
         for i in 0..t {
             for j in 0..t {
@@ -1575,12 +1571,7 @@ mod tests {
         // Solving with S itself is the plain solve; an error of the hook ends the solve.
         let exact = s.llt(Side::Lower).unwrap();
         let mut y = b.clone();
-        num.solve_in_place_with_schur(&sym, &l, y.as_mut(), t, |mut w| {
-            let z = exact.solve(&w);
-            w.copy_from(&z);
-            Ok(())
-        })
-        .unwrap();
+        num.solve_in_place_with_schur(&sym, &l, y.as_mut(), t, solving_with(&exact)).unwrap();
         let mut plain = b.clone();
         num.solve_in_place(&sym, &l, plain.as_mut()).unwrap();
         assert!((&y - &plain).norm_max() < 1e-10 * plain.norm_max());

@@ -21,6 +21,7 @@ use faer::MatMut;
 use faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky;
 use rayon::prelude::*;
 
+use super::numeric::FactorScalar;
 use super::sweep_plan::SweepPlan;
 
 /// A forward sweep is restricted to the reach of the right-hand side's non-zero rows when these
@@ -135,11 +136,11 @@ pub(crate) fn solve_serial(
 }
 
 /// The row-major work `x` (`k` values per row) cut into the columns of each group of `plan`.
-fn group_rows<'x>(
-    x: &'x mut [f64],
+fn group_rows<'x, T>(
+    x: &'x mut [T],
     plan: &SweepPlan,
     k: usize,
-) -> Vec<(super::sweep_plan::Group, &'x mut [f64])> {
+) -> Vec<(super::sweep_plan::Group, &'x mut [T])> {
     let mut parts = Vec::with_capacity(plan.groups.len());
     let mut left = x;
     let mut at = 0;
@@ -151,6 +152,88 @@ fn group_rows<'x>(
         at = g.c_hi;
     }
     parts
+}
+
+/// The two sweeps of one factor over supernodes in a given order, on row-major work (`k`
+/// values per row) holding rows `c0..c1` in `own`; rows from `c1` on (the rest's) are kept in
+/// `tail` at their `rest_index`. [`forward_scheduled`] and [`backward_scheduled`] run them
+/// on a [`SweepPlan`]. Real factors sweep with the tuned loops of this module, complex ones
+/// with `numeric`'s.
+pub(crate) trait Sweeps: Sync {
+    /// The factor's scalar.
+    type T: FactorScalar;
+    /// Supernodes of the factor.
+    fn n_supernodes(&self) -> usize;
+    /// `L y = b` over `order` (ascending); updates of the rest's rows are subtracted from
+    /// `tail`.
+    #[allow(clippy::too_many_arguments)]
+    fn forward(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [Self::T],
+        c0: usize,
+        c1: usize,
+        tail: &mut [Self::T],
+        rest_index: &[u32],
+        k: usize,
+    );
+    /// `Lᴴ x = y` over `order` (descending), reading the rest's solved rows in `tail`.
+    #[allow(clippy::too_many_arguments)]
+    fn backward(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [Self::T],
+        c0: usize,
+        c1: usize,
+        tail: &[Self::T],
+        rest_index: &[u32],
+        k: usize,
+    );
+}
+
+/// `L y = b` on the row-major work `x`: the plan's groups in parallel, each subtracting its
+/// updates of the rest's rows in its own buffer (added in group order, so the result does not
+/// depend on the schedule), then the rest.
+pub(crate) fn forward_scheduled<S: Sweeps>(f: &S, x: &mut [S::T], k: usize, plan: &SweepPlan) {
+    let n = x.len() / k;
+    if !plan.parallel() {
+        return f.forward(0..f.n_supernodes(), x, 0, n, &mut [], &[], k);
+    }
+    let len = plan.rest_cols.len() * k;
+    let bufs: Vec<Vec<S::T>> = group_rows(x, plan, k)
+        .into_par_iter()
+        .map(|(g, own)| {
+            let mut buf = vec![S::T::ZERO; len];
+            f.forward(g.lo..g.hi, own, g.c_lo, g.c_hi, &mut buf, &plan.rest_index, k);
+            buf
+        })
+        .collect();
+    for buf in &bufs {
+        for (&c, b) in plan.rest_cols.iter().zip(buf.chunks_exact(k)) {
+            let c = c as usize;
+            for (t, &v) in x[c * k..(c + 1) * k].iter_mut().zip(b) {
+                *t = t.plus(v);
+            }
+        }
+    }
+    f.forward(plan.rest.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k);
+}
+
+/// `Lᴴ x = y` on the row-major work `x`: the rest, then the plan's groups in parallel.
+pub(crate) fn backward_scheduled<S: Sweeps>(f: &S, x: &mut [S::T], k: usize, plan: &SweepPlan) {
+    let n = x.len() / k;
+    if !plan.parallel() {
+        return f.backward((0..f.n_supernodes()).rev(), x, 0, n, &[], &[], k);
+    }
+    f.backward(plan.rest.iter().rev().map(|&s| s as usize), x, 0, n, &[], &[], k);
+    let mut tail = Vec::with_capacity(plan.rest_cols.len() * k);
+    for &c in &plan.rest_cols {
+        tail.extend_from_slice(&x[c as usize * k..(c as usize + 1) * k]);
+    }
+    let tail = &tail[..];
+    group_rows(x, plan, k).into_par_iter().for_each(|(g, own)| {
+        f.backward((g.lo..g.hi).rev(), own, g.c_lo, g.c_hi, tail, &plan.rest_index, k)
+    });
 }
 
 /// A supernodal factor: structure and values.
@@ -175,89 +258,19 @@ impl<'a> Factor<'a> {
         (b, m, nr, vals, &sym.row_idx()[p0..p0 + (nr - m)])
     }
 
-    /// `L y = b` on the row-major work `x`: over `reach` alone if given, else the plan's
-    /// groups in parallel, then the rest.
+    /// `L y = b` on the row-major work `x`: over `reach` alone if given, else scheduled by
+    /// the plan.
     fn forward_sweep(&self, x: &mut [f64], k: usize, plan: &SweepPlan, reach: Option<&[u32]>) {
         let n = x.len() / k;
         if let Some(r) = reach {
             return self.forward(r.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k);
         }
-        if !plan.parallel() {
-            return self.forward(0..self.symbolic.n_supernodes(), x, 0, n, &mut [], &[], k);
-        }
-        let len = plan.rest_cols.len() * k;
-        let bufs: Vec<Vec<f64>> = group_rows(x, plan, k)
-            .into_par_iter()
-            .map(|(g, own)| {
-                let mut buf = vec![0.0; len];
-                self.forward(g.lo..g.hi, own, g.c_lo, g.c_hi, &mut buf, &plan.rest_index, k);
-                buf
-            })
-            .collect();
-        for buf in &bufs {
-            for (&c, b) in plan.rest_cols.iter().zip(buf.chunks_exact(k)) {
-                let c = c as usize;
-                for (t, v) in x[c * k..(c + 1) * k].iter_mut().zip(b) {
-                    *t += v;
-                }
-            }
-        }
-        self.forward(plan.rest.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k);
+        forward_scheduled(self, x, k, plan);
     }
 
-    /// `Lᵀ x = y` on the row-major work `x`: the rest, then the plan's groups in parallel.
+    /// `Lᵀ x = y` on the row-major work `x`, scheduled by the plan.
     fn backward_sweep(&self, x: &mut [f64], k: usize, plan: &SweepPlan) {
-        let n = x.len() / k;
-        if !plan.parallel() {
-            return self.backward((0..self.symbolic.n_supernodes()).rev(), x, 0, n, &[], &[], k);
-        }
-        self.backward(plan.rest.iter().rev().map(|&s| s as usize), x, 0, n, &[], &[], k);
-        let mut tail = Vec::with_capacity(plan.rest_cols.len() * k);
-        for &c in &plan.rest_cols {
-            tail.extend_from_slice(&x[c as usize * k..(c as usize + 1) * k]);
-        }
-        let tail = &tail[..];
-        group_rows(x, plan, k).into_par_iter().for_each(|(g, own)| {
-            self.backward((g.lo..g.hi).rev(), own, g.c_lo, g.c_hi, tail, &plan.rest_index, k)
-        });
-    }
-
-    /// [`Factor::forward_k`] with its loops specialised for a single column.
-    #[allow(clippy::too_many_arguments)]
-    fn forward(
-        &self,
-        order: impl Iterator<Item = usize>,
-        own: &mut [f64],
-        c0: usize,
-        c1: usize,
-        tail: &mut [f64],
-        rest_index: &[u32],
-        k: usize,
-    ) {
-        match k {
-            1 => self.forward_k(order, own, c0, c1, tail, rest_index, 1),
-            2 => self.forward_k(order, own, c0, c1, tail, rest_index, 2),
-            _ => self.forward_k(order, own, c0, c1, tail, rest_index, k),
-        }
-    }
-
-    /// [`Factor::backward_k`] with its loops specialised for a single column.
-    #[allow(clippy::too_many_arguments)]
-    fn backward(
-        &self,
-        order: impl Iterator<Item = usize>,
-        own: &mut [f64],
-        c0: usize,
-        c1: usize,
-        tail: &[f64],
-        rest_index: &[u32],
-        k: usize,
-    ) {
-        match k {
-            1 => self.backward_k(order, own, c0, c1, tail, rest_index, 1),
-            2 => self.backward_k(order, own, c0, c1, tail, rest_index, 2),
-            _ => self.backward_k(order, own, c0, c1, tail, rest_index, k),
-        }
+        backward_scheduled(self, x, k, plan);
     }
 
     /// `L y = b` over the supernodes `order` (ascending), on rows `c0..c1` held in `own`; updates
@@ -395,6 +408,52 @@ impl<'a> Factor<'a> {
                     *v = t / d;
                 }
             }
+        }
+    }
+}
+
+impl Sweeps for Factor<'_> {
+    type T = f64;
+
+    fn n_supernodes(&self) -> usize {
+        self.symbolic.n_supernodes()
+    }
+
+    /// [`Factor::forward_k`] with its loops specialised for one and for two columns.
+    #[allow(clippy::too_many_arguments)]
+    fn forward(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [f64],
+        c0: usize,
+        c1: usize,
+        tail: &mut [f64],
+        rest_index: &[u32],
+        k: usize,
+    ) {
+        match k {
+            1 => self.forward_k(order, own, c0, c1, tail, rest_index, 1),
+            2 => self.forward_k(order, own, c0, c1, tail, rest_index, 2),
+            _ => self.forward_k(order, own, c0, c1, tail, rest_index, k),
+        }
+    }
+
+    /// [`Factor::backward_k`] with its loops specialised for one and for two columns.
+    #[allow(clippy::too_many_arguments)]
+    fn backward(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [f64],
+        c0: usize,
+        c1: usize,
+        tail: &[f64],
+        rest_index: &[u32],
+        k: usize,
+    ) {
+        match k {
+            1 => self.backward_k(order, own, c0, c1, tail, rest_index, 1),
+            2 => self.backward_k(order, own, c0, c1, tail, rest_index, 2),
+            _ => self.backward_k(order, own, c0, c1, tail, rest_index, k),
         }
     }
 }
