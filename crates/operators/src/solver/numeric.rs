@@ -480,7 +480,8 @@ impl SupernodalNumeric {
         let f = self.structure(symbolic, l, l.len())?;
         let perm = symbolic.perm().map(|p| p.arrays());
         let n = self.n;
-        super::supernodal::solve_with(f.sym, perm, l, &self.plan, rhs, |x, k| {
+        let factor = super::supernodal::Factor { symbolic: f.sym, values: l };
+        super::supernodal::solve_with(&factor, perm, &self.plan, rhs, |x, k| {
             // After the forward sweep the trailing rows hold L₂₂⁻¹ W; the backward sweep
             // starts by applying L₂₂⁻ᵀ to them.
             let tail = &mut x[(n - t) * k..];
@@ -549,40 +550,18 @@ fn check_length(what: &'static str, expected: usize, got: usize) -> Result<()> {
     }
 }
 
-/// Solves with the factor in `f.values`, permuting in and out of row-major work.
+/// Solves with the factor in `f.values` by [`PlainSweeps`], scheduled by `plan` as the real
+/// sweeps are (a sparse right-hand side, such as LSCM's few pinned neighbours, restricts the
+/// forward sweep to its reach).
 fn generic_solve<T: FactorScalar>(
     f: &Structure<'_, T>,
     plan: &SweepPlan,
     perm: Option<(&[u32], &[u32])>,
-    mut rhs: MatMut<'_, T>,
+    rhs: MatMut<'_, T>,
 ) {
-    // Row-major work: every factor entry updates the k values of a row, read once.
-    let (n, k) = (rhs.nrows(), rhs.ncols());
-    if n == 0 || k == 0 {
-        return;
-    }
-    let mut x = vec![T::ZERO; n * k];
-    for i in 0..n {
-        let src = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
-        for c in 0..k {
-            x[i * k + c] = rhs[(src, c)];
-        }
-    }
-    sweeps(f, plan, &mut x, k);
-    for i in 0..n {
-        let dst = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
-        for c in 0..k {
-            rhs[(dst, c)] = x[i * k + c];
-        }
-    }
-}
-
-/// `L Lᴴ y = x` in place on the permuted row-major `x` (`k` values per row), scheduled by
-/// `plan` as the real sweeps are.
-fn sweeps<T: FactorScalar>(f: &Structure<'_, T>, plan: &SweepPlan, x: &mut [T], k: usize) {
-    let sweeper = PlainSweeps(f);
-    super::supernodal::forward_scheduled(&sweeper, x, k, plan);
-    super::supernodal::backward_scheduled(&sweeper, x, k, plan);
+    let done: Result<(), std::convert::Infallible> =
+        super::supernodal::solve_with(&PlainSweeps(f), perm, plan, rhs, |_, _| Ok(()));
+    let Ok(()) = done;
 }
 
 /// The sweeps of a factor of any [`FactorScalar`] as plain loops (the complex factors'; real
@@ -594,6 +573,10 @@ impl<T: FactorScalar> super::supernodal::Sweeps for PlainSweeps<'_, '_, T> {
 
     fn n_supernodes(&self) -> usize {
         self.0.sym.n_supernodes()
+    }
+
+    fn n_values(&self) -> usize {
+        self.0.values.len()
     }
 
     fn forward(
@@ -1376,6 +1359,32 @@ mod tests {
         }
     }
 
+    /// `‖A x − b‖₂` for the Hermitian `A` whose lower triangle is stored on `p` as `vals`.
+    fn hermitian_residual(
+        p: &SymbolicSparseColMat<u32>,
+        vals: &[c64],
+        x: &faer::Mat<c64>,
+        b: &faer::Mat<c64>,
+    ) -> f64 {
+        let mut r = b.clone();
+        for c in 0..p.ncols() {
+            let (lo, hi) = (p.col_ptr()[c] as usize, p.col_ptr()[c + 1] as usize);
+            for (&row, &v) in p.row_idx_of_col_raw(c).iter().zip(&vals[lo..hi]) {
+                let row = row as usize;
+                if row < c {
+                    continue;
+                }
+                for j in 0..b.ncols() {
+                    r[(row, j)] -= v * x[(c, j)];
+                    if row != c {
+                        r[(c, j)] -= v.conj() * x[(row, j)];
+                    }
+                }
+            }
+        }
+        r.norm_l2()
+    }
+
     #[test]
     fn complex_hermitian_factor_equals_faers() {
         let (p, vals) = heat_system();
@@ -1413,23 +1422,8 @@ mod tests {
         });
         let mut x = b.clone();
         num.solve_in_place(&sym, &l, x.as_mut()).unwrap();
-        let mut r = b.clone();
-        for c in 0..n {
-            let (lo, hi) = (p.col_ptr()[c] as usize, p.col_ptr()[c + 1] as usize);
-            for (&row, &v) in p.row_idx_of_col_raw(c).iter().zip(&cvals[lo..hi]) {
-                let row = row as usize;
-                if row < c {
-                    continue;
-                }
-                for j in 0..2 {
-                    r[(row, j)] -= v * x[(c, j)];
-                    if row != c {
-                        r[(c, j)] -= v.conj() * x[(row, j)];
-                    }
-                }
-            }
-        }
-        assert!(r.norm_l2() < 1e-10 * b.norm_l2(), "residual {:e}", r.norm_l2() / b.norm_l2());
+        let r = hermitian_residual(&p, &cvals, &x, &b);
+        assert!(r < 1e-10 * b.norm_l2(), "residual {:e}", r / b.norm_l2());
         // One column at a time (its own specialised sweep), on one thread or two: the same bits
         // (the subtree sweeps' buffers are added in a fixed order).
         assert!(num.parallel());
@@ -1445,6 +1439,18 @@ mod tests {
         assert!(one == two, "thread count changed the solve");
         let d = (0..n).map(|i| (one[(i, 0)] - x[(i, 1)]).abs2().sqrt()).fold(0.0, f64::max);
         assert!(d < 1e-12 * x.norm_max(), "one column vs two: {d:e}");
+        // A right-hand side with three non-zero rows takes the forward sweep over its reach
+        // alone: the same solution as the dense matrix's.
+        let mut sparse = faer::Mat::<c64>::zeros(n, 1);
+        for (i, v) in
+            [(5, c64::new(1.0, -2.0)), (1000, c64::new(0.5, 0.0)), (4000, c64::new(0.0, 3.0))]
+        {
+            sparse[(i, 0)] = v;
+        }
+        let mut y = sparse.clone();
+        num.solve_in_place(&sym, &l, y.as_mut()).unwrap();
+        let r = hermitian_residual(&p, &cvals, &y, &sparse);
+        assert!(r < 1e-10 * sparse.norm_l2(), "sparse residual {r:e}");
     }
 
     #[test]

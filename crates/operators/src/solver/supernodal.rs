@@ -39,25 +39,25 @@ pub(crate) fn solve(
     rhs: MatMut<'_, f64>,
 ) {
     let done: Result<(), std::convert::Infallible> =
-        solve_with(symbolic, perm, values, plan, rhs, |_, _| Ok(()));
+        solve_with(&Factor { symbolic, values }, perm, plan, rhs, |_, _| Ok(()));
     let Ok(()) = done;
 }
 
-/// [`solve`] with `between` run on the row-major work (`k` values per row, the factor's
-/// order) after the forward sweep and before the backward one; its error ends the solve.
-pub(crate) fn solve_with<E>(
-    symbolic: &SymbolicSupernodalCholesky<u32>,
+/// Solves `A X = B` in place with the sweeps `f` (real or complex), permuting in and out of
+/// row-major work, with `between` run on that work (`k` values per row, the factor's order)
+/// after the forward sweep and before the backward one; its error ends the solve.
+pub(crate) fn solve_with<S: Sweeps, E>(
+    f: &S,
     perm: Option<(&[u32], &[u32])>,
-    values: &[f64],
     plan: &SweepPlan,
-    mut rhs: MatMut<'_, f64>,
-    between: impl FnOnce(&mut [f64], usize) -> Result<(), E>,
+    mut rhs: MatMut<'_, S::T>,
+    between: impl FnOnce(&mut [S::T], usize) -> Result<(), E>,
 ) -> Result<(), E> {
     let (n, k) = (rhs.nrows(), rhs.ncols());
     if n == 0 || k == 0 {
         return Ok(());
     }
-    let mut x = vec![0.0; n * k];
+    let mut x = vec![S::T::ZERO; n * k];
     let mut nonzero = Vec::new();
     for i in 0..n {
         let src = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
@@ -65,19 +65,21 @@ pub(crate) fn solve_with<E>(
         for j in 0..k {
             let v = rhs[(src, j)];
             x[i * k + j] = v;
-            any |= v != 0.0;
+            any |= v.abs2() != 0.0;
         }
         if any && nonzero.len() <= n / SPARSE_RHS_FRACTION {
             nonzero.push(i);
         }
     }
     let reach = (nonzero.len() <= n / SPARSE_RHS_FRACTION)
-        .then(|| plan.reach(nonzero.iter().copied(), values.len() / SPARSE_RHS_FRACTION))
+        .then(|| plan.reach(nonzero.iter().copied(), f.n_values() / SPARSE_RHS_FRACTION))
         .flatten();
-    let f = Factor { symbolic, values };
-    f.forward_sweep(&mut x, k, plan, reach.as_deref());
+    match reach {
+        Some(r) => f.forward(r.iter().map(|&s| s as usize), &mut x, 0, n, &mut [], &[], k),
+        None => forward_scheduled(f, &mut x, k, plan),
+    }
     between(&mut x, k)?;
-    f.backward_sweep(&mut x, k, plan);
+    backward_scheduled(f, &mut x, k, plan);
     for j in 0..k {
         for i in 0..n {
             let src = perm.map_or(i, |(_, inv)| inv[i] as usize);
@@ -164,6 +166,8 @@ pub(crate) trait Sweeps: Sync {
     type T: FactorScalar;
     /// Supernodes of the factor.
     fn n_supernodes(&self) -> usize;
+    /// Values of the factor.
+    fn n_values(&self) -> usize;
     /// `L y = b` over `order` (ascending); updates of the rest's rows are subtracted from
     /// `tail`.
     #[allow(clippy::too_many_arguments)]
@@ -238,9 +242,9 @@ pub(crate) fn backward_scheduled<S: Sweeps>(f: &S, x: &mut [S::T], k: usize, pla
 
 /// A supernodal factor: structure and values.
 #[derive(Clone, Copy)]
-struct Factor<'a> {
-    symbolic: &'a SymbolicSupernodalCholesky<u32>,
-    values: &'a [f64],
+pub(crate) struct Factor<'a> {
+    pub symbolic: &'a SymbolicSupernodalCholesky<u32>,
+    pub values: &'a [f64],
 }
 
 impl<'a> Factor<'a> {
@@ -256,21 +260,6 @@ impl<'a> Factor<'a> {
         let nr = vals.len() / m;
         let p0 = sym.col_ptr_for_row_idx()[s] as usize;
         (b, m, nr, vals, &sym.row_idx()[p0..p0 + (nr - m)])
-    }
-
-    /// `L y = b` on the row-major work `x`: over `reach` alone if given, else scheduled by
-    /// the plan.
-    fn forward_sweep(&self, x: &mut [f64], k: usize, plan: &SweepPlan, reach: Option<&[u32]>) {
-        let n = x.len() / k;
-        if let Some(r) = reach {
-            return self.forward(r.iter().map(|&s| s as usize), x, 0, n, &mut [], &[], k);
-        }
-        forward_scheduled(self, x, k, plan);
-    }
-
-    /// `Lᵀ x = y` on the row-major work `x`, scheduled by the plan.
-    fn backward_sweep(&self, x: &mut [f64], k: usize, plan: &SweepPlan) {
-        backward_scheduled(self, x, k, plan);
     }
 
     /// `L y = b` over the supernodes `order` (ascending), on rows `c0..c1` held in `own`; updates
@@ -417,6 +406,10 @@ impl Sweeps for Factor<'_> {
 
     fn n_supernodes(&self) -> usize {
         self.symbolic.n_supernodes()
+    }
+
+    fn n_values(&self) -> usize {
+        self.values.len()
     }
 
     /// [`Factor::forward_k`] with its loops specialised for one and for two columns.
