@@ -3,6 +3,7 @@
 
 use faer::Mat;
 use faer::sparse::Triplet;
+use faer::sparse::linalg::cholesky::SymbolicCholesky;
 use meridian_mesh_core::TriMesh;
 use meridian_operators::SparseMatrix;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
@@ -10,9 +11,9 @@ use meridian_operators::solver::{LuSolver, SupernodalNumeric};
 
 use crate::boundary::{BoundaryShape, map_to_shape, shape_width};
 use crate::check::patches;
-
 use crate::cholesky;
 use crate::error::{ParameterizationError, Result};
+use crate::free_block::FreeBlock;
 
 /// Edge weights of a fixed-boundary map.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -50,7 +51,18 @@ pub fn fixed_boundary(
     weights: Weights,
     shape: &BoundaryShape,
 ) -> Result<Vec<[f64; 2]>> {
-    let patches = patches(mesh)?;
+    // The symmetric maps' pattern work depends only on which vertices are fixed: without holes,
+    // every boundary vertex. It starts on that guess beside the input checks and is kept when
+    // the checks' boundary agrees (else redone), so valid disks do not wait for the checks.
+    let uniform = weights == Weights::Uniform;
+    let (patches, guess) = match weights {
+        Weights::MeanValue => (patches(mesh), None),
+        _ => {
+            let (p, g) = rayon::join(|| patches(mesh), || Pattern::on_boundary(mesh, uniform));
+            (p, Some(g))
+        }
+    };
+    let patches = patches?;
     let step = 1.5 * shape_width(shape);
     let mut fixed = Vec::new();
     for (c, p) in patches.iter().enumerate() {
@@ -58,7 +70,13 @@ pub fn fixed_boundary(
         let du = step * c as f64;
         fixed.extend(p.boundary.iter().zip(pos).map(|(&v, q)| (v, [q[0] + du, q[1]])));
     }
-    fixed_boundary_with(mesh, weights, &fixed)
+    let is_fixed = fixed_flags(mesh, &fixed)?;
+    let x = match (weights, guess) {
+        (Weights::MeanValue, _) => mean_value_solve(mesh, &is_fixed, &fixed)?,
+        (_, Some(g)) if g.is_fixed == is_fixed => g.solve(mesh, &fixed)?,
+        _ => Pattern::new(mesh, uniform, is_fixed).solve(mesh, &fixed)?,
+    };
+    Ok((0..mesh.n_vertices()).map(|i| [x[(i, 0)], x[(i, 1)]]).collect())
 }
 
 /// The interior solve with given boundary positions `fixed` (vertex, uv): any vertex may be
@@ -74,6 +92,18 @@ pub fn fixed_boundary_with(
     weights: Weights,
     fixed: &[(u32, [f64; 2])],
 ) -> Result<Vec<[f64; 2]>> {
+    let is_fixed = fixed_flags(mesh, fixed)?;
+    let x = match weights {
+        Weights::Uniform | Weights::Cotangent => {
+            Pattern::new(mesh, weights == Weights::Uniform, is_fixed).solve(mesh, fixed)?
+        }
+        Weights::MeanValue => mean_value_solve(mesh, &is_fixed, fixed)?,
+    };
+    Ok((0..mesh.n_vertices()).map(|i| [x[(i, 0)], x[(i, 1)]]).collect())
+}
+
+/// Which vertices `fixed` fixes, after checking them.
+fn fixed_flags(mesh: &TriMesh, fixed: &[(u32, [f64; 2])]) -> Result<Vec<bool>> {
     let n = mesh.n_vertices();
     let mut is_fixed = vec![false; n];
     for &(v, q) in fixed {
@@ -85,79 +115,97 @@ pub fn fixed_boundary_with(
         }
         is_fixed[vi] = true;
     }
-    let x = match weights {
-        Weights::Uniform | Weights::Cotangent => {
-            laplace_solve(mesh, weights == Weights::Uniform, &is_fixed, fixed)?
-        }
-        Weights::MeanValue => mean_value_solve(mesh, &is_fixed, fixed)?,
-    };
-    Ok((0..n).map(|i| [x[(i, 0)], x[(i, 1)]]).collect())
+    Ok(is_fixed)
 }
 
-/// The symmetric maps: `K_ff x_f = −K_fk x_k` with `K = −L` (uniform or cotangent weights),
-/// assembled on the free block directly; the ordering is computed while the weights are.
-fn laplace_solve(
-    mesh: &TriMesh,
-    uniform: bool,
-    is_fixed: &[bool],
-    fixed: &[(u32, [f64; 2])],
-) -> Result<Mat<f64>> {
-    let n = mesh.n_vertices();
-    let (analysed, w) = rayon::join(
-        || cholesky::analysed_block(mesh, is_fixed, None),
-        || match uniform {
-            true => Ok(vec![1.0; mesh.edges().len()]),
-            false => edge_cotan_weights(mesh, Degenerate::Error),
-        },
-    );
-    let ((block, symbolic), w) = (analysed?, w?);
-    let nb = mesh.vertex_neighbours();
-    // Positive semi-definite, definite on the free rows once every component has a fixed vertex.
-    // The factorisation plan and the values are independent: built side by side.
-    let (numeric, values) = rayon::join(
-        || SupernodalNumeric::new(&symbolic, block.pattern.as_ref()),
-        || {
-            block.values(
-                mesh,
-                |v| nb.edges_of(v).iter().map(|&e| w[e as usize]).sum::<f64>(),
-                |_, _, e| -w[e],
-            )
-        },
-    );
-    let mut x = Mat::<f64>::zeros(n, 2);
-    for &(v, q) in fixed {
-        x[(v as usize, 0)] = q[0];
-        x[(v as usize, 1)] = q[1];
+/// The symmetric maps' work that needs only the mesh and which vertices are fixed: the free
+/// block and its analysis, and the edge weights (computed side by side).
+struct Pattern {
+    is_fixed: Vec<bool>,
+    analysed: Result<(FreeBlock, SymbolicCholesky<u32>)>,
+    weights: Result<Vec<f64>>,
+}
+
+impl Pattern {
+    /// The pattern work for the vertices flagged in `is_fixed`, with uniform or cotangent weights.
+    fn new(mesh: &TriMesh, uniform: bool, is_fixed: Vec<bool>) -> Self {
+        let (analysed, weights) = rayon::join(
+            || cholesky::analysed_block(mesh, &is_fixed, None),
+            || match uniform {
+                true => Ok(vec![1.0; mesh.edges().len()]),
+                false => edge_cotan_weights(mesh, Degenerate::Error).map_err(Into::into),
+            },
+        );
+        Self { is_fixed, analysed, weights }
     }
-    let mut rhs = Mat::<f64>::zeros(block.len(), 2);
-    for (j, &v) in block.free.iter().enumerate() {
-        for (&u, &e) in nb.of(v as usize).iter().zip(nb.edges_of(v as usize)) {
-            let (u, we) = (u as usize, w[e as usize]);
-            if is_fixed[u] {
-                rhs[(j, 0)] += we * x[(u, 0)];
-                rhs[(j, 1)] += we * x[(u, 1)];
+
+    /// [`Pattern::new`] with every boundary vertex (an end of an edge with one face) fixed.
+    fn on_boundary(mesh: &TriMesh, uniform: bool) -> Self {
+        let edges = mesh.edges();
+        let mut is_fixed = vec![false; mesh.n_vertices()];
+        for (e, &[a, b]) in edges.vertices().iter().enumerate() {
+            if edges.valence(e) == 1 {
+                is_fixed[a as usize] = true;
+                is_fixed[b as usize] = true;
             }
         }
+        Self::new(mesh, uniform, is_fixed)
     }
-    if block.len() > 0 {
-        let l = meridian_operators::solver::factor_values::<f64>(symbolic.len_val());
-        let (pattern, numeric) = (block.pattern.as_ref(), numeric.as_ref());
-        cholesky::factor_solve(&symbolic, pattern, numeric, &values, l, rhs.as_mut())?;
-    }
-    for (j, &v) in block.free.iter().enumerate() {
-        let (a, b) = (rhs[(j, 0)], rhs[(j, 1)]);
-        if !(a.is_finite() && b.is_finite()) {
-            return Err(meridian_operators::OperatorsError::Singular {
-                reason: format!(
-                    "non-finite map at vertex {v}: a component without fixed vertices?"
-                ),
-            }
-            .into());
+
+    /// `K_ff x_f = −K_fk x_k` with `K = −L` for the positions `fixed` of the fixed vertices,
+    /// assembled on the free block directly.
+    fn solve(self, mesh: &TriMesh, fixed: &[(u32, [f64; 2])]) -> Result<Mat<f64>> {
+        let Self { is_fixed, analysed, weights } = self;
+        let ((block, symbolic), w) = (analysed?, weights?);
+        let n = mesh.n_vertices();
+        let nb = mesh.vertex_neighbours();
+        // Positive semi-definite, definite on the free rows once every component has a fixed vertex.
+        // The factorisation plan and the values are independent: built side by side.
+        let (numeric, values) = rayon::join(
+            || SupernodalNumeric::new(&symbolic, block.pattern.as_ref()),
+            || {
+                block.values(
+                    mesh,
+                    |v| nb.edges_of(v).iter().map(|&e| w[e as usize]).sum::<f64>(),
+                    |_, _, e| -w[e],
+                )
+            },
+        );
+        let mut x = Mat::<f64>::zeros(n, 2);
+        for &(v, q) in fixed {
+            x[(v as usize, 0)] = q[0];
+            x[(v as usize, 1)] = q[1];
         }
-        x[(v as usize, 0)] = a;
-        x[(v as usize, 1)] = b;
+        let mut rhs = Mat::<f64>::zeros(block.len(), 2);
+        for (j, &v) in block.free.iter().enumerate() {
+            for (&u, &e) in nb.of(v as usize).iter().zip(nb.edges_of(v as usize)) {
+                let (u, we) = (u as usize, w[e as usize]);
+                if is_fixed[u] {
+                    rhs[(j, 0)] += we * x[(u, 0)];
+                    rhs[(j, 1)] += we * x[(u, 1)];
+                }
+            }
+        }
+        if block.len() > 0 {
+            let l = meridian_operators::solver::factor_values::<f64>(symbolic.len_val());
+            let (pattern, numeric) = (block.pattern.as_ref(), numeric.as_ref());
+            cholesky::factor_solve(&symbolic, pattern, numeric, &values, l, rhs.as_mut())?;
+        }
+        for (j, &v) in block.free.iter().enumerate() {
+            let (a, b) = (rhs[(j, 0)], rhs[(j, 1)]);
+            if !(a.is_finite() && b.is_finite()) {
+                return Err(meridian_operators::OperatorsError::Singular {
+                    reason: format!(
+                        "non-finite map at vertex {v}: a component without fixed vertices?"
+                    ),
+                }
+                .into());
+            }
+            x[(v as usize, 0)] = a;
+            x[(v as usize, 1)] = b;
+        }
+        Ok(x)
     }
-    Ok(x)
 }
 
 /// `tan(α/2)` of the angle between `a` and `b`, as `|a × b| / (|a||b| + a·b)`.

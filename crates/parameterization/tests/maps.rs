@@ -267,3 +267,29 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn fixed_boundary_equals_its_explicit_form_with_and_without_holes() {
+    // A disk (every boundary vertex fixed: the pattern work started beside the checks is
+    // kept) and pants (two of three loops are holes, free: that work is redone).
+    let pants = shapes::pants(16, 6, 0.3).expect("pants");
+    assert_eq!(pants.topology().boundary_loops().len(), 3);
+    for mesh in [shapes::disk(1.0, 5, 20).expect("disk"), pants] {
+        let loops = meridian_parameterization::flattening_loops(&mesh).expect("loops");
+        assert_eq!(loops.len(), 1, "one component");
+        let on_circle =
+            meridian_parameterization::map_to_shape(&mesh, &loops[0], &BoundaryShape::Circle)
+                .expect("circle");
+        let fixed: Vec<(u32, [f64; 2])> = loops[0].iter().copied().zip(on_circle).collect();
+        for w in [Weights::Uniform, Weights::Cotangent] {
+            let ours = fixed_boundary(&mesh, w, &BoundaryShape::Circle).expect("map");
+            let explicit = fixed_boundary_with(&mesh, w, &fixed).expect("explicit");
+            assert_eq!(
+                ours,
+                explicit,
+                "{w:?}, {} boundary loops",
+                mesh.topology().boundary_loops().len()
+            );
+        }
+    }
+}
