@@ -57,10 +57,7 @@ pub fn fixed_boundary(
     let uniform = weights == Weights::Uniform;
     let (patches, guess) = match weights {
         Weights::MeanValue => (patches(mesh), None),
-        _ => {
-            let (p, g) = rayon::join(|| patches(mesh), || Pattern::on_boundary(mesh, uniform));
-            (p, Some(g))
-        }
+        _ => rayon::join(|| patches(mesh), || Pattern::on_boundary(mesh, uniform)),
     };
     let patches = patches?;
     let step = 1.5 * shape_width(shape);
@@ -139,8 +136,9 @@ impl Pattern {
         Self { is_fixed, analysed, weights }
     }
 
-    /// [`Pattern::new`] with every boundary vertex (an end of an edge with one face) fixed.
-    fn on_boundary(mesh: &TriMesh, uniform: bool) -> Self {
+    /// [`Pattern::new`] with every boundary vertex (an end of an edge with one face) fixed;
+    /// `None` for a closed mesh (which the checks reject).
+    fn on_boundary(mesh: &TriMesh, uniform: bool) -> Option<Self> {
         let edges = mesh.edges();
         let mut is_fixed = vec![false; mesh.n_vertices()];
         for (e, &[a, b]) in edges.vertices().iter().enumerate() {
@@ -149,7 +147,7 @@ impl Pattern {
                 is_fixed[b as usize] = true;
             }
         }
-        Self::new(mesh, uniform, is_fixed)
+        is_fixed.contains(&true).then(|| Self::new(mesh, uniform, is_fixed))
     }
 
     /// `K_ff x_f = −K_fk x_k` with `K = −L` for the positions `fixed` of the fixed vertices,
