@@ -7,16 +7,33 @@ use faer::Side;
 use faer::c64;
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, SymmetricOrdering, factorize_symbolic_cholesky,
+    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
 };
 use meridian_operators::{
     laplacian, mass,
-    solver::{FactorScratch, SupernodalNumeric, add_scaled},
+    solver::{FactorScalar, FactorScratch, SupernodalNumeric, add_scaled},
 };
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+/// Median milliseconds of 21 factorisations of `vals`, scratch kept between them.
+fn median_factor<T: FactorScalar>(
+    num: &SupernodalNumeric,
+    sym: &SymbolicCholesky<u32>,
+    vals: &[T],
+) -> Result<f64, Box<dyn std::error::Error>> {
+    let mut l = vec![T::ZERO; sym.len_val()];
+    let mut scratch = FactorScratch::default();
+    let mut times = Vec::new();
+    for _ in 0..21 {
+        let t = Instant::now();
+        num.factor_with(sym, vals, &mut l, &mut scratch)?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(median(times))
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -58,29 +75,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 });
             }
         }
-        let runs = 21;
-        let mut lr = vec![0.0; sym.len_val()];
-        let mut sr = FactorScratch::default();
-        let mut tr = Vec::new();
-        for _ in 0..runs {
-            let t = Instant::now();
-            num.factor_with(&sym, &vals, &mut lr, &mut sr)?;
-            tr.push(t.elapsed().as_secs_f64() * 1e3);
-        }
-        let mut lc = vec![c64::new(0.0, 0.0); sym.len_val()];
-        let mut sc = FactorScratch::default();
-        let mut tc = Vec::new();
-        for _ in 0..runs {
-            let t = Instant::now();
-            num.factor_with(&sym, &cvals, &mut lc, &mut sc)?;
-            tc.push(t.elapsed().as_secs_f64() * 1e3);
-        }
+        let tr = median_factor(&num, &sym, &vals)?;
+        let tc = median_factor(&num, &sym, &cvals)?;
         eprintln!(
             "{path}: n {} nnz(L) {} real median {:.2} ms, complex median {:.2} ms",
             p.nrows(),
             sym.len_val(),
-            median(tr),
-            median(tc)
+            tr,
+            tc
         );
     }
     Ok(())

@@ -67,13 +67,7 @@ pub fn fixed_boundary(
         let du = step * c as f64;
         fixed.extend(p.boundary.iter().zip(pos).map(|(&v, q)| (v, [q[0] + du, q[1]])));
     }
-    let is_fixed = fixed_flags(mesh, &fixed)?;
-    let x = match (weights, guess) {
-        (Weights::MeanValue, _) => mean_value_solve(mesh, &is_fixed, &fixed)?,
-        (_, Some(g)) if g.is_fixed == is_fixed => g.solve(mesh, &fixed)?,
-        _ => Pattern::new(mesh, uniform, is_fixed).solve(mesh, &fixed)?,
-    };
-    Ok((0..mesh.n_vertices()).map(|i| [x[(i, 0)], x[(i, 1)]]).collect())
+    solve_fixed(mesh, weights, &fixed, guess)
 }
 
 /// The interior solve with given boundary positions `fixed` (vertex, uv): any vertex may be
@@ -89,12 +83,22 @@ pub fn fixed_boundary_with(
     weights: Weights,
     fixed: &[(u32, [f64; 2])],
 ) -> Result<Vec<[f64; 2]>> {
+    solve_fixed(mesh, weights, fixed, None)
+}
+
+/// The interior solve for `fixed`, reusing `guess`'s pattern work when it fixed the same
+/// vertices.
+fn solve_fixed(
+    mesh: &TriMesh,
+    weights: Weights,
+    fixed: &[(u32, [f64; 2])],
+    guess: Option<Pattern>,
+) -> Result<Vec<[f64; 2]>> {
     let is_fixed = fixed_flags(mesh, fixed)?;
-    let x = match weights {
-        Weights::Uniform | Weights::Cotangent => {
-            Pattern::new(mesh, weights == Weights::Uniform, is_fixed).solve(mesh, fixed)?
-        }
-        Weights::MeanValue => mean_value_solve(mesh, &is_fixed, fixed)?,
+    let x = match (weights, guess) {
+        (Weights::MeanValue, _) => mean_value_solve(mesh, &is_fixed, fixed)?,
+        (_, Some(g)) if g.is_fixed == is_fixed => g.solve(mesh, fixed)?,
+        _ => Pattern::new(mesh, weights == Weights::Uniform, is_fixed).solve(mesh, fixed)?,
     };
     Ok((0..mesh.n_vertices()).map(|i| [x[(i, 0)], x[(i, 1)]]).collect())
 }

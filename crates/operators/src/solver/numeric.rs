@@ -629,15 +629,11 @@ fn forward<T: FactorScalar>(
     rest_index: &[u32],
     k: usize,
 ) {
-    let l = f.values;
     let mut xj = vec![T::ZERO; k];
     let mut tmp: Vec<T> = Vec::new();
     for s in order {
-        let (b, m, v0, v1) = f.cols(s);
+        let (b, m, nr, blk, rows) = f.block(s);
         let b = b - c0;
-        let rows = f.rows(s);
-        let nr = m + rows.len();
-        let blk = &l[v0..v1];
         tmp.clear();
         tmp.resize(rows.len() * k, T::ZERO);
         for j in 0..m {
@@ -667,13 +663,7 @@ fn forward<T: FactorScalar>(
             }
         }
         for (&r, t) in rows.iter().zip(tmp.chunks_exact(k)) {
-            let r = r as usize;
-            let dst = if r < c1 {
-                &mut own[(r - c0) * k..(r - c0 + 1) * k]
-            } else {
-                let i = rest_index[r] as usize;
-                &mut tail[i * k..(i + 1) * k]
-            };
+            let dst = super::supernodal::row_mut(own, tail, r as usize, (c0, c1), rest_index, k);
             for (a, &u) in dst.iter_mut().zip(t) {
                 *a = a.minus(u);
             }
@@ -696,24 +686,14 @@ fn backward<T: FactorScalar>(
     rest_index: &[u32],
     k: usize,
 ) {
-    let l = f.values;
     let mut xj = vec![T::ZERO; k];
     let mut tmp: Vec<T> = Vec::new();
     for s in order {
-        let (b, m, v0, v1) = f.cols(s);
+        let (b, m, nr, blk, rows) = f.block(s);
         let b = b - c0;
-        let rows = f.rows(s);
-        let nr = m + rows.len();
-        let blk = &l[v0..v1];
         tmp.clear();
         for &r in rows {
-            let r = r as usize;
-            let src = if r < c1 {
-                &own[(r - c0) * k..(r - c0 + 1) * k]
-            } else {
-                let i = rest_index[r] as usize;
-                &tail[i * k..(i + 1) * k]
-            };
+            let src = super::supernodal::row_ref(own, tail, r as usize, (c0, c1), rest_index, k);
             tmp.extend_from_slice(src);
         }
         for j in (0..m).rev() {
@@ -848,6 +828,15 @@ impl<T> Structure<'_, T> {
     fn rows(&self, s: usize) -> &[u32] {
         let cp = self.sym.col_ptr_for_row_idx();
         &self.sym.row_idx()[cp[s] as usize..cp[s + 1] as usize]
+    }
+
+    /// Supernode `s` in the factor `self.values`: first column, columns, rows (diagonal block
+    /// and below), its column-major values and its rows below the diagonal block.
+    #[inline(always)]
+    fn block(&self, s: usize) -> (usize, usize, usize, &[T], &[u32]) {
+        let (b, m, v0, v1) = self.cols(s);
+        let rows = self.rows(s);
+        (b, m, m + rows.len(), &self.values[v0..v1], rows)
     }
 
     /// First column, columns, and the first factor value of supernode `s`.

@@ -156,6 +156,43 @@ fn group_rows<'x, T>(
     parts
 }
 
+/// The `k` values of factor row `row` in a sweep holding rows `c0..c1` in `own` and the rest's
+/// rows in `tail` at their `rest_index`.
+#[inline(always)]
+pub(crate) fn row_mut<'a, T>(
+    own: &'a mut [T],
+    tail: &'a mut [T],
+    row: usize,
+    (c0, c1): (usize, usize),
+    rest_index: &[u32],
+    k: usize,
+) -> &'a mut [T] {
+    if row < c1 {
+        &mut own[(row - c0) * k..(row - c0 + 1) * k]
+    } else {
+        let t = rest_index[row] as usize;
+        &mut tail[t * k..(t + 1) * k]
+    }
+}
+
+/// [`row_mut`] for reading.
+#[inline(always)]
+pub(crate) fn row_ref<'a, T>(
+    own: &'a [T],
+    tail: &'a [T],
+    row: usize,
+    (c0, c1): (usize, usize),
+    rest_index: &[u32],
+    k: usize,
+) -> &'a [T] {
+    if row < c1 {
+        &own[(row - c0) * k..(row - c0 + 1) * k]
+    } else {
+        let t = rest_index[row] as usize;
+        &tail[t * k..(t + 1) * k]
+    }
+}
+
 /// The two sweeps of one factor over supernodes in a given order, on row-major work (`k`
 /// values per row) holding rows `c0..c1` in `own`; rows from `c1` on (the rest's) are kept in
 /// `tail` at their `rest_index`. [`forward_scheduled`] and [`backward_scheduled`] run them
@@ -322,13 +359,7 @@ impl<'a> Factor<'a> {
                 }
             }
             for (u, &row) in upd.chunks_exact(k).zip(pattern) {
-                let row = row as usize;
-                let dst = if row < c1 {
-                    &mut own[(row - c0) * k..(row - c0 + 1) * k]
-                } else {
-                    let t = rest_index[row] as usize;
-                    &mut tail[t * k..(t + 1) * k]
-                };
+                let dst = row_mut(own, tail, row as usize, (c0, c1), rest_index, k);
                 for (v, u) in dst.iter_mut().zip(u) {
                     *v -= u;
                 }
@@ -360,13 +391,7 @@ impl<'a> Factor<'a> {
             let bl = b - c0;
             gathered.clear();
             for &row in pattern {
-                let row = row as usize;
-                let src = if row < c1 {
-                    &own[(row - c0) * k..(row - c0 + 1) * k]
-                } else {
-                    let t = rest_index[row] as usize;
-                    &tail[t * k..(t + 1) * k]
-                };
+                let src = row_ref(own, tail, row as usize, (c0, c1), rest_index, k);
                 gathered.extend_from_slice(src);
             }
             for c in (0..m).rev() {
