@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod inputs;
+pub mod layers;
 pub mod npy;
 pub mod refs;
 pub mod validate;

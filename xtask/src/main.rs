@@ -3,12 +3,13 @@
 //! - `refs`: makes the peers' venv, exports Meridian's meshes, writes `testdata/reference/`.
 //! - `validate`: compares Meridian with the committed references (no Python needed).
 //! - `bench`: runs our and the peers' benchmark cases side by side, writes `docs/benchmarks.md`.
+//! - `layers`: checks the crate graph against the layer table of `docs/ARCHITECTURE.md`.
 //! - `geodesic-errors`: the accuracy table of the approximate geodesic methods (no dumps needed).
 #![allow(clippy::print_stdout)]
 
 use std::process::ExitCode;
 
-use xtask::{bench, refs, validate};
+use xtask::{bench, layers, refs, validate};
 
 use clap::{Parser, Subcommand};
 
@@ -29,6 +30,8 @@ enum Task {
     Bench(bench::Args),
     /// Print the accuracy table of heat, fast marching and Dijkstra against exact geodesics.
     GeodesicErrors(validate::geodesic_table::Args),
+    /// Check that every crate depends only on the layers below it (docs/ARCHITECTURE.md).
+    Layers(layers::Args),
     /// Internal: time one of our benchmark cases in this process and print JSON.
     BenchCase(bench::CaseArgs),
 }
@@ -40,6 +43,7 @@ fn main() -> ExitCode {
         Task::Validate(a) => validate::run(a),
         Task::Bench(a) => bench::run(a).map(|()| true),
         Task::GeodesicErrors(a) => validate::geodesic_table::run(a).map(|()| true),
+        Task::Layers(a) => layers::run(a),
         Task::BenchCase(a) => bench::run_case(a).map(|()| true),
     };
     match result {

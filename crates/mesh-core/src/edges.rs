@@ -16,6 +16,8 @@ pub struct Edges {
     offsets: Vec<u32>,
     /// Incident faces, in increasing face order per edge.
     incident: Vec<u32>,
+    /// For each entry of `incident`, the corner of that face opposite the edge (0, 1 or 2).
+    incident_corner: Vec<u8>,
 }
 
 impl Edges {
@@ -55,6 +57,7 @@ impl Edges {
         let mut vertices = Vec::with_capacity(keys.len() / 2 + 1);
         let mut offsets = Vec::with_capacity(keys.len() / 2 + 2);
         let mut incident = Vec::with_capacity(keys.len());
+        let mut incident_corner = Vec::with_capacity(keys.len());
         let mut face_edges = vec![[0u32; 3]; faces.len()];
         for lo in 0..n {
             let bucket = &mut keys[start[lo] as usize..start[lo + 1] as usize];
@@ -74,10 +77,11 @@ impl Edges {
                 let (f, k) = (corner / 3, corner % 3);
                 face_edges[f][k] = e;
                 incident.push(f as u32);
+                incident_corner.push(k as u8);
             }
         }
         offsets.push(incident.len() as u32);
-        Self { vertices, face_edges, offsets, incident }
+        Self { vertices, face_edges, offsets, incident, incident_corner }
     }
 
     /// Number of unique edges.
@@ -104,6 +108,53 @@ impl Edges {
     /// edge; duplicate faces appear separately).
     pub fn faces_of(&self, e: usize) -> &[u32] {
         &self.incident[self.offsets[e] as usize..self.offsets[e + 1] as usize]
+    }
+
+    /// The incident faces of edge `e` with, for each, the corner `k` of that face opposite the
+    /// edge (`face_edges()[f][k] == e`), in the order of [`Edges::faces_of`].
+    ///
+    /// ```
+    /// let mesh = meridian_mesh_core::shapes::disk(1.0, 2, 8)?;
+    /// let edges = mesh.edges();
+    /// for e in 0..edges.len() {
+    ///     for (f, k) in edges.corners_of(e) {
+    ///         assert_eq!(edges.face_edges()[f][k] as usize, e);
+    ///     }
+    /// }
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    pub fn corners_of(&self, e: usize) -> impl ExactSizeIterator<Item = (usize, usize)> + '_ {
+        let range = self.offsets[e] as usize..self.offsets[e + 1] as usize;
+        self.incident[range.clone()]
+            .iter()
+            .zip(&self.incident_corner[range])
+            .map(|(&f, &k)| (f as usize, usize::from(k)))
+    }
+
+    /// The lowest-numbered face of edge `e` and its corner opposite `e` (every edge has at least
+    /// one face: edges are built from faces).
+    pub fn first_corner(&self, e: usize) -> (usize, usize) {
+        let i = self.offsets[e] as usize;
+        (self.incident[i] as usize, usize::from(self.incident_corner[i]))
+    }
+
+    /// The corner of face `f` opposite edge `e`, or `None` when `f` does not use `e`.
+    pub fn opposite_corner(&self, f: usize, e: usize) -> Option<usize> {
+        self.face_edges.get(f)?.iter().position(|&x| x as usize == e)
+    }
+
+    /// Per-vertex flags: `true` for the endpoints of boundary edges (edges with one incident
+    /// face). `n_vertices` sets the length (vertices beyond the faces' range are `false`).
+    pub fn boundary_vertices(&self, n_vertices: usize) -> Vec<bool> {
+        let mut flags = vec![false; n_vertices];
+        for e in self.boundary() {
+            for v in self.vertices[e] {
+                if let Some(flag) = flags.get_mut(v as usize) {
+                    *flag = true;
+                }
+            }
+        }
+        flags
     }
 
     /// Number of faces incident to edge `e`.
@@ -155,6 +206,7 @@ mod tests {
             .collect();
         keys.sort_unstable();
         let (mut vertices, mut offsets, mut incident) = (Vec::new(), Vec::new(), Vec::new());
+        let mut incident_corner = Vec::new();
         let mut face_edges = vec![[0u32; 3]; faces.len()];
         let mut last = u64::MAX;
         for &(key, corner) in &keys {
@@ -166,9 +218,10 @@ mod tests {
             let (f, k) = (corner as usize / 3, corner as usize % 3);
             face_edges[f][k] = (vertices.len() - 1) as u32;
             incident.push(f as u32);
+            incident_corner.push(k as u8);
         }
         offsets.push(incident.len() as u32);
-        Edges { vertices, face_edges, offsets, incident }
+        Edges { vertices, face_edges, offsets, incident, incident_corner }
     }
 
     #[test]

@@ -141,17 +141,12 @@ pub fn loop_subdivide(mesh: &TriMesh) -> Result<TriMesh> {
     positions.par_extend((0..edges.len()).into_par_iter().map(|e| {
         let [a, b] = edges.vertices()[e];
         let (pa, pb) = (p[a as usize].coords, p[b as usize].coords);
-        match *edges.faces_of(e) {
-            [f, g] => {
-                let opposite = |f: u32| {
-                    let k = (0..3)
-                        .find(|&k| edges.face_edges()[f as usize][k] as usize == e)
-                        .unwrap_or(0);
-                    p[faces[f as usize][k] as usize].coords
-                };
-                Point3::from((pa + pb) * 0.375 + (opposite(f) + opposite(g)) * 0.125)
-            }
-            _ => Point3::from((pa + pb) * 0.5),
+        if edges.valence(e) == 2 {
+            let opposite: Vector3<f64> =
+                edges.corners_of(e).map(|(f, k)| p[faces[f][k] as usize].coords).sum();
+            Point3::from((pa + pb) * 0.375 + opposite * 0.125)
+        } else {
+            Point3::from((pa + pb) * 0.5)
         }
     }));
     let attributes = subdivide_attributes(mesh.attributes(), edges.vertices());

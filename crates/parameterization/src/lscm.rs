@@ -31,8 +31,7 @@ pub fn conformal_energy(mesh: &TriMesh) -> Result<SparseMatrix> {
         }
         if edges.valence(e) == 1 {
             // Directed as its face traverses it: (i, j) with i → j counter-clockwise.
-            let f = edges.faces_of(e)[0] as usize;
-            let k = (0..3).find(|&k| edges.face_edges()[f][k] as usize == e).unwrap_or(0);
+            let (f, k) = edges.first_corner(e);
             let tri = mesh.faces()[f];
             let (i, j) = (tri[(k + 1) % 3], tri[(k + 2) % 3]);
             let nn = n as u32;

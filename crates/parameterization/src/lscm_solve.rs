@@ -32,8 +32,7 @@ fn edge_entries(mesh: &TriMesh) -> Result<Vec<c64>> {
         if edges.valence(e) != 1 {
             continue;
         }
-        let f = edges.faces_of(e)[0] as usize;
-        let k = (0..3).find(|&k| edges.face_edges()[f][k] as usize == e).unwrap_or(0);
+        let (f, k) = edges.first_corner(e);
         let tail = mesh.faces()[f][(k + 1) % 3];
         he.im = if tail == edges.vertices()[e][0] { -0.5 } else { 0.5 };
     }

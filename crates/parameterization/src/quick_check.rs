@@ -22,9 +22,9 @@ pub(crate) struct QuickPatches {
     pub vertex_component: Vec<u32>,
 }
 
-/// The corner of face `f` opposite edge `e` (one of its edges).
-fn corner_of(fe: &[[u32; 3]], f: usize, e: u32) -> usize {
-    3 * f + (0..3).find(|&k| fe[f][k] == e).unwrap_or(0)
+/// The global corner index `3f + k` of `(face, corner)` as [`meridian_mesh_core::Edges`] gives it.
+fn corner_id((f, k): (usize, usize)) -> usize {
+    3 * f + k
 }
 
 /// The number of corners of one vertex reached from corner `c0` by rotating across the edge
@@ -59,7 +59,6 @@ pub(crate) fn quick_patches(mesh: &TriMesh) -> Option<QuickPatches> {
     let n = mesh.n_vertices();
     let edges = mesh.edges();
     let faces = mesh.faces();
-    let fe = edges.face_edges();
     // Twin corners (the corner opposite the same edge in the other face; `u32::MAX` on the
     // boundary), and boundary edges directed as their face runs them: `out[v]` leaves `v`,
     // `into[v]` is the corner of `v` in the face of the edge entering it.
@@ -68,10 +67,9 @@ pub(crate) fn quick_patches(mesh: &TriMesh) -> Option<QuickPatches> {
     let mut into = vec![u32::MAX; n];
     let mut n_boundary = vec![0u8; n];
     for e in 0..edges.len() {
-        let fs = edges.faces_of(e);
-        match fs.len() {
-            1 => {
-                let c = corner_of(fe, fs[0] as usize, e as u32);
+        let mut corners = edges.corners_of(e).map(corner_id);
+        match (corners.len(), corners.next(), corners.next()) {
+            (1, Some(c), _) => {
                 let t = faces[c / 3];
                 let (a, b) = (t[(c + 1) % 3] as usize, t[(c + 2) % 3] as usize);
                 if out[a] != u32::MAX || into[b] != u32::MAX {
@@ -82,11 +80,7 @@ pub(crate) fn quick_patches(mesh: &TriMesh) -> Option<QuickPatches> {
                 n_boundary[a] = n_boundary[a].saturating_add(1);
                 n_boundary[b] = n_boundary[b].saturating_add(1);
             }
-            2 => {
-                let (c, d) = (
-                    corner_of(fe, fs[0] as usize, e as u32),
-                    corner_of(fe, fs[1] as usize, e as u32),
-                );
+            (2, Some(c), Some(d)) => {
                 // Consistent orientation: the two faces run the edge in opposite directions.
                 if faces[c / 3][(c + 1) % 3] == faces[d / 3][(d + 1) % 3] {
                     return None;
@@ -139,7 +133,7 @@ pub(crate) fn quick_patches(mesh: &TriMesh) -> Option<QuickPatches> {
     let mut loops = vec![Vec::new(); n_comp as usize];
     let mut used = vec![false; n];
     for e in edges.boundary() {
-        let c = corner_of(fe, edges.faces_of(e)[0] as usize, e as u32);
+        let c = corner_id(edges.first_corner(e));
         let v0 = faces[c / 3][(c + 1) % 3];
         if used[v0 as usize] {
             continue;

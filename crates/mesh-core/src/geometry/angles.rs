@@ -53,7 +53,8 @@ pub fn dihedral_angles(mesh: &TriMesh) -> Vec<Option<f64>> {
             };
             let (n1, n2) = (normal(f), normal(g));
             let [a, b] = edges.vertices()[e];
-            let k = (0..3).find(|&k| edges.face_edges()[f as usize][k] as usize == e)?;
+            // `f` is the edge's first face, so its corner comes from the incidence directly.
+            let (_, k) = edges.first_corner(e);
             let forward = faces[f as usize][(k + 1) % 3] == a;
             let mut dir = mesh.positions()[b as usize] - mesh.positions()[a as usize];
             if !forward {

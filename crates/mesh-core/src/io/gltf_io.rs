@@ -208,7 +208,9 @@ pub(crate) fn write(mesh: &TriMesh, values: Option<&[f64]>, glb: bool) -> Result
         Some(v) => Some(colormap::bake(v)),
         None => None,
     };
-    let normals = mesh.attributes().normals.clone().unwrap_or_else(|| super::vertex_normals(mesh));
+    let normals = mesh.attributes().normals.clone().unwrap_or_else(|| {
+        crate::geometry::vertex_normals(mesh, crate::geometry::NormalWeighting::Area)
+    });
     let mut bin: Vec<u8> =
         Vec::with_capacity(n * 24 + mesh.n_faces() * 12 + colors.as_ref().map_or(0, |_| n * 16));
     let mut lo = [f32::INFINITY; 3];

@@ -247,25 +247,5 @@ pub(crate) fn parse_err(
     }
 }
 
-/// Area-weighted vertex normals (for writers that need normals the mesh does not carry).
-pub(crate) fn vertex_normals(mesh: &TriMesh) -> Vec<Vector3<f64>> {
-    let p = mesh.positions();
-    let mut n = vec![Vector3::zeros(); p.len()];
-    for f in mesh.faces() {
-        let [a, b, c] = f.map(|i| i as usize);
-        let fnorm = (p[b] - p[a]).cross(&(p[c] - p[a]));
-        for v in [a, b, c] {
-            n[v] += fnorm;
-        }
-    }
-    for v in &mut n {
-        let l = v.norm();
-        if l > 0.0 {
-            *v /= l;
-        }
-    }
-    n
-}
-
 #[cfg(test)]
 mod tests;

@@ -21,8 +21,7 @@ pub struct BoundaryLoop {
 
 /// Direction `(tail, head)` in which the single face of boundary edge `e` traverses it.
 fn directed(faces: &[[u32; 3]], edges: &Edges, e: usize) -> (u32, u32) {
-    let f = edges.faces_of(e)[0] as usize;
-    let k = (0..3).find(|&k| edges.face_edges()[f][k] as usize == e).unwrap_or(0);
+    let (f, k) = edges.first_corner(e);
     let t = faces[f];
     (t[(k + 1) % 3], t[(k + 2) % 3])
 }

@@ -70,26 +70,23 @@ impl Halfedges {
                 edge[3 * f + k] = edges.face_edges()[f][(k + 2) % 3];
             }
         }
-        // Interior half-edge of face f on edge e.
-        let he_of = |f: u32, e: usize| -> usize {
-            let fe = edges.face_edges()[f as usize];
-            let k_opp = (0..3).find(|&k| fe[k] as usize == e).unwrap_or(0);
-            3 * f as usize + (k_opp + 1) % 3
-        };
+        // Interior half-edge of face f on the edge opposite its corner k.
+        let he_of = |(f, k): (usize, usize)| -> usize { 3 * f + (k + 1) % 3 };
         let mut inconsistent = Vec::new();
         let mut next_boundary = n_interior;
         for e in 0..edges.len() {
-            match *edges.faces_of(e) {
-                [f, g] => {
-                    let (a, b) = (he_of(f, e), he_of(g, e));
+            let mut corners = edges.corners_of(e);
+            match (corners.len(), corners.next(), corners.next()) {
+                (2, Some(fk), Some(gk)) => {
+                    let (a, b) = (he_of(fk), he_of(gk));
                     if tail[a] == tail[b] {
                         inconsistent.push(edges.vertices()[e]);
                     }
                     twin[a] = b as u32;
                     twin[b] = a as u32;
                 }
-                [f] => {
-                    let a = he_of(f, e);
+                (1, Some(fk), _) => {
+                    let a = he_of(fk);
                     let b = next_boundary;
                     next_boundary += 1;
                     // The boundary half-edge starts where its interior twin ends.

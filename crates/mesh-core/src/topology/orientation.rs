@@ -29,11 +29,10 @@ pub struct Orientation {
     orientable: Vec<bool>,
 }
 
-/// Direction of edge `e` in face `f`: true when `f` traverses it `a → b` (`a < b`).
-fn forward(faces: &[[u32; 3]], edges: &Edges, f: usize, e: u32) -> bool {
-    let fe = edges.face_edges()[f];
-    let k = (0..3).find(|&k| fe[k] == e).unwrap_or(0);
-    faces[f][(k + 1) % 3] == edges.vertices()[e as usize][0]
+/// Direction of edge `e`, opposite corner `k` of face `f`: true when `f` traverses it `a → b`
+/// (`a < b`).
+fn forward(faces: &[[u32; 3]], edges: &Edges, (f, k): (usize, usize), e: usize) -> bool {
+    faces[f][(k + 1) % 3] == edges.vertices()[e][0]
 }
 
 impl Orientation {
@@ -61,14 +60,17 @@ impl Orientation {
             patch[seed] = n_patches;
             queue.push_back(seed);
             while let Some(f) = queue.pop_front() {
-                for &e in &edges.face_edges()[f] {
-                    let fs = edges.faces_of(e as usize);
-                    if fs.len() != 2 {
+                for (kf, &e) in edges.face_edges()[f].iter().enumerate() {
+                    let e = e as usize;
+                    let mut corners = edges.corners_of(e);
+                    let (2, Some(a), Some(b)) = (corners.len(), corners.next(), corners.next())
+                    else {
                         continue;
-                    }
-                    let g = if fs[0] as usize == f { fs[1] } else { fs[0] } as usize;
+                    };
+                    let (g, kg) = if a.0 == f { b } else { a };
                     // Same traversal direction means one of the two must flip.
-                    let same = forward(faces, edges, f, e) == forward(faces, edges, g, e);
+                    let same =
+                        forward(faces, edges, (f, kf), e) == forward(faces, edges, (g, kg), e);
                     let want = flip[f] ^ same;
                     if patch[g] == u32::MAX {
                         patch[g] = n_patches;
@@ -76,7 +78,7 @@ impl Orientation {
                         queue.push_back(g);
                     } else if flip[g] != want && f < g {
                         // Each contradiction is seen from both faces; record it once.
-                        conflicts.push(e);
+                        conflicts.push(e as u32);
                         conflict_faces.push(f as u32);
                     }
                 }

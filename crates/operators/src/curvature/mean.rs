@@ -1,30 +1,12 @@
 //! Mean curvature from the cotangent Laplacian.
 
+use meridian_mesh_core::geometry::{NormalWeighting, vertex_normals};
 use meridian_mesh_core::{TriMesh, nalgebra::Vector3};
 use rayon::prelude::*;
 
 use crate::error::Result;
 use crate::laplacian::{Degenerate, edge_cotan_weights};
 use crate::mass::{MassKind, vertex_areas};
-
-/// Area-weighted unit vertex normals (libigl's default `per_vertex_normals` weighting);
-/// zero where the incident faces cancel or the vertex is unreferenced.
-pub fn vertex_normals(mesh: &TriMesh) -> Vec<Vector3<f64>> {
-    let mut n = vec![Vector3::zeros(); mesh.n_vertices()];
-    for f in 0..mesh.n_faces() {
-        let [a, b, c] = mesh.triangle(f);
-        let cr = (b - a).cross(&(c - a));
-        for &v in &mesh.faces()[f] {
-            n[v as usize] += cr;
-        }
-    }
-    n.into_par_iter()
-        .map(|v| {
-            let l = v.norm();
-            if l > 0.0 { v / l } else { Vector3::zeros() }
-        })
-        .collect()
-}
 
 /// The mean curvature normal `Hn = −½ M⁻¹ L x` (Voronoi mass, libigl-sign cotangent `L`):
 /// `n/r` at the vertices of a sphere of radius `r` with outward normals. Zero at vertices with
@@ -65,7 +47,7 @@ pub fn mean_curvature_normal(mesh: &TriMesh) -> Result<Vec<Vector3<f64>>> {
 /// [`crate::OperatorsError::DegenerateFaces`].
 pub fn mean_curvature(mesh: &TriMesh) -> Result<Vec<f64>> {
     let hn = mean_curvature_normal(mesh)?;
-    let normals = vertex_normals(mesh);
+    let normals = vertex_normals(mesh, NormalWeighting::Area);
     Ok(hn
         .par_iter()
         .zip(normals.par_iter())

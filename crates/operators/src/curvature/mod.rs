@@ -14,6 +14,6 @@ mod gaussian;
 mod mean;
 mod principal;
 
-pub use gaussian::{angle_defect, boundary_vertices, corner_angles, gaussian_curvature};
-pub use mean::{mean_curvature, mean_curvature_normal, vertex_normals};
+pub use gaussian::{angle_defect, gaussian_curvature};
+pub use mean::{mean_curvature, mean_curvature_normal};
 pub use principal::{PrincipalCurvatures, PrincipalParams, principal_curvatures};

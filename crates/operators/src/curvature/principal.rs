@@ -26,8 +26,8 @@ use meridian_mesh_core::{
 };
 use rayon::prelude::*;
 
-use super::mean::vertex_normals;
 use crate::error::{OperatorsError, Result};
+use meridian_mesh_core::geometry::{NormalWeighting, vertex_normals};
 
 /// Options of [`principal_curvatures`].
 #[derive(Clone, Debug, PartialEq)]
@@ -89,7 +89,7 @@ pub fn principal_curvatures(
     }
     let nb = mesh.vertex_neighbours();
     let (off, adj) = (nb.offsets(), nb.neighbours());
-    let normals = vertex_normals(mesh);
+    let normals = vertex_normals(mesh, NormalWeighting::Area);
     let pos = mesh.positions();
     let n = mesh.n_vertices();
     let fits: Vec<(Option<Fit>, f64)> = (0..n)
