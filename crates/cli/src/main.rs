@@ -1,12 +1,14 @@
 //! The `meridian` command-line tool.
 //!
 //! Conventions every subcommand follows: a failure exits non-zero with one line on stderr naming
-//! the file and what is wrong; point inputs come from mesh vertices or N×3 `.txt`/`.csv`/`.npy`;
+//! the file and what is wrong; point inputs are point clouds (PLY, OBJ, `.xyz`/`.pts`/`.txt`/`.csv`,
+//! `.npy`, or the vertices of any mesh file), whose normals are used when the file has them;
 //! per-element results go to `--out FILE` (`.txt`, `.csv`, `.npy`, `.ply`, `.glb`).
 #![allow(clippy::print_stdout)]
 
 mod cmd;
 mod error;
+mod input;
 mod report;
 
 use clap::{Parser, Subcommand};

@@ -1,8 +1,8 @@
-//! The mesh summary behind `meridian info` (and the demo's per-shape report).
+//! The mesh and point-cloud summaries behind `meridian info` (and the demo's per-shape report).
 
-use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::geometry::{bounding_box, signed_volume, total_area};
 use meridian_mesh_core::topology::{DEGENERATE_TOLERANCE, degenerate_faces};
+use meridian_mesh_core::{PointCloud, TriMesh};
 use serde::Serialize;
 
 /// Counts, topology and measures of one mesh. The field names are the JSON keys of
@@ -88,8 +88,6 @@ impl MeshReport {
 
     /// The human-readable table.
     pub fn table(&self) -> String {
-        let yes = |b: bool| if b { "yes" } else { "no" };
-        let v3 = |v: [f64; 3]| format!("({:.6}, {:.6}, {:.6})", v[0], v[1], v[2]);
         let genus = self.genus.map_or_else(|| "undefined".to_string(), |g| g.to_string());
         let loops = if self.boundary_loop_lengths.is_empty() {
             self.boundary_loops.to_string()
@@ -121,12 +119,73 @@ impl MeshReport {
             ("bbox min", v3(self.bbox_min)),
             ("bbox max", v3(self.bbox_max)),
         ];
-        let mut out = String::new();
-        for (k, v) in rows {
-            out.push_str(&format!("{k:<22} {v}\n"));
-        }
-        out
+        aligned(&rows)
     }
+}
+
+/// Count, attributes and extent of one point cloud. The field names are the JSON keys of
+/// `meridian info --json` for a point cloud (`points` instead of a mesh's `vertices`).
+#[derive(Debug, Serialize)]
+pub struct CloudReport {
+    /// Number of points.
+    pub points: usize,
+    /// The file carries one normal per point.
+    pub normals: bool,
+    /// The file carries one colour per point.
+    pub colors: bool,
+    /// Mean of the positions.
+    pub centroid: [f64; 3],
+    /// Bounding-box minimum corner.
+    pub bbox_min: [f64; 3],
+    /// Bounding-box maximum corner.
+    pub bbox_max: [f64; 3],
+    /// Length of the bounding-box diagonal.
+    pub bbox_diagonal: f64,
+}
+
+impl CloudReport {
+    /// Summarises `cloud`.
+    pub fn new(cloud: &PointCloud) -> Self {
+        let bbox = cloud.bounding_box();
+        Self {
+            points: cloud.len(),
+            normals: cloud.normals().is_some(),
+            colors: cloud.colors().is_some(),
+            centroid: cloud.centroid().coords.into(),
+            bbox_min: bbox.min.coords.into(),
+            bbox_max: bbox.max.coords.into(),
+            bbox_diagonal: bbox.diagonal(),
+        }
+    }
+
+    /// The human-readable table.
+    pub fn table(&self) -> String {
+        let rows: [(&str, String); 7] = [
+            ("points", self.points.to_string()),
+            ("normals", yes(self.normals).into()),
+            ("colors", yes(self.colors).into()),
+            ("centroid", v3(self.centroid)),
+            ("bbox min", v3(self.bbox_min)),
+            ("bbox max", v3(self.bbox_max)),
+            ("bbox diagonal", format!("{:.6}", self.bbox_diagonal)),
+        ];
+        aligned(&rows)
+    }
+}
+
+/// `key value` lines with the values aligned in one column.
+fn aligned(rows: &[(&str, String)]) -> String {
+    rows.iter().map(|(k, v)| format!("{k:<22} {v}\n")).collect()
+}
+
+/// A yes/no cell.
+fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "no" }
+}
+
+/// A point's coordinates to 6 decimals.
+fn v3(v: [f64; 3]) -> String {
+    format!("({:.6}, {:.6}, {:.6})", v[0], v[1], v[2])
 }
 
 #[cfg(test)]
@@ -138,6 +197,14 @@ mod tests {
     fn torus_table_snapshot() {
         let t = shapes::torus(1.0, 0.25, 32, 16).unwrap();
         insta::assert_snapshot!(MeshReport::new(&t).table());
+    }
+
+    #[test]
+    fn cloud_table_snapshot() {
+        let s = shapes::icosphere(1).unwrap();
+        let n: Vec<_> = s.positions().iter().map(|p| p.coords).collect();
+        let c = PointCloud::new(s.positions().to_vec()).unwrap().with_normals(n).unwrap();
+        insta::assert_snapshot!(CloudReport::new(&c).table());
     }
 
     #[test]

@@ -9,7 +9,9 @@
 //! - the **fast winding number** ([`FastWindingNumber`], Barill et al. 2018): the same field from
 //!   multipole (dipole) expansions of order 0, 1 or 2 per hierarchy node, with a per-query error
 //!   bound and accuracy parameter `β`; for triangle meshes and for oriented point clouds with
-//!   per-point areas ([`point_areas()`] estimates them when there are none);
+//!   per-point areas ([`OrientedPoints`]; mesh-core's
+//!   [`point_areas`](meridian_mesh_core::point_cloud::point_areas) estimates them when there
+//!   are none);
 //! - **ray parity** and **multi-ray voting** ([`rays::RayTest`]) with the spatial layer's
 //!   watertight ray–triangle test, cast through one 2D stabbing grid per fixed direction: exact
 //!   on clean closed meshes, fooled by holes;
@@ -46,8 +48,6 @@ pub mod error;
 pub mod exact;
 pub mod fast;
 pub mod holes;
-mod knn;
-pub mod point_areas;
 mod query;
 pub mod rays;
 pub mod segment;
@@ -59,5 +59,4 @@ mod zorder;
 pub use error::{InsideOutsideError, Result};
 pub use exact::{WindingNumber, winding_number, winding_number_direct};
 pub use fast::{ExpansionOrder, FastParams, FastWindingNumber, OrientedPoints};
-pub use point_areas::point_areas;
 pub use solid_angle::solid_angle;

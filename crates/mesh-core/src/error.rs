@@ -111,6 +111,39 @@ pub enum MeshError {
     /// A point set given to a spatial index or sampler is empty.
     #[error("the point set is empty")]
     EmptyPointSet,
+    /// A normal of a point cloud (or given for one) is zero, NaN or infinite, so it has no
+    /// direction to normalise to.
+    #[error(
+        "normal {index} is zero or non-finite; give a non-zero finite normal or estimate normals"
+    )]
+    InvalidNormal {
+        /// Index of the point.
+        index: usize,
+    },
+    /// An operation needs a point cloud with normals, and this one has none.
+    #[error(
+        "the point cloud has no normals: read them from the file or estimate them \
+         (point_cloud::PointCloud::with_estimated_normals, `meridian normals`)"
+    )]
+    MissingNormals,
+    /// A colour of a point cloud has a NaN or infinite component.
+    #[error("colour {index} has a non-finite component")]
+    NonFiniteColor {
+        /// Index of the point.
+        index: usize,
+    },
+    /// The neighbourhood of a point does not define a plane (fewer than three neighbours, or all
+    /// of them coincident), so its normal cannot be estimated.
+    #[error(
+        "point {index}: its {neighbours} neighbour(s) do not span a plane, so its normal is \
+         undefined (use more neighbours or a larger radius)"
+    )]
+    DegenerateNeighbourhood {
+        /// Index of the point.
+        index: usize,
+        /// Neighbours found (the point itself included).
+        neighbours: usize,
+    },
     /// A ray has a zero (or non-finite) direction.
     #[error("ray {index} has a zero or non-finite direction")]
     ZeroDirection {

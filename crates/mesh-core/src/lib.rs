@@ -1,7 +1,18 @@
 //! # meridian-mesh-core
 //!
-//! The bottom layer of Meridian: the [`TriMesh`] value type, file IO, topology, per-element
-//! geometry, procedural shapes and (later) spatial queries.
+//! The bottom layer of Meridian: the [`TriMesh`] and [`PointCloud`] value types and what every
+//! algorithm above needs of them.
+//!
+//! - [`mesh`], [`edges`], [`topology`]: the validated triangle mesh, its edges and its
+//!   connectivity summary (components, boundaries, manifoldness, orientation, genus);
+//! - [`point_cloud`]: the validated point cloud (positions, unit normals, colours), PCA normal
+//!   estimation over k nearest neighbours or a radius, and per-point areas;
+//! - [`io`]: meshes (OBJ, PLY, OFF, STL, glTF/GLB), point clouds ([`io::points`]: PLY, OBJ,
+//!   `.xyz`/`.pts`/`.txt`/`.csv`, `.npy`) and per-element values;
+//! - [`geometry`]: per-element areas, normals, angles, lengths, whole-mesh measures, transforms;
+//! - [`spatial`]: BVH, closest points, signed distance, rays, kd-tree, Morton order;
+//! - [`sampling`], [`marching`], [`subdivide`], [`triangulate`], [`shapes`]: surface samples,
+//!   marching cubes and tetrahedra, subdivision, polygon triangulation, procedural shapes.
 //!
 //! Conventions (see `docs/ARCHITECTURE.md`): positions are `f64` [`nalgebra::Point3`], triangles are
 //! `[u32; 3]` counter-clockwise seen from outside; units are those of the input file; derived
@@ -29,6 +40,7 @@ pub mod io;
 pub mod marching;
 pub mod mesh;
 pub mod par;
+pub mod point_cloud;
 pub mod sampling;
 pub mod shapes;
 pub mod spatial;
@@ -40,4 +52,5 @@ pub use edges::Edges;
 pub use error::{MeshError, Result};
 pub use mesh::{TriMesh, VertexAttributes};
 pub use nalgebra;
+pub use point_cloud::PointCloud;
 pub use topology::Topology;

@@ -10,11 +10,11 @@ use std::path::PathBuf;
 use criterion::{Criterion, criterion_group, criterion_main};
 use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::nalgebra::Vector3;
+use meridian_mesh_core::point_cloud::{NormalParams, estimate_normals_with_tree};
 use meridian_mesh_core::spatial::KdTree;
 use meridian_mesh_core::{TriMesh, io, sampling};
-use meridian_registration::normals::estimate_normals;
 use meridian_registration::synthetic::{extent, lumpy, motion};
-use meridian_registration::{IcpOptions, Method, Orientation, Source, Target, register};
+use meridian_registration::{IcpOptions, Method, Source, Target, register};
 
 fn data(name: &str) -> Option<TriMesh> {
     let dir = std::env::var_os("MERIDIAN_DATA").map(PathBuf::from).unwrap_or_else(|| {
@@ -39,7 +39,7 @@ fn case(c: &mut Criterion, name: &str, mesh: &TriMesh) {
     let (Ok(moved), tgt) = (transform_isometry(mesh, &g), pts(mesh, 1)) else { return };
     let src = pts(&moved, 2);
     let Ok(tree) = KdTree::new(&tgt) else { return };
-    let Ok(normals) = estimate_normals(&tgt, &tree, 12, Orientation::AwayFromCentroid) else {
+    let Ok(normals) = estimate_normals_with_tree(&tgt, &tree, &NormalParams::default()) else {
         return;
     };
     let Ok(source) = Source::cloud(src) else { return };

@@ -9,14 +9,15 @@
 use std::time::Instant;
 
 use meridian_mesh_core::io::points::read_points;
+use meridian_mesh_core::point_cloud::{NormalParams, estimate_normals_with_tree};
 use meridian_mesh_core::spatial::KdTree;
-use meridian_registration::normals::estimate_normals;
-use meridian_registration::{IcpOptions, Method, Orientation, Source, Target, register};
+use meridian_registration::{IcpOptions, Method, Source, Target, register};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let (src, tgt) = (read_points(&args[1])?.points, read_points(&args[2])?.points);
-    let normals = estimate_normals(&tgt, &KdTree::new(&tgt)?, 12, Orientation::AwayFromCentroid)?;
+    let (src, tgt) =
+        (read_points(&args[1])?.positions().to_vec(), read_points(&args[2])?.positions().to_vec());
+    let normals = estimate_normals_with_tree(&tgt, &KdTree::new(&tgt)?, &NormalParams::default())?;
     let source = Source::cloud(src)?;
     let diag = Target::cloud(tgt.clone(), None)?.diagonal();
     for method in [Method::PointToPoint, Method::PointToPlane] {

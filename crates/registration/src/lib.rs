@@ -37,7 +37,6 @@ pub mod demo;
 pub mod error;
 pub mod icp;
 pub mod multistart;
-pub mod normals;
 pub mod options;
 mod order;
 pub mod reduce;
@@ -48,8 +47,9 @@ pub mod target;
 
 pub use error::{RegistrationError, Result, Role};
 pub use icp::{Registration, register};
+/// How estimated target normals are signed (mesh-core's, re-exported for [`IcpOptions`]).
+pub use meridian_mesh_core::point_cloud::NormalOrientation;
 pub use multistart::{MultiStart, register_multistart};
-pub use normals::Orientation;
 pub use options::{Acceleration, IcpOptions, Kernel, Method};
 pub use rigid::Degeneracy;
 pub use source::{Sampling, Source};

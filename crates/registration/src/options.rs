@@ -3,7 +3,7 @@
 use meridian_mesh_core::nalgebra::Isometry3;
 
 use crate::error::{RegistrationError, Result};
-use crate::normals::Orientation;
+use meridian_mesh_core::point_cloud::NormalOrientation;
 
 /// The error ICP minimises.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -105,7 +105,7 @@ pub struct IcpOptions {
     /// Neighbours used to estimate a normal.
     pub normal_neighbours: usize,
     /// How estimated normals are signed.
-    pub orientation: Orientation,
+    pub orientation: NormalOrientation,
     /// `λ_min/λ_max` below which the result is flagged degenerate.
     pub degeneracy_threshold: f64,
     /// The initial guess of the motion mapping source onto target.
@@ -128,7 +128,7 @@ impl Default for IcpOptions {
             seed: 0,
             estimate_normals: true,
             normal_neighbours: 12,
-            orientation: Orientation::AwayFromCentroid,
+            orientation: NormalOrientation::AwayFromCentroid,
             degeneracy_threshold: 1e-4,
             initial: Isometry3::identity(),
         }

@@ -4,11 +4,13 @@
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::geometry::face_normals;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
+use meridian_mesh_core::point_cloud::{
+    Neighbourhood, NormalOrientation, NormalParams, estimate_normals_with_tree,
+};
 use meridian_mesh_core::spatial::{ClosestScratch, KdTree, MeshBvh};
 
 use crate::check::check_points;
 use crate::error::{RegistrationError, Result, Role};
-use crate::normals::{Orientation, estimate_normals};
 
 /// A correspondence: the target point nearest to a source point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -91,15 +93,20 @@ impl Target {
         Ok(Self { kind: Kind::Cloud { tree, points, slot_normals }, diagonal, centroid })
     }
 
-    /// Estimates normals of a cloud target that has none (PCA of `k` neighbours, see
-    /// [`crate::normals`]); a mesh target or a cloud with normals is left unchanged.
+    /// Estimates normals of a cloud target that has none (PCA of the `k` nearest points, `k`
+    /// raised to 3 if smaller, by mesh-core's
+    /// [`estimate_normals_with_tree`](meridian_mesh_core::point_cloud::estimate_normals_with_tree));
+    /// a point whose neighbourhood is degenerate gets a zero normal, which leaves it out of the
+    /// point-to-plane sums. A mesh target or a cloud with normals is left unchanged.
     ///
     /// # Errors
-    /// Those of the kd-tree.
-    pub fn estimate_normals(&mut self, k: usize, orientation: Orientation) -> Result<()> {
+    /// Those of the normal estimation (an invalid orientation vector).
+    pub fn estimate_normals(&mut self, k: usize, orientation: NormalOrientation) -> Result<()> {
         if let Kind::Cloud { tree, points, slot_normals } = &mut self.kind {
             if slot_normals.is_none() {
-                let n = estimate_normals(points, tree, k, orientation)?;
+                let params =
+                    NormalParams { neighbourhood: Neighbourhood::Nearest(k.max(3)), orientation };
+                let n = estimate_normals_with_tree(points, tree, &params)?;
                 *slot_normals = Some(in_slot_order(tree, &n));
             }
         }

@@ -16,11 +16,11 @@ use std::path::Path;
 use anyhow::Result;
 use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
+use meridian_mesh_core::point_cloud::{NormalParams, estimate_normals_with_tree};
 use meridian_mesh_core::spatial::KdTree;
 use meridian_mesh_core::{TriMesh, io, sampling};
-use meridian_registration::normals::estimate_normals;
 use meridian_registration::synthetic::{extent, motion};
-use meridian_registration::{IcpOptions, Method, Orientation, Source, Target, register};
+use meridian_registration::{IcpOptions, Method, Source, Target, register};
 
 use super::cases::{Peer, Timed};
 
@@ -49,7 +49,7 @@ fn icp(path: &Path, method: Method) -> Result<Timed> {
     );
     let tgt = points(&mesh, 1)?;
     let source = Source::cloud(points(&transform_isometry(&mesh, &g)?, 2)?)?;
-    let normals = estimate_normals(&tgt, &KdTree::new(&tgt)?, 12, Orientation::AwayFromCentroid)?;
+    let normals = estimate_normals_with_tree(&tgt, &KdTree::new(&tgt)?, &NormalParams::default())?;
     let opts = IcpOptions {
         method,
         max_iterations: 30,

@@ -1,43 +1,86 @@
-//! `meridian distance MESH POINTS --out FILE [--unsigned]`: closest points and distances.
+//! `meridian distance SHAPE POINTS --out FILE [--unsigned]`: closest points and distances from
+//! the query POINTS (any point file, or a mesh file's vertices) to SHAPE.
 //!
-//! One row per query: `face cx cy cz distance` (closest face, closest point, distance). The
-//! distance is signed (negative inside, libigl's convention, by angle-weighted pseudo-normals)
-//! when the mesh is closed, unsigned when it is open or with `--unsigned`.
+//! When SHAPE is a mesh, one row per query: `face cx cy cz distance` (closest face, closest
+//! point, distance). The distance is signed (negative inside, libigl's convention, by
+//! angle-weighted pseudo-normals) when the mesh is closed, unsigned when it is open or with
+//! `--unsigned`.
+//!
+//! When SHAPE is a point cloud (a point file, or a mesh file without faces), one row per query:
+//! `point cx cy cz distance` (the nearest point's index and position, the distance to it). When
+//! the cloud's file carries normals the distance is signed by the nearest point's normal,
+//! negative where `(q − p)·n < 0` (behind the surface the oriented points describe; reliable near
+//! a densely sampled surface, not far from it); unsigned without normals or with `--unsigned`.
 
 use std::path::PathBuf;
 
 use meridian_mesh_core::io::points::read_points;
 use meridian_mesh_core::io::values::{Column, write_values};
+use meridian_mesh_core::nalgebra::Point3;
 use meridian_mesh_core::spatial::{MeshBvh, SignedDistance};
-use meridian_mesh_core::{MeshError, io};
+use meridian_mesh_core::{MeshError, PointCloud, TriMesh};
 
 use crate::error::CliResult;
+use crate::input::{Shape, read_shape};
 
 /// Arguments of `meridian distance`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Input mesh (.obj, .ply, .off, .stl, .glb).
+    /// The mesh (.obj, .ply, .off, .stl, .glb) or point cloud (.ply, .obj, .xyz, .pts, .txt,
+    /// .csv, .npy) to measure to.
     pub mesh: PathBuf,
-    /// Query points (.txt, .csv, .xyz, .npy, or a mesh file's vertices).
+    /// Query points (.ply, .obj, .xyz, .pts, .txt, .csv, .npy, or a mesh file's vertices).
     pub points: PathBuf,
-    /// Output file (.txt, .csv or .npy), rows `face cx cy cz distance`.
+    /// Output file (.txt, .csv or .npy), rows `face cx cy cz distance` (`point …` for a cloud).
     #[arg(long)]
     pub out: PathBuf,
-    /// Unsigned distances even for a closed mesh.
+    /// Unsigned distances even for a closed mesh or a cloud with normals.
     #[arg(long)]
     pub unsigned: bool,
 }
 
+/// Per-query results: the index of the closest element, the closest point, the distance.
+struct Rows {
+    element: &'static str,
+    index: Vec<f64>,
+    closest: Vec<[f64; 3]>,
+    distance: Vec<f64>,
+    kind: &'static str,
+}
+
 /// Runs the command.
 pub fn run(args: &Args) -> CliResult {
-    let mesh = io::read(&args.mesh)?;
-    let queries = read_points(&args.points)?.points;
+    let shape = read_shape(&args.mesh)?;
+    let queries = read_points(&args.points)?;
     let in_points =
         |e: MeshError| MeshError::InvalidArgument(format!("{}: {e}", args.points.display()));
-    let signed = if args.unsigned { None } else { SignedDistance::new(&mesh).ok() };
+    let rows = match &shape {
+        Shape::Mesh(mesh) => {
+            to_mesh(mesh, queries.positions(), args.unsigned).map_err(in_points)?
+        }
+        Shape::Cloud(cloud) => {
+            to_cloud(cloud, queries.positions(), args.unsigned).map_err(in_points)?
+        }
+    };
+    let coord = |k: usize| rows.closest.iter().map(|c| c[k]).collect::<Vec<f64>>();
+    let (cx, cy, cz) = (coord(0), coord(1), coord(2));
+    let columns = [
+        Column { name: rows.element, values: &rows.index },
+        Column { name: "cx", values: &cx },
+        Column { name: "cy", values: &cy },
+        Column { name: "cz", values: &cz },
+        Column { name: "distance", values: &rows.distance },
+    ];
+    write_values(&args.out, &columns, None)?;
+    println!("{} {} distances written to {}", queries.len(), rows.kind, args.out.display());
+    Ok(())
+}
+
+fn to_mesh(mesh: &TriMesh, queries: &[Point3<f64>], unsigned: bool) -> Result<Rows, MeshError> {
+    let signed = if unsigned { None } else { SignedDistance::new(mesh).ok() };
     let (closest, distance, kind) = match &signed {
         Some(sd) => {
-            let r = sd.signed_distances(&queries).map_err(in_points)?;
+            let r = sd.signed_distances(queries)?;
             (
                 r.iter().map(|s| s.closest).collect::<Vec<_>>(),
                 r.iter().map(|s| s.distance).collect(),
@@ -45,22 +88,100 @@ pub fn run(args: &Args) -> CliResult {
             )
         }
         None => {
-            let c = MeshBvh::new(&mesh).closest_points(&queries).map_err(in_points)?;
+            let c = MeshBvh::new(mesh).closest_points(queries)?;
             let d: Vec<f64> = c.iter().map(|c| c.distance_squared.sqrt()).collect();
-            (c, d, if args.unsigned { "unsigned" } else { "unsigned (the mesh is not closed)" })
+            (c, d, if unsigned { "unsigned" } else { "unsigned (the mesh is not closed)" })
         }
     };
-    let face: Vec<f64> = closest.iter().map(|c| f64::from(c.face)).collect();
-    let coord = |k: usize| closest.iter().map(|c| c.point[k]).collect::<Vec<f64>>();
-    let (cx, cy, cz) = (coord(0), coord(1), coord(2));
-    let columns = [
-        Column { name: "face", values: &face },
-        Column { name: "cx", values: &cx },
-        Column { name: "cy", values: &cy },
-        Column { name: "cz", values: &cz },
-        Column { name: "distance", values: &distance },
-    ];
-    write_values(&args.out, &columns, None)?;
-    println!("{} {kind} distances written to {}", queries.len(), args.out.display());
-    Ok(())
+    Ok(Rows {
+        element: "face",
+        index: closest.iter().map(|c| f64::from(c.face)).collect(),
+        closest: closest.iter().map(|c| c.point.coords.into()).collect(),
+        distance,
+        kind,
+    })
+}
+
+fn to_cloud(
+    cloud: &PointCloud,
+    queries: &[Point3<f64>],
+    unsigned: bool,
+) -> Result<Rows, MeshError> {
+    let nearest = cloud.kd_tree()?.nearest_batch(queries, 1)?;
+    let normals = if unsigned { None } else { cloud.normals() };
+    let mut rows = Rows {
+        element: "point",
+        index: Vec::with_capacity(queries.len()),
+        closest: Vec::with_capacity(queries.len()),
+        distance: Vec::with_capacity(queries.len()),
+        kind: match (normals.is_some(), unsigned) {
+            (true, _) => "signed (by the nearest point's normal)",
+            (false, true) => "unsigned",
+            (false, false) => "unsigned (the cloud has no normals)",
+        },
+    };
+    for (q, nn) in queries.iter().zip(&nearest) {
+        // A non-empty cloud always has a nearest point.
+        let Some(n) = nn.first() else { continue };
+        let i = n.index as usize;
+        let p = cloud.positions()[i];
+        let d = n.distance_squared.sqrt();
+        let behind = normals.is_some_and(|normals| (q - p).dot(&normals[i]) < 0.0);
+        rows.index.push(f64::from(n.index));
+        rows.closest.push(p.coords.into());
+        rows.distance.push(if behind { -d } else { d });
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use meridian_mesh_core::io::points::write_points;
+    use std::path::Path;
+
+    #[test]
+    fn distances_to_a_cloud_are_signed_by_its_normals() {
+        let dir = crate::input::test_dir("distance-pc");
+        let s = meridian_mesh_core::shapes::icosphere(2).unwrap();
+        let n: Vec<_> = s.positions().iter().map(|p| p.coords).collect();
+        let cloud = PointCloud::new(s.positions().to_vec()).unwrap().with_normals(n).unwrap();
+        let target = dir.join("sphere.obj");
+        write_points(&target, &cloud).unwrap();
+        let queries = dir.join("q.xyz");
+        let v0 = s.positions()[0].coords;
+        std::fs::write(
+            &queries,
+            format!(
+                "{} {} {}\n{} {} {}\n",
+                v0.x * 0.5,
+                v0.y * 0.5,
+                v0.z * 0.5,
+                v0.x * 2.0,
+                v0.y * 2.0,
+                v0.z * 2.0
+            ),
+        )
+        .unwrap();
+        let out = dir.join("d.csv");
+        let mut args = Args { mesh: target, points: queries, out: out.clone(), unsigned: false };
+        let read = |out: &Path| -> Vec<Vec<f64>> {
+            std::fs::read_to_string(out)
+                .unwrap()
+                .lines()
+                .filter(|l| !l.starts_with('#'))
+                .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+                .collect()
+        };
+        run(&args).unwrap();
+        let rows = read(&out);
+        // Nearest point 0 at half and twice its radius: −0.5 inside, +1 outside.
+        assert_eq!(rows[0][0], 0.0);
+        assert!((rows[0][4] + 0.5).abs() < 1e-12 && (rows[1][4] - 1.0).abs() < 1e-12, "{rows:?}");
+        args.unsigned = true;
+        run(&args).unwrap();
+        assert!((read(&out)[0][4] - 0.5).abs() < 1e-12);
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

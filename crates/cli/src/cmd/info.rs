@@ -1,16 +1,17 @@
-//! `meridian info FILE`: counts, topology and measures of a mesh file.
+//! `meridian info FILE`: counts, topology and measures of a mesh file, or the count,
+//! attributes and bounding box of a point cloud (a point file, or a mesh file without faces).
 
 use std::path::PathBuf;
 
-use meridian_mesh_core::io;
-
 use crate::error::CliResult;
-use crate::report::MeshReport;
+use crate::input::{Shape, read_shape};
+use crate::report::{CloudReport, MeshReport};
 
 /// Arguments of `meridian info`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The mesh file (OBJ, PLY, OFF, STL, glTF/GLB).
+    /// The mesh file (OBJ, PLY, OFF, STL, glTF/GLB) or point cloud (PLY, OBJ, XYZ, PTS, TXT,
+    /// CSV, NPY).
     pub file: PathBuf,
     /// Print one JSON object instead of the table.
     #[arg(long)]
@@ -19,16 +20,21 @@ pub struct Args {
 
 /// Reads the file and prints its report.
 pub fn run(args: &Args) -> CliResult {
-    let mesh = io::read(&args.file)?;
-    let report = MeshReport::new(&mesh);
+    let (json, table) = match read_shape(&args.file)? {
+        Shape::Mesh(mesh) => {
+            let r = MeshReport::new(&mesh);
+            (serde_json::to_string_pretty(&r), r.table())
+        }
+        Shape::Cloud(cloud) => {
+            let r = CloudReport::new(&cloud);
+            (serde_json::to_string_pretty(&r), r.table())
+        }
+    };
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(crate::error::CliError::json)?
-        );
+        println!("{}", json.map_err(crate::error::CliError::json)?);
     } else {
         println!("{}", args.file.display());
-        print!("{}", report.table());
+        print!("{table}");
     }
     Ok(())
 }

@@ -1,6 +1,11 @@
 //! `meridian inside MESH --points FILE | --grid N [--method gwn|fast|parity|rays] --out FILE`:
 //! inside/outside classification; one row per query, `value inside`.
 //!
+//! MESH may also be an oriented point cloud (a point file with normals, or a PLY/OBJ without
+//! faces whose vertices have normals): its winding number is the fast winding number of the
+//! points, weighted by their tangent-plane Voronoi areas (Barill et al. 2018), for `gwn` and
+//! `fast` alike; ray methods and `--grid` need a mesh.
+//!
 //! `value` is the winding number (gwn, fast), the fraction of odd rays (rays) or the parity
 //! (parity, 0/1); `inside` is 1 when `value ≥ ½`. With `--grid N`
 //! the rows run over the N³ grid of the mesh's bounding box enlarged by 5% of its largest extent
@@ -10,11 +15,12 @@ use std::path::{Path, PathBuf};
 
 use meridian_inside_outside::rays::RayParams;
 use meridian_inside_outside::segment::{Grid, Method, Segmentation, segment_points};
-use meridian_inside_outside::{FastParams, InsideOutsideError};
-use meridian_mesh_core::MeshError;
+use meridian_inside_outside::{FastParams, FastWindingNumber, InsideOutsideError, OrientedPoints};
 use meridian_mesh_core::io::{self, values::Column};
+use meridian_mesh_core::{MeshError, PointCloud};
 
 use crate::error::CliResult;
+use crate::input::{Shape, read_shape};
 
 /// The classification method.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -33,9 +39,10 @@ pub enum MethodArg {
 #[derive(clap::Args)]
 #[command(group(clap::ArgGroup::new("queries").required(true).args(["points", "grid"])))]
 pub struct Args {
-    /// The mesh (any format `meridian` reads).
+    /// The mesh (any format `meridian` reads), or an oriented point cloud.
     pub mesh: PathBuf,
-    /// Query points: mesh vertices, N×3 `.txt`/`.csv`/`.xyz` or `.npy`.
+    /// Query points: any point file (`.ply`, `.obj`, `.xyz`, `.pts`, `.txt`, `.csv`, `.npy`) or a
+    /// mesh file's vertices.
     #[arg(long)]
     pub points: Option<PathBuf>,
     /// Classify an N×N×N grid over the slightly enlarged bounding box instead.
@@ -59,7 +66,10 @@ fn err(path: &Path, e: InsideOutsideError) -> MeshError {
 
 /// Runs the classification.
 pub fn run(args: &Args) -> CliResult {
-    let mesh = io::read(&args.mesh)?;
+    let mesh = match read_shape(&args.mesh)? {
+        Shape::Mesh(m) => m,
+        Shape::Cloud(c) => return run_on_cloud(args, c),
+    };
     let method = match args.method {
         MethodArg::Gwn => Method::Gwn,
         MethodArg::Fast => Method::Fast(FastParams::default()),
@@ -67,7 +77,7 @@ pub fn run(args: &Args) -> CliResult {
         MethodArg::Rays => Method::Rays(RayParams::default()),
     };
     let (queries, source) = match (&args.points, args.grid) {
-        (Some(p), _) => (io::points::read_points(p)?.points, p.as_path()),
+        (Some(p), _) => (io::points::read_points(p)?.positions().to_vec(), p.as_path()),
         (None, Some(n)) => {
             let grid = Grid::around(&mesh, n).map_err(|e| err(&args.mesh, e))?;
             println!(
@@ -87,13 +97,89 @@ pub fn run(args: &Args) -> CliResult {
     };
     let Segmentation { values, inside } =
         segment_points(&mesh, &queries, &method).map_err(|e| err(source, e))?;
+    write_rows(&args.out, &values, &inside)
+}
+
+/// The winding number of an oriented point cloud at the `--points` queries.
+fn run_on_cloud(args: &Args, cloud: PointCloud) -> CliResult {
+    let needs_mesh = |what: &str| {
+        MeshError::InvalidArgument(format!(
+            "{}: is a point cloud; {what} needs a mesh (point clouds take --method gwn or fast \
+             with --points)",
+            args.mesh.display()
+        ))
+    };
+    if matches!(args.method, MethodArg::Parity | MethodArg::Rays) {
+        return Err(needs_mesh("ray casting").into());
+    }
+    let Some(points) = &args.points else {
+        return Err(needs_mesh("--grid").into());
+    };
+    let queries = io::points::read_points(points)?;
+    let oriented = OrientedPoints::from_cloud(cloud, None).map_err(|e| err(&args.mesh, e))?;
+    let fwn = FastWindingNumber::from_points(&oriented, &FastParams::default())
+        .map_err(|e| err(&args.mesh, e))?;
+    let values = fwn.evaluate(queries.positions()).map_err(|e| err(points, e))?;
+    let Segmentation { values, inside } = Segmentation::from_values(values);
+    write_rows(&args.out, &values, &inside)
+}
+
+/// Writes the `value inside` rows and prints the summary line.
+fn write_rows(out: &Path, values: &[f64], inside: &[bool]) -> CliResult {
     let inside: Vec<f64> = inside.iter().map(|&b| f64::from(u8::from(b))).collect();
     io::values::write_values(
-        &args.out,
-        &[Column { name: "value", values: &values }, Column { name: "inside", values: &inside }],
+        out,
+        &[Column { name: "value", values }, Column { name: "inside", values: &inside }],
         None,
     )?;
     let n_in = inside.iter().filter(|&&v| v > 0.0).count();
-    println!("{} queries, {n_in} inside; wrote {}", values.len(), args.out.display());
+    println!("{} queries, {n_in} inside; wrote {}", values.len(), out.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use meridian_mesh_core::io::points::write_points;
+
+    #[test]
+    fn an_oriented_point_cloud_classifies_by_its_winding_number() {
+        let dir = crate::input::test_dir("inside-pc");
+        let s = meridian_mesh_core::shapes::icosphere(3).unwrap();
+        let n: Vec<_> = s.positions().iter().map(|p| p.coords).collect();
+        let cloud = PointCloud::new(s.positions().to_vec()).unwrap();
+        let (oriented, bare) = (dir.join("sphere.ply"), dir.join("bare.xyz"));
+        write_points(&oriented, &cloud.with_normals(n).unwrap()).unwrap();
+        write_points(&bare, &cloud).unwrap();
+        let queries = dir.join("q.csv");
+        std::fs::write(&queries, "0 0 0\n0.3 0.2 -0.1\n2 0 0\n0 -3 1\n").unwrap();
+        let out = dir.join("w.txt");
+        let mut args = Args {
+            mesh: oriented,
+            points: Some(queries),
+            grid: None,
+            method: MethodArg::Gwn,
+            out: out.clone(),
+        };
+        run(&args).unwrap();
+        let rows: Vec<Vec<f64>> = std::fs::read_to_string(&out)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 4);
+        for (r, inside) in rows.iter().zip([true, true, false, false]) {
+            assert_eq!(r[1] == 1.0, inside, "{r:?}");
+            assert!((r[0] - if inside { 1.0 } else { 0.0 }).abs() < 0.05, "{r:?}");
+        }
+        args.method = MethodArg::Rays;
+        assert!(run(&args).is_err());
+        args.method = MethodArg::Fast;
+        args.mesh = bare;
+        let e = run(&args).unwrap_err().to_string();
+        assert!(e.contains("no normals"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -2,22 +2,23 @@
 //! [--json]`: rigid ICP registration of SOURCE onto TARGET.
 //!
 //! Either input is a mesh (a file with faces: SOURCE is sampled uniformly by area, TARGET is
-//! queried by closest point on its triangles) or a point set (`.txt`, `.csv`, `.xyz`, `.npy`, or a
-//! mesh file without faces; TARGET normals are read when present, else estimated). The result
+//! queried by closest point on its triangles) or a point cloud (`.ply`/`.obj` without faces,
+//! `.xyz`, `.pts`, `.txt`, `.csv`, `.npy`; TARGET normals are read from the file when it has
+//! them, which point-to-plane uses, else estimated by PCA over 12 neighbours). The result
 //! `transform` maps SOURCE onto TARGET for column vectors, `x′ = T·x`, printed row-major.
-//! `--out` writes the moved SOURCE: a mesh in any mesh format, or points as `x y z` rows
-//! (`.txt`, `.csv`, `.npy`).
+//! `--out` writes the moved SOURCE: a mesh in any mesh format, or a point cloud in any point
+//! format (its normals turned with it).
 
 use std::path::{Path, PathBuf};
 
 use meridian_mesh_core::geometry::transform_isometry;
-use meridian_mesh_core::io::points::read_points;
-use meridian_mesh_core::io::values::{Column, write_values};
-use meridian_mesh_core::{MeshError, TriMesh, io};
+use meridian_mesh_core::io::points::write_points;
+use meridian_mesh_core::{MeshError, io};
 use meridian_registration::{IcpOptions, Method, Registration, Sampling, Source, Target, register};
 use serde::Serialize;
 
 use crate::error::{CliError, CliResult};
+use crate::input::{Shape, read_shape};
 
 /// The error measure.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -52,27 +53,6 @@ pub struct Args {
     pub json: bool,
 }
 
-/// A mesh file with faces, or a point set.
-enum Input {
-    Mesh(TriMesh),
-    Points(meridian_mesh_core::io::points::PointSet),
-}
-
-fn read_input(path: &Path) -> CliResult<Input> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    if matches!(ext.as_deref(), Some("txt" | "csv" | "xyz" | "npy")) {
-        return Ok(Input::Points(read_points(path)?));
-    }
-    match io::read(path) {
-        Ok(m) if m.n_faces() > 0 => Ok(Input::Mesh(m)),
-        Ok(_) => Ok(Input::Points(read_points(path)?)),
-        Err(e) => match read_points(path) {
-            Ok(p) => Ok(Input::Points(p)),
-            Err(_) => Err(e.into()),
-        },
-    }
-}
-
 fn named(path: &Path) -> impl Fn(meridian_registration::RegistrationError) -> CliError + '_ {
     move |e| CliError::Mesh(MeshError::InvalidArgument(format!("{}: {e}", path.display())))
 }
@@ -93,15 +73,15 @@ pub fn run(args: &Args) -> CliResult {
         MethodArg::Point => Method::PointToPoint,
         MethodArg::Plane => Method::PointToPlane,
     };
-    let source_in = read_input(&args.source)?;
+    let source_in = read_shape(&args.source)?;
     let source = match &source_in {
-        Input::Mesh(m) => Source::mesh(m, args.samples, Sampling::Fixed, args.seed),
-        Input::Points(p) => Source::cloud(p.points.clone()),
+        Shape::Mesh(m) => Source::mesh(m, args.samples, Sampling::Fixed, args.seed),
+        Shape::Cloud(c) => Source::cloud(c.positions().to_vec()),
     }
     .map_err(named(&args.source))?;
-    let target = match read_input(&args.target)? {
-        Input::Mesh(m) => Target::mesh(&m),
-        Input::Points(p) => Target::cloud(p.points, p.normals),
+    let target = match read_shape(&args.target)? {
+        Shape::Mesh(m) => Target::mesh(&m),
+        Shape::Cloud(c) => Target::cloud(c.positions().to_vec(), c.normals().map(<[_]>::to_vec)),
     }
     .map_err(named(&args.target))?;
     let opts = IcpOptions { method, seed: args.seed, ..IcpOptions::default() };
@@ -110,18 +90,8 @@ pub fn run(args: &Args) -> CliResult {
     let transform: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
     if let Some(out) = &args.out {
         match &source_in {
-            Input::Mesh(mesh) => io::write(out, &transform_isometry(mesh, &r.transform)?)?,
-            Input::Points(p) => {
-                let moved: Vec<_> = p.points.iter().map(|x| r.transform * x).collect();
-                let c = |k: usize| moved.iter().map(|p| p[k]).collect::<Vec<f64>>();
-                let (x, y, z) = (c(0), c(1), c(2));
-                let cols = [
-                    Column { name: "x", values: &x },
-                    Column { name: "y", values: &y },
-                    Column { name: "z", values: &z },
-                ];
-                write_values(out, &cols, None)?;
-            }
+            Shape::Mesh(mesh) => io::write(out, &transform_isometry(mesh, &r.transform)?)?,
+            Shape::Cloud(cloud) => write_points(out, &cloud.transformed(&r.transform)?)?,
         }
     }
     if args.json {
@@ -149,4 +119,49 @@ pub fn run(args: &Args) -> CliResult {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use meridian_mesh_core::PointCloud;
+    use meridian_mesh_core::io::points::read_points;
+    use meridian_mesh_core::nalgebra::{Isometry3, Vector3};
+
+    #[test]
+    fn point_clouds_register_point_to_plane_with_their_normals() {
+        let dir = crate::input::test_dir("register-pc");
+        let shape = meridian_registration::synthetic::lumpy(3).unwrap();
+        let n = meridian_mesh_core::geometry::vertex_normals(
+            &shape,
+            meridian_mesh_core::geometry::NormalWeighting::Area,
+        );
+        let target = PointCloud::new(shape.positions().to_vec()).unwrap().with_normals(n).unwrap();
+        let g = Isometry3::new(Vector3::new(0.02, -0.01, 0.03), Vector3::new(0.0, 0.05, 0.02));
+        let source = target.transformed(&g).unwrap();
+        let (src, tgt, out) = (dir.join("s.npy"), dir.join("t.ply"), dir.join("moved.ply"));
+        write_points(&src, &source.without_normals()).unwrap();
+        write_points(&tgt, &target).unwrap();
+        let args = Args {
+            source: src,
+            target: tgt,
+            method: MethodArg::Plane,
+            samples: 1000,
+            seed: 0,
+            out: Some(out.clone()),
+            json: false,
+        };
+        run(&args).unwrap();
+        // The moved source lands on the target.
+        let moved = read_points(&out).unwrap();
+        let worst = moved
+            .positions()
+            .iter()
+            .zip(target.positions())
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-6, "{worst}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -1,12 +1,17 @@
-//! Oriented point clouds: positions, unit normals and per-point areas.
+//! Oriented point clouds with per-point areas: the input of the point-cloud fast winding number.
 
+use std::sync::Arc;
+
+use meridian_mesh_core::MeshError;
+use meridian_mesh_core::point_cloud::areas::DEFAULT_NEIGHBOURS;
+use meridian_mesh_core::point_cloud::{PointCloud, point_areas};
 use nalgebra::{Point3, Vector3};
 
 use crate::error::{InsideOutsideError, Result};
-use crate::point_areas::{DEFAULT_NEIGHBOURS, point_areas};
 
-/// An oriented point cloud with per-point areas, the input of the point-cloud fast winding
-/// number. Normals point outwards; they are normalised on construction.
+/// A [`PointCloud`] that has normals, with an area per point: the input of the point-cloud fast
+/// winding number. Normals point outwards (nothing can check that) and are unit (the cloud
+/// normalises them).
 ///
 /// ```
 /// use meridian_inside_outside::OrientedPoints;
@@ -22,14 +27,14 @@ use crate::point_areas::{DEFAULT_NEIGHBOURS, point_areas};
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct OrientedPoints {
-    positions: Vec<Point3<f64>>,
-    normals: Vec<Vector3<f64>>,
-    areas: Vec<f64>,
+    cloud: PointCloud,
+    areas: Arc<Vec<f64>>,
 }
 
 impl OrientedPoints {
-    /// Checks and normalises the input; `areas: None` estimates them with [`point_areas`] over
-    /// the nearest neighbours.
+    /// Checks and normalises the input ([`PointCloud::with_attributes`]); `areas: None`
+    /// estimates them with mesh-core's [`point_areas`] over the
+    /// [`DEFAULT_NEIGHBOURS`] nearest neighbours.
     ///
     /// # Errors
     /// [`InsideOutsideError::Empty`] without points, [`InsideOutsideError::MissingNormals`] without
@@ -44,39 +49,55 @@ impl OrientedPoints {
         if positions.is_empty() {
             return Err(InsideOutsideError::Empty { what: "the point cloud has no points" });
         }
-        let mut normals = normals.ok_or(InsideOutsideError::MissingNormals)?;
-        check_len("normals", positions.len(), normals.len())?;
-        if let Some(index) = positions.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
-            return Err(InsideOutsideError::NonFinitePoint { index });
-        }
-        for (index, n) in normals.iter_mut().enumerate() {
-            let len = n.norm();
-            if !(len.is_finite() && len > 0.0) {
-                return Err(InsideOutsideError::InvalidNormal { index });
-            }
-            *n /= len;
+        let normals = normals.ok_or(InsideOutsideError::MissingNormals)?;
+        let cloud =
+            PointCloud::with_attributes(positions, Some(normals), None).map_err(cloud_error)?;
+        Self::from_cloud(cloud, areas)
+    }
+
+    /// An oriented cloud from a [`PointCloud`] with normals; `areas: None` estimates them as
+    /// [`OrientedPoints::new`] does.
+    ///
+    /// # Errors
+    /// [`InsideOutsideError::MissingNormals`] when the cloud has no normals,
+    /// [`InsideOutsideError::LengthMismatch`] and [`InsideOutsideError::InvalidArea`] for the areas.
+    pub fn from_cloud(cloud: PointCloud, areas: Option<Vec<f64>>) -> Result<Self> {
+        if cloud.normals().is_none() {
+            return Err(InsideOutsideError::MissingNormals);
         }
         let areas = match areas {
             Some(a) => {
-                check_len("areas", positions.len(), a.len())?;
+                if a.len() != cloud.len() {
+                    return Err(InsideOutsideError::LengthMismatch {
+                        name: "areas",
+                        expected: cloud.len(),
+                        got: a.len(),
+                    });
+                }
                 if let Some(index) = a.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
                     return Err(InsideOutsideError::InvalidArea { index });
                 }
                 a
             }
-            None => point_areas(&positions, &normals, DEFAULT_NEIGHBOURS)?,
+            None => point_areas(&cloud, DEFAULT_NEIGHBOURS).map_err(cloud_error)?,
         };
-        Ok(Self { positions, normals, areas })
+        Ok(Self { cloud, areas: Arc::new(areas) })
+    }
+
+    /// The point cloud (positions, normals, and colours if it had them).
+    pub fn cloud(&self) -> &PointCloud {
+        &self.cloud
     }
 
     /// Point positions.
     pub fn positions(&self) -> &[Point3<f64>] {
-        &self.positions
+        self.cloud.positions()
     }
 
     /// Unit outward normals.
     pub fn normals(&self) -> &[Vector3<f64>] {
-        &self.normals
+        // Construction guarantees normals; the empty slice is never returned.
+        self.cloud.normals().unwrap_or_default()
     }
 
     /// Per-point areas.
@@ -86,19 +107,30 @@ impl OrientedPoints {
 
     /// Number of points.
     pub fn len(&self) -> usize {
-        self.positions.len()
+        self.cloud.len()
     }
 
     /// Always false: construction rejects empty clouds.
     pub fn is_empty(&self) -> bool {
-        self.positions.is_empty()
+        self.cloud.is_empty()
     }
 }
 
-fn check_len(name: &'static str, expected: usize, got: usize) -> Result<()> {
-    if expected == got {
-        Ok(())
-    } else {
-        Err(InsideOutsideError::LengthMismatch { name, expected, got })
+/// The point cloud's errors in this crate's words (the same conditions, the same names as
+/// before the cloud moved to mesh-core).
+fn cloud_error(e: MeshError) -> InsideOutsideError {
+    match e {
+        MeshError::EmptyPointSet => {
+            InsideOutsideError::Empty { what: "the point cloud has no points" }
+        }
+        MeshError::NonFinitePosition { vertex } => {
+            InsideOutsideError::NonFinitePoint { index: vertex }
+        }
+        MeshError::InvalidNormal { index } => InsideOutsideError::InvalidNormal { index },
+        MeshError::AttributeLength { name: "normals", expected, got } => {
+            InsideOutsideError::LengthMismatch { name: "normals", expected, got }
+        }
+        MeshError::MissingNormals => InsideOutsideError::MissingNormals,
+        other => InsideOutsideError::Mesh(other),
     }
 }

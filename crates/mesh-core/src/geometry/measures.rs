@@ -38,7 +38,11 @@ impl BoundingBox {
 /// # Ok::<(), meridian_mesh_core::MeshError>(())
 /// ```
 pub fn bounding_box(mesh: &TriMesh) -> BoundingBox {
-    let p = mesh.positions();
+    points_bounding_box(mesh.positions())
+}
+
+/// Bounding box of `p`, which must not be empty (meshes and point clouds never are).
+pub(crate) fn points_bounding_box(p: &[Point3<f64>]) -> BoundingBox {
     // min/max are exact, so the reduction order does not matter.
     let (min, max) = p
         .par_iter()
@@ -62,7 +66,12 @@ where
 
 /// Mean of all vertex positions (unreferenced vertices included).
 pub fn vertex_centroid(mesh: &TriMesh) -> Point3<f64> {
-    let p = mesh.positions();
+    points_centroid(mesh.positions())
+}
+
+/// Mean of a non-empty point set, summed over fixed chunks in order (the same bits for any
+/// thread count).
+pub(crate) fn points_centroid(p: &[Point3<f64>]) -> Point3<f64> {
     let sum: Vector3<f64> = ordered_sum(p.len(), |i| p[i].coords);
     Point3::from(sum / p.len() as f64)
 }

@@ -3,7 +3,9 @@
 //! [`read`] and [`write`] choose the format from the file extension ([`Format::from_path`]);
 //! variants inside a format (PLY ascii/binary, STL ascii/binary) are told apart by content.
 //! Every reader returns a typed error for malformed input ([`MeshError::Parse`] names the file
-//! and the line, byte or element), never panics and never returns a silently wrong mesh.
+//! and the line, byte or element), never panics and never returns a silently wrong mesh. Text
+//! readers skip a UTF-8 byte-order mark. Point clouds are read and written by [`points`], through
+//! the same OBJ and PLY readers.
 //!
 //! ```
 //! use meridian_mesh_core::{io, shapes};
@@ -127,7 +129,11 @@ pub fn read_bytes(bytes: &[u8], format: Format, name: impl AsRef<Path>) -> Resul
     read_raw_from(bytes, format, name)?.build(name)
 }
 
-fn read_raw_from<R: std::io::Read>(reader: R, format: Format, name: &Path) -> Result<RawMesh> {
+pub(crate) fn read_raw_from<R: std::io::Read>(
+    reader: R,
+    format: Format,
+    name: &Path,
+) -> Result<RawMesh> {
     match format {
         Format::Obj => obj::read(reader, name),
         Format::Ply => ply::read(reader, name),
@@ -146,7 +152,7 @@ fn read_all<R: std::io::Read>(mut reader: R, name: &Path) -> Result<Vec<u8>> {
 }
 
 /// Reads the vertices (and whatever faces there are) of a file without requiring faces; used by
-/// [`points`].
+/// [`points`] (streamed for OBJ, PLY and OFF).
 pub(crate) fn read_raw(path: &Path, format: Format) -> Result<RawMesh> {
     let file =
         File::open(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
@@ -269,3 +275,5 @@ pub(crate) fn vertex_normals(mesh: &TriMesh) -> Vec<Vector3<f64>> {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_points;

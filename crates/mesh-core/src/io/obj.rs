@@ -13,7 +13,8 @@
 //!   used with two different values (a seam) the whole attribute is dropped rather than keeping an
 //!   arbitrary one: a mesh with wrong UVs at seams would be silently wrong. Split the seams
 //!   upstream if you need them. The attribute is also dropped when a face refers to a vertex
-//!   defined later in the file (a forward reference, allowed for positions);
+//!   defined later in the file (a forward reference, allowed for positions). A file without
+//!   faces (a point cloud) pairs `vn` with `v` by order when their counts are equal;
 //! - `l`, `p`, `o`, `g`, `s`, `usemtl`, `mtllib` and unknown keywords are ignored; line
 //!   continuations (`\`) are not supported.
 
@@ -27,6 +28,7 @@ use super::RawMesh;
 use super::source::{Source, parse_f64, parse_i64, show, tokens};
 use crate::error::Result;
 use crate::mesh::TriMesh;
+use crate::point_cloud::PointCloud;
 use crate::triangulate::triangulate_polygon;
 
 const UNSET: u32 = u32::MAX;
@@ -186,13 +188,14 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
     }
     let n = positions.len();
     let colors = (all_colored && !colors.is_empty()).then_some(colors);
-    Ok(RawMesh {
-        normals: n_map.resolve(&normals, n, Vector3::zeros()),
-        uvs: t_map.resolve(&uvs, n, [0.0, 0.0]),
-        colors,
-        positions,
-        faces,
-    })
+    // A file without faces (a point cloud) pairs `vn` with `v` by order when the counts match,
+    // as the point-cloud writers of CloudCompare, Open3D and ours do.
+    let normals = if faces.is_empty() && !n_map.used && n > 0 && normals.len() == n {
+        Some(normals)
+    } else {
+        n_map.resolve(&normals, n, Vector3::zeros())
+    };
+    Ok(RawMesh { normals, uvs: t_map.resolve(&uvs, n, [0.0, 0.0]), colors, positions, faces })
 }
 
 fn read3<'a>(toks: &mut impl Iterator<Item = &'a [u8]>) -> std::result::Result<[f64; 3], String> {
@@ -246,6 +249,24 @@ fn merge_polygons(
     }
     out.extend_from_slice(&tris[next..]);
     Ok(out)
+}
+
+/// Writes a point cloud: `v x y z` rows (`v x y z r g b` with colours; alpha is not stored),
+/// then one `vn` per point in the same order when it has normals, and no faces.
+pub(crate) fn write_cloud(out: &mut Vec<u8>, cloud: &PointCloud) {
+    let mut s = String::with_capacity(cloud.len() * 80);
+    s.push_str("# point cloud written by meridian\n");
+    for (i, p) in cloud.positions().iter().enumerate() {
+        let _ = write!(s, "v {} {} {}", p.x, p.y, p.z);
+        if let Some(c) = cloud.colors() {
+            let _ = write!(s, " {} {} {}", c[i][0], c[i][1], c[i][2]);
+        }
+        s.push('\n');
+    }
+    for v in cloud.normals().unwrap_or_default() {
+        let _ = writeln!(s, "vn {} {} {}", v.x, v.y, v.z);
+    }
+    out.extend_from_slice(s.as_bytes());
 }
 
 /// Writes positions, triangles and, when present, `vn`/`vt` (one per vertex, same index).

@@ -125,7 +125,7 @@ impl<R: Read> Source<R> {
                 if let [rest @ .., b'\r'] = l {
                     l = rest;
                 }
-                return Ok(Some(l));
+                return Ok(Some(strip_bom(l, self.line_no)));
             }
             scanned = self.end - self.pos;
             if self.eof {
@@ -139,12 +139,20 @@ impl<R: Read> Source<R> {
                 if let [rest @ .., b'\r'] = l {
                     l = rest;
                 }
-                return Ok(Some(l));
+                return Ok(Some(strip_bom(l, self.line_no)));
             }
             let want = scanned + CHUNK;
             self.fill(want)?;
         }
     }
+}
+
+/// The UTF-8 byte-order mark some editors put at the start of text files.
+pub(crate) const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// The first line without a leading byte-order mark; other lines unchanged.
+fn strip_bom(line: &[u8], line_no: usize) -> &[u8] {
+    if line_no == 1 { line.strip_prefix(BOM).unwrap_or(line) } else { line }
 }
 
 fn memchr_nl(s: &[u8]) -> Option<usize> {

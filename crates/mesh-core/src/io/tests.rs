@@ -188,7 +188,7 @@ fn values_and_points_round_trip() {
         .expect("npy");
     for f in ["m.obj", "m.off", "m.ply", "p.txt", "p.npy"] {
         let s = points::read_points(dir.join(f)).expect(f);
-        assert_eq!(s.points, m.positions(), "{f}");
+        assert_eq!(s.positions(), m.positions(), "{f}");
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -23,7 +23,7 @@ use crate::triangulate::triangulate_polygon;
 use header::{Element, Encoding, Header, Property, Scalar};
 
 pub(crate) use write::write;
-pub use write::{PlyWriteOptions, write_ply};
+pub use write::{PlyWriteOptions, write_ply, write_ply_cloud};
 
 /// Largest up-front reservation taken from a header count (elements beyond it grow the arrays).
 const MAX_RESERVE: usize = 1 << 22;
