@@ -3,14 +3,26 @@
 //! Surface fairing: ironing the folds, slivers and noise out of a triangle mesh, and measuring how
 //! well it worked.
 //!
+//! - [`method`]: one entry point, [`method::fair`], for every method below as the CLI chooses
+//!   them;
 //! - [`energy`] and [`descent`]: **energy fairing by gradient descent** on a weighted sum of a
 //!   membrane (spring) term, a bending (Laplacian) term and an angle term that pulls triangles
 //!   towards equilateral, with exact gradients, a fixed step or an Armijo line search, and the
 //!   energy of each term recorded per iteration;
+//! - [`implicit`]: implicit fairing (Desbrun et al. 1999), backward-Euler steps of the
+//!   diffusion, optionally rescaled to keep the volume;
+//! - [`smoothing`]: the explicit baselines, Laplacian (umbrella) and Taubin λ|μ smoothing;
+//! - [`bilaplacian`]: bi-Laplacian (thin-plate) fairing of a selected region with the rest held
+//!   fixed;
+//! - [`signal`]: smoothing of per-vertex signals with one factorisation reused for any number of
+//!   them;
 //! - [`quality`]: triangle quality (angles, aspect ratios), enclosed volume, RMS and Hausdorff
 //!   distances to a reference surface;
 //! - [`noise`]: seeded Gaussian noise on procedural shapes, and [`demo`], the fairing step of
 //!   `meridian demo`.
+//!
+//! The first program to write with this crate is `examples/getting_started.rs`
+//! (`cargo run -p meridian-fairing --example fairing_getting_started -- MESH`).
 //!
 //! Conventions: libigl's Laplacian sign (the cotangent matrix `L` is negative semi-definite),
 //! barycentric vertex areas, angles in radians inside the energies and in degrees in reports.

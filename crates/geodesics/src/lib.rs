@@ -12,6 +12,9 @@
 //!
 //! Unreachable vertices (another connected component, beyond a cutoff) get `f64::INFINITY`.
 //!
+//! The first program to write with this crate is `examples/getting_started.rs`
+//! (`cargo run -p meridian-geodesics --example geodesics_getting_started -- MESH`).
+//!
 //! ```
 //! use meridian_geodesics::{exact_distance, dijkstra_distance};
 //! let mesh = meridian_mesh_core::shapes::icosphere(2)?;

@@ -18,6 +18,9 @@
 //! `[u32; 3]` counter-clockwise seen from outside; units are those of the input file; derived
 //! connectivity is computed once on first use and shared by clones.
 //!
+//! The first program to write with this crate is `examples/getting_started.rs`
+//! (`cargo run -p meridian-mesh-core --example mesh_core_getting_started -- MESH`).
+//!
 //! ```
 //! use meridian_mesh_core::{shapes, geometry};
 //! let sphere = shapes::icosphere(2)?;

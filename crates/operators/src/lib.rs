@@ -23,6 +23,9 @@
 //! mean curvature) is defined on any triangle soup, non-manifold edges summing all their faces
 //! as libigl does; the intrinsic Delaunay Laplacian needs edge-manifold, oriented input.
 //!
+//! The first program to write with this crate is `examples/getting_started.rs`
+//! (`cargo run -p meridian-operators --example operators_getting_started -- MESH`).
+//!
 //! ```
 //! use meridian_operators::{laplacian, mass, solver::{self, SpdSolver}};
 //! use faer::Mat;

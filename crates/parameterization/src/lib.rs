@@ -16,6 +16,9 @@
 //! vertices and coincident pins give a [`ParameterizationError`]. Closed meshes must be cut open
 //! along seams the caller gives ([`cut_along`]); choosing seams automatically is future work.
 //!
+//! The first program to write with this crate is `examples/getting_started.rs`
+//! (`cargo run -p meridian-parameterization --example parameterization_getting_started -- MESH`).
+//!
 //! ```
 //! use meridian_parameterization::{fixed_boundary, lscm, summarize, BoundaryShape, Weights};
 //! let disk = meridian_mesh_core::shapes::disk(1.0, 8, 32)?;

@@ -65,17 +65,12 @@
 //! - Not a full exact solve: the exact part covers the band and the disk, and a patch interior
 //!   is never propagated through exactly.
 //!
-//! Measured per source (10 sources, `cargo run --release -p meridian-geodesics --example
-//! hybrid_report -- fandisk.off beetle.off cup.obj spot.obj teapot.obj cow.obj cube:4
-//! --sources 10`, a 2-core machine under heavy and varying load, so ±50%): heat / hybrid /
-//! exact seconds: fandisk 0.011 / 0.13–0.21 / 0.36–0.50; beetle 0.07 / 0.062 / 1.52; cup (no
-//! crease) 0.009 / 0.005 / 0.27; spot (no chain left) 0.0005 / 0.0005 / 0.028; teapot 0.001 /
-//! 0.0066 / 0.0070; cow 0.0005 / 0.014 / 0.031; cube:4 0.0004 / 0.021–0.029 / 0.029–0.036. Mean
-//! relative error near the creases (within 2 rings), heat → hybrid: fandisk 1.19% → 0.48% (max
-//! 31.5% → 4.3%), beetle 5.0% → 4.5%, teapot 2.6% → 1.8%, cow 3.2% → 2.5%, cube:4 1.52% →
-//! 0.59%. Weak spots: the teapot and cube:4, where the band holds a quarter to 60% of the faces
-//! and the exact method is already fast, save little (1.1–1.4×); the band propagation costs as
-//! much per face as the full exact method (seeding every entry vertex as a pseudo-source).
+//! Where it pays and where it does not (per-mesh timings and errors near the creases, measured
+//! with the `hybrid_report` example): `docs/geodesics.md`. In short, the hybrid removes most of
+//! the heat method's error along sharp creases at a fraction of the exact method's time on CAD-like
+//! meshes; where the band holds a large share of the faces (a teapot, a finely subdivided cube)
+//! the exact method is already fast and the hybrid saves little, because the band propagation
+//! costs as much per face as the full exact method.
 //!
 //! Without any barrier (a sphere, or a crease angle above every dihedral angle) the hybrid *is* the
 //! heat method (same values, no disk, no band). Components without a source get `f64::INFINITY`.

@@ -30,7 +30,9 @@ pub struct CotanParams {
     pub degenerate: Degenerate,
 }
 
-/// Twice the area and the three corner cotangents of a triangle, or `None` when degenerate.
+/// The three corner cotangents of a triangle (entry `k` for corner `k`), or `None` when the
+/// triangle is degenerate (twice its area at most `DEGENERATE_RATIO` times its longest squared
+/// edge).
 #[inline]
 pub(crate) fn triangle_cotangents(p: [Vector3<f64>; 3]) -> Option<[f64; 3]> {
     let e = [p[2] - p[1], p[0] - p[2], p[1] - p[0]]; // e[k] is opposite corner k
