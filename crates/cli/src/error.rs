@@ -45,6 +45,20 @@ pub enum CliError {
         #[source]
         source: meridian_fairing::FairingError,
     },
+    /// An algorithm crate failed on the input read from `path`; `source` is that crate's own
+    /// typed error (registration, parameterization, operators, ...), kept for callers that walk
+    /// the error chain.
+    #[error("{}: {source}", path.display())]
+    Algorithm {
+        /// The input file.
+        path: PathBuf,
+        /// The crate's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// A command-line value is unusable (the message names the option and what to change).
+    #[error("{0}")]
+    Usage(String),
     /// Serialising a report failed (not expected for our plain data).
     #[error("could not serialise the report: {0}")]
     Json(String),
@@ -54,6 +68,15 @@ impl CliError {
     /// Wraps an algorithm error raised in a demo step.
     pub fn demo<E: std::fmt::Display>(step: &'static str) -> impl FnOnce(E) -> Self {
         move |e| Self::Demo { step, message: e.to_string() }
+    }
+
+    /// Wraps an algorithm crate's error with the input file it ran on.
+    pub fn algorithm<E>(path: impl Into<PathBuf>) -> impl FnOnce(E) -> Self
+    where
+        E: std::error::Error + Send + Sync + 'static,
+    {
+        let path = path.into();
+        move |e| Self::Algorithm { path, source: Box::new(e) }
     }
 
     /// Wraps a serde_json error.

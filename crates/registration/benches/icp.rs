@@ -14,7 +14,7 @@ use meridian_mesh_core::point_cloud::{NormalParams, estimate_normals_with_tree};
 use meridian_mesh_core::spatial::KdTree;
 use meridian_mesh_core::{TriMesh, io, sampling};
 use meridian_registration::synthetic::{extent, lumpy, motion};
-use meridian_registration::{IcpOptions, Method, Source, Target, register};
+use meridian_registration::{IcpParams, Method, Source, Target, register};
 
 fn data(name: &str) -> Option<TriMesh> {
     let dir = std::env::var_os("MERIDIAN_DATA").map(PathBuf::from).unwrap_or_else(|| {
@@ -46,11 +46,11 @@ fn case(c: &mut Criterion, name: &str, mesh: &TriMesh) {
     let mut group = c.benchmark_group(format!("icp_{name}_100k"));
     group.sample_size(10);
     for method in [Method::PointToPoint, Method::PointToPlane] {
-        let opts = IcpOptions {
+        let opts = IcpParams {
             method,
             max_iterations: 30,
             max_correspondence_distance: 0.05 * diag,
-            ..IcpOptions::default()
+            ..IcpParams::default()
         };
         group.bench_function(format!("{method:?}"), |b| {
             b.iter(|| {

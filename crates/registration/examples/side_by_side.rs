@@ -11,7 +11,7 @@ use std::time::Instant;
 use meridian_mesh_core::io::points::read_points;
 use meridian_mesh_core::point_cloud::{NormalParams, estimate_normals_with_tree};
 use meridian_mesh_core::spatial::KdTree;
-use meridian_registration::{IcpOptions, Method, Source, Target, register};
+use meridian_registration::{IcpParams, Method, Source, Target, register};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -21,11 +21,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let source = Source::cloud(src)?;
     let diag = Target::cloud(tgt.clone(), None)?.diagonal();
     for method in [Method::PointToPoint, Method::PointToPlane] {
-        let opts = IcpOptions {
+        let opts = IcpParams {
             method,
             max_iterations: 30,
             max_correspondence_distance: 0.05 * diag,
-            ..IcpOptions::default()
+            ..IcpParams::default()
         };
         let mut best = f64::INFINITY;
         let mut last = None;

@@ -13,7 +13,7 @@ use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::io;
 use meridian_mesh_core::nalgebra::Vector3;
 use meridian_registration::synthetic::{extent, motion, motion_error, partial};
-use meridian_registration::{IcpOptions, Method, Sampling, Source, Target, register};
+use meridian_registration::{IcpParams, Method, Sampling, Source, Target, register};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::env::var_os("MERIDIAN_DATA")
@@ -55,7 +55,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         Source::mesh(&transform_isometry(&part, &g)?, 20_000, Sampling::Fixed, 1)?;
                     for method in [Method::PointToPoint, Method::PointToPlane] {
                         let opts =
-                            IcpOptions { method, max_iterations: 300, ..IcpOptions::default() };
+                            IcpParams { method, max_iterations: 300, ..IcpParams::default() };
                         let r = register(&source, &target, &opts)?;
                         let (rot, tr) = motion_error(&r.transform, &g.inverse(), &(g * centre));
                         println!(
@@ -89,7 +89,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     let g = motion(ax, deg, &centre, &Vector3::zeros());
                     let source =
                         Source::mesh(&transform_isometry(&mesh, &g)?, 5000, Sampling::Fixed, 1)?;
-                    let opts = IcpOptions { method, max_iterations: 200, ..IcpOptions::default() };
+                    let opts = IcpParams { method, max_iterations: 200, ..IcpParams::default() };
                     let r = register(&source, &target, &opts)?;
                     let (rot, _) = motion_error(&r.transform, &g.inverse(), &(g * centre));
                     if rot < 0.5 { ok = step * 10 } else { break }

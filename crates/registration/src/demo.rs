@@ -6,7 +6,7 @@ use meridian_mesh_core::nalgebra::Vector3;
 
 use crate::error::Result;
 use crate::icp::{Registration, register};
-use crate::options::{IcpOptions, Method};
+use crate::params::{IcpParams, Method};
 use crate::source::{Sampling, Source};
 use crate::synthetic::{extent, lumpy, motion, motion_error};
 use crate::target::Target;
@@ -39,7 +39,7 @@ pub struct DemoResult {
 /// # Errors
 /// Not expected (the inputs are built in).
 pub fn known_motion(method: Method, seed: u64) -> Result<DemoResult> {
-    known_motion_with(&IcpOptions { method, seed, ..IcpOptions::default() })
+    known_motion_with(&IcpParams { method, seed, ..IcpParams::default() })
 }
 
 /// [`known_motion`] with any options (`options.seed` also draws the samples), e.g. to compare
@@ -47,7 +47,7 @@ pub fn known_motion(method: Method, seed: u64) -> Result<DemoResult> {
 ///
 /// # Errors
 /// Invalid `options`, as for [`register`].
-pub fn known_motion_with(options: &IcpOptions) -> Result<DemoResult> {
+pub fn known_motion_with(options: &IcpParams) -> Result<DemoResult> {
     let (method, seed) = (options.method, options.seed);
     let shape = lumpy(4)?;
     let (diag, centre) = extent(&shape);

@@ -21,8 +21,8 @@ use serde::Serialize;
 
 use crate::anderson::Anderson;
 use crate::error::{RegistrationError, Result};
-use crate::options::{Acceleration, IcpOptions, Method};
 use crate::order::morton_sorted;
+use crate::params::{Acceleration, IcpParams, Method};
 use crate::reduce::reduce_in_order;
 use crate::rigid::{Centroids, CrossCovariance, Degeneracy, PlaneSystem, kabsch};
 use crate::source::Source;
@@ -62,7 +62,7 @@ impl Registration {
 /// [`RegistrationError::InvalidOption`]; [`RegistrationError::MissingNormals`] for
 /// point-to-plane onto a cloud without normals when estimation is disabled;
 /// [`RegistrationError::NoCorrespondences`] when no pair is within the distance limit.
-pub fn register(source: &Source, target: &Target, options: &IcpOptions) -> Result<Registration> {
+pub fn register(source: &Source, target: &Target, options: &IcpParams) -> Result<Registration> {
     options.validate()?;
     let mut estimated;
     let target = if !target.has_normals() && options.estimate_normals {
@@ -159,7 +159,7 @@ struct Measure {
 }
 
 /// `None` when no pair is left.
-fn measure(moved: &[Point3<f64>], pairs: &[Option<Pair>], o: &IcpOptions) -> Option<Measure> {
+fn measure(moved: &[Point3<f64>], pairs: &[Option<Pair>], o: &IcpParams) -> Option<Measure> {
     #[derive(Default)]
     struct Sums {
         matched: usize,
@@ -207,7 +207,7 @@ fn correspond(
     pts: &[Point3<f64>],
     t: &Isometry3<f64>,
     target: &Target,
-    options: &IcpOptions,
+    options: &IcpParams,
     moved: &mut Vec<Point3<f64>>,
     pairs: &mut Vec<Option<Pair>>,
 ) {
@@ -273,7 +273,7 @@ fn solve_step(
     moved: &[Point3<f64>],
     pairs: &[Option<Pair>],
     threshold: f64,
-    o: &IcpOptions,
+    o: &IcpParams,
     scale: f64,
 ) -> Option<Isometry3<f64>> {
     let n = moved.len();
@@ -311,7 +311,7 @@ fn centroid_of_kept(
     moved: &[Point3<f64>],
     pairs: &[Option<Pair>],
     threshold: f64,
-    o: &IcpOptions,
+    o: &IcpParams,
 ) -> Option<Point3<f64>> {
     let c: Centroids = reduce_in_order(moved.len(), |acc: &mut Centroids, i| {
         if kept(moved, pairs, i, threshold, o.method).is_some() {
@@ -327,7 +327,7 @@ fn plane_system(
     moved: &[Point3<f64>],
     pairs: &[Option<Pair>],
     threshold: f64,
-    o: &IcpOptions,
+    o: &IcpParams,
     centre: &Point3<f64>,
     scale: f64,
     weighted: bool,
@@ -349,7 +349,7 @@ fn report(
     moved: &[Point3<f64>],
     pairs: &[Option<Pair>],
     threshold: f64,
-    o: &IcpOptions,
+    o: &IcpParams,
     target: &Target,
     scale: f64,
 ) -> Registration {

@@ -14,7 +14,7 @@
 //! combined in order).
 //!
 //! ```
-//! use meridian_registration::{register, IcpOptions, Method, Sampling, Source, Target};
+//! use meridian_registration::{register, IcpParams, Method, Sampling, Source, Target};
 //! use meridian_registration::synthetic::{lumpy, motion};
 //! use meridian_mesh_core::{geometry::transform_isometry, nalgebra::{Point3, Vector3}};
 //!
@@ -23,7 +23,7 @@
 //! let scan = transform_isometry(&shape, &g)?;
 //! let source = Source::mesh(&scan, 2000, Sampling::Fixed, 7)?;
 //! let target = Target::mesh(&shape)?;
-//! let opts = IcpOptions { method: Method::PointToPlane, ..IcpOptions::default() };
+//! let opts = IcpParams { method: Method::PointToPlane, ..IcpParams::default() };
 //! let r = register(&source, &target, &opts)?;
 //! assert!(r.converged && !r.degenerate());
 //! // The result undoes the motion.
@@ -37,8 +37,8 @@ pub mod demo;
 pub mod error;
 pub mod icp;
 pub mod multistart;
-pub mod options;
 mod order;
+pub mod params;
 pub mod reduce;
 pub mod rigid;
 pub mod source;
@@ -47,10 +47,10 @@ pub mod target;
 
 pub use error::{RegistrationError, Result, Role};
 pub use icp::{Registration, register};
-/// How estimated target normals are signed (mesh-core's, re-exported for [`IcpOptions`]).
+/// How estimated target normals are signed (mesh-core's, re-exported for [`IcpParams`]).
 pub use meridian_mesh_core::point_cloud::NormalOrientation;
 pub use multistart::{MultiStart, register_multistart};
-pub use options::{Acceleration, IcpOptions, Kernel, Method};
+pub use params::{Acceleration, IcpParams, Kernel, Method};
 pub use rigid::Degeneracy;
 pub use source::{Sampling, Source};
 pub use target::Target;

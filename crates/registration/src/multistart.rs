@@ -10,7 +10,7 @@ use meridian_mesh_core::nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, 
 
 use crate::error::Result;
 use crate::icp::{Registration, register};
-use crate::options::IcpOptions;
+use crate::params::IcpParams;
 use crate::source::Source;
 use crate::target::Target;
 
@@ -52,7 +52,7 @@ pub struct MultiStart {
 pub fn register_multistart(
     source: &Source,
     target: &Target,
-    options: &IcpOptions,
+    options: &IcpParams,
     probe_iterations: usize,
 ) -> Result<MultiStart> {
     options.validate()?;
@@ -68,7 +68,7 @@ pub fn register_multistart(
     let mut scores = Vec::with_capacity(starts.len());
     let mut best: Option<(usize, Registration)> = None;
     for (k, init) in starts.iter().enumerate() {
-        let probe = IcpOptions {
+        let probe = IcpParams {
             initial: *init,
             max_iterations: probe_iterations.max(1),
             ..options.clone()
@@ -90,7 +90,7 @@ pub fn register_multistart(
     let Some((start, probe)) = best else {
         return Err(crate::RegistrationError::NoCorrespondences { iteration: 0 });
     };
-    let full = IcpOptions { initial: probe.transform, ..options.clone() };
+    let full = IcpParams { initial: probe.transform, ..options.clone() };
     let mut finished = register(source, target, &full)?;
     finished.iterations += probe.iterations;
     Ok(MultiStart { best: finished, start, scores })

@@ -5,7 +5,7 @@ use meridian_mesh_core::nalgebra::{Isometry3, Point3, Vector3};
 use meridian_mesh_core::shapes;
 use meridian_registration::synthetic::{extent, lumpy, motion, motion_error, partial};
 use meridian_registration::{
-    IcpOptions, Kernel, Method, RegistrationError, Result, Sampling, Source, Target, register,
+    IcpParams, Kernel, Method, RegistrationError, Result, Sampling, Source, Target, register,
     register_multistart,
 };
 
@@ -13,7 +13,7 @@ fn check(
     source: &Source,
     target: &Target,
     g: &Isometry3<f64>,
-    opts: &IcpOptions,
+    opts: &IcpParams,
     centre: &Point3<f64>,
     diag: f64,
 ) -> Result<()> {
@@ -47,7 +47,7 @@ fn rotations_5_to_30_degrees_mesh_to_mesh() -> Result<()> {
         let source =
             Source::mesh(&transform_isometry(&shape, &g)?, 3000, Sampling::Fixed, k as u64)?;
         for method in [Method::PointToPoint, Method::PointToPlane] {
-            let opts = IcpOptions { method, max_iterations: 300, ..IcpOptions::default() };
+            let opts = IcpParams { method, max_iterations: 300, ..IcpParams::default() };
             check(&source, &target, &g, &opts, &centre, diag)?;
         }
     }
@@ -68,21 +68,18 @@ fn cloud_target_with_estimated_normals() -> Result<()> {
     let pts: Vec<Point3<f64>> = shape.positions().iter().step_by(3).map(|p| g * p).collect();
     let source = Source::cloud(pts)?;
     let target = Target::cloud(shape.positions().to_vec(), None)?;
-    let opts = IcpOptions { method: Method::PointToPlane, ..IcpOptions::default() };
+    let opts = IcpParams { method: Method::PointToPlane, ..IcpParams::default() };
     check(&source, &target, &g, &opts, &centre, diag)?;
     // Point-to-point onto a discrete cloud snaps to neighbouring points and stops in a nearby
     // local minimum (the known weakness that point-to-plane fixes): it gets close, not exact.
     let opts =
-        IcpOptions { method: Method::PointToPoint, max_iterations: 300, ..IcpOptions::default() };
+        IcpParams { method: Method::PointToPoint, max_iterations: 300, ..IcpParams::default() };
     let r = register(&source, &target, &opts)?;
     let (rot, _) = motion_error(&r.transform, &g.inverse(), &(g * centre));
     assert!(rot < 3.0, "point-to-point onto a cloud: {rot}°");
     // Without estimation, point-to-plane has no normals to use.
-    let opts = IcpOptions {
-        method: Method::PointToPlane,
-        estimate_normals: false,
-        ..IcpOptions::default()
-    };
+    let opts =
+        IcpParams { method: Method::PointToPlane, estimate_normals: false, ..IcpParams::default() };
     assert!(matches!(register(&source, &target, &opts), Err(RegistrationError::MissingNormals)));
     Ok(())
 }
@@ -101,7 +98,7 @@ fn partial_scan_onto_the_whole() -> Result<()> {
     let source = Source::mesh(&transform_isometry(&scan, &g)?, 4000, Sampling::Fixed, 3)?;
     let target = Target::mesh(&shape)?;
     for method in [Method::PointToPoint, Method::PointToPlane] {
-        let opts = IcpOptions { method, max_iterations: 400, ..IcpOptions::default() };
+        let opts = IcpParams { method, max_iterations: 400, ..IcpParams::default() };
         check(&source, &target, &g, &opts, &centre, diag)?;
     }
     Ok(())
@@ -113,7 +110,7 @@ fn redrawn_samples_still_converge_on_exact_surfaces() -> Result<()> {
     let (diag, centre) = extent(&shape);
     let g = motion(&Vector3::x(), 10.0, &centre, &Vector3::zeros());
     let source = Source::mesh(&transform_isometry(&shape, &g)?, 3000, Sampling::Redraw, 9)?;
-    let opts = IcpOptions { method: Method::PointToPlane, ..IcpOptions::default() };
+    let opts = IcpParams { method: Method::PointToPlane, ..IcpParams::default() };
     check(&source, &Target::mesh(&shape)?, &g, &opts, &centre, diag)
 }
 
@@ -141,27 +138,27 @@ fn outliers_need_a_kernel_or_trimming() -> Result<()> {
     let plain = register(
         &source,
         &target,
-        &IcpOptions { method: Method::PointToPlane, ..IcpOptions::default() },
+        &IcpParams { method: Method::PointToPlane, ..IcpParams::default() },
     )?;
     let (plain_rot, _) = motion_error(&plain.transform, &truth, &(g * centre));
     assert!(plain_rot > 0.1, "outliers should bias plain ICP, got {plain_rot}°");
     for opts in [
-        IcpOptions {
+        IcpParams {
             method: Method::PointToPlane,
             kernel: Kernel::Tukey(0.02 * diag),
             max_iterations: 300,
-            ..IcpOptions::default()
+            ..IcpParams::default()
         },
-        IcpOptions {
+        IcpParams {
             method: Method::PointToPoint,
             trim_fraction: 0.15,
             max_iterations: 300,
-            ..IcpOptions::default()
+            ..IcpParams::default()
         },
-        IcpOptions {
+        IcpParams {
             method: Method::PointToPlane,
             max_correspondence_distance: 0.05 * diag,
-            ..IcpOptions::default()
+            ..IcpParams::default()
         },
     ] {
         let r = register(&source, &target, &opts)?;
@@ -172,11 +169,11 @@ fn outliers_need_a_kernel_or_trimming() -> Result<()> {
     let huber = register(
         &source,
         &target,
-        &IcpOptions {
+        &IcpParams {
             method: Method::PointToPlane,
             kernel: Kernel::Huber(0.01 * diag),
             max_iterations: 300,
-            ..IcpOptions::default()
+            ..IcpParams::default()
         },
     )?;
     let (hrot, _) = motion_error(&huber.transform, &truth, &(g * centre));
@@ -196,7 +193,7 @@ fn multistart_recovers_a_large_rotation() -> Result<()> {
     );
     let source = Source::mesh(&transform_isometry(&shape, &g)?, 2000, Sampling::Fixed, 1)?;
     let target = Target::mesh(&shape)?;
-    let opts = IcpOptions { method: Method::PointToPlane, ..IcpOptions::default() };
+    let opts = IcpParams { method: Method::PointToPlane, ..IcpParams::default() };
     let single = register(&source, &target, &opts)?;
     let (single_rot, _) = motion_error(&single.transform, &g.inverse(), &(g * centre));
     assert!(single_rot > 1.0, "150° should be outside the single-start basin");
@@ -209,7 +206,7 @@ fn multistart_recovers_a_large_rotation() -> Result<()> {
 
 #[test]
 fn plane_and_cylinder_are_flagged_degenerate() -> Result<()> {
-    let opts = IcpOptions { method: Method::PointToPlane, ..IcpOptions::default() };
+    let opts = IcpParams { method: Method::PointToPlane, ..IcpParams::default() };
     let grid = shapes::grid(20, 20)?;
     let plane =
         register(&Source::mesh(&grid, 2000, Sampling::Fixed, 1)?, &Target::mesh(&grid)?, &opts)?;
@@ -241,18 +238,18 @@ fn same_bits_for_any_thread_count() -> Result<()> {
         pool.install(|| {
             let source =
                 Source::mesh(&transform_isometry(&shape, &g)?, 20_000, Sampling::Redraw, 5)?;
-            let opts = IcpOptions {
+            let opts = IcpParams {
                 method: Method::PointToPlane,
                 kernel: Kernel::Huber(0.01),
                 trim_fraction: 0.05,
                 max_iterations: 20,
-                ..IcpOptions::default()
+                ..IcpParams::default()
             };
             let a = register(&source, &Target::mesh(&shape)?, &opts)?;
             let b = register(
                 &source,
                 &Target::cloud(shape.positions().to_vec(), None)?,
-                &IcpOptions { method: Method::PointToPoint, ..opts },
+                &IcpParams { method: Method::PointToPoint, ..opts },
             )?;
             Ok((a, b))
         })
@@ -282,16 +279,16 @@ fn bad_inputs_are_typed_errors() -> Result<()> {
     let s = Source::cloud(tri.clone())?;
     let t = Target::cloud(tri, None)?;
     for bad in [
-        IcpOptions { trim_fraction: 1.0, ..IcpOptions::default() },
-        IcpOptions { max_correspondence_distance: f64::NAN, ..IcpOptions::default() },
-        IcpOptions { kernel: Kernel::Tukey(-1.0), ..IcpOptions::default() },
+        IcpParams { trim_fraction: 1.0, ..IcpParams::default() },
+        IcpParams { max_correspondence_distance: f64::NAN, ..IcpParams::default() },
+        IcpParams { kernel: Kernel::Tukey(-1.0), ..IcpParams::default() },
     ] {
         assert!(matches!(register(&s, &t, &bad), Err(RegistrationError::InvalidOption(_))));
     }
-    let far = IcpOptions {
+    let far = IcpParams {
         initial: Isometry3::translation(100.0, 0.0, 0.0),
         max_correspondence_distance: 1.0,
-        ..IcpOptions::default()
+        ..IcpParams::default()
     };
     assert!(matches!(
         register(&s, &t, &far),
@@ -312,11 +309,11 @@ fn anderson_acceleration_converges_where_plain_point_to_point_stalls() -> Result
     assert!(d.translation_error < 1e-4, "{}", d.translation_error);
     assert!(d.registration.iterations < 100);
     // The same case without acceleration.
-    let plain = IcpOptions {
+    let plain = IcpParams {
         method: Method::PointToPoint,
         acceleration: Acceleration::None,
         seed: 1,
-        ..IcpOptions::default()
+        ..IcpParams::default()
     };
     let r = meridian_registration::demo::known_motion_with(&plain)?.registration;
     assert!(!r.converged && r.iterations == 100, "{r:?}");

@@ -20,7 +20,7 @@ use meridian_mesh_core::point_cloud::{NormalParams, estimate_normals_with_tree};
 use meridian_mesh_core::spatial::KdTree;
 use meridian_mesh_core::{TriMesh, io, sampling};
 use meridian_registration::synthetic::{extent, motion};
-use meridian_registration::{IcpOptions, Method, Source, Target, register};
+use meridian_registration::{IcpParams, Method, Source, Target, register};
 
 use super::cases::{Peer, Timed};
 
@@ -50,13 +50,13 @@ fn icp(path: &Path, method: Method) -> Result<Timed> {
     let tgt = points(&mesh, 1)?;
     let source = Source::cloud(points(&transform_isometry(&mesh, &g)?, 2)?)?;
     let normals = estimate_normals_with_tree(&tgt, &KdTree::new(&tgt)?, &NormalParams::default())?;
-    let opts = IcpOptions {
+    let opts = IcpParams {
         method,
         max_iterations: 30,
         max_correspondence_distance: 0.05 * diag,
         fitness_change_tolerance: 1e-6,
         rmse_change_tolerance: 1e-6,
-        ..IcpOptions::default()
+        ..IcpParams::default()
     };
     Ok(Box::new(move || {
         let target = Target::cloud(tgt.clone(), Some(normals.clone()))?;

@@ -10,7 +10,7 @@ use anyhow::Result;
 use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::nalgebra::Vector3;
 use meridian_registration::synthetic::{extent, motion, motion_error, partial};
-use meridian_registration::{IcpOptions, Method, Sampling, Source, Target, register};
+use meridian_registration::{IcpParams, Method, Sampling, Source, Target, register};
 
 use super::compare::Outcome;
 use super::{Ctx, MeshCase, Tol};
@@ -52,7 +52,7 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
             for (_, g) in &motions {
                 let source =
                     Source::mesh(&transform_isometry(&part, g)?, 1000, Sampling::Fixed, 1)?;
-                let opts = IcpOptions { method, max_iterations: 300, ..IcpOptions::default() };
+                let opts = IcpParams { method, max_iterations: 300, ..IcpParams::default() };
                 let r = register(&source, &target, &opts)?;
                 let (a, t) = motion_error(&r.transform, &g.inverse(), &(g * centre));
                 rot = rot.max(a);

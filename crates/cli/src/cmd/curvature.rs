@@ -14,13 +14,10 @@
 
 use std::path::PathBuf;
 
-use meridian_mesh_core::{
-    MeshError,
-    io::{self, values::Column},
-};
+use meridian_mesh_core::io::{self, values::Column};
 use meridian_operators::curvature;
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 
 /// Arguments of `meridian curvature`.
 #[derive(clap::Args)]
@@ -35,9 +32,7 @@ pub struct Args {
 /// Runs `meridian curvature`.
 pub fn run(args: &Args) -> CliResult {
     let mesh = io::read(&args.mesh)?;
-    let named = |e: meridian_operators::OperatorsError| {
-        MeshError::InvalidArgument(format!("{}: {e}", args.mesh.display()))
-    };
+    let named = |e: meridian_operators::OperatorsError| CliError::algorithm(&args.mesh)(e);
     let gaussian = curvature::gaussian_curvature(&mesh);
     let mean = curvature::mean_curvature(&mesh).map_err(named)?;
     let pc = curvature::principal_curvatures(&mesh, &Default::default()).map_err(named)?;

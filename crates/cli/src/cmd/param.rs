@@ -9,12 +9,12 @@
 use std::path::PathBuf;
 
 use meridian_mesh_core::{
-    MeshError, TriMesh, VertexAttributes,
+    TriMesh, VertexAttributes,
     io::{self, values::Column},
 };
 use meridian_parameterization::{Method, cut_along, parameterize, summarize};
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 
 /// `--method` values.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -90,14 +90,14 @@ fn parse_seams(text: &str) -> Result<Vec<[u32; 2]>, String> {
 /// Runs `meridian param`.
 pub fn run(args: &Args) -> CliResult {
     let mesh = io::read(&args.mesh)?;
-    let named = |e: String| MeshError::InvalidArgument(format!("{}: {e}", args.mesh.display()));
+    let usage = |e: String| CliError::Usage(format!("{}: {e}", args.mesh.display()));
     let cut = match &args.cut {
         None => None,
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| named(format!("--cut {}: {e}", path.display())))?;
-            let seams = parse_seams(&text).map_err(named)?;
-            Some(cut_along(&mesh, &seams).map_err(|e| named(e.to_string()))?)
+            let text = std::fs::read_to_string(path).map_err(CliError::io(path))?;
+            let seams = parse_seams(&text)
+                .map_err(|e| CliError::Usage(format!("--cut {}: {e}", path.display())))?;
+            Some(cut_along(&mesh, &seams).map_err(CliError::algorithm(&args.mesh))?)
         }
     };
     let mesh = match cut {
@@ -111,9 +111,10 @@ pub fn run(args: &Args) -> CliResult {
         MethodArg::Lscm => Method::Lscm,
         MethodArg::Scp => Method::Spectral,
     };
-    let pins = args.pins.as_deref().map(|s| parse_pins(s, &mesh)).transpose().map_err(named)?;
-    let uv = parameterize(&mesh, method, pins.as_deref()).map_err(|e| named(e.to_string()))?;
-    let summary = summarize(&mesh, &uv).map_err(|e| named(e.to_string()))?;
+    let pins = args.pins.as_deref().map(|s| parse_pins(s, &mesh)).transpose().map_err(usage)?;
+    let uv =
+        parameterize(&mesh, method, pins.as_deref()).map_err(CliError::algorithm(&args.mesh))?;
+    let summary = summarize(&mesh, &uv).map_err(CliError::algorithm(&args.mesh))?;
     let ext = args.out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     if ext == "obj" || ext == "ply" {
         let attributes = VertexAttributes { uvs: Some(uv), ..mesh.attributes().clone() };

@@ -12,9 +12,9 @@
 use std::path::{Path, PathBuf};
 
 use meridian_mesh_core::geometry::transform_isometry;
+use meridian_mesh_core::io;
 use meridian_mesh_core::io::points::write_points;
-use meridian_mesh_core::{MeshError, io};
-use meridian_registration::{IcpOptions, Method, Registration, Sampling, Source, Target, register};
+use meridian_registration::{IcpParams, Method, Registration, Sampling, Source, Target, register};
 use serde::Serialize;
 
 use crate::error::{CliError, CliResult};
@@ -53,8 +53,8 @@ pub struct Args {
     pub json: bool,
 }
 
-fn named(path: &Path) -> impl Fn(meridian_registration::RegistrationError) -> CliError + '_ {
-    move |e| CliError::Mesh(MeshError::InvalidArgument(format!("{}: {e}", path.display())))
+fn named(path: &Path) -> impl FnOnce(meridian_registration::RegistrationError) -> CliError {
+    CliError::algorithm(path)
 }
 
 #[derive(Serialize)]
@@ -84,7 +84,7 @@ pub fn run(args: &Args) -> CliResult {
         Shape::Cloud(c) => Target::cloud(c.positions().to_vec(), c.normals().map(<[_]>::to_vec)),
     }
     .map_err(named(&args.target))?;
-    let opts = IcpOptions { method, seed: args.seed, ..IcpOptions::default() };
+    let opts = IcpParams { method, seed: args.seed, ..IcpParams::default() };
     let r = register(&source, &target, &opts).map_err(named(&args.source))?;
     let m = r.transform.to_homogeneous();
     let transform: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));

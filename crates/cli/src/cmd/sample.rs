@@ -12,7 +12,7 @@ use meridian_mesh_core::sampling::{
 };
 use meridian_mesh_core::{MeshError, TriMesh, geometry, io};
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 
 /// Arguments of `meridian sample`.
 #[derive(clap::Args)]
@@ -35,8 +35,7 @@ pub struct Args {
 /// Runs the command.
 pub fn run(args: &Args) -> CliResult {
     let mesh = io::read(&args.mesh)?;
-    let in_mesh =
-        |e: MeshError| MeshError::InvalidArgument(format!("{}: {e}", args.mesh.display()));
+    let in_mesh = |e: MeshError| CliError::algorithm(&args.mesh)(e);
     let samples = if args.blue_noise {
         sample_blue_noise(&mesh, BlueNoiseTarget::Count(args.n), args.seed).map_err(in_mesh)?
     } else {

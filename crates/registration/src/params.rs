@@ -1,4 +1,4 @@
-//! Options of a registration.
+//! Settings of a registration ([`IcpParams`]: method, iterations, tolerances, kernels, sampling).
 
 use meridian_mesh_core::nalgebra::Isometry3;
 
@@ -70,10 +70,10 @@ pub enum Acceleration {
     Anderson,
 }
 
-/// Options of [`crate::register`]. `Default` gives point-to-point, 100 iterations, no distance
+/// Settings of [`crate::register`]. `Default` gives point-to-point, 100 iterations, no distance
 /// limit, no trimming, plain least squares.
 #[derive(Clone, Debug, PartialEq)]
-pub struct IcpOptions {
+pub struct IcpParams {
     /// Point-to-point or point-to-plane.
     pub method: Method,
     /// Iteration cap.
@@ -112,7 +112,7 @@ pub struct IcpOptions {
     pub initial: Isometry3<f64>,
 }
 
-impl Default for IcpOptions {
+impl Default for IcpParams {
     fn default() -> Self {
         Self {
             method: Method::PointToPoint,
@@ -135,7 +135,7 @@ impl Default for IcpOptions {
     }
 }
 
-impl IcpOptions {
+impl IcpParams {
     /// Checks the ranges.
     ///
     /// # Errors
