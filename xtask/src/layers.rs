@@ -7,8 +7,8 @@
 //! - a crate depends (normal, build or dev dependency) on a workspace crate that is not in a lower
 //!   layer, unless the pair is listed under the page's "Allowed sideways dependencies" heading as
 //!   a bullet `` - `from` → `to` ``;
-//! - a source file outside `crates/operators` names faer's sparse factorisations (the solver
-//!   layer is the only place that calls them).
+//! - a source file of `crates/` outside `crates/operators` names faer's sparse factorisations
+//!   (the solver layer is the only place that calls them).
 //!
 //! Rows of the `dev` layer (xtask, benches) may depend on anything.
 
@@ -184,12 +184,8 @@ pub fn violations(root: &Path) -> Result<Vec<String>> {
         }
     }
     let mut files = Vec::new();
-    for top in ["crates", "xtask", "benches"] {
-        let dir = root.join(top);
-        if dir.is_dir() {
-            rust_files(&dir, &mut files)?;
-        }
-    }
+    // The library crates only: the dev tools (xtask, benches) may call anything.
+    rust_files(&root.join("crates"), &mut files)?;
     files.sort();
     let operators = root.join("crates/operators");
     for f in files.iter().filter(|f| !f.starts_with(&operators)) {
