@@ -45,6 +45,15 @@ pub enum CliError {
         #[source]
         source: meridian_fairing::FairingError,
     },
+    /// A DeepSDF step failed on the model or mesh at `path`.
+    #[error("{}: {source}", path.display())]
+    Sdf {
+        /// The model or mesh file.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: meridian_neural_sdf::NeuralSdfError,
+    },
     /// Serialising a report failed (not expected for our plain data).
     #[error("could not serialise the report: {0}")]
     Json(String),

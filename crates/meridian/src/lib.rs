@@ -35,3 +35,8 @@ pub use meridian_registration as registration;
 /// Parameterization: Tutte, harmonic, mean-value, LSCM, spectral conformal (feature `parameterization`).
 #[cfg(feature = "parameterization")]
 pub use meridian_parameterization as parameterization;
+
+/// DeepSDF on the CPU: auto-decoder training, extraction, interpolation with the genus of every
+/// step, genus-keeping latent paths (feature `neural-sdf`).
+#[cfg(feature = "neural-sdf")]
+pub use meridian_neural_sdf as neural_sdf;

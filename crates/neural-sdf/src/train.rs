@@ -105,9 +105,7 @@ impl TrainParams {
 
     /// The learning-rate factor of an epoch.
     pub fn rate_factor(&self, epoch: usize) -> f32 {
-        epoch
-            .checked_div(self.schedule_every)
-            .map_or(1.0, |k| self.schedule_factor.powi(k as i32))
+        epoch.checked_div(self.schedule_every).map_or(1.0, |k| self.schedule_factor.powi(k as i32))
     }
 }
 

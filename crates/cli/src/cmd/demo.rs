@@ -40,6 +40,7 @@ pub fn run(args: &Args) -> CliResult {
     parameterization_step()?;
     registration_step()?;
     inside_outside_step()?;
+    super::sdf::demo_step()?;
     Ok(())
 }
 

@@ -231,7 +231,7 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
 
 /// A progress bar on stderr for runs of at least 20 iterations, hidden when stderr is not a
 /// terminal (pipes, CI logs, tests) so that nothing but the report reaches them.
-fn progress_bar(total: usize) -> ProgressBar {
+pub(crate) fn progress_bar(total: usize) -> ProgressBar {
     if total < 20 || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }

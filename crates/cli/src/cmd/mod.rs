@@ -11,3 +11,4 @@ pub mod inside;
 pub mod param;
 pub mod register;
 pub mod sample;
+pub mod sdf;
