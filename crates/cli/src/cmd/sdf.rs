@@ -159,8 +159,8 @@ struct PathArgs {
     out: PathBuf,
 }
 
-fn sdf_err(path: &Path) -> impl FnOnce(NeuralSdfError) -> CliError + '_ {
-    move |source| CliError::Sdf { path: path.to_path_buf(), source }
+fn sdf_err(path: &Path) -> impl FnOnce(NeuralSdfError) -> CliError {
+    CliError::algorithm(path)
 }
 
 /// Runs the command.
@@ -313,10 +313,9 @@ fn run_interpolate(a: &InterpolateArgs) -> CliResult {
 
 fn run_path(a: &PathArgs) -> CliResult {
     if !a.keep_genus {
-        return Err(CliError::Demo {
-            step: "sdf path",
-            message: "only genus-keeping paths are searched: pass --keep-genus".into(),
-        });
+        return Err(CliError::Usage(
+            "sdf path: only genus-keeping paths are searched: pass --keep-genus".into(),
+        ));
     }
     let model = load(&a.model)?;
     let za = model.latent(a.from).map_err(sdf_err(&a.model))?;
