@@ -75,9 +75,10 @@ impl Default for DemoParams {
             },
             resolution: 64,
             steps: 9,
+            // The path is tested on the interpolation's grid: a coarser one can see other topology.
             path: PathParams {
-                budget: 80,
-                extraction: Extraction { resolution: 40, ..Extraction::default() },
+                budget: 40,
+                extraction: Extraction { resolution: 64, ..Extraction::default() },
                 ..PathParams::default()
             },
         }
