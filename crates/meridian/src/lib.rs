@@ -35,3 +35,8 @@ pub use meridian_registration as registration;
 /// Parameterization: Tutte, harmonic, mean-value, LSCM, spectral conformal (feature `parameterization`).
 #[cfg(feature = "parameterization")]
 pub use meridian_parameterization as parameterization;
+
+/// Surface reconstruction: normal orientation, screened Poisson on an adaptive octree, density
+/// trimming (feature `reconstruction`).
+#[cfg(feature = "reconstruction")]
+pub use meridian_reconstruction as reconstruction;

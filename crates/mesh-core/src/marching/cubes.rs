@@ -8,7 +8,19 @@
 
 use nalgebra::Point3;
 
-use super::extract::{Cell, EXTRA, crossing};
+use super::extract::{EXTRA, crossing};
+
+/// What the polygoniser needs of a cube: corner values relative to the iso-value, corner
+/// positions and the shared vertex of a crossed cube edge. The dense slabs and the sparse cell
+/// lists provide it in their own way.
+pub(crate) trait CellView {
+    /// Value minus iso at corner `c` (corner bits x = 1, y = 2, z = 4).
+    fn rel(&self, c: u8) -> f64;
+    /// Position of corner `c`.
+    fn position(&self, c: u8) -> Point3<f64>;
+    /// Global vertex of the edge from corner `lo` to corner `hi` (`lo`'s bits a subset of `hi`'s).
+    fn vertex(&self, lo: u8, hi: u8) -> u32;
+}
 
 /// Corners of the six faces, counter-clockwise seen from outside (corner bits x = 1, y = 2, z = 4).
 const FACES: [[u8; 4]; 6] = [
@@ -34,11 +46,15 @@ fn edge_id(a: u8, b: u8) -> usize {
     axis * 4 + rest
 }
 
-pub(crate) fn polygonise(cell: &Cell<'_>, tris: &mut Vec<[u32; 3]>, extra: &mut Vec<Point3<f64>>) {
+pub(crate) fn polygonise(
+    cell: &impl CellView,
+    tris: &mut Vec<[u32; 3]>,
+    extra: &mut Vec<Point3<f64>>,
+) {
     // next[e] = (edge the segment starting at e ends at, face of the segment).
     let mut next = [(u8::MAX, 0u8); 12];
     let mut ends = [(0u8, 0u8); 12];
-    let pos = |c: u8| cell.rel[c as usize] >= 0.0;
+    let pos = |c: u8| cell.rel(c) >= 0.0;
     for (f, face) in FACES.iter().enumerate() {
         let s = face.map(pos);
         let crossings = (0..4).filter(|&k| s[k] != s[(k + 1) % 4]).count();
@@ -57,7 +73,7 @@ pub(crate) fn polygonise(cell: &Cell<'_>, tris: &mut Vec<[u32; 3]>, extra: &mut 
                 // Asymptotic decider: the bilinear saddle value has the sign of
                 // f_p1·f_p2 − f_n1·f_n2 (its denominator is positive), a symmetric expression of
                 // the face values, so both cubes sharing the face decide alike.
-                let v = face.map(|c| cell.rel[c as usize]);
+                let v = face.map(|c| cell.rel(c));
                 let (pp, nn) =
                     if s[0] { (v[0] * v[2], v[1] * v[3]) } else { (v[1] * v[3], v[0] * v[2]) };
                 let join_positive = pp >= nn;
@@ -111,7 +127,7 @@ pub(crate) fn polygonise(cell: &Cell<'_>, tris: &mut Vec<[u32; 3]>, extra: &mut 
             let mut c = nalgebra::Vector3::zeros();
             for &(a, b) in &ends_of[..len] {
                 let (pa, pb) = (cell.position(a), cell.position(b));
-                c += crossing(&pa, &pb, cell.rel[a as usize], cell.rel[b as usize]).coords;
+                c += crossing(&pa, &pb, cell.rel(a), cell.rel(b)).coords;
             }
             let centre = EXTRA | extra.len() as u32;
             extra.push(Point3::from(c / len as f64));

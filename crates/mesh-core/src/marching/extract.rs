@@ -77,6 +77,21 @@ impl Cell<'_> {
     }
 }
 
+impl super::cubes::CellView for Cell<'_> {
+    #[inline]
+    fn rel(&self, c: u8) -> f64 {
+        self.rel[c as usize]
+    }
+    #[inline]
+    fn position(&self, c: u8) -> Point3<f64> {
+        Cell::position(self, c)
+    }
+    #[inline]
+    fn vertex(&self, lo: u8, hi: u8) -> u32 {
+        Cell::vertex(self, lo, hi)
+    }
+}
+
 /// Crossing point of the edge from `p` (relative value `a`) to `q` (relative value `b`), where
 /// exactly one of `a`, `b` is `< 0`.
 #[inline]

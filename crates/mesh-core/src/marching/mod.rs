@@ -20,6 +20,9 @@
 //!   (the Freudenthal/Kuhn split, consistent between neighbouring cubes), which has no ambiguous
 //!   cases at all, at the price of more and thinner triangles.
 //!
+//! [`marching_cubes_sparse`] runs the same cube polygoniser over a listed set of cells of a
+//! virtual grid (a narrow band, octree leaves at one depth) with per-point values.
+//!
 //! Work is parallel over z-slabs in two passes (vertices, then triangles); the output is the same
 //! for any thread count.
 //!
@@ -34,7 +37,10 @@
 
 mod cubes;
 mod extract;
+mod sparse;
 mod tetrahedra;
+
+pub use sparse::{SparseCell, marching_cubes_sparse};
 
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
