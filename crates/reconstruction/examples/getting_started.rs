@@ -3,6 +3,8 @@
 //!
 //! `cargo run -p meridian-reconstruction --example getting_started --release`
 
+#![allow(clippy::print_stdout)]
+
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_mesh_core::shapes::torus;
 use meridian_reconstruction::{OrientParams, PoissonParams, orient_mst, reconstruct};

@@ -64,6 +64,10 @@ pub struct Reconstruction {
     pub stats: Vec<DepthStats>,
     /// What was changed on the way (a lowered depth), one sentence each.
     pub notes: Vec<String>,
+    /// Estimated peak bytes of the octree and its solver (the figure
+    /// [`PoissonParams::max_memory`] bounds): the depths kept so far, the depth being solved
+    /// with its solver vectors and aggregated samples, and the samples.
+    pub memory_estimate: u64,
 }
 
 /// Screened Poisson reconstruction of oriented points (normals point outwards; they need not be
@@ -127,7 +131,7 @@ pub fn reconstruct(
             params.scale
         )));
     }
-    if params.iterations == 0 || !(params.tolerance >= 0.0) {
+    if params.iterations == 0 || params.tolerance.is_nan() || params.tolerance < 0.0 {
         return Err(ReconstructionError::InvalidParameter(
             "iterations must be at least 1 and the tolerance non-negative".into(),
         ));
@@ -139,7 +143,7 @@ pub fn reconstruct(
         hi = hi.sup(p);
     }
     let extent = (hi - lo).max();
-    if !(extent > 0.0) {
+    if extent.is_nan() || extent <= 0.0 {
         return Err(ReconstructionError::Degenerate(
             "all points coincide: there is no surface to fit".into(),
         ));
@@ -168,6 +172,7 @@ pub fn reconstruct(
         iso,
         stats: chi.stats.clone(),
         notes: chi.notes.clone(),
+        memory_estimate: chi.peak_bytes,
     })
 }
 

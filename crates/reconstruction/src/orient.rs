@@ -35,9 +35,10 @@ impl Default for OrientParams {
 pub struct ComponentSign {
     /// Points in the part.
     pub points: usize,
-    /// Mean of `w(p − εn) − w(p + εn)` over the probes after the decision, in `[−1, 1]`: 1 when
-    /// the winding number is 1 just inside and 0 just outside at every probe, near 0 when the
-    /// part does not enclose anything (an open sheet): a weak sign.
+    /// Mean of `w(p − εn) + w(p + εn)` over the probes after the decision, in `[−1, 1]`: 1 when
+    /// the winding number is 1 just behind and 0 just in front of every probe (outward normals
+    /// of a closed part; inward ones give −1 and are reversed), near 0 when the part encloses
+    /// nothing (an open sheet): a weak sign.
     pub confidence: f64,
     /// Whether the part's propagated sign was reversed by the winding-number test.
     pub reversed: bool,
@@ -254,7 +255,7 @@ pub fn orient_mst(
             queries.push(points[p] + out[p] * e);
         }
         let w = fwn.evaluate(&queries)?;
-        let s: f64 = w.chunks_exact(2).map(|c| (c[0] - c[1]).clamp(-1.0, 1.0)).sum();
+        let s: f64 = w.chunks_exact(2).map(|c| (c[0] + c[1]).clamp(-1.0, 1.0)).sum();
         Ok(s / probes.len().max(1) as f64)
     };
     // One winding-number structure for all parts' decisions: parts are decided together.
@@ -272,7 +273,7 @@ pub fn orient_mst(
                 queries.push(points[p] + out[p] * e);
             }
             let w = fwn.evaluate(&queries)?;
-            let s: f64 = w.chunks_exact(2).map(|c| (c[0] - c[1]).clamp(-1.0, 1.0)).sum();
+            let s: f64 = w.chunks_exact(2).map(|c| (c[0] + c[1]).clamp(-1.0, 1.0)).sum();
             all.push(s / probes.len().max(1) as f64);
         }
         all

@@ -588,7 +588,7 @@ fn solve(
             }
         });
         let pap = dot(kind, &p, &ax);
-        if !(pap > 0.0) {
+        if pap.is_nan() || pap <= 0.0 {
             break;
         }
         let alpha = rz / pap;
@@ -641,6 +641,8 @@ pub(crate) struct Indicator {
     pub density: Vec<f64>,
     pub density_at: usize,
     pub notes: Vec<String>,
+    /// The largest memory estimate of any depth (what the bound was compared with).
+    pub peak_bytes: u64,
 }
 
 impl Indicator {
@@ -684,6 +686,7 @@ pub(crate) fn solve_indicator(
     let mut levels: Vec<Level> = Vec::new();
     let mut cells_per_level: Vec<Vec<(u64, u32)>> = Vec::new();
     let mut kept: u64 = 0;
+    let mut peak_bytes: u64 = 0;
     let sample_bytes = unit.len() as u64 * (24 + 24 + 8 + 16);
     for d in first..=params.depth {
         let n = 1i64 << d;
@@ -711,6 +714,7 @@ pub(crate) fn solve_indicator(
                 ));
                 break;
             }
+            peak_bytes = peak_bytes.max(need);
             Level::full(d, degree)
         } else {
             let cells = unique_cells(&order);
@@ -737,6 +741,7 @@ pub(crate) fn solve_indicator(
                 ));
                 break;
             }
+            peak_bytes = peak_bytes.max(need);
             let coarse = levels.last().ok_or_else(|| {
                 ReconstructionError::InvalidParameter(
                     "full_depth must reach the first depth".into(),
@@ -787,7 +792,7 @@ pub(crate) fn solve_indicator(
         depths.push(s);
         stats.push(st);
     }
-    Ok((Indicator { depths, stats, density: rho, density_at, notes }, samples))
+    Ok((Indicator { depths, stats, density: rho, density_at, notes, peak_bytes }, samples))
 }
 
 fn unique_len(order: &[(u64, u32)]) -> u64 {

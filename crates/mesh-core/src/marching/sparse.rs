@@ -14,6 +14,9 @@ use super::extract::{EXTRA, crossing, offset};
 use crate::error::{MeshError, Result};
 use crate::mesh::TriMesh;
 
+/// A chunk's triangles and the extra vertices they use.
+type Chunk = (Vec<[u32; 3]>, Vec<Point3<f64>>);
+
 /// Coordinates below this per axis keep a grid point's key in 21 bits.
 const MAX_COORD: u32 = 1 << 21;
 
@@ -160,7 +163,7 @@ pub fn marching_cubes_sparse(
     // Cells in a fixed order, so that the extra (loop centre) vertices are numbered alike.
     let mut order: Vec<u32> = (0..cells.len() as u32).collect();
     order.par_sort_unstable_by_key(|&c| key(cells[c as usize].corner));
-    let per_cell: Vec<(Vec<[u32; 3]>, Vec<Point3<f64>>)> = order
+    let per_cell: Vec<Chunk> = order
         .par_chunks(4096)
         .map(|chunk| {
             let mut tris = Vec::new();

@@ -169,3 +169,50 @@ fn same_output_for_any_thread_count() -> Result<()> {
     assert_eq!(a, b);
     Ok(())
 }
+
+#[test]
+fn sparse_cells_give_the_dense_mesh() {
+    // A genus-2-ish field with ambiguous faces: listing only the crossed cells gives the same
+    // triangles (up to vertex numbering) as the dense grid.
+    let grid =
+        Grid::new(Point3::new(-1.6, -1.2, -1.2), Vector3::repeat(0.08), [41, 31, 31]).unwrap();
+    let f = |p: &Point3<f64>| {
+        let a = ((p.x - 0.6).powi(2) + p.y * p.y).sqrt() - 0.5;
+        let b = ((p.x + 0.6).powi(2) + p.y * p.y).sqrt() - 0.5;
+        a.min(b).hypot(p.z) - 0.25 + 0.02 * (7.0 * p.x).sin()
+    };
+    let values = grid.sample(f);
+    let dense = marching_cubes(&grid, &values, 0.0).unwrap();
+    let [nx, ny, nz] = grid.dims();
+    let mut cells = Vec::new();
+    for k in (0..nz - 1).rev() {
+        for j in 0..ny - 1 {
+            for i in 0..nx - 1 {
+                let v: [f64; 8] = std::array::from_fn(|c| {
+                    values[grid.index(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2))]
+                });
+                if v.iter().any(|x| *x < 0.0) && v.iter().any(|x| *x >= 0.0) {
+                    cells.push(SparseCell { corner: [i as u32, j as u32, k as u32], values: v });
+                }
+            }
+        }
+    }
+    let sparse =
+        marching_cubes_sparse(Point3::new(-1.6, -1.2, -1.2), Vector3::repeat(0.08), &cells, 0.0)
+            .unwrap();
+    assert_eq!(sparse.n_faces(), dense.n_faces());
+    assert_eq!(sparse.n_vertices(), dense.n_vertices());
+    let (ts, td) = (sparse.topology(), dense.topology());
+    assert_eq!(ts.euler_characteristic(), td.euler_characteristic());
+    assert!(ts.is_closed() && ts.is_edge_manifold() && ts.is_orientable());
+    let vol = |m: &TriMesh| crate::geometry::signed_volume(m);
+    assert!((vol(&sparse) - vol(&dense)).abs() < 1e-12);
+    // Bad input.
+    let mut bad = cells.clone();
+    bad[0].values[3] = f64::NAN;
+    assert!(marching_cubes_sparse(Point3::origin(), Vector3::repeat(0.1), &bad, 0.0).is_err());
+    assert!(
+        marching_cubes_sparse(Point3::origin(), Vector3::repeat(0.1), &cells, f64::NAN).is_err()
+    );
+    assert!(marching_cubes_sparse(Point3::origin(), Vector3::repeat(0.1), &[], 0.0).is_err());
+}
