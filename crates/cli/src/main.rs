@@ -44,6 +44,10 @@ enum Command {
     Param(cmd::param::Args),
     /// Rigidly register a source mesh or point set onto a target (ICP).
     Register(cmd::register::Args),
+    /// Estimate and orient point normals (PCA, then MST + winding number or a viewpoint).
+    Normals(cmd::normals::Args),
+    /// Screened Poisson surface reconstruction of a point set (normals estimated when absent).
+    Reconstruct(cmd::reconstruct::Args),
 }
 
 fn main() {
@@ -60,6 +64,8 @@ fn main() {
         Command::Distance(args) => cmd::distance::run(&args),
         Command::Param(args) => cmd::param::run(&args),
         Command::Register(args) => cmd::register::run(&args),
+        Command::Normals(args) => cmd::normals::run(&args),
+        Command::Reconstruct(args) => cmd::reconstruct::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

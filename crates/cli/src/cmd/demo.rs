@@ -40,6 +40,7 @@ pub fn run(args: &Args) -> CliResult {
     parameterization_step()?;
     registration_step()?;
     inside_outside_step()?;
+    reconstruction_step()?;
     Ok(())
 }
 
@@ -202,5 +203,39 @@ fn inside_outside_step() -> CliResult {
         }
         println!();
     }
+    Ok(())
+}
+
+/// Step: a torus sampled, its connectivity and normals dropped, normals estimated and oriented,
+/// the surface reconstructed by screened Poisson; distances to the original surface.
+fn reconstruction_step() -> CliResult {
+    use meridian_mesh_core::sampling::sample_uniform;
+    use meridian_mesh_core::spatial::MeshBvh;
+    use meridian_reconstruction::{PoissonParams, reconstruct};
+    println!("\n== reconstruction (torus, 20,000 points without normals, depth 6) ==");
+    let torus = shapes::torus(1.0, 0.3, 96, 48)?;
+    let points: Vec<_> = sample_uniform(&torus, 20_000, 3)?.into_iter().map(|s| s.point).collect();
+    let here = Path::new("torus samples");
+    let (normals, report) =
+        super::normals::estimate(here, &points, 10, super::normals::Orient::Mst)?;
+    let rec = reconstruct(&points, &normals, &PoissonParams { depth: 6, ..Default::default() })
+        .map_err(CliError::demo("reconstruction"))?;
+    let bvh = MeshBvh::new(&torus);
+    let d: Vec<f64> = bvh
+        .closest_points(rec.mesh.positions())?
+        .iter()
+        .map(|c| c.distance_squared.sqrt())
+        .collect();
+    let mean = d.iter().sum::<f64>() / d.len() as f64;
+    let max = d.iter().copied().fold(0.0, f64::max);
+    let topo = rec.mesh.topology();
+    println!("{}", super::normals::describe(&report));
+    println!(
+        "{} vertices, {} faces, closed {}, genus {}; distance to the torus: mean {mean:.2e}, max {max:.2e} (tube radius 0.3)",
+        rec.mesh.n_vertices(),
+        rec.mesh.n_faces(),
+        topo.is_closed(),
+        topo.genus().map_or("-".to_string(), |g| g.to_string()),
+    );
     Ok(())
 }

@@ -8,6 +8,8 @@ pub mod fair;
 pub mod geodesic;
 pub mod info;
 pub mod inside;
+pub mod normals;
 pub mod param;
+pub mod reconstruct;
 pub mod register;
 pub mod sample;

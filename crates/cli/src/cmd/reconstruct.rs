@@ -1,0 +1,162 @@
+//! `meridian reconstruct POINTS OUT [--depth D] [--degree 1|2] [--screening A] [--boundary
+//! neumann|dirichlet] [--trim Q] [--max-memory MB] [--k K]`: screened Poisson surface
+//! reconstruction.
+//!
+//! POINTS without normals get them estimated (PCA) and oriented (minimum spanning tree and
+//! winding number); normals in the file are used as they are. OUT is any mesh format; a `.ply`
+//! also carries the per-vertex sample density as a `density` property. `--max-memory` defaults
+//! to half the machine's available memory; when the requested depth would exceed it, the
+//! depth is lowered and the report says so.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use meridian_mesh_core::io::points::read_points;
+use meridian_mesh_core::io::values::{Column, write_values};
+use meridian_mesh_core::{MeshError, io};
+use meridian_reconstruction::{Boundary, Degree, PoissonParams, TrimParams, reconstruct, trim};
+
+use super::normals::{Orient, describe, estimate, named};
+use crate::error::{CliError, CliResult};
+
+/// Arguments of `meridian reconstruct`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The point set (normals used when present).
+    pub points: PathBuf,
+    /// The output mesh.
+    pub out: PathBuf,
+    /// Maximum octree depth (1..=16).
+    #[arg(long, default_value_t = 8)]
+    pub depth: u32,
+    /// B-spline degree, 1 or 2.
+    #[arg(long, default_value_t = 2)]
+    pub degree: u8,
+    /// Screening weight α.
+    #[arg(long, default_value_t = 4.0)]
+    pub screening: f64,
+    /// `neumann` or `dirichlet`.
+    #[arg(long, default_value = "neumann")]
+    pub boundary: String,
+    /// Remove triangles below this density quantile (0..1), then islands below 0.1% of the area.
+    #[arg(long)]
+    pub trim: Option<f64>,
+    /// Memory bound in MB (default: half the available memory).
+    #[arg(long)]
+    pub max_memory: Option<u64>,
+    /// Neighbours for normal estimation and orientation.
+    #[arg(long, default_value_t = 10)]
+    pub k: usize,
+}
+
+fn invalid(msg: String) -> CliError {
+    CliError::Mesh(MeshError::InvalidArgument(msg))
+}
+
+/// Half of `MemAvailable` from `/proc/meminfo`, if readable.
+fn half_available() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = s.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024 / 2)
+}
+
+fn stages(n: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(n), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("[{bar:20}] {pos}/{len} {elapsed} {msg}") {
+        bar.set_style(style.progress_chars("#>-"));
+    }
+    bar
+}
+
+/// Runs the command.
+pub fn run(args: &Args) -> CliResult {
+    let degree = match args.degree {
+        1 => Degree::One,
+        2 => Degree::Two,
+        d => return Err(invalid(format!("--degree {d}: use 1 or 2"))),
+    };
+    let boundary = match args.boundary.to_ascii_lowercase().as_str() {
+        "neumann" => Boundary::Neumann,
+        "dirichlet" => Boundary::Dirichlet,
+        b => return Err(invalid(format!("--boundary {b}: use neumann or dirichlet"))),
+    };
+    let max_memory = match args.max_memory {
+        Some(mb) => Some(
+            mb.checked_mul(1 << 20)
+                .ok_or_else(|| invalid(format!("--max-memory {mb} MB is too large")))?,
+        ),
+        None => half_available(),
+    };
+    let t0 = Instant::now();
+    let bar = stages(if args.trim.is_some() { 5 } else { 4 });
+    bar.set_message("reading");
+    let set = read_points(&args.points)?;
+    bar.inc(1);
+    bar.set_message("normals");
+    let (normals, report) = match set.normals {
+        Some(n) => (n, super::normals::NormalsReport { estimated: false, oriented: None }),
+        None => estimate(&args.points, &set.points, args.k, Orient::Mst)?,
+    };
+    bar.inc(1);
+    bar.set_message("screened Poisson");
+    let params = PoissonParams {
+        depth: args.depth,
+        degree,
+        screening: args.screening,
+        boundary,
+        max_memory,
+        ..PoissonParams::default()
+    };
+    let rec = reconstruct(&set.points, &normals, &params).map_err(named(&args.points))?;
+    bar.inc(1);
+    let (mesh, density) = match args.trim {
+        Some(q) => {
+            bar.set_message("trimming");
+            let t =
+                trim(&rec.mesh, &rec.density, &TrimParams { quantile: q, ..TrimParams::default() })
+                    .map_err(named(&args.points))?;
+            bar.inc(1);
+            (t.mesh, t.density)
+        }
+        None => (rec.mesh.clone(), rec.density.clone()),
+    };
+    bar.set_message("writing");
+    let is_ply = args
+        .out
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("ply"));
+    if is_ply {
+        write_values(&args.out, &[Column { name: "density", values: &density }], Some(&mesh))?;
+    } else {
+        io::write(&args.out, &mesh)?;
+    }
+    bar.inc(1);
+    bar.finish_and_clear();
+    let topo = mesh.topology();
+    println!("{}: {} points, {}", args.points.display(), set.points.len(), describe(&report));
+    for note in &rec.notes {
+        println!("note: {note}");
+    }
+    println!(
+        "depth {} (asked {}), iso {:.4}, memory estimate {} MB; {} vertices, {} faces, closed {}, edge-manifold {}, genus {} -> {} ({:.2} s)",
+        rec.depth,
+        args.depth,
+        rec.iso,
+        rec.memory_estimate >> 20,
+        mesh.n_vertices(),
+        mesh.n_faces(),
+        topo.is_closed(),
+        topo.is_edge_manifold(),
+        topo.genus().map_or("-".to_string(), |g| g.to_string()),
+        args.out.display(),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
