@@ -34,6 +34,9 @@ pub enum ReconstructionError {
         /// Index of the point.
         index: usize,
     },
+    /// The point cloud has no normals where oriented ones are needed.
+    #[error("the point cloud has no normals: estimate them (PCA) and orient them first")]
+    MissingNormals,
     /// Normals and points differ in number.
     #[error("{normals} normals for {points} points")]
     LengthMismatch {

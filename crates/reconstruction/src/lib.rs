@@ -36,8 +36,8 @@ pub mod orient;
 pub mod poisson;
 pub mod trim;
 
-use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
+use meridian_mesh_core::{PointCloud, TriMesh};
 use rayon::prelude::*;
 
 pub use bspline::Degree;
@@ -68,6 +68,17 @@ pub struct Reconstruction {
     /// [`PoissonParams::max_memory`] bounds): the depths kept so far, the depth being solved
     /// with its solver vectors and aggregated samples, and the samples.
     pub memory_estimate: u64,
+}
+
+/// Screened Poisson reconstruction of a point cloud with outward normals (see [`reconstruct`]).
+///
+/// # Errors
+/// [`ReconstructionError::MissingNormals`] when the cloud has none (estimate them with
+/// `mesh_core::point_cloud::estimate_normals` and orient them with [`orient_cloud`]); then as
+/// [`reconstruct`].
+pub fn reconstruct_cloud(cloud: &PointCloud, params: &PoissonParams) -> Result<Reconstruction> {
+    let normals = cloud.normals().ok_or(ReconstructionError::MissingNormals)?;
+    reconstruct(cloud.positions(), normals, params)
 }
 
 /// Screened Poisson reconstruction of oriented points (normals point outwards; they need not be

@@ -8,6 +8,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use meridian_inside_outside::{FastParams, FastWindingNumber, OrientedPoints};
+use meridian_mesh_core::PointCloud;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_mesh_core::spatial::KdTree;
 use rayon::prelude::*;
@@ -297,6 +298,18 @@ pub fn orient_mst(
     }
     let flipped = count_flips(&input, &out);
     Ok(Oriented { normals: out, flipped, components })
+}
+
+/// [`orient_mst`] on a point cloud's (unoriented) normals: the cloud with the oriented normals,
+/// and the report.
+///
+/// # Errors
+/// [`ReconstructionError::MissingNormals`] when the cloud has none (estimate them with
+/// `mesh_core::point_cloud::estimate_normals` first); then as [`orient_mst`].
+pub fn orient_cloud(cloud: &PointCloud, params: &OrientParams) -> Result<(PointCloud, Oriented)> {
+    let normals = cloud.normals().ok_or(ReconstructionError::MissingNormals)?;
+    let o = orient_mst(cloud.positions(), normals, params)?;
+    Ok((cloud.with_normals(o.normals.clone())?, o))
 }
 
 fn bbox_diag(points: &[Point3<f64>]) -> f64 {

@@ -216,10 +216,12 @@ fn reconstruction_step() -> CliResult {
     let torus = shapes::torus(1.0, 0.3, 96, 48)?;
     let points: Vec<_> = sample_uniform(&torus, 20_000, 3)?.into_iter().map(|s| s.point).collect();
     let here = Path::new("torus samples");
+    let cloud = meridian_mesh_core::PointCloud::new(points)?;
     let (normals, report) =
-        super::normals::estimate(here, &points, 10, super::normals::Orient::Mst)?;
-    let rec = reconstruct(&points, &normals, &PoissonParams { depth: 6, ..Default::default() })
-        .map_err(CliError::demo("reconstruction"))?;
+        super::normals::estimate(here, &cloud, 10, super::normals::Orient::Mst)?;
+    let rec =
+        reconstruct(cloud.positions(), &normals, &PoissonParams { depth: 6, ..Default::default() })
+            .map_err(CliError::demo("reconstruction"))?;
     let bvh = MeshBvh::new(&torus);
     let d: Vec<f64> = bvh
         .closest_points(rec.mesh.positions())?

@@ -2,16 +2,18 @@
 //! normals by PCA over the `k` nearest neighbours, then oriented consistently (a minimum
 //! spanning tree with the winding-number sign per part, towards a viewpoint, or not at all).
 //!
-//! POINTS is any point set `read_points` reads (`.ply .obj .off .txt .csv .xyz .npy`). `--out`
-//! writes `x y z nx ny nz` rows (`.txt`, `.csv`, `.npy`), which every point reader reads back.
+//! POINTS is any point cloud `read_points` reads (`.ply .obj .xyz .pts .txt .csv .npy`, the
+//! vertices of other mesh files). `--out` writes the cloud with its normals in any point format
+//! (`.ply` with `nx ny nz`, `x y z nx ny nz` rows for the text formats and `.npy`).
 
 use std::path::{Path, PathBuf};
 
-use meridian_mesh_core::MeshError;
-use meridian_mesh_core::io::points::read_points;
-use meridian_mesh_core::io::values::{Column, write_values};
+use meridian_mesh_core::io::points::{read_points, write_points};
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
-use meridian_mesh_core::spatial::KdTree;
+use meridian_mesh_core::point_cloud::{
+    Neighbourhood, NormalOrientation, NormalParams, estimate_normals,
+};
+use meridian_mesh_core::{MeshError, PointCloud};
 use meridian_reconstruction::{OrientParams, Oriented, orient_mst, orient_towards};
 
 use crate::error::{CliError, CliResult};
@@ -21,7 +23,7 @@ use crate::error::{CliError, CliResult};
 pub struct Args {
     /// The point set.
     pub points: PathBuf,
-    /// Output file (`.txt`, `.csv`, `.npy`): `x y z nx ny nz` per point.
+    /// Output point cloud with normals (`.ply`, `.xyz`, `.txt`, `.csv`, `.npy`, ...).
     #[arg(long)]
     pub out: PathBuf,
     /// Neighbours per point for PCA and for the orientation graph.
@@ -87,34 +89,32 @@ pub fn named(
     move |e| CliError::Mesh(MeshError::InvalidArgument(format!("{}: {e}", path.display())))
 }
 
-/// PCA normals of `points` (mesh-core's k-d tree; the PCA of the registration crate until the
-/// point-cloud module provides it), oriented as asked.
+/// PCA normals of the cloud's points over `k` neighbours (mesh-core), oriented as asked.
 ///
 /// # Errors
-/// Typed errors for too few points, degenerate neighbourhoods (zero PCA normals) and
-/// non-finite input, naming `path`.
+/// Typed errors for too few points, `k < 3` and degenerate neighbourhoods (zero normals), naming
+/// `path`.
 pub fn estimate(
     path: &Path,
-    points: &[Point3<f64>],
+    cloud: &PointCloud,
     k: usize,
     orient: Orient,
 ) -> CliResult<(Vec<Vector3<f64>>, NormalsReport)> {
-    if points.len() <= k.max(3) {
+    if cloud.len() <= k {
         return Err(named(path)(meridian_reconstruction::ReconstructionError::TooFewPoints {
-            got: points.len(),
-            need: k.max(3) + 1,
+            got: cloud.len(),
+            need: k + 1,
             what: "normal estimation over k nearest neighbours",
         }));
     }
-    let tree = KdTree::new(points)?;
-    let pca = meridian_registration::normals::estimate_normals(
-        points,
-        &tree,
-        k,
-        meridian_registration::Orientation::AwayFromCentroid,
-    )
-    .map_err(|e| CliError::Mesh(MeshError::InvalidArgument(format!("{}: {e}", path.display()))))?;
-    orient_normals(path, points, pca, k, orient, true)
+    let params = NormalParams {
+        neighbourhood: Neighbourhood::Nearest(k),
+        orientation: NormalOrientation::AwayFromCentroid,
+    };
+    let pca = estimate_normals(cloud, &params).map_err(|e| {
+        CliError::Mesh(MeshError::InvalidArgument(format!("{}: {e}", path.display())))
+    })?;
+    orient_normals(path, cloud.positions(), pca, k, orient, true)
 }
 
 /// Orients given normals.
@@ -158,24 +158,13 @@ pub fn describe(r: &NormalsReport) -> String {
 /// Runs the command.
 pub fn run(args: &Args) -> CliResult {
     let orient = parse_orient(&args.orient)?;
-    let set = read_points(&args.points)?;
-    let (normals, report) = estimate(&args.points, &set.points, args.k, orient)?;
-    let c = |k: usize| set.points.iter().map(|p| p[k]).collect::<Vec<f64>>();
-    let n = |k: usize| normals.iter().map(|v| v[k]).collect::<Vec<f64>>();
-    let (x, y, z, nx, ny, nz) = (c(0), c(1), c(2), n(0), n(1), n(2));
-    let cols = [
-        Column { name: "x", values: &x },
-        Column { name: "y", values: &y },
-        Column { name: "z", values: &z },
-        Column { name: "nx", values: &nx },
-        Column { name: "ny", values: &ny },
-        Column { name: "nz", values: &nz },
-    ];
-    write_values(&args.out, &cols, None)?;
+    let cloud = read_points(&args.points)?;
+    let (normals, report) = estimate(&args.points, &cloud, args.k, orient)?;
+    write_points(&args.out, &cloud.with_normals(normals)?)?;
     println!(
         "{}: {} points, {} -> {}",
         args.points.display(),
-        set.points.len(),
+        cloud.len(),
         describe(&report),
         args.out.display()
     );

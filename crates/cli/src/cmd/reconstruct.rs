@@ -96,12 +96,12 @@ pub fn run(args: &Args) -> CliResult {
     let t0 = Instant::now();
     let bar = stages(if args.trim.is_some() { 5 } else { 4 });
     bar.set_message("reading");
-    let set = read_points(&args.points)?;
+    let cloud = read_points(&args.points)?;
     bar.inc(1);
     bar.set_message("normals");
-    let (normals, report) = match set.normals {
-        Some(n) => (n, super::normals::NormalsReport { estimated: false, oriented: None }),
-        None => estimate(&args.points, &set.points, args.k, Orient::Mst)?,
+    let (normals, report) = match cloud.normals() {
+        Some(n) => (n.to_vec(), super::normals::NormalsReport { estimated: false, oriented: None }),
+        None => estimate(&args.points, &cloud, args.k, Orient::Mst)?,
     };
     bar.inc(1);
     bar.set_message("screened Poisson");
@@ -113,7 +113,7 @@ pub fn run(args: &Args) -> CliResult {
         max_memory,
         ..PoissonParams::default()
     };
-    let rec = reconstruct(&set.points, &normals, &params).map_err(named(&args.points))?;
+    let rec = reconstruct(cloud.positions(), &normals, &params).map_err(named(&args.points))?;
     bar.inc(1);
     let (mesh, density) = match args.trim {
         Some(q) => {
@@ -140,7 +140,7 @@ pub fn run(args: &Args) -> CliResult {
     bar.inc(1);
     bar.finish_and_clear();
     let topo = mesh.topology();
-    println!("{}: {} points, {}", args.points.display(), set.points.len(), describe(&report));
+    println!("{}: {} points, {}", args.points.display(), cloud.len(), describe(&report));
     for note in &rec.notes {
         println!("note: {note}");
     }
