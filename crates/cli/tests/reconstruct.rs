@@ -34,6 +34,7 @@ fn ok(o: &Output) -> String {
 fn fails(o: &Output, needle: &str) {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!e.contains("panicked"), "{e}");
     assert!(e.contains(needle), "stderr `{e}` lacks `{needle}`");
 }
 
@@ -130,19 +131,19 @@ fn reconstruct_rejects_bad_input_with_one_line() {
     fails(&run(&["--depth", "17"]), "depth 17");
     fails(&run(&["--degree", "3"]), "--degree");
     fails(&run(&["--boundary", "open"]), "--boundary");
-    fails(&run(&["--screening", "-1"]), "screening");
+    fails(&run(&["--screening=-1"]), "screening");
     let missing =
         bin().args(["reconstruct", "/nonexistent/points.txt"]).arg(&out).output().unwrap();
     assert!(!missing.status.success());
     let nan = d.join("nan.txt");
     std::fs::write(&nan, "0 0 0\n1 0 0\nnan 1 0\n0 0 1\n").unwrap();
     let o = bin().args(["reconstruct"]).arg(&nan).arg(&out).output().unwrap();
-    assert!(!o.status.success());
+    fails(&o, "nan.txt");
     let few = d.join("few.txt");
     std::fs::write(&few, "0 0 0\n1 0 0\n0 1 0\n0 0 1\n").unwrap();
     fails(&bin().args(["reconstruct"]).arg(&few).arg(&out).output().unwrap(), "at least");
     let same = d.join("same.txt");
     std::fs::write(&same, "1 1 1\n".repeat(50)).unwrap();
     let o = bin().args(["reconstruct"]).arg(&same).arg(&out).output().unwrap();
-    assert!(!o.status.success());
+    fails(&o, "same.txt");
 }
