@@ -10,7 +10,7 @@ fn bin() -> Command {
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir()
         .join(format!("meridian-cli-reconstruct-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    std::fs::create_dir_all(&d).expect("temporary folder");
     d
 }
 
@@ -23,7 +23,7 @@ fn write_sphere(path: &Path, n: usize) {
         let r = (1.0 - z * z).sqrt();
         s.push_str(&format!("{} {} {}\n", r * t.cos(), r * t.sin(), z));
     }
-    std::fs::write(path, s).unwrap();
+    std::fs::write(path, s).expect("points file");
 }
 
 fn ok(o: &Output) -> String {
