@@ -48,6 +48,10 @@ enum Command {
     Register(cmd::register::Args),
     /// DeepSDF: `train` a network on meshes, `mesh` a shape, `interpolate` codes, keep-genus `path`.
     Sdf(cmd::sdf::Args),
+    /// Estimate and orient point normals (PCA, then MST + winding number or a viewpoint).
+    Normals(cmd::normals::Args),
+    /// Screened Poisson surface reconstruction of a point set (normals estimated when absent).
+    Reconstruct(cmd::reconstruct::Args),
 }
 
 fn main() {
@@ -65,6 +69,8 @@ fn main() {
         Command::Param(args) => cmd::param::run(&args),
         Command::Register(args) => cmd::register::run(&args),
         Command::Sdf(args) => cmd::sdf::run(&args),
+        Command::Normals(args) => cmd::normals::run(&args),
+        Command::Reconstruct(args) => cmd::reconstruct::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

@@ -40,3 +40,7 @@ pub use meridian_parameterization as parameterization;
 /// step, genus-keeping latent paths (feature `neural-sdf`).
 #[cfg(feature = "neural-sdf")]
 pub use meridian_neural_sdf as neural_sdf;
+/// Surface reconstruction: normal orientation, screened Poisson on an adaptive octree, density
+/// trimming (feature `reconstruction`).
+#[cfg(feature = "reconstruction")]
+pub use meridian_reconstruction as reconstruction;
