@@ -377,4 +377,40 @@ mod tests {
             Err(MeshError::AttributeLength { .. })
         ));
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 32, ..Default::default() })]
+
+        /// Any plane, any in-plane sampling that is not degenerate: the normal of every point is
+        /// the plane's, signed by the orientation rule.
+        #[test]
+        fn random_planes_give_their_normal(
+            dir in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0),
+            offset in (-100.0f64..100.0, -100.0f64..100.0, -100.0f64..100.0),
+            scale in 0.01f64..100.0,
+            seed in 0u64..1000,
+        ) {
+            let normal = Vector3::new(dir.0, dir.1, dir.2);
+            proptest::prop_assume!(normal.norm() > 0.1);
+            let normal = normal.normalize();
+            let u = normal.cross(&if normal.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() }).normalize();
+            let v = normal.cross(&u);
+            let o = Vector3::new(offset.0, offset.1, offset.2);
+            // A jittered 12 × 12 grid (jitter below half the spacing keeps it non-degenerate).
+            let jitter = |i: u64| (((i + seed) * 2_654_435_761) % 1000) as f64 / 1000.0 * 0.4;
+            let p: Vec<_> = (0..144u64)
+                .map(|i| {
+                    let (a, b) = ((i % 12) as f64 + jitter(i), (i / 12) as f64 + jitter(i + 7));
+                    Point3::from(o + (u * a + v * b) * scale)
+                })
+                .collect();
+            let c = PointCloud::new(p).unwrap();
+            let params = NormalParams {
+                neighbourhood: Neighbourhood::Nearest(8),
+                orientation: NormalOrientation::AlongDirection(normal),
+            };
+            let n = estimate_normals(&c, &params).unwrap();
+            proptest::prop_assert!(worst_angle(&n, |_| normal) < 1e-6);
+        }
+    }
 }
