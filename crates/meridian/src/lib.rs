@@ -35,3 +35,7 @@ pub use meridian_registration as registration;
 /// Parameterization: Tutte, harmonic, mean-value, LSCM, spectral conformal (feature `parameterization`).
 #[cfg(feature = "parameterization")]
 pub use meridian_parameterization as parameterization;
+
+/// Deformation: k-harmonic handles and as-rigid-as-possible (feature `deformation`).
+#[cfg(feature = "deformation")]
+pub use meridian_deformation as deformation;

@@ -1,0 +1,246 @@
+use meridian_mesh_core::nalgebra::{Rotation3, Vector3};
+use meridian_mesh_core::shapes;
+
+use super::*;
+
+const ENERGIES: [ArapEnergy; 3] =
+    [ArapEnergy::Spokes, ArapEnergy::SpokesAndRims, ArapEnergy::Elements];
+
+fn noisy_sphere() -> TriMesh {
+    shapes::add_noise(&shapes::icosphere(2).unwrap(), 0.03, shapes::NoiseDirection::Isotropic, 11)
+        .unwrap()
+}
+
+/// Deterministic pseudo-random rotations.
+fn rotations(n: usize) -> Vec<Matrix3<f64>> {
+    (0..n)
+        .map(|i| {
+            let t = i as f64;
+            let axis = Vector3::new((t * 0.7).sin(), (t * 1.3).cos(), 0.5 + (t * 0.11).sin());
+            *Rotation3::from_axis_angle(
+                &meridian_mesh_core::nalgebra::Unit::new_normalize(axis),
+                0.3 + 0.2 * (t * 0.37).sin(),
+            )
+            .matrix()
+        })
+        .collect()
+}
+
+/// The global step is the exact minimiser of the energy for fixed rotations: the central
+/// finite-difference gradient of `E_R` at the solved positions vanishes on every free vertex
+/// and coordinate, for each energy (this ties the right-hand side to the energy's definition).
+#[test]
+fn global_step_zeroes_the_energy_gradient() {
+    let m = noisy_sphere();
+    let handles = [0u32, 7, 40];
+    for energy in ENERGIES {
+        let s =
+            ArapSolver::new(&m, &handles, &ArapParams { energy, ..ArapParams::plain(1) }).unwrap();
+        let rot = rotations(s.terms.n_rotations());
+        let targets: Vec<_> = handles
+            .iter()
+            .map(|&v| m.positions()[v as usize] + Vector3::new(0.1, 0.2, -0.1))
+            .collect();
+        let y = s.fixed.values(&s.rest, &targets, false).unwrap();
+        let u = s.global(&rot, &y, 1).unwrap();
+        let e0 = s.terms.energy_with(&u, &rot);
+        let h = 1e-5;
+        let mut worst = 0.0f64;
+        for v in [1usize, 5, 20, 100, 161] {
+            for c in 0..3 {
+                let mut up = u.clone();
+                up[v][c] += h;
+                let mut dn = u.clone();
+                dn[v][c] -= h;
+                let g =
+                    (s.terms.energy_with(&up, &rot) - s.terms.energy_with(&dn, &rot)) / (2.0 * h);
+                worst = worst.max(g.abs());
+            }
+        }
+        // Scale: the gradient one unit displacement would produce, ~ the energy's curvature.
+        assert!(worst < 1e-6 * (1.0 + e0), "{energy:?}: gradient {worst}, energy {e0}");
+        // And a step along a coordinate raises it (a minimum, not a saddle).
+        let mut up = u.clone();
+        up[20][1] += 1e-3;
+        assert!(s.terms.energy_with(&up, &rot) > e0);
+    }
+}
+
+/// The local step's rotation is the best one: perturbing it raises the energy.
+#[test]
+fn local_step_rotations_are_optimal() {
+    let m = noisy_sphere();
+    let rot = rotations(m.n_vertices());
+    let u: Vec<Point3<f64>> =
+        m.positions().iter().zip(&rot).map(|(p, r)| Point3::from(r * p.coords * 1.1)).collect();
+    for energy in ENERGIES {
+        let terms = Terms::new(&m, energy, &corner_cotangents(&m, Degenerate::Error).unwrap());
+        let (best, e) = terms.local(&u).unwrap();
+        assert!((e - terms.energy_with(&u, &best)).abs() <= 1e-12 * e);
+        for r in [0usize, 3, 17] {
+            for axis in [Vector3::x_axis(), Vector3::y_axis(), Vector3::z_axis()] {
+                let mut p = best.clone();
+                p[r] = Rotation3::from_axis_angle(&axis, 1e-3).matrix() * p[r];
+                assert!(terms.energy_with(&u, &p) > e, "{energy:?}");
+                assert!((p[r].determinant() - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+/// A rigid motion of the handles: ARAP finds the rigidly moved shape (energy ~ 0). The per-face
+/// (elements) energy on a closed surface gets there too but slowly (8.7e-4 after 500 iterations
+/// here), so it is checked on its energy only.
+#[test]
+fn rigid_pose_is_recovered() {
+    let m = shapes::torus(1.0, 0.3, 24, 12).unwrap();
+    let handles = [0u32, 50, 130, 200];
+    let r = Rotation3::from_euler_angles(0.2, -0.1, 0.3);
+    let t = Vector3::new(1.0, 2.0, -0.5);
+    let targets: Vec<_> = handles.iter().map(|&v| r * m.positions()[v as usize] + t).collect();
+    for energy in ENERGIES {
+        let s = ArapSolver::new(
+            &m,
+            &handles,
+            &ArapParams { energy, tolerance: 1e-12, max_iterations: 500, ..Default::default() },
+        )
+        .unwrap();
+        let out = s.deform(&targets).unwrap();
+        let err = out
+            .positions
+            .iter()
+            .zip(m.positions())
+            .map(|(p, q)| (p - (r * q + t)).norm())
+            .fold(0.0, f64::max);
+        if energy == ArapEnergy::Elements {
+            assert!(out.energy() < 1e-6 * out.energies[0], "{energy:?}: {:?}", out.energies.last());
+            continue;
+        }
+        assert!(err < 1e-5, "{energy:?}: {err} after {} iterations", out.iterations());
+    }
+}
+
+/// Plain iterations never raise the energy; `plain(n)` runs exactly n; a tolerance stops early.
+#[test]
+fn plain_iterations_descend_and_stop() {
+    let m = shapes::cylinder(0.2, 2.0, 12, 20).unwrap();
+    let (handles, targets) = bend(&m);
+    let s = ArapSolver::new(&m, &handles, &ArapParams::plain(30)).unwrap();
+    let out = s.deform(&targets).unwrap();
+    assert_eq!(out.iterations(), 30);
+    assert!(out.energies.windows(2).all(|w| w[1] <= w[0] * (1.0 + 1e-12)));
+    assert!((s.energy(&out.positions).unwrap() - out.energy()).abs() <= 1e-12 * out.energy());
+    let s = ArapSolver::new(
+        &m,
+        &handles,
+        &ArapParams { tolerance: 1e-2, acceleration: Acceleration::None, ..Default::default() },
+    )
+    .unwrap();
+    let early = s.deform(&targets).unwrap();
+    assert!(early.converged && early.iterations() < 30);
+    let w = early.energies.len();
+    assert!((early.energies[w - 2] - early.energies[w - 1]) <= 1e-2 * early.energies[w - 2]);
+    for (i, &h) in handles.iter().enumerate() {
+        assert!((early.positions[h as usize] - targets[i]).norm() < 1e-12);
+    }
+}
+
+/// Handles at both ends of a bar, the top end moved sideways and rotated (a bend).
+pub(super) fn bend(m: &TriMesh) -> (Vec<u32>, Vec<Point3<f64>>) {
+    let p = m.positions();
+    let zmax = p.iter().map(|q| q.z).fold(f64::MIN, f64::max);
+    let zmin = p.iter().map(|q| q.z).fold(f64::MAX, f64::min);
+    let h = zmax - zmin;
+    let handles: Vec<u32> = (0..p.len() as u32)
+        .filter(|&v| {
+            let z = p[v as usize].z;
+            z > zmax - 0.05 * h || z < zmin + 0.05 * h
+        })
+        .collect();
+    let r = Rotation3::from_axis_angle(&Vector3::y_axis(), 0.8);
+    let targets = handles
+        .iter()
+        .map(|&v| {
+            let q = p[v as usize];
+            if q.z > zmin + 0.5 * h {
+                r * (q - Vector3::z() * zmax) + Vector3::new(0.4 * h, 0.0, zmax - 0.2 * h)
+            } else {
+                q
+            }
+        })
+        .collect();
+    (handles, targets)
+}
+
+/// Anderson acceleration on meshes the window was not tuned on (a disk-like sheet, a torus, a
+/// closed capsule, each bent at one end): the energy never rises, 10 accelerated iterations end
+/// below 10 plain ones and 20 below 20 plain ones. The bar (the energy of 50 plain
+/// iterations in 10 accelerated) is NOT met on these bends: 10 accelerated iterations close
+/// 40-90% of the gap between 10 and 50 plain ones, and about 20 reach 50 plain ones.
+#[test]
+fn anderson_beats_plain_iterations() {
+    let grid = shapes::grid(30, 10).unwrap();
+    // Rotate the grid so that its long side runs along z, as `bend` expects.
+    let sheet = grid
+        .with_positions(
+            grid.positions()
+                .iter()
+                .map(|p| Point3::new(p.y, 0.3 * (p.x * 3.0).sin(), p.x))
+                .collect(),
+        )
+        .unwrap();
+    let closed = shapes::torus(1.0, 0.35, 40, 16).unwrap();
+    let capsule = shapes::uv_sphere(24, 24).unwrap();
+    let capsule = capsule
+        .with_positions(
+            capsule
+                .positions()
+                .iter()
+                .map(|p| Point3::new(0.3 * p.x, 0.3 * p.y, 1.5 * p.z))
+                .collect(),
+        )
+        .unwrap();
+    for (name, m) in [("sheet", sheet), ("torus", closed), ("capsule", capsule)] {
+        let (handles, targets) = bend(&m);
+        for energy in ENERGIES {
+            let plain =
+                ArapSolver::new(&m, &handles, &ArapParams { energy, ..ArapParams::plain(20) })
+                    .unwrap()
+                    .deform(&targets)
+                    .unwrap();
+            let fast = ArapSolver::new(
+                &m,
+                &handles,
+                &ArapParams { energy, max_iterations: 20, tolerance: 0.0, ..Default::default() },
+            )
+            .unwrap()
+            .deform(&targets)
+            .unwrap();
+            assert!(fast.energies.windows(2).all(|w| w[1] <= w[0]), "{name} {energy:?}");
+            let (p10, p20, a10, a20) =
+                (plain.energies[9], plain.energies[19], fast.energies[9], fast.energy());
+            assert!(
+                a10 < p10 && a20 < p20,
+                "{name} {energy:?}: plain 10 {p10:.6e}, 20 {p20:.6e}, accelerated 10 {a10:.6e}, 20 {a20:.6e} (accepted {}, rejected {})",
+                fast.accelerated,
+                fast.rejected
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_parameters_are_refused() {
+    let m = shapes::icosphere(1).unwrap();
+    let e = ArapSolver::new(&m, &[0], &ArapParams { tolerance: -1.0, ..Default::default() });
+    assert!(matches!(e, Err(DeformError::InvalidParameter(_))));
+    let e = ArapSolver::new(
+        &m,
+        &[0],
+        &ArapParams { acceleration: Acceleration::Anderson(0), ..Default::default() },
+    );
+    assert!(matches!(e, Err(DeformError::InvalidParameter(_))));
+    let s = ArapSolver::new(&m, &[0], &ArapParams::default()).unwrap();
+    assert!(matches!(s.deform(&[]), Err(DeformError::TargetCount { expected: 1, got: 0 })));
+    assert!(s.deform_from(&[Point3::origin()], &[Point3::origin()]).is_err());
+}
