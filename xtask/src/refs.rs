@@ -16,8 +16,17 @@ use crate::npy;
 
 /// The reference areas, one Python script `xtask/py/refs_<area>.py` and one Rust module
 /// `xtask/src/validate/<area>.rs` each. Add a row when an area lands.
-pub const AREAS: &[&str] =
-    &["core", "operators", "spatial", "param", "fairing", "geodesics", "inside", "registration"];
+pub const AREAS: &[&str] = &[
+    "core",
+    "operators",
+    "spatial",
+    "param",
+    "fairing",
+    "geodesics",
+    "inside",
+    "registration",
+    "deformation",
+];
 
 /// Options of `cargo xtask refs`.
 #[derive(clap::Args, Debug)]

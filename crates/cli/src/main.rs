@@ -44,6 +44,8 @@ enum Command {
     Param(cmd::param::Args),
     /// Rigidly register a source mesh or point set onto a target (ICP).
     Register(cmd::register::Args),
+    /// Deform a mesh by moving handle vertices (harmonic, biharmonic, triharmonic, ARAP).
+    Deform(cmd::deform::Args),
 }
 
 fn main() {
@@ -60,6 +62,7 @@ fn main() {
         Command::Distance(args) => cmd::distance::run(&args),
         Command::Param(args) => cmd::param::run(&args),
         Command::Register(args) => cmd::register::run(&args),
+        Command::Deform(args) => cmd::deform::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

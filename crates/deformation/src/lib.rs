@@ -36,6 +36,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod arap;
+pub mod demo;
 pub mod error;
 pub mod handles;
 pub mod harmonic;

@@ -147,6 +147,20 @@ pub const CASES: &[Case] = &[
         peers: &[super::param::IGL_LSCM],
     },
     Case {
+        name: "deform_biharmonic_cap",
+        what: "biharmonic deformation (k = 2: operator, factorisation, one pose), two end handles, camelhead.off midpoint-subdivided once (90,816 faces)",
+        input: Input::Dev("camelhead.off"),
+        ours: Some(super::deformation::biharmonic_cap),
+        peers: &[super::deformation::IGL_BIHARMONIC],
+    },
+    Case {
+        name: "deform_arap_cap",
+        what: "ARAP spokes and rims: precomputation + 10 plain iterations, two end handles, camelhead.off midpoint-subdivided once (90,816 faces)",
+        input: Input::Dev("camelhead.off"),
+        ours: Some(super::deformation::arap_cap),
+        peers: &[super::deformation::IGL_ARAP],
+    },
+    Case {
         name: "param_harmonic_disk_1m",
         what: "harmonic map onto the circle, 707 × 707 grid bent into a half cylinder (999,698 faces)",
         input: Input::Synthetic("bent grid 1M faces"),

@@ -8,6 +8,7 @@
 pub mod cases;
 pub mod criterion;
 pub mod data;
+pub mod deformation;
 pub mod fairing;
 pub mod geodesics;
 pub mod inside;

@@ -11,6 +11,7 @@
 
 pub mod compare;
 mod core;
+mod deformation;
 mod fairing;
 pub mod geodesic_table;
 pub mod geodesics;
@@ -48,6 +49,7 @@ pub const AREAS: &[(&str, AreaFn)] = &[
     ("geodesics", geodesics::validate),
     ("inside", inside::validate),
     ("registration", registration::validate),
+    ("deformation", deformation::validate),
 ];
 
 /// One mesh under validation: Meridian's mesh and its references.
@@ -142,6 +144,16 @@ impl Ctx {
     /// The extra tables as text.
     pub fn sections_text(&self) -> String {
         self.sections.iter().map(|(t, h, l)| format!("\n{t}\n\n{h}{l}")).collect()
+    }
+
+    /// A short array stored whole in the area's json (marked as seen: inputs such as handle
+    /// lists are read, not compared).
+    pub fn small_array(&mut self, case: &MeshCase, name: &str) -> Result<Vec<f64>> {
+        self.seen.insert((case.name.clone(), name.to_owned()));
+        match case.refs.quantities.get(name) {
+            Some(Quantity::Array { values }) => Ok(values.clone()),
+            other => anyhow::bail!("{name}: expected a small array, found {other:?}"),
+        }
     }
 
     /// Records a row without numbers (an error on our side, a skipped mesh...).

@@ -48,8 +48,8 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     let mvc = fixed_boundary(m, Weights::MeanValue, &BoundaryShape::Circle)?;
     ctx.compare_count("mvc_flipped", case, summarize(m, &mvc)?.flipped as i64);
 
-    let pins = small(ctx, case, "lscm_pins")?;
-    let puv = small(ctx, case, "lscm_pin_uv")?;
+    let pins = ctx.small_array(case, "lscm_pins")?;
+    let puv = ctx.small_array(case, "lscm_pin_uv")?;
     if puv.len() != 2 * pins.len() {
         bail!("lscm_pin_uv has {} values for {} pins", puv.len(), pins.len());
     }
@@ -60,14 +60,6 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     let theirs = uv_rows(case, "lscm_uv")?;
     distortion(ctx, case, "lscm", &ours, &theirs)?;
     Ok(())
-}
-
-fn small(ctx: &mut Ctx, case: &MeshCase, name: &str) -> Result<Vec<f64>> {
-    ctx.seen.insert((case.name.clone(), name.to_owned()));
-    match case.refs.quantities.get(name) {
-        Some(Quantity::Array { values }) => Ok(values.clone()),
-        other => bail!("{name}: expected a small array, found {other:?}"),
-    }
 }
 
 /// A reference UV array stored whole.
@@ -86,7 +78,7 @@ fn uv_rows(case: &MeshCase, name: &str) -> Result<Vec<[f64; 2]>> {
 
 /// Our loop, started at libigl's first vertex and run in its direction, against libigl's loop.
 fn boundary_loop(ctx: &mut Ctx, case: &MeshCase, ours: &[u32]) -> Result<()> {
-    let theirs = small(ctx, case, "param_boundary_loop")?;
+    let theirs = ctx.small_array(case, "param_boundary_loop")?;
     let mut v: Vec<f64> = ours.iter().map(|&x| f64::from(x)).collect();
     if let Some(s) = v.iter().position(|&x| Some(&x) == theirs.first()) {
         v.rotate_left(s);

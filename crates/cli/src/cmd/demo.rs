@@ -40,6 +40,7 @@ pub fn run(args: &Args) -> CliResult {
     parameterization_step()?;
     registration_step()?;
     inside_outside_step()?;
+    deformation_step(&args.out)?;
     Ok(())
 }
 
@@ -201,6 +202,25 @@ fn inside_outside_step() -> CliResult {
             print!(" {a:>8.4}");
         }
         println!();
+    }
+    Ok(())
+}
+
+/// Step 7: the built-in bar bent by two handles (one end fixed, the other turned 90°) with every
+/// deformation method; the spokes-and-rims ARAP energy of each result (lower is more rigid).
+fn deformation_step(out: &Path) -> CliResult {
+    println!("\n== deformation (bar bent 90 degrees by two end handles) ==");
+    let (bar, results) =
+        meridian_deformation::demo::bend_demo().map_err(CliError::demo("deformation"))?;
+    println!("{:<16} {:>14} {:>10} {:>12}", "method", "arap energy", "iterations", "handle err");
+    for r in results {
+        println!(
+            "{:<16} {:>14.6e} {:>10} {:>12.1e}",
+            r.method, r.arap_energy, r.iterations, r.handle_error
+        );
+        let name: String = r.method.chars().filter(|c| c.is_alphanumeric()).collect();
+        let path = out.join(format!("bar-{name}.obj"));
+        io::write(&path, &bar.with_positions(r.positions)?)?;
     }
     Ok(())
 }

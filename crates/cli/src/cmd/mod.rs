@@ -2,6 +2,7 @@
 
 pub mod convert;
 pub mod curvature;
+pub mod deform;
 pub mod demo;
 pub mod distance;
 pub mod fair;

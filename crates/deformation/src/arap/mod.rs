@@ -8,7 +8,7 @@
 //! falls to the tolerance, or at the iteration cap, and returns the energy of every iteration.
 //!
 //! Plain iterations match libigl's `arap_solve` step for step (same energies, same start: the
-//! rest shape, rotations fitted before the handles are applied). Anderson acceleration treats
+//! initial guess with the handles on their targets, [`ArapParams::snap_handles`]). Anderson acceleration treats
 //! one local-global iteration as a fixed-point map `G` on the positions and extrapolates from
 //! the last [`Acceleration::Anderson`] window of iterates; the safeguard keeps the plain image
 //! whenever the extrapolated point would not lower the energy, so the energy never rises.
@@ -73,6 +73,13 @@ pub struct ArapParams {
     pub acceleration: Acceleration,
     /// What happens to components without a handle.
     pub unhandled: Unhandled,
+    /// Put the handles on their targets in the initial guess before the first local step, as
+    /// libigl's `arap_solve` does (the default). `false` fits the first rotations to the
+    /// initial guess as given: from the rest shape they are the identity and the first iterate
+    /// is the Laplacian-editing solution. Neither start wins everywhere: on the bent sheet and
+    /// torus of the tests `false` ends 10 iterations lower, on the capsule with the elements
+    /// energy 50% higher after 20.
+    pub snap_handles: bool,
 }
 
 impl Default for ArapParams {
@@ -83,17 +90,19 @@ impl Default for ArapParams {
             tolerance: 1e-6,
             acceleration: Acceleration::default(),
             unhandled: Unhandled::Stay,
+            snap_handles: true,
         }
     }
 }
 
 impl ArapParams {
-    /// Plain iterations, exactly `n` of them (libigl's `arap_solve` with `max_iter = n`).
+    /// Plain iterations, exactly `n` of them: libigl's `arap_solve` with `max_iter = n`.
     pub fn plain(n: usize) -> Self {
         Self {
             max_iterations: n,
             tolerance: 0.0,
             acceleration: Acceleration::None,
+            snap_handles: true,
             ..Self::default()
         }
     }
@@ -246,10 +255,16 @@ impl ArapSolver {
         if !initial.iter().all(|p| p.iter().all(|x| x.is_finite())) {
             return Err(DeformError::NonFinite { what: "an initial position", iteration: 0 });
         }
+        let mut start = initial.to_vec();
+        if self.params.snap_handles {
+            for (&v, t) in self.handles().iter().zip(targets) {
+                start[v as usize] = *t;
+            }
+        }
         let mut run = Run { solver: self, y, energies: Vec::new(), accelerated: 0, rejected: 0 };
         let (positions, converged) = match self.params.acceleration {
-            Acceleration::None => run.plain(initial)?,
-            Acceleration::Anderson(m) => run.anderson(initial, m)?,
+            Acceleration::None => run.plain(&start)?,
+            Acceleration::Anderson(m) => run.anderson(&start, m)?,
         };
         Ok(ArapResult {
             positions,

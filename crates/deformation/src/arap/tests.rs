@@ -102,7 +102,13 @@ fn rigid_pose_is_recovered() {
         let s = ArapSolver::new(
             &m,
             &handles,
-            &ArapParams { energy, tolerance: 1e-12, max_iterations: 500, ..Default::default() },
+            &ArapParams {
+                energy,
+                tolerance: 1e-12,
+                max_iterations: 500,
+                snap_handles: false,
+                ..Default::default()
+            },
         )
         .unwrap();
         let out = s.deform(&targets).unwrap();
@@ -145,31 +151,9 @@ fn plain_iterations_descend_and_stop() {
     }
 }
 
-/// Handles at both ends of a bar, the top end moved sideways and rotated (a bend).
-pub(super) fn bend(m: &TriMesh) -> (Vec<u32>, Vec<Point3<f64>>) {
-    let p = m.positions();
-    let zmax = p.iter().map(|q| q.z).fold(f64::MIN, f64::max);
-    let zmin = p.iter().map(|q| q.z).fold(f64::MAX, f64::min);
-    let h = zmax - zmin;
-    let handles: Vec<u32> = (0..p.len() as u32)
-        .filter(|&v| {
-            let z = p[v as usize].z;
-            z > zmax - 0.05 * h || z < zmin + 0.05 * h
-        })
-        .collect();
-    let r = Rotation3::from_axis_angle(&Vector3::y_axis(), 0.8);
-    let targets = handles
-        .iter()
-        .map(|&v| {
-            let q = p[v as usize];
-            if q.z > zmin + 0.5 * h {
-                r * (q - Vector3::z() * zmax) + Vector3::new(0.4 * h, 0.0, zmax - 0.2 * h)
-            } else {
-                q
-            }
-        })
-        .collect();
-    (handles, targets)
+/// Handles at both ends along the longest axis, the high end turned 0.8 rad (a bend).
+fn bend(m: &TriMesh) -> (Vec<u32>, Vec<Point3<f64>>) {
+    crate::demo::end_handles(m, 0.05, 0.8)
 }
 
 /// Anderson acceleration on meshes the window was not tuned on (a disk-like sheet, a torus, a

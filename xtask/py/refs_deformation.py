@@ -1,0 +1,169 @@
+"""Reference dumps of the deformation area: k-harmonic deformation and plain ARAP (libigl).
+
+Handles (the same on both sides, dumped): the vertices in the lowest and the highest 4% of the
+mesh's extent along its longest bounding-box axis. The low end stays, the high end is rotated by
+0.5 rad about an axis perpendicular to the long one (through the high end's centroid) and moved
+sideways by a fifth of the extent: a bend.
+
+- `deform_handles` (vertex indices) and `deform_targets` (their target positions, row-major);
+- `harmonic_k{1,2}`: igl.harmonic(V, F, b, targets - V[b], k), the displacement field, and
+  `harmonic_k{1,2,3}_energy`: its energy sum_c d_c^T Q d_c with Q = (-L)(M^-1 (-L))^(k-1)
+  (igl.cotmatrix, igl.massmatrix Voronoi). The k = 3 field itself is not dumped: on the camel
+  head (Voronoi masses down to 1.3e-7) its free block is so ill-conditioned that libigl and
+  scipy's spsolve, both with residuals below 1e-8, differ by 6% of the largest displacement
+  (8.7e-5 on the armadillo); its energy is determined far better;
+- `arap_sr_energies`: the spokes-and-rims ARAP energy after each of 10 plain iterations of
+  igl.arap_solve (igl.ARAPData defaults: spokes and rims, started from U = V, which arap_solve
+  first overwrites with the targets on the handles before its first local step; one arap_solve call
+  of max_iter 1 per iteration, which is the same loop since U is its only state). The energy is
+  evaluated here with numpy in double precision with the best rotations for those positions:
+  sum over vertices i, faces f at i, edges (a, b) of f of c_ab |(u_a - u_b) - R_i (v_a - v_b)|^2,
+  c = igl.cotmatrix_entries (half cotangents);
+- `arap_sr_positions`: libigl's positions after those 10 iterations;
+- `arap_sr_energies_f64`: the same 10 iterations replayed by numpy/scipy in double precision
+  (snap the handles, best rotation per vertex by SVD, right-hand side of igl.arap_rhs's form,
+  scipy spsolve of the free block of -igl.cotmatrix). libigl fits its rotations in single
+  precision from covariances scaled by the largest entry of all of them, so small
+  neighbourhoods get rotations good to far less than float precision: this replay says which
+  part of a difference to libigl is that.
+
+Meshes: DEFORMATION_MESHES (a disk, a closed mid-size mesh and the procedural tube that stands in
+for a bar).
+"""
+
+import igl
+import numpy as np
+import scipy.sparse as sp
+
+import refs_common as rc
+
+DEFORMATION_MESHES = {"camelhead", "armadillo", "cylinder_32x8"}
+ARAP_ITERATIONS = 10
+END_FRACTION = 0.04
+BEND_ANGLE = 0.5
+
+
+def handles_and_targets(V):
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    ext = hi - lo
+    a = int(np.argmax(ext))
+    t = (V[:, a] - lo[a]) / ext[a]
+    low = np.nonzero(t <= END_FRACTION)[0]
+    high = np.nonzero(t >= 1.0 - END_FRACTION)[0]
+    b = np.concatenate([low, high]).astype(np.int64)
+    # Rotation about axis `p` (perpendicular to the long one) through the high end's centroid.
+    p = (a + 1) % 3
+    w = np.zeros(3)
+    w[p] = 1.0
+    k = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    R = np.eye(3) + np.sin(BEND_ANGLE) * k + (1 - np.cos(BEND_ANGLE)) * (k @ k)
+    c = V[high].mean(axis=0)
+    shift = np.zeros(3)
+    shift[(a + 2) % 3] = 0.2 * ext[a]
+    targets = np.concatenate([V[low], (V[high] - c) @ R.T + c + shift])
+    return b, targets
+
+
+def best_rotations(S):
+    """Closest rotations to a stack of 3x3 matrices (reflections removed)."""
+    U, _, Vt = np.linalg.svd(S)
+    d = np.sign(np.linalg.det(U @ Vt))
+    D = np.tile(np.eye(3), (len(S), 1, 1))
+    D[:, 2, 2] = d
+    return U @ D @ Vt
+
+
+def vertex_rotations(n, F, C, dfm, rest):
+    """Spokes and rims: the best rotation of every vertex. The covariance of a face is the sum
+    over its edges of c e' e^T; a vertex sums its faces'."""
+    Sf = np.einsum("fe,fei,fej->fij", C, dfm, rest)
+    S = np.zeros((n, 3, 3))
+    for k in range(3):
+        np.add.at(S, F[:, k], Sf)
+    return best_rotations(S)
+
+
+def spokes_and_rims_energy(V, F, C, U):
+    """The spokes-and-rims energy of U with the best rotation per vertex."""
+    # Face edge e is opposite corner e: (F[e+1], F[e+2]).
+    ea = F[:, [1, 2, 0]]
+    eb = F[:, [2, 0, 1]]
+    rest = V[ea] - V[eb]  # m x 3 x 3 (face, edge, xyz)
+    dfm = U[ea] - U[eb]
+    R = vertex_rotations(len(V), F, C, dfm, rest)
+    E = 0.0
+    for k in range(3):
+        Ri = R[F[:, k]]  # rotation of corner k's vertex, per face
+        r = dfm - np.einsum("fij,fej->fei", Ri, rest)
+        E += float(np.sum(C * np.sum(r * r, axis=2)))
+    return E
+
+
+def arap_double(V, F, C, b, targets, iterations):
+    """libigl's arap_solve loop (spokes and rims) in double precision."""
+    import scipy.sparse.linalg as sla
+
+    n = len(V)
+    A = sp.csc_matrix(-igl.cotmatrix(V, F))
+    free = np.setdiff1d(np.arange(n), b)
+    Auu, Aub = A[free][:, free].tocsc(), A[free][:, b]
+    lu = sla.splu(Auu)
+    ea, eb = F[:, [1, 2, 0]], F[:, [2, 0, 1]]
+    rest = V[ea] - V[eb]
+    U = V.copy()
+    energies = []
+    for _ in range(iterations):
+        U[b] = targets
+        R = vertex_rotations(n, F, C, U[ea] - U[eb], rest)
+        Rs = R[F[:, 0]] + R[F[:, 1]] + R[F[:, 2]]
+        t = np.einsum("fij,fej->fei", Rs, rest) * (C[:, :, None] / 3.0)
+        rhs = np.zeros((n, 3))
+        for e in range(3):
+            np.add.at(rhs, ea[:, e], t[:, e])
+            np.add.at(rhs, eb[:, e], -t[:, e])
+        U = np.zeros((n, 3))
+        U[b] = targets
+        U[free] = lu.solve(rhs[free] - Aub @ targets)
+        energies.append(spokes_and_rims_energy(V, F, C, U))
+    return energies
+
+
+def deformation(mesh, out):
+    V, F = np.asarray(mesh.V, dtype=np.float64), mesh.F.astype(np.int64)
+    d = rc.Dump("deformation", mesh, out)
+    b, targets = handles_and_targets(V)
+    d.small_array("deform_handles", b, peer="numpy: lowest and highest 4% along the longest axis")
+    d.small_array("deform_targets", targets, peer="numpy: the high end rotated 0.5 rad and shifted")
+    disp = targets - V[b]
+    L = igl.cotmatrix(V, F)
+    Mi = sp.diags(1.0 / igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI).diagonal())
+    Q = -L
+    for k in (1, 2, 3):
+        if k > 1:
+            Q = Q @ Mi @ (-L)
+        D = igl.harmonic(V, F, b, disp, k)
+        if k < 3:
+            d.per_element(f"harmonic_k{k}", D, peer=f"igl.harmonic(V, F, b, targets - V[b], {k})")
+        d.scalar(f"harmonic_k{k}_energy", float(np.sum(D * (Q @ D))), peer=f"numpy: energy of igl.harmonic(..., {k})")
+    data = igl.ARAPData()
+    data.max_iter = 1
+    igl.arap_precomputation(V, F.astype(np.int32), 3, b.astype(np.int32), data)
+    C = igl.cotmatrix_entries(V, F)
+    U = V.copy()
+    energies = []
+    for _ in range(ARAP_ITERATIONS):
+        U = igl.arap_solve(targets, data, U)
+        energies.append(spokes_and_rims_energy(V, F, C, U))
+    d.small_array("arap_sr_energies", energies, peer="igl.arap_solve (spokes and rims, 10 plain iterations), energy by numpy")
+    d.per_element("arap_sr_positions", U, peer="igl.arap_solve after 10 iterations")
+    d.small_array("arap_sr_energies_f64", arap_double(V, F, C, b, targets, ARAP_ITERATIONS),
+                  peer="numpy/scipy replay of arap_solve in double precision")
+    d.close()
+
+
+def main():
+    rc.run("deformation", deformation, ["libigl", "numpy", "scipy"], only=DEFORMATION_MESHES)
+
+
+if __name__ == "__main__":
+    main()
