@@ -9,7 +9,7 @@ use meridian_deformation::{
     Acceleration, ArapEnergy, ArapParams, ArapSolver, DeformError, KHarmonic, KHarmonicParams,
     Unhandled,
 };
-use meridian_mesh_core::{MeshError, io};
+use meridian_mesh_core::io;
 
 use crate::error::{CliError, CliResult};
 
@@ -82,7 +82,7 @@ pub struct Args {
 }
 
 fn named(path: &Path) -> impl Fn(DeformError) -> CliError + '_ {
-    move |e| CliError::Mesh(MeshError::InvalidArgument(format!("{}: {e}", path.display())))
+    move |e| CliError::algorithm(path)(e)
 }
 
 /// Runs `meridian deform`.
