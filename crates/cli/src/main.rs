@@ -52,6 +52,8 @@ enum Command {
     Normals(cmd::normals::Args),
     /// Screened Poisson surface reconstruction of a point set (normals estimated when absent).
     Reconstruct(cmd::reconstruct::Args),
+    /// Deform a mesh by moving handle vertices (harmonic, biharmonic, triharmonic, ARAP).
+    Deform(cmd::deform::Args),
 }
 
 fn main() {
@@ -71,6 +73,7 @@ fn main() {
         Command::Sdf(args) => cmd::sdf::run(&args),
         Command::Normals(args) => cmd::normals::run(&args),
         Command::Reconstruct(args) => cmd::reconstruct::run(&args),
+        Command::Deform(args) => cmd::deform::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

@@ -44,3 +44,6 @@ pub use meridian_neural_sdf as neural_sdf;
 /// trimming (feature `reconstruction`).
 #[cfg(feature = "reconstruction")]
 pub use meridian_reconstruction as reconstruction;
+/// Deformation: k-harmonic handles and as-rigid-as-possible (feature `deformation`).
+#[cfg(feature = "deformation")]
+pub use meridian_deformation as deformation;
