@@ -5,8 +5,9 @@
 
 use faer::sparse::Triplet;
 use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::topology::UnionFind;
 use meridian_operators::SparseMatrix;
-use meridian_operators::solver::SpdSolver;
+use meridian_operators::solver::FixedSystem;
 
 use crate::energy::{Laplacian, coords};
 use crate::error::{FairingError, Result};
@@ -71,10 +72,10 @@ pub fn bilaplacian_fairing(
     require_fixed_neighbour(mesh, &index)?;
     let x = coords(mesh);
     let (l, m) = operators(mesh, params.laplacian, params.mass)?;
-    // Q = L M⁻¹ L, only the rows of free vertices: Q_ij = Σ_k L_ik L_kj / m_k (L symmetric).
-    let mut qff = Vec::new();
-    let mut rhs = vec![0.0; 3 * free.len()];
-    let nf = free.len();
+    // Q = L M⁻¹ L on the entries a free vertex takes part in: Q_ij = Σ_k L_ik L_kj / m_k (L
+    // symmetric), both triangles, for i or j free (the free block and its coupling to the
+    // fixed vertices: all the fixed-value solve reads).
+    let mut q = Vec::new();
     for (k, &mk) in m.iter().enumerate() {
         // Vertices without area (unreferenced) carry no row of L.
         if mk.is_nan() || mk <= 0.0 {
@@ -86,32 +87,25 @@ pub fn bilaplacian_fairing(
             continue;
         }
         for &(i, lik) in &col {
-            let Some(ii) = index[i] else { continue };
             for &(j, ljk) in &col {
-                let q = lik * ljk / mk;
-                match index[j] {
-                    Some(jj) => qff.push(Triplet::new(ii as u32, jj as u32, q)),
-                    None => {
-                        for c in 0..3 {
-                            rhs[c * nf + ii] -= q * x[j][c];
-                        }
-                    }
+                if index[i].is_some() || index[j].is_some() {
+                    q.push(Triplet::new(i as u32, j as u32, lik * ljk / mk));
                 }
             }
         }
     }
-    let q = SparseMatrix::try_new_from_triplets(nf, nf, &qff).map_err(|e| {
-        FairingError::Operators(meridian_operators::OperatorsError::InvalidArgument(format!(
-            "bi-Laplacian assembly failed: {e:?}"
-        )))
+    let q = SparseMatrix::try_new_from_triplets(n, n, &q).map_err(|e| {
+        FairingError::Degenerate { what: format!("the bi-Laplacian could not be assembled: {e:?}") }
     })?;
     // Every piece touches a fixed vertex (checked above), so Q_FF is positive definite.
-    let mut rhs = faer::Mat::<f64>::from_fn(nf, 3, |i, c| rhs[c * nf + i]);
-    SpdSolver::new(&q)?.solve_in_place(rhs.as_mut())?;
+    let fixed: Vec<u32> = (0..n as u32).filter(|&v| index[v as usize].is_none()).collect();
+    let y = faer::Mat::<f64>::from_fn(fixed.len(), 3, |p, c| x[fixed[p] as usize][c]);
+    let rhs = faer::Mat::<f64>::zeros(n, 3);
+    let solved = FixedSystem::new(&q, &fixed)?.solve(rhs.as_ref(), y.as_ref())?;
     let mut out = x;
-    for (i, &v) in free.iter().enumerate() {
+    for &v in &free {
         for c in 0..3 {
-            out[v][c] = rhs[(i, c)];
+            out[v][c] = solved[(v, c)];
         }
     }
     to_mesh(mesh, out)
@@ -120,32 +114,22 @@ pub fn bilaplacian_fairing(
 /// Every connected piece of the region must touch a fixed vertex, or its system is singular.
 fn require_fixed_neighbour(mesh: &TriMesh, index: &[Option<usize>]) -> Result<()> {
     let n = mesh.n_vertices();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(p: &mut [usize], mut v: usize) -> usize {
-        while p[v] != v {
-            p[v] = p[p[v]];
-            v = p[v];
-        }
-        v
-    }
+    let mut pieces = UnionFind::new(n);
     let mut anchored = vec![false; n];
     let edges = mesh.edges().vertices();
     for &[a, b] in edges {
-        let (a, b) = (a as usize, b as usize);
-        if index[a].is_some() && index[b].is_some() {
-            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
-            parent[ra] = rb;
+        if index[a as usize].is_some() && index[b as usize].is_some() {
+            pieces.union(a, b);
         }
     }
     for &[a, b] in edges {
-        let (a, b) = (a as usize, b as usize);
-        match (index[a].is_some(), index[b].is_some()) {
-            (true, false) => anchored[root(&mut parent, a)] = true,
-            (false, true) => anchored[root(&mut parent, b)] = true,
+        match (index[a as usize].is_some(), index[b as usize].is_some()) {
+            (true, false) => anchored[pieces.find(a) as usize] = true,
+            (false, true) => anchored[pieces.find(b) as usize] = true,
             _ => {}
         }
     }
-    match (0..n).find(|&v| index[v].is_some() && !anchored[root(&mut parent, v)]) {
+    match (0..n).find(|&v| index[v].is_some() && !anchored[pieces.find(v as u32) as usize]) {
         Some(v) => Err(FairingError::InvalidParameter(format!(
             "the region's piece containing vertex {v} touches no fixed vertex, so its fairing is undetermined"
         ))),

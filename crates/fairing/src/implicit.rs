@@ -22,7 +22,7 @@ use meridian_operators::laplacian::{
     CotanParams, Degenerate, cotan_laplacian_with, uniform_laplacian,
 };
 use meridian_operators::mass::{MassKind, diagonal, vertex_areas};
-use meridian_operators::solver::{SpdSolver, add_scaled, submatrix};
+use meridian_operators::solver::{FixedSystem, add_scaled};
 use nalgebra::Vector3;
 
 use crate::descent::{Boundary, mean_edge_length};
@@ -139,21 +139,17 @@ pub(crate) fn operators(
     })
 }
 
-/// A factored `A = M − λL` restricted to the free vertices, solving for many right-hand sides.
+/// A factored `A = M − λL` with the fixed vertices' values moved to the right-hand side
+/// ([`FixedSystem`]), solving for many right-hand sides.
 ///
 /// The free block keeps one sparsity pattern for a given connectivity and fixed set, so a
 /// re-assembled operator is refactored numerically on the first analysis
-/// ([`SpdSolver::refactor`]).
+/// ([`FixedSystem::refactor`]).
 pub(crate) struct System {
-    /// `A[free, fixed]`, applied to the fixed values (absent when every vertex is free).
-    coupling: Option<SparseMatrix>,
-    /// `free_index[v]`: row of `v` in the free block.
-    free_index: Vec<Option<u32>>,
-    fixed_index: Vec<Option<u32>>,
-    free: Vec<u32>,
-    fixed: Vec<u32>,
+    system: FixedSystem,
+    /// Whether each vertex is free.
+    free: Vec<bool>,
     mass: Vec<f64>,
-    solver: SpdSolver,
 }
 
 impl System {
@@ -164,69 +160,23 @@ impl System {
         lambda: f64,
         moving: &[bool],
     ) -> Result<Self> {
-        let n = mass.len();
-        let (mut free, mut fixed) = (Vec::new(), Vec::new());
-        let (mut free_index, mut fixed_index) = (vec![None; n], vec![None; n]);
-        for v in 0..n {
-            if moving[v] && mass[v] > 0.0 {
-                free_index[v] = Some(free.len() as u32);
-                free.push(v as u32);
-            } else {
-                fixed_index[v] = Some(fixed.len() as u32);
-                fixed.push(v as u32);
-            }
-        }
-        if free.is_empty() {
+        let free: Vec<bool> = (0..mass.len()).map(|v| moving[v] && mass[v] > 0.0).collect();
+        if !free.contains(&true) {
             return Err(FairingError::Empty { what: "every vertex is fixed".into() });
         }
-        let (a_ff, coupling) =
-            Self::blocks(l, &mass, lambda, &free_index, &fixed_index, free.len(), fixed.len())?;
-        let solver = SpdSolver::new(&a_ff)?;
-        Ok(Self { coupling, free_index, fixed_index, free, fixed, mass, solver })
-    }
-
-    /// `A_ff` and `A_fk` of `A = M − λL`.
-    fn blocks(
-        l: &SparseMatrix,
-        mass: &[f64],
-        lambda: f64,
-        free_index: &[Option<u32>],
-        fixed_index: &[Option<u32>],
-        nf: usize,
-        nk: usize,
-    ) -> Result<(SparseMatrix, Option<SparseMatrix>)> {
-        let a = add_scaled(&diagonal(mass), l, -lambda)?;
-        if nk == 0 {
-            return Ok((a, None));
-        }
-        Ok((
-            submatrix(&a, free_index, free_index, nf, nf),
-            Some(submatrix(&a, free_index, fixed_index, nf, nk)),
-        ))
+        let fixed: Vec<u32> = (0..mass.len() as u32).filter(|&v| !free[v as usize]).collect();
+        let system = FixedSystem::new(&add_scaled(&diagonal(&mass), l, -lambda)?, &fixed)?;
+        Ok(Self { system, free, mass })
     }
 
     /// Re-assembles with new `L` and `M` on the same connectivity: a numeric refactorisation.
     pub(crate) fn update(&mut self, l: &SparseMatrix, mass: Vec<f64>, lambda: f64) -> Result<()> {
-        if mass
-            .iter()
-            .zip(&self.free_index)
-            .any(|(m, f)| f.is_some() && !(m.is_finite() && *m > 0.0))
-        {
+        if mass.iter().zip(&self.free).any(|(m, &f)| f && !(m.is_finite() && *m > 0.0)) {
             return Err(FairingError::Degenerate {
                 what: "a free vertex lost all its area during the flow".into(),
             });
         }
-        let (a_ff, coupling) = Self::blocks(
-            l,
-            &mass,
-            lambda,
-            &self.free_index,
-            &self.fixed_index,
-            self.free.len(),
-            self.fixed.len(),
-        )?;
-        self.solver.refactor(&a_ff)?;
-        self.coupling = coupling;
+        self.system.refactor(&add_scaled(&diagonal(&mass), l, -lambda)?)?;
         self.mass = mass;
         Ok(())
     }
@@ -235,23 +185,11 @@ impl System {
     /// overwritten.
     pub(crate) fn solve(&self, mut b: MatMut<'_, f64>) -> Result<()> {
         let k = b.ncols();
-        let nf = self.free.len();
-        let mut rhs = Mat::<f64>::from_fn(nf, k, |i, c| {
-            let v = self.free[i] as usize;
-            self.mass[v] * b[(v, c)]
-        });
-        if let Some(a_fk) = &self.coupling {
-            // M b − A_fk b_fixed on the free rows.
-            let y = Mat::<f64>::from_fn(self.fixed.len(), k, |i, c| b[(self.fixed[i] as usize, c)]);
-            let coupled = a_fk * y.as_ref();
-            rhs -= &coupled;
-        }
-        self.solver.solve_in_place(rhs.as_mut())?;
-        for c in 0..k {
-            for (i, &v) in self.free.iter().enumerate() {
-                b[(v as usize, c)] = rhs[(i, c)];
-            }
-        }
+        let rhs = Mat::<f64>::from_fn(b.nrows(), k, |v, c| self.mass[v] * b[(v, c)]);
+        let known = self.system.known();
+        let y = Mat::<f64>::from_fn(known.len(), k, |p, c| b[(known[p] as usize, c)]);
+        let x = self.system.solve(rhs.as_ref(), y.as_ref())?;
+        b.copy_from(&x);
         Ok(())
     }
 }

@@ -1,17 +1,13 @@
-//! Median time of the supernodal numeric factorisation (real heat system and a complex Hermitian
-//! variant) on a mesh: `cargo run --release -p meridian-operators --example factor_timing -- MESH`.
+//! Median time of the numeric refactorisation (real heat system and a complex Hermitian variant
+//! on the same pattern) on a mesh:
+//! `cargo run --release -p meridian-operators --example factor_timing -- MESH`.
 
 use std::time::Instant;
 
-use faer::Side;
 use faer::c64;
-use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
-};
 use meridian_operators::{
     laplacian, mass,
-    solver::{FactorScalar, FactorScratch, SupernodalNumeric, add_scaled},
+    solver::{FillOrdering, Scalar, SpdSolver, SpdSymbolic, add_scaled},
 };
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -19,18 +15,16 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Median milliseconds of 21 factorisations of `vals`, scratch kept between them.
-fn median_factor<T: FactorScalar>(
-    num: &SupernodalNumeric,
-    sym: &SymbolicCholesky<u32>,
+/// Median milliseconds of 21 refactorisations of `vals`, every buffer kept between them.
+fn median_factor<T: Scalar>(
+    sym: &SpdSymbolic,
     vals: &[T],
 ) -> Result<f64, Box<dyn std::error::Error>> {
-    let mut l = vec![T::ZERO; sym.len_val()];
-    let mut scratch = FactorScratch::default();
+    let mut solver = SpdSolver::with_values(sym, vals)?;
     let mut times = Vec::new();
     for _ in 0..21 {
         let t = Instant::now();
-        num.factor_with(sym, vals, &mut l, &mut scratch)?;
+        solver.refactor_values(vals)?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
     }
     Ok(median(times))
@@ -45,18 +39,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let l = laplacian::cotan_laplacian(&mesh)?;
         let m = mass::diagonal(&mass::vertex_areas(&mesh, mass::MassKind::Barycentric));
         let a = add_scaled(&m, &l, -1e-4)?;
+        let sym = SpdSymbolic::with_ordering(&a, FillOrdering::Amd)?;
         let p = a.symbolic();
-        let sym = factorize_symbolic_cholesky(
-            p,
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            CholeskySymbolicParams {
-                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-                ..Default::default()
-            },
-        )?;
-        let num = SupernodalNumeric::new(&sym, p).ok_or("not supernodal")?;
         let vals = a.val().to_vec();
+        // A diagonally dominant Hermitian matrix on the same pattern (only the lower triangle
+        // is read, so the upper one need not hold the conjugates).
         let mut cvals = Vec::with_capacity(vals.len());
         for c in 0..p.ncols() {
             let rows = p.row_idx_of_col_raw(c);
@@ -75,12 +62,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 });
             }
         }
-        let tr = median_factor(&num, &sym, &vals)?;
-        let tc = median_factor(&num, &sym, &cvals)?;
+        let tr = median_factor(&sym, &vals)?;
+        let tc = median_factor(&sym, &cvals)?;
         eprintln!(
             "{path}: n {} nnz(L) {} real median {:.2} ms, complex median {:.2} ms",
             p.nrows(),
-            sym.len_val(),
+            sym.factor_nnz(),
             tr,
             tc
         );

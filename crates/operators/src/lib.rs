@@ -9,10 +9,12 @@
 //! - [`gradient`]: the per-face gradient (3F × V, libigl's coordinate-blocked rows) and the
 //!   divergence;
 //! - [`dec`]: discrete exterior calculus (d0, d1, Hodge stars);
+//! - [`dense`]: small dense problems: the closest rotation to a 3 × 3 matrix (ARAP, ICP);
 //! - [`curvature`]: angle-defect Gaussian curvature, mean curvature from the Laplacian,
 //!   principal curvatures by quadric fitting;
-//! - [`solver`]: the only place that calls faer's sparse factorisations: SPD (Cholesky with a
-//!   shared symbolic analysis), LU, libigl's `min_quad_with_fixed`, and the closest rotation.
+//! - [`solver`]: the only place in Meridian that calls faer's sparse factorisations: SPD
+//!   Cholesky (real or complex Hermitian, with a shared symbolic analysis), LU, the fixed-value
+//!   block ([`solver::FixedSystem`]) and libigl's `min_quad_with_fixed`.
 //!
 //! Matrices are [`faer::sparse::SparseColMat<u32, f64>`] ([`SparseMatrix`]); dense inputs and
 //! outputs are faer [`faer::Mat`]. Bad input (degenerate triangles, non-manifold meshes where an
@@ -44,6 +46,7 @@
 
 pub mod curvature;
 pub mod dec;
+pub mod dense;
 pub mod error;
 pub mod gradient;
 pub mod laplacian;

@@ -3,17 +3,14 @@
 
 use faer::Mat;
 use faer::sparse::Triplet;
-use faer::sparse::linalg::cholesky::SymbolicCholesky;
 use meridian_mesh_core::TriMesh;
 use meridian_operators::SparseMatrix;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
-use meridian_operators::solver::{LuSolver, SupernodalNumeric};
+use meridian_operators::solver::{FillOrdering, FreeBlock, LuSolver, SpdSolver, SpdSymbolic};
 
 use crate::boundary::{BoundaryShape, map_to_shape, shape_width};
 use crate::check::patches;
-use crate::cholesky;
 use crate::error::{ParameterizationError, Result};
-use crate::free_block::FreeBlock;
 
 /// Edge weights of a fixed-boundary map.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -123,7 +120,7 @@ fn fixed_flags(mesh: &TriMesh, fixed: &[(u32, [f64; 2])]) -> Result<Vec<bool>> {
 /// block and its analysis, and the edge weights (computed side by side).
 struct Pattern {
     is_fixed: Vec<bool>,
-    analysed: Result<(FreeBlock, SymbolicCholesky<u32>)>,
+    analysed: Result<(FreeBlock, SpdSymbolic)>,
     weights: Result<Vec<f64>>,
 }
 
@@ -131,7 +128,7 @@ impl Pattern {
     /// The pattern work for the vertices flagged in `is_fixed`, with uniform or cotangent weights.
     fn new(mesh: &TriMesh, uniform: bool, is_fixed: Vec<bool>) -> Self {
         let (analysed, weights) = rayon::join(
-            || cholesky::analysed_block(mesh, &is_fixed, None),
+            || analysed_block(mesh, &is_fixed),
             || match uniform {
                 true => Ok(vec![1.0; mesh.edges().len()]),
                 false => edge_cotan_weights(mesh, Degenerate::Error).map_err(Into::into),
@@ -163,10 +160,10 @@ impl Pattern {
         let nb = mesh.vertex_neighbours();
         // Positive semi-definite, definite on the free rows once every component has a fixed vertex.
         // The factorisation plan and the values are independent: built side by side.
-        let (numeric, values) = rayon::join(
-            || SupernodalNumeric::new(&symbolic, block.pattern.as_ref()),
+        let ((), values) = rayon::join(
+            || symbolic.prepare(),
             || {
-                block.values(
+                block.mesh_values(
                     mesh,
                     |v| nb.edges_of(v).iter().map(|&e| w[e as usize]).sum::<f64>(),
                     |_, _, e| -w[e],
@@ -179,7 +176,7 @@ impl Pattern {
             x[(v as usize, 1)] = q[1];
         }
         let mut rhs = Mat::<f64>::zeros(block.len(), 2);
-        for (j, &v) in block.free.iter().enumerate() {
+        for (j, &v) in block.free().iter().enumerate() {
             for (&u, &e) in nb.of(v as usize).iter().zip(nb.edges_of(v as usize)) {
                 let (u, we) = (u as usize, w[e as usize]);
                 if is_fixed[u] {
@@ -188,12 +185,10 @@ impl Pattern {
                 }
             }
         }
-        if block.len() > 0 {
-            let l = meridian_operators::solver::factor_values::<f64>(symbolic.len_val());
-            let (pattern, numeric) = (block.pattern.as_ref(), numeric.as_ref());
-            cholesky::factor_solve(&symbolic, pattern, numeric, &values, l, rhs.as_mut())?;
+        if !block.is_empty() {
+            SpdSolver::with_values(&symbolic, &values)?.solve_in_place(rhs.as_mut())?;
         }
-        for (j, &v) in block.free.iter().enumerate() {
+        for (j, &v) in block.free().iter().enumerate() {
             let (a, b) = (rhs[(j, 0)], rhs[(j, 1)]);
             if !(a.is_finite() && b.is_finite()) {
                 return Err(meridian_operators::OperatorsError::Singular {
@@ -208,6 +203,17 @@ impl Pattern {
         }
         Ok(x)
     }
+}
+
+/// The free block of the vertices not flagged in `is_fixed` and its analysis (AMD, or nested
+/// dissection on large blocks; the numeric plan is left to [`SpdSymbolic::prepare`]).
+pub(crate) fn analysed_block(
+    mesh: &TriMesh,
+    is_fixed: &[bool],
+) -> Result<(FreeBlock, SpdSymbolic)> {
+    let block = FreeBlock::from_mesh(mesh, is_fixed)?;
+    let symbolic = SpdSymbolic::from_pattern(block.pattern().clone(), FillOrdering::Auto)?;
+    Ok((block, symbolic))
 }
 
 /// `tan(α/2)` of the angle between `a` and `b`, as `|a × b| / (|a||b| + a·b)`.

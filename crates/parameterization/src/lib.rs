@@ -28,12 +28,10 @@
 
 mod boundary;
 mod check;
-mod cholesky;
 pub mod cut;
 pub mod distortion;
 pub mod error;
 mod fixed;
-mod free_block;
 mod lscm;
 mod lscm_solve;
 mod quick_check;

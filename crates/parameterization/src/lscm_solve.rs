@@ -10,17 +10,13 @@
 
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::cholesky::SymbolicCholesky;
 use faer::{Mat, MatMut, Side, c64};
 use meridian_mesh_core::TriMesh;
 use meridian_operators::OperatorsError;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
+use meridian_operators::solver::{FreeBlock, SpdSolver, SpdSymbolic};
 
-use meridian_operators::solver::SupernodalNumeric;
-
-use crate::cholesky;
 use crate::error::Result;
-use crate::free_block::FreeBlock;
 
 /// For every edge `[a, b]` (`a < b`), the entry `H[b, a]`: `−w` plus, on a boundary edge, `∓½ i`
 /// (`−` when its face runs `a → b`).
@@ -80,7 +76,7 @@ pub(crate) struct Prepared {
     t: usize,
     split: bool,
     block: FreeBlock,
-    symbolic: SymbolicCholesky<u32>,
+    symbolic: SpdSymbolic,
     h: Vec<c64>,
 }
 
@@ -101,9 +97,16 @@ pub(crate) fn prepare(
     let (coupled, t) = coupled_vertices(mesh, &is_fixed);
     let n_free = is_fixed.iter().filter(|&&f| !f).count();
     let split = split.unwrap_or_else(|| split_pays(t, n_free));
-    let last = split.then_some(&coupled[..]);
-    let (analysed, h) =
-        rayon::join(|| cholesky::analysed_block(mesh, &is_fixed, last), || edge_entries(mesh));
+    let analysed = || -> Result<(FreeBlock, SpdSymbolic)> {
+        if !split {
+            return crate::fixed::analysed_block(mesh, &is_fixed);
+        }
+        let block = FreeBlock::from_mesh(mesh, &is_fixed)?;
+        let last: Vec<bool> = block.free().iter().map(|&v| coupled[v as usize]).collect();
+        let symbolic = SpdSymbolic::with_trailing(block.pattern().clone(), &last)?;
+        Ok((block, symbolic))
+    };
+    let (analysed, h) = rayon::join(analysed, || edge_entries(mesh));
     let ((block, symbolic), h) = (analysed?, h?);
     Ok(Prepared { is_fixed, z, coupled, t, split, block, symbolic, h })
 }
@@ -118,7 +121,7 @@ pub(crate) fn finish(mesh: &TriMesh, prepared: Prepared) -> Result<(Vec<[f64; 2]
     let entry = |r: usize, e: usize| if ev[e][1] as usize == r { h[e] } else { h[e].conj() };
     let diag = |v: usize| -nb.edges_of(v).iter().map(|&e| h[e as usize].re).sum::<f64>();
     let mut rhs = Mat::<c64>::zeros(block.len(), 1);
-    for (j, &v) in block.free.iter().enumerate() {
+    for (j, &v) in block.free().iter().enumerate() {
         let v = v as usize;
         for (&u, &e) in nb.of(v).iter().zip(nb.edges_of(v)) {
             if is_fixed[u as usize] {
@@ -127,35 +130,33 @@ pub(crate) fn finish(mesh: &TriMesh, prepared: Prepared) -> Result<(Vec<[f64; 2]
         }
     }
     let mut took_split = false;
-    if block.len() > 0 {
-        let pattern = block.pattern.as_ref();
+    if !block.is_empty() {
         let real = split && trailing_is(&symbolic, &block, &coupled, t);
         let complex_values =
-            || block.values(mesh, |v| c64::new(diag(v), 0.0), |_, w, e| entry(w, e));
+            || block.mesh_values(mesh, |v| c64::new(diag(v), 0.0), |_, w, e| entry(w, e));
         // The factorisation plan and the values are independent: built side by side.
-        let (numeric, (real_values, mut values)) = rayon::join(
-            || SupernodalNumeric::new(&symbolic, pattern),
+        let ((), (real_values, complex)) = rayon::join(
+            || symbolic.prepare(),
             || match real {
-                true => (Some(block.values(mesh, diag, |_, _, e| h[e].re)), None),
+                true => (Some(block.mesh_values(mesh, diag, |_, _, e| h[e].re)), None),
                 false => (None, Some(complex_values())),
             },
         );
-        match (&numeric, real_values) {
-            (Some(numeric), Some(real_values)) => {
+        match real_values {
+            Some(real_values) => {
                 let imaginary = |v: usize, e: usize| entry(v, e).im;
-                let split = Split { symbolic: &symbolic, block: &block, numeric, t };
-                split.solve(mesh, &real_values, imaginary, rhs.as_mut())?;
+                let solver = SpdSolver::with_values(&symbolic, &real_values)?;
+                let split = Split { solver: &solver, block: &block, t };
+                split.solve(mesh, imaginary, rhs.as_mut())?;
                 took_split = true;
             }
-            _ => {
-                let values = values.get_or_insert_with(complex_values);
-                let l = meridian_operators::solver::factor_values::<c64>(symbolic.len_val());
-                let numeric = numeric.as_ref();
-                cholesky::factor_solve(&symbolic, pattern, numeric, values, l, rhs.as_mut())?;
+            None => {
+                let values = complex.unwrap_or_else(complex_values);
+                SpdSolver::with_values(&symbolic, &values)?.solve_in_place(rhs.as_mut())?;
             }
         }
     }
-    for (j, &v) in block.free.iter().enumerate() {
+    for (j, &v) in block.free().iter().enumerate() {
         z[v as usize] = rhs[(j, 0)];
     }
     if z.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
@@ -165,16 +166,13 @@ pub(crate) fn finish(mesh: &TriMesh, prepared: Prepared) -> Result<(Vec<[f64; 2]
 }
 
 /// Whether the analysis orders exactly the `t` coupled free vertices last.
-fn trailing_is(
-    symbolic: &SymbolicCholesky<u32>,
-    block: &FreeBlock,
-    coupled: &[bool],
-    t: usize,
-) -> bool {
-    let Some(perm) = symbolic.perm() else { return t == 0 };
-    let fwd = perm.arrays().0;
+fn trailing_is(symbolic: &SpdSymbolic, block: &FreeBlock, coupled: &[bool], t: usize) -> bool {
+    if !symbolic.is_supernodal() || symbolic.trailing() != t {
+        return false;
+    }
+    let Some((fwd, _)) = symbolic.permutation() else { return t == 0 };
     let start = block.len() - t;
-    fwd[start..].iter().all(|&j| coupled[block.free[j as usize] as usize])
+    fwd[start..].iter().all(|&j| coupled[block.free()[j as usize] as usize])
 }
 
 /// The real-factor path: `H_ff = K_ff − iB` with `B` non-zero only among the `t` coupled
@@ -184,36 +182,33 @@ fn trailing_is(
 /// real), factored dense. The solve eliminates the leading block on the real and imaginary
 /// parts as two real columns and solves the coupled vertices with the complex dense factor.
 struct Split<'a> {
-    symbolic: &'a SymbolicCholesky<u32>,
+    /// The factor of `K_ff`, the coupled vertices ordered last.
+    solver: &'a SpdSolver<f64>,
     block: &'a FreeBlock,
-    numeric: &'a SupernodalNumeric,
     t: usize,
 }
 
 impl Split<'_> {
-    /// Solves `H_ff z = rhs` in place; `values` are `K_ff`'s on the block's pattern and
-    /// `imaginary(v, e)` is `Im H[v, w]` for the edge `e` joining `v` to `w`.
+    /// Solves `H_ff z = rhs` in place; `imaginary(v, e)` is `Im H[v, w]` for the edge `e`
+    /// joining `v` to `w`.
     fn solve(
         &self,
         mesh: &TriMesh,
-        values: &[f64],
         imaginary: impl Fn(usize, usize) -> f64,
         mut rhs: MatMut<'_, c64>,
     ) -> Result<()> {
-        let (symbolic, block, numeric, t) = (self.symbolic, self.block, self.numeric, self.t);
-        let mut l = meridian_operators::solver::factor_values::<f64>(symbolic.len_val());
-        numeric.factor(symbolic, values, &mut l)?;
+        let (solver, block, t) = (self.solver, self.block, self.t);
         let start = block.len() - t;
         let schur = if t > 0 {
-            let s = numeric.trailing_schur(symbolic, &l, t)?;
+            let s = solver.trailing_schur(t)?;
             let mut sc = Mat::<c64>::from_fn(t, t, |i, j| c64::new(s[(i, j)], 0.0));
-            let (fwd, inv) = symbolic.perm().map(|p| p.arrays()).unwrap_or((&[], &[]));
+            let (fwd, inv) = solver.symbolic().permutation().unwrap_or((&[], &[]));
             let nb = mesh.vertex_neighbours();
             for i in 0..t {
-                let v = block.free[fwd[start + i] as usize] as usize;
+                let v = block.free()[fwd[start + i] as usize] as usize;
                 for (&w, &e) in nb.of(v).iter().zip(nb.edges_of(v)) {
-                    let lw = block.local[w as usize];
-                    if lw == u32::MAX || (inv[lw as usize] as usize) < start {
+                    let Some(lw) = block.local(w as usize) else { continue };
+                    if (inv[lw as usize] as usize) < start {
                         continue;
                     }
                     sc[(i, inv[lw as usize] as usize - start)].im += imaginary(v, e as usize);
@@ -231,7 +226,7 @@ impl Split<'_> {
         let nf = block.len();
         let mut x =
             Mat::<f64>::from_fn(nf, 2, |i, j| if j == 0 { rhs[(i, 0)].re } else { rhs[(i, 0)].im });
-        numeric.solve_in_place_with_schur(symbolic, &l, x.as_mut(), t, |mut w| {
+        solver.solve_in_place_with_schur(x.as_mut(), t, |mut w| {
             if let Some(llt) = &schur {
                 let wc = Mat::<c64>::from_fn(t, 1, |i, _| c64::new(w[(i, 0)], w[(i, 1)]));
                 let y = llt.solve(&wc);

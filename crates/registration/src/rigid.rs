@@ -34,7 +34,7 @@ use crate::reduce::Accumulate;
 /// assert!(back.angle_to(&r) < 1e-8);
 /// ```
 pub fn closest_rotation(m: &Matrix3<f64>) -> Option<Rotation3<f64>> {
-    meridian_operators::solver::closest_rotation(m).ok()
+    meridian_operators::dense::closest_rotation(m).ok()
 }
 
 /// Weighted first and second moments of point pairs `(x, q)`, accumulated in two passes:

@@ -31,7 +31,9 @@ use meridian_mesh_core::topology::UnionFind;
 use meridian_operators::OperatorsError;
 use meridian_operators::laplacian::{self, intrinsic_delaunay_laplacian};
 use meridian_operators::mass;
-use meridian_operators::solver::{SpdSolver, SpdSymbolic, add_scaled, submatrix};
+use meridian_operators::solver::{
+    FixedSystem, SpdSolver, SpdSymbolic, add_scaled, negated, submatrix,
+};
 use meridian_operators::{SparseMatrix, VertexPattern};
 use rayon::prelude::*;
 
@@ -117,8 +119,9 @@ pub struct HeatSolver {
     active: Vec<Option<u32>>,
     n_active: usize,
     heat: SpdSolver,
-    /// Heat with `u = 0` on the boundary: interior rows (of the active numbering) and solver.
-    dirichlet: Option<(Vec<Option<u32>>, usize, SpdSolver)>,
+    /// Heat with `u = 0` on the boundary (`None` under [`Boundary::Neumann`] or without a
+    /// boundary).
+    dirichlet: Option<DirichletHeat>,
     /// Active row of one pinned vertex per component (identity rows of the Poisson system).
     pins: Vec<u32>,
     /// Poisson on the active vertices.
@@ -126,8 +129,6 @@ pub struct HeatSolver {
     /// Connected component of every active vertex.
     component: Vec<u32>,
     n_components: usize,
-    /// Heat with Dirichlet conditions only (no averaging).
-    dirichlet_only: bool,
     /// The input mesh's faces: face-point sources refer to them (the intrinsic Delaunay
     /// triangulation has other faces on the same vertices, so a point's corner weights carry over).
     input_faces: Vec<[u32; 3]>,
@@ -175,7 +176,7 @@ impl HeatSolver {
             Systems {
                 heat_mat,
                 poisson_mat,
-                dirichlet_system,
+                dirichlet_boundary,
                 faces,
                 lengths: _,
                 time,
@@ -200,8 +201,12 @@ impl HeatSolver {
                 )
             },
             || {
-                dirichlet_system
-                    .map(|(rel, k, mat)| SpdSolver::new(&mat).map(|solver| (rel, k, solver)))
+                dirichlet_boundary.map(|boundary| {
+                    FixedSystem::new(&heat_mat, &boundary).map(|system| DirichletHeat {
+                        system,
+                        average: params.boundary != Boundary::Dirichlet,
+                    })
+                })
             },
         );
         let (heat, poisson) = (heat.map_err(op_err)?, poisson.map_err(op_err)?);
@@ -219,7 +224,6 @@ impl HeatSolver {
             poisson,
             component,
             n_components,
-            dirichlet_only: params.boundary == Boundary::Dirichlet,
             input_faces: mesh.faces().to_vec(),
         })
     }
@@ -299,21 +303,13 @@ impl HeatSolver {
         }
         let mut un = b.clone();
         self.heat.solve_in_place(un.as_mut()).map_err(op_err)?;
-        if let Some((rel, nd, solver)) = &self.dirichlet {
-            let mut bd = Mat::<f64>::zeros(*nd, k);
-            for (a, r) in rel.iter().enumerate() {
-                if let Some(r) = r {
-                    for j in 0..k {
-                        bd[(*r as usize, j)] = b[(a, j)];
-                    }
-                }
-            }
-            solver.solve_in_place(bd.as_mut()).map_err(op_err)?;
-            let dirichlet_only = self.dirichlet_only;
-            for (a, r) in rel.iter().enumerate() {
-                for j in 0..k {
-                    let ud = r.map_or(0.0, |r| bd[(r as usize, j)]);
-                    un[(a, j)] = if dirichlet_only { ud } else { 0.5 * (un[(a, j)] + ud) };
+        if let Some(d) = &self.dirichlet {
+            let zero = Mat::<f64>::zeros(d.system.known().len(), k);
+            let ud = d.system.solve(b.as_ref(), zero.as_ref()).map_err(op_err)?;
+            for j in 0..k {
+                for a in 0..self.n_active {
+                    let v = ud[(a, j)];
+                    un[(a, j)] = if d.average { 0.5 * (un[(a, j)] + v) } else { v };
                 }
             }
         }
@@ -406,8 +402,8 @@ impl HeatSolver {
 struct Systems {
     heat_mat: SparseMatrix,
     poisson_mat: SparseMatrix,
-    /// Rows relative to the active numbering, size and matrix of the Dirichlet heat system.
-    dirichlet_system: Option<(Vec<Option<u32>>, usize, SparseMatrix)>,
+    /// The boundary rows (of the active numbering) of the Dirichlet heat system.
+    dirichlet_boundary: Option<Vec<u32>>,
     faces: Vec<[u32; 3]>,
     lengths: Vec<[f64; 3]>,
     time: f64,
@@ -473,21 +469,12 @@ fn assemble(mesh: &TriMesh, params: &HeatParams) -> Result<Systems> {
         }
         b
     };
-    // Heat with u = 0 on the boundary: its own pattern (the interior vertices).
-    let dirichlet_system = if params.boundary != Boundary::Neumann && boundary.iter().any(|&b| b) {
-        let keep: Vec<bool> = (0..n).map(|v| used[v] && !boundary[v]).collect();
-        let (rows, k) = numbering(&keep);
-        (k > 0).then(|| {
-            let mat = submatrix(&heat_full, &rows, &rows, k, k);
-            // Rows relative to the active numbering, for scattering.
-            let mut rel = vec![None; n_active];
-            for v in 0..n {
-                if let (Some(a), Some(r)) = (active[v], rows[v]) {
-                    rel[a as usize] = Some(r);
-                }
-            }
-            (rel, k, mat)
-        })
+    // Heat with u = 0 on the boundary: the heat system with the boundary rows fixed (its free
+    // block, the interior vertices, has its own pattern and factor).
+    let dirichlet_boundary = if params.boundary != Boundary::Neumann {
+        let rows: Vec<u32> = (0..n).filter(|&v| boundary[v]).filter_map(|v| active[v]).collect();
+        let interior = (0..n).any(|v| used[v] && !boundary[v]);
+        (!rows.is_empty() && interior).then_some(rows)
     } else {
         None
     };
@@ -521,8 +508,7 @@ fn assemble(mesh: &TriMesh, params: &HeatParams) -> Result<Systems> {
     // Poisson: −L (positive semi-definite) on the heat system's pattern, with every pin's row
     // and column replaced by the identity (explicit zeros keep the pattern), so that one
     // symbolic analysis serves both factorisations and φ = 0 at the pins.
-    let zero = mass::diagonal(&vec![0.0; n]);
-    let neg_l = add_scaled(&zero, &l, -1.0).map_err(op_err)?;
+    let neg_l = negated(&l);
     let mut poisson_mat =
         if all_active { neg_l } else { submatrix(&neg_l, &active, &active, n_active, n_active) };
     pin_identity(&mut poisson_mat, &pins, n_active);
@@ -530,7 +516,7 @@ fn assemble(mesh: &TriMesh, params: &HeatParams) -> Result<Systems> {
     Ok(Systems {
         heat_mat,
         poisson_mat,
-        dirichlet_system,
+        dirichlet_boundary,
         faces,
         lengths,
         time,
@@ -603,6 +589,16 @@ fn numbering(keep: &[bool]) -> (Vec<Option<u32>>, usize) {
         })
         .collect();
     (map, k as usize)
+}
+
+/// The heat system with `u = 0` on the boundary.
+#[derive(Debug)]
+struct DirichletHeat {
+    /// The heat system of the active vertices with the boundary ones fixed.
+    system: FixedSystem,
+    /// Whether the heat is the mean of the Neumann and Dirichlet solutions
+    /// ([`Boundary::Average`]) rather than the Dirichlet one alone.
+    average: bool,
 }
 
 #[cfg(test)]

@@ -18,8 +18,7 @@ use faer::Mat;
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{DMatrix, DVector, Dyn, LU};
 use meridian_operators::laplacian::cotan_laplacian;
-use meridian_operators::mass;
-use meridian_operators::solver::{MinQuadWithFixed, add_scaled};
+use meridian_operators::solver::{MinQuadWithFixed, negated};
 
 use super::patches::Patch;
 use crate::error::{GeodesicsError, Result};
@@ -60,9 +59,7 @@ impl PatchPoisson {
         )
         .map_err(|_| GeodesicsError::DegenerateFace { face: patch.faces[0] as usize })?;
         let l = cotan_laplacian(&sub).map_err(op_err)?;
-        let zero = mass::diagonal(&vec![0.0; sub.n_vertices()]);
-        let neg_l = add_scaled(&zero, &l, -1.0).map_err(op_err)?;
-        let solver = MinQuadWithFixed::new(&neg_l, &known, None).map_err(op_err)?;
+        let solver = MinQuadWithFixed::new(&negated(&l), &known, None).map_err(op_err)?;
         Ok(Some(Self { known, pinned, solver: Some(solver) }))
     }
 

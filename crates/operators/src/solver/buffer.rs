@@ -7,7 +7,7 @@
 //! Buffers beyond [`HUGE_MAX_BYTES`] keep ordinary pages (see there). Elsewhere, or when the
 //! call fails, the buffer is an ordinary vector.
 
-use super::numeric::FactorScalar;
+use super::cholesky::FactorScalar;
 
 /// Below this many bytes a buffer is left to the allocator's ordinary pages.
 const HUGE_MIN_BYTES: usize = 4 << 20;

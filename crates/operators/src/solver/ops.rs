@@ -62,6 +62,33 @@ pub fn add_scaled(a: &SparseMatrix, b: &SparseMatrix, s: f64) -> Result<SparseMa
     Ok(SparseColMat::new(symbolic, vals))
 }
 
+/// `s·a`, on the pattern of `a`.
+///
+/// ```
+/// use meridian_operators::{laplacian::cotan_laplacian, solver::scaled};
+/// let l = cotan_laplacian(&meridian_mesh_core::shapes::icosphere(1)?)?;
+/// let half = scaled(&l, 0.5);
+/// assert_eq!(half.val()[0], 0.5 * l.val()[0]);
+/// # Ok::<(), meridian_operators::OperatorsError>(())
+/// ```
+pub fn scaled(a: &SparseMatrix, s: f64) -> SparseMatrix {
+    let mut out = a.clone();
+    out.parts_mut().1.iter_mut().for_each(|v| *v *= s);
+    out
+}
+
+/// `−a`, on the pattern of `a`: the positive semi-definite `−L` of a libigl-sign Laplacian.
+///
+/// ```
+/// use meridian_operators::{laplacian::cotan_laplacian, solver::negated};
+/// let l = cotan_laplacian(&meridian_mesh_core::shapes::icosphere(1)?)?;
+/// assert!(negated(&l).val().iter().zip(l.val()).all(|(a, b)| *a == -*b));
+/// # Ok::<(), meridian_operators::OperatorsError>(())
+/// ```
+pub fn negated(a: &SparseMatrix) -> SparseMatrix {
+    scaled(a, -1.0)
+}
+
 /// The submatrix of `a` on the rows and columns mapped by `row_map` / `col_map`
 /// (`map[i] = Some(new index)` keeps old index `i`); maps must be increasing on kept indices.
 pub fn submatrix(

@@ -58,7 +58,7 @@ pub fn nested_dissection(a: SymbolicSparseColMatRef<'_, u32>) -> Result<(Vec<u32
 /// A fill-reducing permutation `(fwd, inv)` of the symmetric pattern `a` (as for
 /// [`nested_dissection`]) that orders the unknowns flagged in `last` after all the others, in
 /// increasing index order, and the others by faer's approximate minimum degree on the graph
-/// they induce (by [`nested_dissection`] from [`super::ND_MIN_N`] of them). Eliminating the
+/// they induce (by [`nested_dissection`] from 200,000 of them). Eliminating the
 /// others first leaves the Schur complement of the flagged ones as the factor's trailing block
 /// (see [`super::SupernodalNumeric::trailing_schur`]).
 ///
@@ -95,7 +95,7 @@ pub fn order_last(
     }
     let m = kept.len();
     let sub = SymbolicSparseColMatRef::new_checked(m, m, &col_ptr, None, &row_idx);
-    let perm = if m >= super::ND_MIN_N {
+    let perm = if m >= super::spd::ND_MIN_N {
         nested_dissection(sub)?.0
     } else {
         let mut out = vec![0u32; m];

@@ -16,21 +16,39 @@
 //!   singular: an error, not a least-squares answer as libigl's QR elimination would give.
 //!
 //! The factorisation is done once in [`MinQuadWithFixed::new`]; [`MinQuadWithFixed::solve`]
-//! takes new `b`, `y` and `beq` each time.
+//! takes new `b`, `y` and `beq` each time. Without equalities this is the fixed-value block
+//! [`FixedSystem`] (`A_ff x_f = −b_f − A_fk y`): its free block is cut straight from `A`'s
+//! pattern, and a problem whose matrix changes on the same pattern is better served by it
+//! directly ([`FixedSystem::refactor`]).
 
 use faer::sparse::Triplet;
 use faer::{Mat, MatRef};
 
 use super::ops::submatrix;
-use super::{LuSolver, SpdSolver, check_finite_mat};
+use super::{FixedSystem, LuSolver, SpdSolver, check_finite_mat};
 use crate::error::{OperatorsError, Result};
 use crate::pattern::SparseMatrix;
 
 enum Factor {
-    Spd(Box<SpdSolver>),
+    /// No equalities: the fixed-value block.
+    Fixed(Box<FixedSystem>),
+    /// Equalities: the free rows' own numbering, couplings and factor.
+    Constrained(Box<Constrained>),
+}
+
+/// The factor of a problem with equalities.
+enum KktFactor {
     /// Cholesky of `A_uu` with the equalities eliminated through their Schur complement.
     Schur(Box<SchurEq>),
     Lu(Box<LuSolver>),
+}
+
+/// A problem with equalities: the free rows, `A_uk`, `Aeq_k` and the KKT factor.
+struct Constrained {
+    unknown: Vec<u32>,
+    a_uk: SparseMatrix,
+    aeq_k: SparseMatrix,
+    factor: KktFactor,
 }
 
 /// Equalities on top of a positive-definite `A_uu` (see the module docs).
@@ -107,13 +125,12 @@ impl SchurEq {
 /// A factored fixed-value quadratic problem (see the module docs).
 ///
 /// ```
-/// use meridian_operators::{laplacian::cotan_laplacian, solver::{add_scaled, MinQuadWithFixed}};
+/// use meridian_operators::{laplacian::cotan_laplacian, solver::{negated, MinQuadWithFixed}};
 /// use faer::Mat;
 /// // Harmonic interpolation on a sphere: fix two vertices, minimise the Dirichlet energy.
 /// let s = meridian_mesh_core::shapes::icosphere(2)?;
 /// let l = cotan_laplacian(&s)?;
-/// let minus_l = add_scaled(&l, &l, -2.0)?; // −L, positive semi-definite
-/// let q = MinQuadWithFixed::new(&minus_l, &[0, 5], None)?;
+/// let q = MinQuadWithFixed::new(&negated(&l), &[0, 5], None)?; // −L: positive semi-definite
 /// let b = Mat::<f64>::zeros(s.n_vertices(), 1);
 /// let y = Mat::from_fn(2, 1, |i, _| i as f64);
 /// let x = q.solve(b.as_ref(), y.as_ref(), None)?;
@@ -123,9 +140,6 @@ impl SchurEq {
 pub struct MinQuadWithFixed {
     n: usize,
     known: Vec<u32>,
-    unknown: Vec<u32>,
-    a_uk: SparseMatrix,
-    aeq_k: Option<SparseMatrix>,
     n_eq: usize,
     factor: Factor,
 }
@@ -150,56 +164,40 @@ impl MinQuadWithFixed {
     /// is not positive definite (no equalities), [`OperatorsError::Singular`] for a singular KKT
     /// system.
     pub fn new(a: &SparseMatrix, known: &[u32], aeq: Option<&SparseMatrix>) -> Result<Self> {
-        super::check_square(a)?;
         let n = a.nrows();
-        let mut is_known = vec![false; n];
-        for &k in known {
-            let ki = k as usize;
-            if ki >= n || is_known[ki] {
-                return Err(OperatorsError::InvalidIndex { what: "known rows", index: ki, len: n });
-            }
-            is_known[ki] = true;
-        }
+        let Some(aeq) = aeq else {
+            let fixed = FixedSystem::new(a, known)?;
+            let factor = Factor::Fixed(Box::new(fixed));
+            return Ok(Self { n, known: known.to_vec(), n_eq: 0, factor });
+        };
+        super::check_square(a)?;
+        let is_known = super::fixed::known_flags(n, known)?;
         let unknown: Vec<u32> = (0..n as u32).filter(|&i| !is_known[i as usize]).collect();
         let (mut umap, mut kmap) = (vec![None; n], vec![None; n]);
         for (new, &i) in unknown.iter().enumerate() {
             umap[i as usize] = Some(new as u32);
         }
         // Known columns keep the caller's order so that y's rows match `known`.
-        let mut known_sorted: Vec<(u32, u32)> =
-            known.iter().enumerate().map(|(p, &k)| (k, p as u32)).collect();
-        known_sorted.sort_unstable();
+        for (p, &k) in known.iter().enumerate() {
+            kmap[k as usize] = Some(p as u32);
+        }
         let (nu, nk) = (unknown.len(), known.len());
         let a_uu = submatrix(a, &umap, &umap, nu, nu);
-        for &(k, p) in &known_sorted {
-            kmap[k as usize] = Some(p);
-        }
         let a_uk = submatrix_cols_permuted(a, &umap, &kmap, nu, nk);
-        let (factor, aeq_k, n_eq) = match aeq {
-            None => (Factor::Spd(Box::new(SpdSolver::new(&a_uu)?)), None, 0),
-            Some(aeq) => {
-                if aeq.ncols() != n {
-                    return Err(OperatorsError::DimensionMismatch {
-                        what: "equality constraint columns",
-                        expected: n,
-                        got: aeq.ncols(),
-                    });
-                }
-                let m = aeq.nrows();
-                let all_rows: Vec<Option<u32>> = (0..m as u32).map(Some).collect();
-                let aeq_u = submatrix(aeq, &all_rows, &umap, m, nu);
-                let aeq_k = submatrix_cols_permuted(aeq, &all_rows, &kmap, m, nk);
-                if let Some(schur) = SchurEq::new(&a_uu, aeq_u.clone())? {
-                    return Ok(Self {
-                        n,
-                        known: known.to_vec(),
-                        unknown,
-                        a_uk,
-                        aeq_k: Some(aeq_k),
-                        n_eq: m,
-                        factor: Factor::Schur(Box::new(schur)),
-                    });
-                }
+        if aeq.ncols() != n {
+            return Err(OperatorsError::DimensionMismatch {
+                what: "equality constraint columns",
+                expected: n,
+                got: aeq.ncols(),
+            });
+        }
+        let m = aeq.nrows();
+        let all_rows: Vec<Option<u32>> = (0..m as u32).map(Some).collect();
+        let aeq_u = submatrix(aeq, &all_rows, &umap, m, nu);
+        let aeq_k = submatrix_cols_permuted(aeq, &all_rows, &kmap, m, nk);
+        let factor = match SchurEq::new(&a_uu, aeq_u.clone())? {
+            Some(schur) => KktFactor::Schur(Box::new(schur)),
+            None => {
                 let mut t: Vec<Triplet<u32, u32, f64>> = a_uu
                     .triplet_iter()
                     .map(|e| Triplet::new(e.row as u32, e.col as u32, *e.val))
@@ -212,10 +210,12 @@ impl MinQuadWithFixed {
                 let kkt = SparseMatrix::try_new_from_triplets(nu + m, nu + m, &t).map_err(|e| {
                     OperatorsError::InvalidArgument(format!("KKT assembly failed: {e:?}"))
                 })?;
-                (Factor::Lu(Box::new(LuSolver::new(&kkt)?)), Some(aeq_k), m)
+                KktFactor::Lu(Box::new(LuSolver::new(&kkt)?))
             }
         };
-        Ok(Self { n, known: known.to_vec(), unknown, a_uk, aeq_k, n_eq, factor })
+        let constrained = Constrained { unknown, a_uk, aeq_k, factor };
+        let factor = Factor::Constrained(Box::new(constrained));
+        Ok(Self { n, known: known.to_vec(), n_eq: m, factor })
     }
 
     /// Solves for linear coefficients `b` (`n × k`), fixed values `y` (`|known| × k`, in the
@@ -244,36 +244,41 @@ impl MinQuadWithFixed {
         dim("fixed value columns", k, y.ncols())?;
         check_finite_mat("b", b)?;
         check_finite_mat("fixed values", y)?;
-        let nu = self.unknown.len();
+        let c = match &self.factor {
+            Factor::Fixed(fixed) => {
+                // A x = −b on the free rows.
+                let minus_b = Mat::<f64>::from_fn(self.n, k, |i, j| -b[(i, j)]);
+                return fixed.solve(minus_b.as_ref(), y);
+            }
+            Factor::Constrained(c) => c,
+        };
+        let nu = c.unknown.len();
         let mut rhs = Mat::<f64>::zeros(nu + self.n_eq, k);
-        let ay = &self.a_uk * y;
+        let ay = &c.a_uk * y;
         for j in 0..k {
-            for (r, &i) in self.unknown.iter().enumerate() {
+            for (r, &i) in c.unknown.iter().enumerate() {
                 rhs[(r, j)] = -(b[(i as usize, j)] + ay[(r, j)]);
             }
         }
-        if let Some(aeq_k) = &self.aeq_k {
-            let ey = aeq_k * y;
-            if let Some(beq) = beq {
-                dim("beq rows", self.n_eq, beq.nrows())?;
-                dim("beq columns", k, beq.ncols())?;
-                check_finite_mat("beq", beq)?;
-            }
-            for j in 0..k {
-                for r in 0..self.n_eq {
-                    let be = beq.map_or(0.0, |m| m[(r, j)]);
-                    rhs[(nu + r, j)] = be - ey[(r, j)];
-                }
+        let ey = &c.aeq_k * y;
+        if let Some(beq) = beq {
+            dim("beq rows", self.n_eq, beq.nrows())?;
+            dim("beq columns", k, beq.ncols())?;
+            check_finite_mat("beq", beq)?;
+        }
+        for j in 0..k {
+            for r in 0..self.n_eq {
+                let be = beq.map_or(0.0, |m| m[(r, j)]);
+                rhs[(nu + r, j)] = be - ey[(r, j)];
             }
         }
-        match &self.factor {
-            Factor::Spd(s) => s.solve_in_place(rhs.as_mut())?,
-            Factor::Schur(s) => s.solve_in_place(rhs.as_mut())?,
-            Factor::Lu(s) => s.solve_in_place(rhs.as_mut())?,
+        match &c.factor {
+            KktFactor::Schur(s) => s.solve_in_place(rhs.as_mut())?,
+            KktFactor::Lu(s) => s.solve_in_place(rhs.as_mut())?,
         }
         let mut x = Mat::<f64>::zeros(self.n, k);
         for j in 0..k {
-            for (r, &i) in self.unknown.iter().enumerate() {
+            for (r, &i) in c.unknown.iter().enumerate() {
                 x[(i as usize, j)] = rhs[(r, j)];
             }
             for (p, &i) in self.known.iter().enumerate() {
@@ -400,7 +405,8 @@ mod tests {
         let known = [0u32, 7];
         let aeq = rows(n, &[(0..n as u32).map(|j| (j, 1.0)).collect(), vec![(3, 1.0), (9, -2.0)]]);
         let q = MinQuadWithFixed::new(a, &known, Some(&aeq)).unwrap();
-        assert_eq!(matches!(q.factor, Factor::Schur(_)), expect_schur);
+        let Factor::Constrained(c) = &q.factor else { panic!("equalities are constrained") };
+        assert_eq!(matches!(c.factor, KktFactor::Schur(_)), expect_schur);
         let b = Mat::<f64>::from_fn(n, 2, |i, j| (i as f64 * 0.3).sin() + j as f64);
         let y = Mat::<f64>::from_fn(2, 2, |i, j| i as f64 - 0.5 * j as f64);
         let beq = Mat::<f64>::from_fn(2, 2, |i, j| 0.25 * (i + j) as f64);

@@ -21,8 +21,9 @@ use faer::MatMut;
 use faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky;
 use rayon::prelude::*;
 
-use super::numeric::FactorScalar;
-use super::sweep_plan::SweepPlan;
+use super::plan::SweepPlan;
+use super::scalar::FactorScalar;
+use super::structure::{Block, Supernodes};
 
 /// A forward sweep is restricted to the reach of the right-hand side's non-zero rows when these
 /// are at most one in this many rows and the reach holds at most this fraction of the factor.
@@ -104,7 +105,7 @@ pub(crate) fn trailing_block(
     // The supernodes holding columns from `start` on: the last ones.
     let first = end.partition_point(|&e| (e as usize) <= start);
     for s in first..symbolic.n_supernodes() {
-        let (b, m, nr, vals, pattern) = f.block(s);
+        let Block { first: b, cols: m, rows: nr, values: vals, below: pattern } = f.block(s);
         for c in b.max(start) - b..m {
             let col = &vals[c * nr..(c + 1) * nr];
             for (r, &v) in col[c..m].iter().enumerate() {
@@ -142,7 +143,7 @@ fn group_rows<'x, T>(
     x: &'x mut [T],
     plan: &SweepPlan,
     k: usize,
-) -> Vec<(super::sweep_plan::Group, &'x mut [T])> {
+) -> Vec<(super::plan::Group, &'x mut [T])> {
     let mut parts = Vec::with_capacity(plan.groups.len());
     let mut left = x;
     let mut at = 0;
@@ -277,28 +278,10 @@ pub(crate) fn backward_scheduled<S: Sweeps>(f: &S, x: &mut [S::T], k: usize, pla
     });
 }
 
-/// A supernodal factor: structure and values.
-#[derive(Clone, Copy)]
-pub(crate) struct Factor<'a> {
-    pub symbolic: &'a SymbolicSupernodalCholesky<u32>,
-    pub values: &'a [f64],
-}
+/// A real supernodal factor: structure and values.
+pub(crate) type Factor<'a> = Supernodes<'a, f64>;
 
 impl<'a> Factor<'a> {
-    /// Supernode s: columns b..b+m, a dense column-major block of nr × m values whose first m
-    /// rows are the diagonal block and whose last nr − m rows are the rows `pattern`.
-    #[inline(always)]
-    fn block(&self, s: usize) -> (usize, usize, usize, &'a [f64], &'a [u32]) {
-        let sym = self.symbolic;
-        let (b, e) = (sym.supernode_begin()[s] as usize, sym.supernode_end()[s] as usize);
-        let m = e - b;
-        let cp = sym.col_ptr_for_val();
-        let vals = &self.values[cp[s] as usize..cp[s + 1] as usize];
-        let nr = vals.len() / m;
-        let p0 = sym.col_ptr_for_row_idx()[s] as usize;
-        (b, m, nr, vals, &sym.row_idx()[p0..p0 + (nr - m)])
-    }
-
     /// `L y = b` over the supernodes `order` (ascending), on rows `c0..c1` held in `own`; updates
     /// of rows from `c1` on (the rest's) are subtracted into `tail` at their `rest_index`.
     ///
@@ -320,7 +303,7 @@ impl<'a> Factor<'a> {
         let mut tmp = vec![0.0; k];
         let mut upd: Vec<f64> = Vec::new();
         for s in order {
-            let (b, m, nr, vals, pattern) = self.block(s);
+            let Block { first: b, cols: m, rows: nr, values: vals, below: pattern } = self.block(s);
             let bl = b - c0;
             for c in 0..m {
                 let col = &vals[c * nr..(c + 1) * nr];
@@ -387,7 +370,7 @@ impl<'a> Factor<'a> {
         let mut tmp = vec![0.0; k];
         let mut gathered: Vec<f64> = Vec::new();
         for s in order {
-            let (b, m, nr, vals, pattern) = self.block(s);
+            let Block { first: b, cols: m, rows: nr, values: vals, below: pattern } = self.block(s);
             let bl = b - c0;
             gathered.clear();
             for &row in pattern {
@@ -540,7 +523,8 @@ mod tests {
         }
     }
 
-    use crate::solver::{FillOrdering, SUPERNODAL_MIN_N, SpdSolver, SpdSymbolic, add_scaled};
+    use crate::solver::spd::SUPERNODAL_MIN_N;
+    use crate::solver::{FillOrdering, SpdSolver, SpdSymbolic, add_scaled};
     use crate::{laplacian::cotan_laplacian, mass};
 
     #[test]

@@ -1,4 +1,4 @@
-//! The closest rotation to a 3 × 3 matrix.
+//! Small dense linear algebra: the closest rotation to a 3 × 3 matrix (ARAP local steps, ICP).
 
 use meridian_mesh_core::nalgebra::{Matrix3, Rotation3};
 
@@ -13,7 +13,7 @@ use crate::error::{OperatorsError, Result};
 /// use meridian_mesh_core::nalgebra::{Matrix3, Rotation3, Vector3};
 /// let r = Rotation3::from_axis_angle(&Vector3::z_axis(), 0.3);
 /// let noisy = r.matrix() * 2.0 + Matrix3::identity() * 1e-3;
-/// let back = meridian_operators::solver::closest_rotation(&noisy)?;
+/// let back = meridian_operators::dense::closest_rotation(&noisy)?;
 /// assert!((back.matrix() - r.matrix()).norm() < 1e-3);
 /// # Ok::<(), meridian_operators::OperatorsError>(())
 /// ```
