@@ -2,8 +2,9 @@
 //!
 //! A mesh factor of tens of megabytes is written once, page by page: with 4 KiB pages that is
 //! thousands of page faults, each clearing its page, and they showed as 5–10 % of a one-shot
-//! factor-and-solve. Asking Linux for transparent huge pages (`madvise(MADV_HUGEPAGE)`, the
-//! machines' setting being "madvise") before the first write makes it a few dozen 2 MiB faults.
+//! factor-and-solve. Asking Linux for transparent huge pages (`madvise(MADV_HUGEPAGE)`, which
+//! is what the common `enabled = madvise` setting waits for) before the first write makes it a
+//! few dozen 2 MiB faults.
 //! Buffers beyond [`HUGE_MAX_BYTES`] keep ordinary pages (see there). Elsewhere, or when the
 //! call fails, the buffer is an ordinary vector.
 
@@ -11,7 +12,7 @@ use super::cholesky::FactorScalar;
 
 /// Below this many bytes a buffer is left to the allocator's ordinary pages.
 const HUGE_MIN_BYTES: usize = 4 << 20;
-/// Above this many bytes too: with the machines' `defrag` setting ("madvise") a fault in an
+/// Above this many bytes too: with the `defrag = madvise` setting a fault in an
 /// advised range compacts memory synchronously when no huge page is free, and a factor of
 /// hundreds of megabytes met that often. The 1M-face LSCM factor (549 MB) took 0.76–2.2 s with
 /// huge pages and a steady 0.9–1.2 s without; the 24–44 MB cap factors gain from them.

@@ -67,7 +67,7 @@ impl SupernodalNumeric {
         while scratch.workers.len() < n_workers {
             scratch.workers.push(Worker::new(self.n, ns, self.max_cols)?);
         }
-        // Large dense blocks at the top of the tree use both threads once the groups are done.
+        // Large dense blocks at the top of the tree use every thread once the groups are done.
         let par_rest = if self.plan.parallel() { Par::rayon(0) } else { Par::Seq };
         let lists = &mut scratch.lists;
         for v in [&mut lists.head, &mut lists.next] {
@@ -133,7 +133,7 @@ pub(super) struct Lists {
     pub(super) ptr: Vec<u32>,
 }
 
-/// A window of the lists (supernodes `lo..hi` of [`Range`]).
+/// A window of the lists (supernodes `lo..hi` of a [`Scope`]).
 pub(super) struct ListsMut<'a> {
     pub(super) head: &'a mut [u32],
     pub(super) next: &'a mut [u32],

@@ -103,7 +103,7 @@ impl<T: FactorScalar> Worker<T> {
     }
 
     /// Factors the supernodes `order` (ascending); `vals` holds the factor values from
-    /// `range.vbase` on, and `lists` the lists of `range.lo..range.hi`, the only supernodes
+    /// `scope.vbase` on, and `lists` the lists of `scope.lo..scope.hi`, the only supernodes
     /// linked into.
     pub(super) fn run(
         &mut self,
@@ -111,7 +111,7 @@ impl<T: FactorScalar> Worker<T> {
         order: impl Iterator<Item = usize>,
         vals: &mut [T],
         lists: ListsMut<'_>,
-        range: Scope,
+        scope: Scope,
         phase: Phase<'_, T>,
     ) -> Result<()> {
         #[cfg(target_arch = "x86_64")]
@@ -119,9 +119,9 @@ impl<T: FactorScalar> Worker<T> {
         {
             // SAFETY: the CPU has AVX2 and FMA, checked just above.
             #[allow(unsafe_code)]
-            return unsafe { self.run_avx2(f, order, vals, lists, range, phase) };
+            return unsafe { self.run_avx2(f, order, vals, lists, scope, phase) };
         }
-        self.run_with::<false>(f, order, vals, lists, range, phase)
+        self.run_with::<false>(f, order, vals, lists, scope, phase)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -132,10 +132,10 @@ impl<T: FactorScalar> Worker<T> {
         order: impl Iterator<Item = usize>,
         vals: &mut [T],
         lists: ListsMut<'_>,
-        range: Scope,
+        scope: Scope,
         phase: Phase<'_, T>,
     ) -> Result<()> {
-        self.run_with::<true>(f, order, vals, lists, range, phase)
+        self.run_with::<true>(f, order, vals, lists, scope, phase)
     }
 
     #[inline(always)]
@@ -145,16 +145,16 @@ impl<T: FactorScalar> Worker<T> {
         order: impl Iterator<Item = usize>,
         vals: &mut [T],
         lists: ListsMut<'_>,
-        range: Scope,
+        scope: Scope,
         phase: Phase<'_, T>,
     ) -> Result<()> {
         let ListsMut { head, next, ptr } = lists;
-        let lo = range.lo;
+        let lo = scope.lo;
         for s in order {
-            let target = self.target(f, s, range.par);
+            let target = self.target(f, s, scope.par);
             let Target { first: b, rows: nr, v0, v1, .. } = target;
             let rows_s = f.rows(s);
-            let (done, cur) = vals.split_at_mut(v0 - range.vbase);
+            let (done, cur) = vals.split_at_mut(v0 - scope.vbase);
             let cur = &mut cur[..v1 - v0];
             cur.fill(T::ZERO);
             for &(pos, e) in &f.entries[f.entry_ptr[s] as usize..f.entry_ptr[s + 1] as usize] {
@@ -174,29 +174,29 @@ impl<T: FactorScalar> Worker<T> {
             while d != NONE {
                 let du = d as usize;
                 let dn = next[du - lo];
-                let done = Done { values: done, base: range.vbase };
+                let done = Done { values: done, base: scope.vbase };
                 let after = self.apply::<FMA>(f, done, du, &mut ptr[du - lo], &target, cur);
                 if let Some(t) = after {
-                    if t < range.hi {
+                    if t < scope.hi {
                         next[du - lo] = head[t - lo];
                         head[t - lo] = d;
                     }
                 }
                 d = dn;
             }
-            self.panel::<FMA>(cur, nr, target.cols, range.par)
+            self.panel::<FMA>(cur, nr, target.cols, scope.par)
                 .map_err(|k| OperatorsError::NotPositiveDefinite { pivot: b + k })?;
             ptr[s - lo] = 0;
             if let Some(&r) = rows_s.first() {
                 let t = f.super_of[r as usize] as usize;
-                if t < range.hi {
+                if t < scope.hi {
                     next[s - lo] = head[t - lo];
                     head[t - lo] = s as u32;
                 }
             }
         }
         if let Phase::Group = phase {
-            self.push_rest::<FMA>(f, vals, next, ptr, range);
+            self.push_rest::<FMA>(f, vals, next, ptr, scope);
         }
         Ok(())
     }
@@ -210,10 +210,10 @@ impl<T: FactorScalar> Worker<T> {
         vals: &[T],
         next: &mut [u32],
         ptr: &mut [u32],
-        range: Scope,
+        scope: Scope,
     ) {
-        let lo = range.lo;
-        for d in range.lo..range.hi {
+        let lo = scope.lo;
+        for d in scope.lo..scope.hi {
             let rows = f.rows(d);
             let p = ptr[d - lo] as usize;
             if p < rows.len() {
@@ -236,7 +236,7 @@ impl<T: FactorScalar> Worker<T> {
             while d != NONE {
                 let du = d as usize;
                 let dn = next[du - lo];
-                let done = Done { values: vals, base: range.vbase };
+                let done = Done { values: vals, base: scope.vbase };
                 let after = self.apply::<FMA>(f, done, du, &mut ptr[du - lo], &target, cur);
                 if let Some(t2) = after {
                     next[du - lo] = self.rest_head[t2];
