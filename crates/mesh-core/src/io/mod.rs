@@ -3,7 +3,9 @@
 //! [`read`] and [`write`] choose the format from the file extension ([`Format::from_path`]);
 //! variants inside a format (PLY ascii/binary, STL ascii/binary) are told apart by content.
 //! Every reader returns a typed error for malformed input ([`MeshError::Parse`] names the file
-//! and the line, byte or element), never panics and never returns a silently wrong mesh.
+//! and the line, byte or element), never panics and never returns a silently wrong mesh. Text
+//! readers skip a UTF-8 byte-order mark. Point clouds are read and written by [`points`], through
+//! the same OBJ and PLY readers.
 //!
 //! ```
 //! use meridian_mesh_core::{io, shapes};
@@ -127,7 +129,11 @@ pub fn read_bytes(bytes: &[u8], format: Format, name: impl AsRef<Path>) -> Resul
     read_raw_from(bytes, format, name)?.build(name)
 }
 
-fn read_raw_from<R: std::io::Read>(reader: R, format: Format, name: &Path) -> Result<RawMesh> {
+pub(crate) fn read_raw_from<R: std::io::Read>(
+    reader: R,
+    format: Format,
+    name: &Path,
+) -> Result<RawMesh> {
     match format {
         Format::Obj => obj::read(reader, name),
         Format::Ply => ply::read(reader, name),
@@ -146,7 +152,7 @@ fn read_all<R: std::io::Read>(mut reader: R, name: &Path) -> Result<Vec<u8>> {
 }
 
 /// Reads the vertices (and whatever faces there are) of a file without requiring faces; used by
-/// [`points`].
+/// [`points`] (streamed for OBJ, PLY and OFF).
 pub(crate) fn read_raw(path: &Path, format: Format) -> Result<RawMesh> {
     let file =
         File::open(path).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
@@ -247,25 +253,7 @@ pub(crate) fn parse_err(
     }
 }
 
-/// Area-weighted vertex normals (for writers that need normals the mesh does not carry).
-pub(crate) fn vertex_normals(mesh: &TriMesh) -> Vec<Vector3<f64>> {
-    let p = mesh.positions();
-    let mut n = vec![Vector3::zeros(); p.len()];
-    for f in mesh.faces() {
-        let [a, b, c] = f.map(|i| i as usize);
-        let fnorm = (p[b] - p[a]).cross(&(p[c] - p[a]));
-        for v in [a, b, c] {
-            n[v] += fnorm;
-        }
-    }
-    for v in &mut n {
-        let l = v.norm();
-        if l > 0.0 {
-            *v /= l;
-        }
-    }
-    n
-}
-
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_points;

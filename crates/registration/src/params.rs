@@ -1,9 +1,9 @@
-//! Options of a registration.
+//! Settings of a registration ([`IcpParams`]: method, iterations, tolerances, kernels, sampling).
 
 use meridian_mesh_core::nalgebra::Isometry3;
 
 use crate::error::{RegistrationError, Result};
-use crate::normals::Orientation;
+use meridian_mesh_core::point_cloud::NormalOrientation;
 
 /// The error ICP minimises.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -70,10 +70,10 @@ pub enum Acceleration {
     Anderson,
 }
 
-/// Options of [`crate::register`]. `Default` gives point-to-point, 100 iterations, no distance
+/// Settings of [`crate::register`]. `Default` gives point-to-point, 100 iterations, no distance
 /// limit, no trimming, plain least squares.
 #[derive(Clone, Debug, PartialEq)]
-pub struct IcpOptions {
+pub struct IcpParams {
     /// Point-to-point or point-to-plane.
     pub method: Method,
     /// Iteration cap.
@@ -105,14 +105,14 @@ pub struct IcpOptions {
     /// Neighbours used to estimate a normal.
     pub normal_neighbours: usize,
     /// How estimated normals are signed.
-    pub orientation: Orientation,
+    pub orientation: NormalOrientation,
     /// `λ_min/λ_max` below which the result is flagged degenerate.
     pub degeneracy_threshold: f64,
     /// The initial guess of the motion mapping source onto target.
     pub initial: Isometry3<f64>,
 }
 
-impl Default for IcpOptions {
+impl Default for IcpParams {
     fn default() -> Self {
         Self {
             method: Method::PointToPoint,
@@ -128,14 +128,14 @@ impl Default for IcpOptions {
             seed: 0,
             estimate_normals: true,
             normal_neighbours: 12,
-            orientation: Orientation::AwayFromCentroid,
+            orientation: NormalOrientation::AwayFromCentroid,
             degeneracy_threshold: 1e-4,
             initial: Isometry3::identity(),
         }
     }
 }
 
-impl IcpOptions {
+impl IcpParams {
     /// Checks the ranges.
     ///
     /// # Errors
