@@ -17,7 +17,8 @@ use meridian_operators::solver::MinQuadWithFixed;
 
 use crate::error::{DeformError, Result};
 use crate::handles::{FixedSet, Unhandled};
-use crate::sparse::{negate, product, scale_rows};
+use crate::sparse::{product, scale_rows};
+use meridian_operators::solver::negated;
 
 /// Largest supported order: each order widens the stencil by one ring and the factor grows fast.
 pub const MAX_K: u32 = 3;
@@ -100,7 +101,7 @@ pub fn k_harmonic_matrix(
             "the order k must be 1, 2 or 3 (harmonic, biharmonic, triharmonic), got {k}"
         )));
     }
-    let minus_l = negate(&cotan_laplacian(mesh)?);
+    let minus_l = negated(&cotan_laplacian(mesh)?);
     let mut q = minus_l.clone();
     if k > 1 {
         let inv: Vec<f64> =

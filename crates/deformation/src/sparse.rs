@@ -21,13 +21,6 @@ pub(crate) fn scale_rows(a: &SparseMatrix, d: &[f64]) -> SparseMatrix {
     out
 }
 
-/// `−a`, the same pattern.
-pub(crate) fn negate(a: &SparseMatrix) -> SparseMatrix {
-    let mut out = a.clone();
-    out.parts_mut().1.iter_mut().for_each(|v| *v = -*v);
-    out
-}
-
 /// `a · b`.
 pub(crate) fn product(a: &SparseMatrix, b: &SparseMatrix) -> Result<SparseMatrix> {
     let p: SparseColMat<u32, f64> =

@@ -24,7 +24,7 @@ use meridian_operators::solver::MinQuadWithFixed;
 
 use crate::error::{DeformError, Result};
 use crate::handles::{FixedSet, Unhandled};
-use crate::sparse::negate;
+use meridian_operators::solver::negated;
 use anderson::Anderson;
 use terms::Terms;
 
@@ -199,7 +199,7 @@ impl ArapSolver {
         let fixed = FixedSet::new(mesh, handles, params.unhandled)?;
         let cot = corner_cotangents(mesh, Degenerate::Error)?;
         let terms = Terms::new(mesh, params.energy, &cot);
-        let solver = MinQuadWithFixed::new(&negate(&cotan_laplacian(mesh)?), &fixed.known, None)?;
+        let solver = MinQuadWithFixed::new(&negated(&cotan_laplacian(mesh)?), &fixed.known, None)?;
         Ok(Self { params: *params, rest: mesh.positions().to_vec(), fixed, terms, solver })
     }
 

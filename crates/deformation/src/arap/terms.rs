@@ -19,7 +19,7 @@
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{Matrix3, Point3, Vector3};
 use meridian_mesh_core::topology::VertexFaces;
-use meridian_operators::solver::closest_rotation;
+use meridian_operators::dense::closest_rotation;
 use rayon::prelude::*;
 
 use super::ArapEnergy;
