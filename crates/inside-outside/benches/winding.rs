@@ -6,7 +6,9 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use meridian_inside_outside::{FastParams, FastWindingNumber, OrientedPoints, WindingNumber};
+use meridian_inside_outside::{
+    FastParams, FastWindingNumber, InsideOutside, OrientedPoints, WindingNumber,
+};
 use meridian_mesh_core::{TriMesh, geometry, shapes};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
@@ -56,7 +58,7 @@ fn bench(c: &mut Criterion) {
     let q = queries(&mesh, 100_000);
     g.throughput(Throughput::Elements(q.len() as u64));
     g.bench_function("exact_build_and_1e5", |b| {
-        b.iter(|| WindingNumber::new(&mesh).expect("wn").evaluate(black_box(&q)).expect("eval"))
+        b.iter(|| WindingNumber::new(&mesh).expect("wn").values(black_box(&q)).expect("eval"))
     });
     let q = queries(&mesh, 1_000_000);
     g.throughput(Throughput::Elements(q.len() as u64));
@@ -64,7 +66,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             FastWindingNumber::new(&mesh, &FastParams::default())
                 .expect("f")
-                .evaluate(black_box(&q))
+                .values(black_box(&q))
                 .expect("eval")
         })
     });
@@ -73,7 +75,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             FastWindingNumber::from_points(&cloud, &FastParams::default())
                 .expect("f")
-                .evaluate(black_box(&q))
+                .values(black_box(&q))
                 .expect("eval")
         })
     });

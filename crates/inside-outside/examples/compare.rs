@@ -6,7 +6,9 @@
 
 use std::time::Instant;
 
-use meridian_inside_outside::{FastParams, FastWindingNumber, OrientedPoints, WindingNumber};
+use meridian_inside_outside::{
+    FastParams, FastWindingNumber, InsideOutside, OrientedPoints, WindingNumber,
+};
 use nalgebra::{Point3, Vector3};
 
 fn read_f64(path: &str) -> Vec<f64> {
@@ -40,7 +42,7 @@ fn main() {
         let t = Instant::now();
         let wn = WindingNumber::new(&mesh).expect("wn");
         let build = t.elapsed().as_secs_f64();
-        let w = wn.evaluate(&q).expect("eval");
+        let w = wn.values(&q).expect("eval");
         let total = t.elapsed().as_secs_f64();
         println!(
             "exact: {} faces, {} queries, {threads} threads: build {build:.3}s total {total:.3}s = {:.0} q/s",
@@ -54,7 +56,7 @@ fn main() {
         let t = Instant::now();
         let f = FastWindingNumber::new(&mesh, &params.clone()).expect("fast");
         let build = t.elapsed().as_secs_f64();
-        let w = f.evaluate(&q).expect("eval");
+        let w = f.values(&q).expect("eval");
         let total = t.elapsed().as_secs_f64();
         println!("fast: build {build:.3}s total {total:.3}s = {:.0} q/s", q.len() as f64 / total);
         write_f64(&format!("{}.fast.f64", args[3]), &w);
@@ -84,13 +86,13 @@ fn main() {
         let t = Instant::now();
         let pts = OrientedPoints::new(p, Some(n), Some(a)).expect("cloud");
         let f = FastWindingNumber::from_points(&pts, &params.clone()).expect("fast");
-        let w = f.evaluate(&q).expect("eval");
+        let w = f.values(&q).expect("eval");
         println!("cloud: total {:.3}s", t.elapsed().as_secs_f64());
         write_f64(&format!("{}.cloud.f64", args[3]), &w);
         let est = OrientedPoints::new(pts.positions().to_vec(), Some(pts.normals().to_vec()), None)
             .expect("est");
         let f = FastWindingNumber::from_points(&est, &params.clone()).expect("fast");
-        write_f64(&format!("{}.cloudest.f64", args[3]), &f.evaluate(&q).expect("eval"));
+        write_f64(&format!("{}.cloudest.f64", args[3]), &f.values(&q).expect("eval"));
         write_f64(&format!("{}.areas.f64", args[3]), est.areas());
     }
 }

@@ -19,14 +19,43 @@
 //! computed eight at a time in vectorised code (AVX2 when the CPU has it, the same bits without).
 
 use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::spatial::bvh::{Bvh, FlatNode, Split, triangle_bounds};
 use nalgebra::Point3;
 
-use crate::bvh::{Bvh, Node, triangle_boxes};
-use crate::error::{InsideOutsideError, Result};
+use crate::error::Result;
+use crate::field::InsideOutside;
 use crate::query::{BLOCK, map_blocks, map_queries};
+use crate::simd;
 use crate::solid_angle::TriangleSoa;
 use crate::turns::{Turns, fold};
 use crate::walk::{Mask, each, lanes, walk};
+
+/// True when `q` is outside the node's box enlarged by `margin` on every side.
+#[inline(always)]
+fn excludes(node: &FlatNode, q: [f64; 3], margin: f64) -> bool {
+    let (lo, hi) = (&node.bounds.min, &node.bounds.max);
+    q[0] < lo[0] - margin
+        || q[0] > hi[0] + margin
+        || q[1] < lo[1] - margin
+        || q[1] > hi[1] + margin
+        || q[2] < lo[2] - margin
+        || q[2] > hi[2] + margin
+}
+
+/// The winding number: [`InsideOutside::value`] at one query (a NaN coordinate gives NaN or
+/// garbage), [`InsideOutside::values`] for a batch in packets of nearby queries, in parallel,
+/// with the same bits for any thread count and as one query at a time.
+impl InsideOutside for WindingNumber {
+    fn value(&self, q: Point3<f64>) -> f64 {
+        self.dispatch(&[[q.x, q.y, q.z]], &mut [0.0])[0]
+    }
+
+    fn values(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
+        map_blocks(queries, |q, o| {
+            self.dispatch(q, o);
+        })
+    }
+}
 
 /// Triangles per leaf of the exact hierarchy.
 const LEAF_SIZE: usize = 8;
@@ -51,17 +80,17 @@ enum Far {
 /// one-sided limits `±2π`: on a closed mesh the value there is `½`.
 ///
 /// ```
-/// use meridian_inside_outside::WindingNumber;
+/// use meridian_inside_outside::{InsideOutside, WindingNumber};
 /// use nalgebra::Point3;
 /// let sphere = meridian_mesh_core::shapes::icosphere(2)?;
 /// let wn = WindingNumber::new(&sphere)?;
-/// let w = wn.evaluate(&[Point3::new(0.1, 0.2, 0.0), Point3::new(2.0, 0.0, 0.0)])?;
+/// let w = wn.values(&[Point3::new(0.1, 0.2, 0.0), Point3::new(2.0, 0.0, 0.0)])?;
 /// assert!((w[0] - 1.0).abs() < 1e-12 && w[1].abs() < 1e-12);
 /// # Ok::<(), meridian_inside_outside::InsideOutsideError>(())
 /// ```
 #[derive(Clone, Debug)]
 pub struct WindingNumber {
-    nodes: Vec<Node>,
+    nodes: Vec<FlatNode>,
     far: Vec<Far>,
     tris: TriangleSoa,
     /// Cap edge endpoints: `cap[0..3]` the start, `cap[3..6]` the end, structure of arrays.
@@ -74,52 +103,47 @@ impl WindingNumber {
     /// Builds the hierarchy and the boundary caps of `mesh`.
     ///
     /// # Errors
-    /// [`InsideOutsideError::Empty`] when the mesh has no faces.
+    /// None today: a [`TriMesh`] has at least one face, which is all the hierarchy needs (the
+    /// `Result` is kept so that checks can be added without breaking callers).
     pub fn new(mesh: &TriMesh) -> Result<Self> {
-        Self::from_parts(mesh.positions(), mesh.faces())
-    }
-
-    /// As [`WindingNumber::new`], from raw arrays (indices must be valid).
-    pub(crate) fn from_parts(positions: &[Point3<f64>], faces: &[[u32; 3]]) -> Result<Self> {
-        if faces.is_empty() {
-            return Err(InsideOutsideError::Empty { what: "the mesh has no faces" });
-        }
-        let (lo, hi, cen) = triangle_boxes(positions, faces);
-        let bvh = Bvh::build(&lo, &hi, &cen, LEAF_SIZE);
-        let tris = TriangleSoa::gather(positions, faces, &bvh.order);
-        let root = &bvh.nodes[0];
-        let diag = (0..3).map(|d| (root.hi[d] - root.lo[d]).powi(2)).sum::<f64>().sqrt();
+        let (positions, faces) = (mesh.positions(), mesh.faces());
+        let (bounds, centroids) = triangle_bounds(mesh);
+        let bvh =
+            Bvh::from_bounds_with(&bounds, &centroids, Split::Median { leaf_size: LEAF_SIZE });
+        let tris = TriangleSoa::gather(positions, faces, bvh.primitives());
+        let nodes = bvh.flat_nodes(&bounds);
+        let root = &nodes[0].bounds;
+        let diag = (0..3).map(|d| (root.max[d] - root.min[d]).powi(2)).sum::<f64>().sqrt();
         let mut wn = WindingNumber {
-            nodes: Vec::new(),
-            far: vec![Far::Zero; bvh.nodes.len()],
+            far: vec![Far::Zero; nodes.len()],
+            nodes,
             tris,
             cap: Default::default(),
             margin: 1e-9 * diag.max(f64::MIN_POSITIVE),
         };
-        wn.build_caps(&bvh, positions, faces, 0);
-        wn.nodes = bvh.nodes;
+        wn.build_caps(bvh.primitives(), positions, faces, 0);
         Ok(wn)
     }
 
     /// Post-order: the node's directed boundary edges, with its cap decided and stored.
     fn build_caps(
         &mut self,
-        bvh: &Bvh,
+        order: &[u32],
         positions: &[Point3<f64>],
         faces: &[[u32; 3]],
         index: usize,
     ) -> Vec<[u32; 2]> {
-        let node = bvh.nodes[index];
+        let node = self.nodes[index];
         let edges = if node.is_leaf() {
             let mut e = Vec::with_capacity(3 * (node.end - node.start) as usize);
-            for &f in &bvh.order[node.start as usize..node.end as usize] {
+            for &f in &order[node.start as usize..node.end as usize] {
                 let [a, b, c] = faces[f as usize];
                 e.extend_from_slice(&[[a, b], [b, c], [c, a]]);
             }
             cancel_opposite(e)
         } else {
-            let mut e = self.build_caps(bvh, positions, faces, index + 1);
-            e.extend(self.build_caps(bvh, positions, faces, node.right as usize));
+            let mut e = self.build_caps(order, positions, faces, index + 1);
+            e.extend(self.build_caps(order, positions, faces, node.right as usize));
             cancel_opposite(e)
         };
         self.far[index] = match edges.first() {
@@ -146,29 +170,13 @@ impl WindingNumber {
         edges
     }
 
-    /// The winding number at `q`, without input checks (a NaN coordinate gives NaN or garbage).
-    pub fn at(&self, q: Point3<f64>) -> f64 {
-        self.dispatch(&[[q.x, q.y, q.z]], &mut [0.0])[0]
-    }
-
-    /// The winding number at every query, in parallel (the same bits for any thread count, and
-    /// as [`WindingNumber::at`]).
-    ///
-    /// # Errors
-    /// [`InsideOutsideError::NonFiniteQuery`] for a NaN or infinite coordinate.
-    pub fn evaluate(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
-        map_blocks(queries, |q, o| {
-            self.dispatch(q, o);
-        })
-    }
-
     /// [`Self::block`], compiled for wider vectors where the CPU has them. Rust never fuses a
     /// multiply and an add on its own, so both versions give the same bits.
     #[inline]
     fn dispatch<'o>(&self, qs: &[[f64; 3]], out: &'o mut [f64]) -> &'o mut [f64] {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2, checked just above.
+        if simd::level() >= simd::Level::Avx2 {
+            // SAFETY: the CPU has AVX2 (`simd::level` never exceeds what it detected).
             #[allow(unsafe_code)]
             unsafe {
                 self.block_avx2(qs, out)
@@ -197,7 +205,7 @@ impl WindingNumber {
 
     /// Multiplies into `t` what a node outside whose box `q` lies contributes.
     #[inline(always)]
-    fn far(&self, index: usize, node: &Node, q: [f64; 3], t: &mut Turns) {
+    fn far(&self, index: usize, node: &FlatNode, q: [f64; 3], t: &mut Turns) {
         match self.far[index] {
             Far::Zero => {}
             Far::Cap { p0, start, end } => {
@@ -221,7 +229,7 @@ impl WindingNumber {
                 let mut open: Mask = 0;
                 for i in each(mask) {
                     let q = qs[i];
-                    if node.excludes(q, self.margin) {
+                    if excludes(node, q, self.margin) {
                         self.far(index, node, q, &mut turns[i]);
                     } else if node.is_leaf() {
                         self.tris.fold(node.start as usize, node.end as usize, q, &mut turns[i]);
@@ -269,7 +277,7 @@ fn cancel_opposite(edges: Vec<[u32; 2]>) -> Vec<[u32; 2]> {
 /// prefer that one for more than a few queries.
 ///
 /// # Errors
-/// As [`WindingNumber::evaluate`].
+/// As [`InsideOutside::values`].
 pub fn winding_number_direct(mesh: &TriMesh, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
     let order: Vec<u32> = (0..mesh.n_faces() as u32).collect();
     let tris = TriangleSoa::gather(mesh.positions(), mesh.faces(), &order);
@@ -279,7 +287,7 @@ pub fn winding_number_direct(mesh: &TriMesh, queries: &[Point3<f64>]) -> Result<
 /// One-off exact winding number of `mesh` at `queries` (builds a [`WindingNumber`]).
 ///
 /// # Errors
-/// As [`WindingNumber::new`] and [`WindingNumber::evaluate`].
+/// As [`WindingNumber::new`] and [`InsideOutside::values`].
 pub fn winding_number(mesh: &TriMesh, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
-    WindingNumber::new(mesh)?.evaluate(queries)
+    WindingNumber::new(mesh)?.values(queries)
 }

@@ -15,6 +15,10 @@
 //!   on clean closed meshes, fooled by holes;
 //! - [`segment`]: labels and fields for query batches and regular grids (voxelisation).
 //!
+//! All of them answer through one trait, [`InsideOutside`] ([`field`]): a value at a point
+//! (inside when `≥ ½`), values for a batch in parallel, inside or not; a new method (a neural
+//! occupancy field, say) implements its one required method and works with [`segment`].
+//!
 //! On dev meshes with 1/5/10% of the faces removed (`examples/robustness.rs`), the winding
 //! number keeps 99.97–100% of the closed mesh's grid labels, multi-ray voting 99.7–100%, single
 //! ray parity 92.5–99.5%.
@@ -29,35 +33,41 @@
 //! (`½` on a closed mesh) from the exact winding number. Every batch evaluation runs in parallel
 //! over queries and gives the same bits for any thread count.
 //!
+//! Vector code: AVX2 and, for the fast winding number, AVX-512 where the CPU has them, chosen at
+//! run time; `MERIDIAN_SIMD=avx2` (or `scalar`) caps the choice, to measure the paths of other
+//! machines on one. Every path gives the same bits.
+//!
 //! ```
-//! use meridian_inside_outside::{FastParams, FastWindingNumber, WindingNumber};
+//! use meridian_inside_outside::{FastParams, FastWindingNumber, InsideOutside, WindingNumber};
 //! use nalgebra::Point3;
 //! let sphere = meridian_mesh_core::shapes::icosphere(3)?;
 //! let queries = [Point3::new(0.0, 0.0, 0.5), Point3::new(0.0, 3.0, 0.0)];
-//! let exact = WindingNumber::new(&sphere)?.evaluate(&queries)?;
-//! let fast = FastWindingNumber::new(&sphere, &FastParams::default())?.evaluate(&queries)?;
+//! let exact = WindingNumber::new(&sphere)?.values(&queries)?;
+//! let fast = FastWindingNumber::new(&sphere, &FastParams::default())?.values(&queries)?;
 //! assert!((exact[0] - 1.0).abs() < 1e-12 && exact[1].abs() < 1e-12);
 //! assert!((fast[0] - exact[0]).abs() < 1e-2 && (fast[1] - exact[1]).abs() < 1e-2);
 //! # Ok::<(), meridian_inside_outside::InsideOutsideError>(())
 //! ```
 
-mod bvh;
 pub mod error;
 pub mod exact;
 pub mod fast;
-pub mod holes;
+pub mod field;
 mod knn;
 pub mod point_areas;
 mod query;
 pub mod rays;
 pub mod segment;
+mod simd;
 pub mod solid_angle;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 mod turns;
 mod walk;
-mod zorder;
 
 pub use error::{InsideOutsideError, Result};
 pub use exact::{WindingNumber, winding_number, winding_number_direct};
 pub use fast::{ExpansionOrder, FastParams, FastWindingNumber, OrientedPoints};
+pub use field::InsideOutside;
 pub use point_areas::point_areas;
 pub use solid_angle::solid_angle;

@@ -1,11 +1,10 @@
 //! Checks and parallel evaluation shared by every method.
 
-use meridian_mesh_core::spatial::{MortonGrid, morton_order};
+use meridian_mesh_core::spatial::{MortonGrid, morton_order, morton_points};
 use nalgebra::Point3;
 use rayon::prelude::*;
 
 use crate::error::{InsideOutsideError, Result};
-use crate::zorder::z_order;
 
 /// Fails on the first query with a NaN or infinite coordinate.
 pub(crate) fn check_queries(queries: &[Point3<f64>]) -> Result<()> {
@@ -59,7 +58,7 @@ where
 pub(crate) const BLOCK: usize = 16;
 
 /// `f` over blocks of up to [`BLOCK`] queries (consecutive in Z-order for large batches, see
-/// [`crate::zorder`]), writing one value per query. Blocks are fixed slices of a total order,
+/// [`morton_points`], which carries the points with their keys), writing one value per query. Blocks are fixed slices of a total order,
 /// so the output is the same for any thread count.
 pub(crate) fn map_blocks<F>(queries: &[Point3<f64>], f: F) -> Result<Vec<f64>>
 where
@@ -79,7 +78,7 @@ where
         });
         return Ok(out);
     }
-    let keyed = z_order(queries);
+    let keyed = morton_points(queries);
     let mut sorted = vec![0.0; queries.len()];
     sorted.par_chunks_mut(QUERY_CHUNK).zip(keyed.par_chunks(QUERY_CHUNK)).for_each(|(o, ks)| {
         let mut q = [[0.0; 3]; BLOCK];

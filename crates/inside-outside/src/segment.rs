@@ -1,8 +1,8 @@
 //! Segmentation: inside/outside labels, with the field they come from, for a batch of query
 //! points or a regular grid (a voxelisation).
 //!
-//! A point is inside when its value (winding number, ray parity or fraction of odd rays) is at
-//! least ½: the winding number (exact or fast) crosses ½
+//! Any [`InsideOutside`] field labels the points: a point is inside when its value (winding
+//! number, ray parity or fraction of odd rays) is at least ½: the winding number (exact or fast) crosses ½
 //! at the surface of a closed mesh and stays near ½ across holes, so open meshes segment
 //! gracefully (a hole is bridged by the harmonic field rather than leaking the inside out).
 
@@ -10,24 +10,7 @@ use meridian_mesh_core::TriMesh;
 use nalgebra::{Point3, Vector3};
 
 use crate::error::{InsideOutsideError, Result};
-use crate::exact::WindingNumber;
-use crate::fast::{FastParams, FastWindingNumber};
-use crate::rays::{RayParams, RayTest};
-
-/// How the field is computed.
-#[derive(Clone, Debug, Default, PartialEq)]
-#[non_exhaustive]
-pub enum Method {
-    /// The exact generalized winding number.
-    #[default]
-    Gwn,
-    /// The fast winding number with these parameters.
-    Fast(FastParams),
-    /// Ray parity (one ray).
-    Parity,
-    /// Multi-ray voting.
-    Rays(RayParams),
-}
+use crate::field::InsideOutside;
 
 /// The field and its labels, one per query.
 #[derive(Clone, Debug, PartialEq)]
@@ -122,47 +105,47 @@ impl Grid {
     }
 }
 
-/// The field of `method` and its labels at `queries`.
+/// The values of `field` and their labels at `queries`.
 ///
 /// ```
-/// use meridian_inside_outside::segment::{Method, segment_points};
+/// use meridian_inside_outside::{WindingNumber, segment::segment_points};
 /// use nalgebra::Point3;
 /// let s = meridian_mesh_core::shapes::icosphere(3)?;
-/// let seg = segment_points(&s, &[Point3::origin(), Point3::new(0.0, 2.0, 0.0)], &Method::Gwn)?;
+/// let wn = WindingNumber::new(&s)?;
+/// let seg = segment_points(&wn, &[Point3::origin(), Point3::new(0.0, 2.0, 0.0)])?;
 /// assert_eq!(seg.inside, vec![true, false]);
 /// # Ok::<(), meridian_inside_outside::InsideOutsideError>(())
 /// ```
 ///
 /// # Errors
-/// [`InsideOutsideError::Empty`], [`InsideOutsideError::NonFiniteQuery`],
-/// [`InsideOutsideError::InvalidParameter`].
-pub fn segment_points(
-    mesh: &TriMesh,
+/// As the field's [`InsideOutside::values`] ([`InsideOutsideError::NonFiniteQuery`] for the
+/// methods of this crate).
+pub fn segment_points<F: InsideOutside + ?Sized>(
+    field: &F,
     queries: &[Point3<f64>],
-    method: &Method,
 ) -> Result<Segmentation> {
-    let values = match method {
-        Method::Gwn => WindingNumber::new(mesh)?.evaluate(queries)?,
-        Method::Fast(p) => FastWindingNumber::new(mesh, p)?.evaluate(queries)?,
-        Method::Parity => RayTest::new(mesh, &RayParams { rays: 1, seed: 0 })?.parities(queries)?,
-        Method::Rays(p) => RayTest::new(mesh, p)?.votes(queries)?,
-    };
-    Ok(Segmentation::from_values(values))
+    Ok(Segmentation::from_values(field.values(queries)?))
 }
 
-/// The grid `Grid::around(mesh, n)` and the segmentation of its points (a voxelisation).
+/// The grid `Grid::around(mesh, n)` and the segmentation of its points by `field` (a
+/// voxelisation; `field` is usually built from `mesh`).
 ///
 /// # Errors
 /// As [`Grid::around`] and [`segment_points`].
-pub fn segment_grid(mesh: &TriMesh, n: usize, method: &Method) -> Result<(Grid, Segmentation)> {
+pub fn segment_grid<F: InsideOutside + ?Sized>(
+    mesh: &TriMesh,
+    n: usize,
+    field: &F,
+) -> Result<(Grid, Segmentation)> {
     let grid = Grid::around(mesh, n)?;
-    let seg = segment_points(mesh, &grid.points(), method)?;
+    let seg = segment_points(field, &grid.points())?;
     Ok((grid, seg))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{FastParams, FastWindingNumber, WindingNumber};
     use meridian_mesh_core::shapes;
 
     #[test]
@@ -179,12 +162,13 @@ mod tests {
     #[test]
     fn torus_voxelisation_has_the_right_volume() {
         let t = shapes::torus(1.0, 0.4, 48, 24).expect("torus");
-        let (g, seg) = segment_grid(&t, 40, &Method::Gwn).expect("grid");
+        let (g, seg) = segment_grid(&t, 40, &WindingNumber::new(&t).expect("wn")).expect("grid");
         let voxel = g.spacing.x * g.spacing.y * g.spacing.z;
         let vol = seg.inside.iter().filter(|&&b| b).count() as f64 * voxel;
         let exact = 2.0 * std::f64::consts::PI.powi(2) * 1.0 * 0.4 * 0.4;
         assert!((vol - exact).abs() < 0.05 * exact, "{vol} vs {exact}");
-        let (_, fast) = segment_grid(&t, 40, &Method::Fast(FastParams::default())).expect("fast");
+        let fwn = FastWindingNumber::new(&t, &FastParams::default()).expect("fast");
+        let (_, fast) = segment_grid(&t, 40, &fwn).expect("fast");
         assert!(fast.agreement(&seg) > 0.995);
     }
 }

@@ -1,12 +1,18 @@
 //! Depth-first traversal of a pre-order hierarchy by a packet of queries.
 //!
+//! The hierarchies are the spatial layer's median-split trees ([`Split::Median`]), at most
+//! [`MAX_DEPTH`] deep, read through [`Bvh::flat_nodes`].
+//!
+//! [`Split::Median`]: meridian_mesh_core::spatial::Split::Median
+//! [`Bvh::flat_nodes`]: meridian_mesh_core::spatial::Bvh::flat_nodes
+//!
 //! Both winding numbers walk their tree the same way: at each node a query either takes the
 //! node's far-field value, sums a leaf's elements exactly, or opens the node. A packet of nearby
 //! queries (consecutive in Morton order) walks once, carrying the mask of the queries still
 //! opening nodes: every query meets its nodes in the same order, and takes the same decisions,
 //! as it would alone, so a packet gives the same bits as one walk per query.
 
-use crate::bvh::MAX_DEPTH;
+use meridian_mesh_core::spatial::bvh::MEDIAN_MAX_DEPTH as MAX_DEPTH;
 
 /// One bit per query lane.
 pub(crate) type Mask = u32;

@@ -4,8 +4,8 @@ mod common;
 
 use common::{hemisphere, random_points};
 use meridian_inside_outside::{
-    ExpansionOrder, FastParams, FastWindingNumber, InsideOutsideError, OrientedPoints,
-    WindingNumber,
+    ExpansionOrder, FastParams, FastWindingNumber, InsideOutside, InsideOutsideError,
+    OrientedPoints, WindingNumber,
 };
 use meridian_mesh_core::{geometry, shapes};
 use nalgebra::Point3;
@@ -16,12 +16,12 @@ fn every_order_within_its_bound() {
     let mesh = shapes::torus(1.0, 0.3, 60, 30).expect("torus");
     let exact = WindingNumber::new(&mesh).expect("wn");
     let q = random_points(2000, -1.6, 1.6, 11);
-    let ex = exact.evaluate(&q).expect("exact");
+    let ex = exact.values(&q).expect("exact");
     let mut last_mean = f64::INFINITY;
     for order in [ExpansionOrder::Zeroth, ExpansionOrder::First, ExpansionOrder::Second] {
         let fwn = FastWindingNumber::new(&mesh, &FastParams { order, ..Default::default() })
             .expect("fwn");
-        let vb = fwn.evaluate_with_bounds(&q).expect("fast");
+        let vb = fwn.values_and_bounds(&q).expect("fast");
         let mut mean = 0.0;
         for ((w, b), e) in vb.iter().zip(&ex) {
             assert!((w - e).abs() <= b + 1e-12, "{order:?}: {w} vs {e}, bound {b}");
@@ -38,11 +38,11 @@ fn every_order_within_its_bound() {
 fn larger_beta_is_more_accurate() {
     let mesh = hemisphere(4);
     let q = random_points(1000, -1.5, 1.5, 12);
-    let ex = WindingNumber::new(&mesh).expect("wn").evaluate(&q).expect("exact");
+    let ex = WindingNumber::new(&mesh).expect("wn").values(&q).expect("exact");
     let err = |beta: f64| {
         let f =
             FastWindingNumber::new(&mesh, &FastParams { beta, ..Default::default() }).expect("f");
-        let w = f.evaluate(&q).expect("w");
+        let w = f.values(&q).expect("w");
         w.iter().zip(&ex).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
     };
     assert!(err(4.0) < err(2.0));
@@ -68,7 +68,7 @@ fn oriented_points_of_a_sphere() {
         (Point3::new(0.0, 1.6, 0.0), 0.0),
         (Point3::origin(), 1.0),
     ] {
-        let w = fwn.at(q);
+        let w = fwn.value(q);
         assert!((w - e).abs() < 0.02, "{q:?}: {w}");
     }
     // Estimated areas give nearly the same field.
@@ -79,8 +79,8 @@ fn oriented_points_of_a_sphere() {
         "{total}"
     );
     let f2 = FastWindingNumber::from_points(&est, &FastParams::default()).expect("fwn");
-    assert!((f2.at(Point3::new(0.1, 0.2, -0.3)) - 1.0).abs() < 0.05);
-    assert!(f2.at(Point3::new(0.0, 1.6, 0.0)).abs() < 0.05);
+    assert!((f2.value(Point3::new(0.1, 0.2, -0.3)) - 1.0).abs() < 0.05);
+    assert!(f2.value(Point3::new(0.0, 1.6, 0.0)).abs() < 0.05);
 }
 
 #[test]
@@ -105,7 +105,7 @@ fn bad_input_is_typed() {
     ));
     let f = FastWindingNumber::new(&s, &FastParams::default()).expect("fwn");
     assert!(matches!(
-        f.evaluate(&[Point3::new(0.0, f64::INFINITY, 0.0)]),
+        f.values(&[Point3::new(0.0, f64::INFINITY, 0.0)]),
         Err(InsideOutsideError::NonFiniteQuery { index: 0 })
     ));
 }
@@ -116,7 +116,7 @@ proptest! {
     fn fast_within_bound_of_exact(x in -2.0..2.0f64, y in -2.0..2.0f64, z in -2.0..2.0f64, beta in 1.2..4.0f64) {
         let mesh = hemisphere(3);
         let q = Point3::new(x, y, z);
-        let exact = WindingNumber::new(&mesh).expect("wn").at(q);
+        let exact = WindingNumber::new(&mesh).expect("wn").value(q);
         let f = FastWindingNumber::new(&mesh, &FastParams { beta, ..Default::default() }).expect("f");
         let (w, b) = f.value_and_bound(q);
         prop_assert!((w - exact).abs() <= b + 1e-12, "{} vs {}, bound {}", w, exact, b);
@@ -131,10 +131,10 @@ fn batched_evaluation_equals_single_queries_bit_for_bit() {
     for order in [ExpansionOrder::Zeroth, ExpansionOrder::First, ExpansionOrder::Second] {
         let f =
             FastWindingNumber::new(&mesh, &FastParams { order, ..Default::default() }).expect("f");
-        let w = f.evaluate(&q).expect("eval");
-        assert!(q.iter().zip(&w).all(|(q, w)| f.at(*q).to_bits() == w.to_bits()));
+        let w = f.values(&q).expect("eval");
+        assert!(q.iter().zip(&w).all(|(q, w)| f.value(*q).to_bits() == w.to_bits()));
         // Packets of Z-ordered queries, split over threads or not: the same bits.
-        let alone = one.install(|| f.evaluate(&q).expect("eval"));
+        let alone = one.install(|| f.values(&q).expect("eval"));
         assert!(alone.iter().zip(&w).all(|(a, b)| a.to_bits() == b.to_bits()));
     }
 }

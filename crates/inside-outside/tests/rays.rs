@@ -4,7 +4,7 @@ mod common;
 
 use common::random_points;
 use meridian_inside_outside::rays::{RayParams, RayTest};
-use meridian_inside_outside::{InsideOutsideError, WindingNumber};
+use meridian_inside_outside::{InsideOutside, InsideOutsideError, WindingNumber};
 use meridian_mesh_core::shapes;
 use nalgebra::Point3;
 
@@ -14,7 +14,7 @@ fn parity_and_votes_agree_with_gwn_away_from_the_surface() {
         [shapes::torus(1.0, 0.35, 48, 24).expect("torus"), shapes::icosphere(3).expect("sphere")]
     {
         let q = random_points(3000, -1.5, 1.5, 31);
-        let w = WindingNumber::new(&mesh).expect("wn").evaluate(&q).expect("w");
+        let w = WindingNumber::new(&mesh).expect("wn").values(&q).expect("w");
         let t = RayTest::new(&mesh, &RayParams::default()).expect("rays");
         let p = t.parities(&q).expect("p");
         let v = t.votes(&q).expect("v");

@@ -92,14 +92,16 @@ fn bench_queries(c: &mut Criterion) {
     let rs = rays(&arm, N_QUERIES, 2);
     let mut g = c.benchmark_group("queries_1M_armadillo");
     g.sample_size(10);
-    g.bench_function("closest_point", |b| b.iter(|| black_box(tree.closest_points(&qs).unwrap())));
+    g.bench_function("closest_point", |b| {
+        b.iter(|| black_box(tree.closest_points(&qs, None).unwrap()))
+    });
     if let Ok(sd) = SignedDistance::new(&arm) {
         g.bench_function("signed_distance", |b| {
             b.iter(|| black_box(sd.signed_distances(&qs).unwrap()))
         });
     }
     g.bench_function("ray_first_hit", |b| b.iter(|| black_box(tree.first_hits(&rs).unwrap())));
-    g.bench_function("ray_all_hits", |b| b.iter(|| black_box(tree.all_hits_batch(&rs).unwrap())));
+    g.bench_function("ray_all_hits", |b| b.iter(|| black_box(tree.all_hits_lists(&rs).unwrap())));
     g.finish();
 }
 

@@ -39,7 +39,7 @@ pub fn estimate_normals(
     let centroid = Point3::from(
         points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / points.len() as f64,
     );
-    let nn = tree.nearest_batch(points, k)?;
+    let nn = tree.k_nearest_lists(points, k)?;
     Ok(points
         .par_iter()
         .zip(nn.par_iter())

@@ -142,11 +142,11 @@ impl Target {
     ) -> Option<Pair> {
         match &self.kind {
             Kind::Mesh { bvh, normals } => {
-                let c = bvh.closest_point_within_scratch(x, max_distance, scratch).ok()??;
+                let c = bvh.closest_point_with(x, Some(max_distance), scratch).ok()??;
                 Some(Pair { q: c.point, n: normals[c.face as usize], d2: c.distance_squared })
             }
             Kind::Cloud { tree, slot_normals, .. } => {
-                let (slot, d2) = tree.nearest_slot_within(x, max_distance).ok()??;
+                let (slot, d2) = tree.nearest_slot(x, Some(max_distance)).ok()??;
                 let n = slot_normals.as_ref().map_or_else(Vector3::zeros, |n| n[slot]);
                 Some(Pair { q: tree.slot_point(slot), n, d2 })
             }

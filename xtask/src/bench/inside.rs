@@ -11,7 +11,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use meridian_inside_outside::rays::{RayParams, RayTest};
-use meridian_inside_outside::{FastParams, FastWindingNumber, WindingNumber};
+use meridian_inside_outside::{FastParams, FastWindingNumber, InsideOutside, WindingNumber};
 
 use super::cases::{Peer, Timed};
 use crate::validate::spatial::queries_n;
@@ -40,7 +40,7 @@ pub fn gwn_1m(path: &Path) -> Result<Timed> {
     let m = mesh(path)?;
     let (q, _) = queries_n(&m, N);
     Ok(Box::new(move || {
-        std::hint::black_box(WindingNumber::new(&m)?.evaluate(&q)?);
+        std::hint::black_box(WindingNumber::new(&m)?.values(&q)?);
         Ok(())
     }))
 }
@@ -51,7 +51,7 @@ pub fn fwn_1m(path: &Path) -> Result<Timed> {
     let (q, _) = queries_n(&m, N);
     let params = FastParams { beta: FAST_BETA, ..FastParams::default() };
     Ok(Box::new(move || {
-        std::hint::black_box(FastWindingNumber::new(&m, &params)?.evaluate(&q)?);
+        std::hint::black_box(FastWindingNumber::new(&m, &params)?.values(&q)?);
         Ok(())
     }))
 }

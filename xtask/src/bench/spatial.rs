@@ -50,13 +50,13 @@ pub fn closest_1m(path: &Path) -> Result<Timed> {
     let tree = MeshBvh::new(&mesh(path)?);
     let (p, _) = queries_n(tree.mesh(), N);
     Ok(Box::new(move || {
-        std::hint::black_box(tree.closest_points(&p)?);
+        std::hint::black_box(tree.closest_points(&p, None)?);
         Ok(())
     }))
 }
 
 /// A million first hits against a prebuilt tree, into an output buffer reused from run to run
-/// (`first_hits_into`: face, `t` and barycentric coordinates per ray). The peer returns only
+/// (`first_hits_with`: face, `t` and barycentric coordinates per ray). The peer returns only
 /// the face index per ray, in a fresh 8 MB array; a fresh `Vec` of our 48-byte hits would spend
 /// its time in page faults, which a caller casting batch after batch does not pay.
 pub fn rays_1m(path: &Path) -> Result<Timed> {
@@ -65,7 +65,7 @@ pub fn rays_1m(path: &Path) -> Result<Timed> {
     let rays: Vec<Ray> = p.iter().zip(&d).map(|(o, d)| Ray::new(*o, *d)).collect();
     let mut hits = Vec::with_capacity(N);
     Ok(Box::new(move || {
-        tree.first_hits_into(&rays, &mut hits)?;
+        tree.first_hits_with(&rays, &mut hits)?;
         std::hint::black_box(&hits);
         Ok(())
     }))

@@ -11,7 +11,9 @@
 //! diagonal from the surface).
 
 use anyhow::{Context, Result, bail};
-use meridian_inside_outside::{FastParams, FastWindingNumber, OrientedPoints, WindingNumber};
+use meridian_inside_outside::{
+    FastParams, FastWindingNumber, InsideOutside, OrientedPoints, WindingNumber,
+};
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_mesh_core::spatial::MeshBvh;
@@ -111,10 +113,10 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     let (p, _) = queries_n(m, N_QUERIES);
     let flat: Vec<[f64; 3]> = p.iter().map(|q| [q.x, q.y, q.z]).collect();
     ctx.compare_per_element("inside_queries", case, &flat[..], Tol::exact());
-    let exact = WindingNumber::new(m)?.evaluate(&p)?;
+    let exact = WindingNumber::new(m)?.values(&p)?;
     ctx.compare_per_element("winding_number", case, &exact[..], EXACT);
     let fast = FastWindingNumber::new(m, &FastParams::default())?;
-    let bounded = fast.evaluate_with_bounds(&p)?;
+    let bounded = fast.values_and_bounds(&p)?;
     let fw: Vec<f64> = bounded.iter().map(|b| b.0).collect();
     ctx.compare_per_element("fast_winding_number", case, &fw[..], FAST);
     if let Some((rows, wn)) = reference(case, "winding_number")? {
@@ -144,7 +146,7 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
         );
         derived(ctx, case, "fast_vs_exact", held == rows.len(), rows.len(), max, note);
         let cloud = FastWindingNumber::from_points(&vertex_cloud(m)?, &FastParams::default())?;
-        let cw = cloud.evaluate(&p)?;
+        let cw = cloud.values(&p)?;
         ctx.compare_per_element("cloud_fast_winding_number", case, &cw[..], CLOUD);
         let (cmax, cmean) = errors(&rows, &wn, &cw);
         let note =
@@ -155,7 +157,8 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
         ctx.seen.insert((case.name.clone(), "contains".to_owned()));
         let tree = MeshBvh::new(m);
         let sub: Vec<Point3<f64>> = rows.iter().map(|&r| p[r]).collect();
-        let d2: Vec<f64> = tree.closest_points(&sub)?.iter().map(|c| c.distance_squared).collect();
+        let closest = tree.closest_points(&sub, None)?;
+        let d2: Vec<f64> = closest.iter().flatten().map(|c| c.distance_squared).collect();
         let (lo, hi) = m.positions().iter().fold(
             ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
             |(mut lo, mut hi), q| {

@@ -118,7 +118,8 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
 
 fn closest(ctx: &mut Ctx, case: &MeshCase, tree: &MeshBvh, p: &[Point3<f64>]) -> Result<()> {
     let m = &case.mesh;
-    let ours = tree.closest_points(p)?;
+    // No limit: every query has a closest point.
+    let ours: Vec<_> = tree.closest_points(p, None)?.into_iter().flatten().collect();
     let d2: Vec<f64> = ours.iter().map(|c| c.distance_squared).collect();
     ctx.compare_per_element("closest_sqrd", case, &d2[..], DIST);
     let ref_faces = reference_rows(case, "closest_faces")?;

@@ -180,14 +180,13 @@ fn registration_step() -> CliResult {
 /// Step 6: the built-in torus with 1%, 5% and 10% of its faces removed (seed 7); the fraction of
 /// a 24³ grid whose inside/outside label still matches the closed torus's, per method.
 fn inside_outside_step() -> CliResult {
-    use meridian_inside_outside::holes::{holes_experiment, methods};
+    use meridian_inside_outside::testing::{METHODS, holes_experiment};
     const N: usize = 24;
     println!(
         "\n== inside-outside (torus with holes, {N}³ grid, seed 7): labels as the closed torus =="
     );
-    let names: Vec<&str> = methods().iter().map(|m| m.0).collect();
     print!("{:<8} {:>7}", "removed", "faces");
-    for name in &names {
+    for name in &METHODS {
         print!(" {name:>8}");
     }
     println!();

@@ -45,7 +45,9 @@ pub fn run(args: &Args) -> CliResult {
             )
         }
         None => {
-            let c = MeshBvh::new(&mesh).closest_points(&queries).map_err(in_points)?;
+            let c = MeshBvh::new(&mesh).closest_points(&queries, None).map_err(in_points)?;
+            // No limit: every query has a closest point.
+            let c: Vec<_> = c.into_iter().flatten().collect();
             let d: Vec<f64> = c.iter().map(|c| c.distance_squared.sqrt()).collect();
             (c, d, if args.unsigned { "unsigned" } else { "unsigned (the mesh is not closed)" })
         }

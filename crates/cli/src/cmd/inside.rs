@@ -8,9 +8,11 @@
 
 use std::path::{Path, PathBuf};
 
-use meridian_inside_outside::rays::RayParams;
-use meridian_inside_outside::segment::{Grid, Method, Segmentation, segment_points};
-use meridian_inside_outside::{FastParams, InsideOutsideError};
+use meridian_inside_outside::rays::{RayParams, RayTest};
+use meridian_inside_outside::segment::{Grid, Segmentation, segment_points};
+use meridian_inside_outside::{
+    FastParams, FastWindingNumber, InsideOutside, InsideOutsideError, WindingNumber,
+};
 use meridian_mesh_core::MeshError;
 use meridian_mesh_core::io::{self, values::Column};
 
@@ -57,15 +59,25 @@ fn err(path: &Path, e: InsideOutsideError) -> MeshError {
     }
 }
 
+/// The field of `method` over `mesh`.
+fn build(
+    mesh: &meridian_mesh_core::TriMesh,
+    method: MethodArg,
+) -> Result<Box<dyn InsideOutside>, InsideOutsideError> {
+    Ok(match method {
+        MethodArg::Gwn => Box::new(WindingNumber::new(mesh)?),
+        MethodArg::Fast => Box::new(FastWindingNumber::new(mesh, &FastParams::default())?),
+        MethodArg::Parity => {
+            Box::new(RayTest::new(mesh, &RayParams { rays: 1, ..RayParams::default() })?)
+        }
+        MethodArg::Rays => Box::new(RayTest::new(mesh, &RayParams::default())?),
+    })
+}
+
 /// Runs the classification.
 pub fn run(args: &Args) -> CliResult {
     let mesh = io::read(&args.mesh)?;
-    let method = match args.method {
-        MethodArg::Gwn => Method::Gwn,
-        MethodArg::Fast => Method::Fast(FastParams::default()),
-        MethodArg::Parity => Method::Parity,
-        MethodArg::Rays => Method::Rays(RayParams::default()),
-    };
+    let field = build(&mesh, args.method).map_err(|e| err(&args.mesh, e))?;
     let (queries, source) = match (&args.points, args.grid) {
         (Some(p), _) => (io::points::read_points(p)?.points, p.as_path()),
         (None, Some(n)) => {
@@ -86,7 +98,7 @@ pub fn run(args: &Args) -> CliResult {
         }
     };
     let Segmentation { values, inside } =
-        segment_points(&mesh, &queries, &method).map_err(|e| err(source, e))?;
+        segment_points(field.as_ref(), &queries).map_err(|e| err(source, e))?;
     let inside: Vec<f64> = inside.iter().map(|&b| f64::from(u8::from(b))).collect();
     io::values::write_values(
         &args.out,

@@ -67,13 +67,15 @@ pub fn surface_distances(mesh: &TriMesh, reference: &TriMesh) -> Result<Distance
     let to_points =
         |m: &TriMesh| -> Vec<Point3<f64>> { referenced(m).into_iter().map(Point3::from).collect() };
     let d_ab: Vec<f64> = MeshBvh::new(reference)
-        .closest_points(&to_points(mesh))?
+        .closest_points(&to_points(mesh), None)?
         .iter()
+        .flatten() // no limit: every query has a closest point
         .map(|c| c.distance_squared.sqrt())
         .collect();
     let back = MeshBvh::new(mesh)
-        .closest_points(&to_points(reference))?
+        .closest_points(&to_points(reference), None)?
         .iter()
+        .flatten()
         .map(|c| c.distance_squared.sqrt())
         .fold(0.0, f64::max);
     Ok(summarise(&d_ab, back))

@@ -18,12 +18,14 @@ mod points;
 use std::f64::consts::{PI, TAU};
 
 use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::spatial::bvh::{Aabb, Bvh, FlatNode, Split, triangle_bounds};
 use nalgebra::Point3;
 use rayon::prelude::*;
 
-use crate::bvh::{Bvh, triangle_boxes};
 use crate::error::{InsideOutsideError, Result};
+use crate::field::InsideOutside;
 use crate::query::{BLOCK, check_queries, map_blocks};
+use crate::simd;
 use crate::solid_angle::TriangleSoa;
 use crate::turns::Turns;
 use crate::walk::{Mask, each, lanes, walk};
@@ -118,13 +120,13 @@ enum Near {
 /// The fast winding number of a triangle mesh or an oriented point cloud.
 ///
 /// ```
-/// use meridian_inside_outside::{FastParams, FastWindingNumber};
+/// use meridian_inside_outside::{FastParams, FastWindingNumber, InsideOutside};
 /// use nalgebra::Point3;
 /// let torus = meridian_mesh_core::shapes::torus(1.0, 0.3, 48, 24)?;
 /// let fwn = FastWindingNumber::new(&torus, &FastParams::default())?;
 /// let (w, bound) = fwn.value_and_bound(Point3::new(1.0, 0.0, 0.0));
 /// assert!((w - 1.0).abs() <= bound + 1e-9 && (w - 1.0).abs() < 0.05);
-/// assert!(fwn.at(Point3::origin()).abs() < 0.05); // the hole
+/// assert!(fwn.value(Point3::origin()).abs() < 0.05); // the hole
 /// # Ok::<(), meridian_inside_outside::InsideOutsideError>(())
 /// ```
 #[derive(Clone, Debug)]
@@ -162,9 +164,11 @@ impl FastWindingNumber {
         if mesh.n_faces() == 0 {
             return Err(InsideOutsideError::Empty { what: "the mesh has no faces" });
         }
-        let (lo, hi, cen) = triangle_boxes(mesh.positions(), mesh.faces());
-        let bvh = Bvh::build(&lo, &hi, &cen, params.leaf_size);
-        let tris = TriangleSoa::gather(mesh.positions(), mesh.faces(), &bvh.order);
+        let (bounds, centroids) = triangle_bounds(mesh);
+        let split = Split::Median { leaf_size: params.leaf_size };
+        let bvh = Bvh::from_bounds_with(&bounds, &centroids, split);
+        let tris = TriangleSoa::gather(mesh.positions(), mesh.faces(), bvh.primitives());
+        let flat = bvh.flat_nodes(&bounds);
         // Per-triangle data in hierarchy order: area, unit normal, centroid, covariance/area.
         let data: Vec<TriangleMoments> = (0..tris.len())
             .into_par_iter()
@@ -198,7 +202,7 @@ impl FastWindingNumber {
                 (0.5 * len, n, c, cov)
             })
             .collect();
-        let (hot, nodes) = expansions(&bvh, params.beta, |s, e| {
+        let (hot, nodes) = expansions(&flat, params.beta, |s, e| {
             data[s..e].iter().map(|&(area, normal, centroid, cov)| Element {
                 area,
                 normal,
@@ -216,10 +220,12 @@ impl FastWindingNumber {
     pub fn from_points(points: &OrientedPoints, params: &FastParams) -> Result<Self> {
         check_params(params)?;
         let pos: Vec<[f64; 3]> = points.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
-        let bvh = Bvh::build(&pos, &pos, &pos, params.leaf_size);
+        let bounds: Vec<Aabb> = pos.iter().map(|&p| Aabb { min: p, max: p }).collect();
+        let split = Split::Median { leaf_size: params.leaf_size };
+        let bvh = Bvh::from_bounds_with(&bounds, &pos, split);
         let mut soa: [Vec<f64>; 6] = Default::default();
         let mut data = Vec::with_capacity(pos.len());
-        for &i in &bvh.order {
+        for &i in bvh.primitives() {
             let i = i as usize;
             let (p, n, a) = (pos[i], points.normals()[i], points.areas()[i]);
             for d in 0..3 {
@@ -228,7 +234,7 @@ impl FastWindingNumber {
             }
             data.push((p, a, [n.x, n.y, n.z]));
         }
-        let (hot, nodes) = expansions(&bvh, params.beta, |s, e| {
+        let (hot, nodes) = expansions(&bvh.flat_nodes(&bounds), params.beta, |s, e| {
             data[s..e].iter().map(|&(centroid, area, normal)| Element {
                 area,
                 normal,
@@ -244,35 +250,17 @@ impl FastWindingNumber {
         Self { hot, far, nodes, near, order }
     }
 
-    /// The fast winding number at `q`, without input checks.
-    pub fn at(&self, q: Point3<f64>) -> f64 {
-        self.single::<false>(q).0
-    }
-
     /// The fast winding number at `q` and a bound on its distance from the exact one (the sum of
     /// the truncation bounds of the expansions used; leaves are exact).
     pub fn value_and_bound(&self, q: Point3<f64>) -> (f64, f64) {
         self.single::<true>(q)
     }
 
-    /// The fast winding number at every query, in parallel (the same bits for any thread count,
-    /// and as [`FastWindingNumber::at`]).
-    ///
-    /// # Errors
-    /// [`InsideOutsideError::NonFiniteQuery`] for a NaN or infinite coordinate.
-    pub fn evaluate(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
-        match self.order {
-            ExpansionOrder::Zeroth => map_blocks(queries, |q, o| self.dispatch::<0>(q, o)),
-            ExpansionOrder::First => map_blocks(queries, |q, o| self.dispatch::<1>(q, o)),
-            ExpansionOrder::Second => map_blocks(queries, |q, o| self.dispatch::<2>(q, o)),
-        }
-    }
-
     /// Values and error bounds at every query, in parallel.
     ///
     /// # Errors
-    /// As [`FastWindingNumber::evaluate`].
-    pub fn evaluate_with_bounds(&self, queries: &[Point3<f64>]) -> Result<Vec<(f64, f64)>> {
+    /// As [`InsideOutside::values`].
+    pub fn values_and_bounds(&self, queries: &[Point3<f64>]) -> Result<Vec<(f64, f64)>> {
         check_queries(queries)?;
         Ok(queries.par_iter().map(|&q| self.value_and_bound(q)).collect())
     }
@@ -288,13 +276,14 @@ impl FastWindingNumber {
         (acc.value(0), acc.bound[0])
     }
 
-    /// [`Self::eval_block`], compiled for wider vectors where the CPU has them. Rust never fuses
-    /// a multiply and an add on its own, so both versions give the same bits.
+    /// [`Self::eval_block`], compiled for wider vectors where the CPU has them (capped by
+    /// `MERIDIAN_SIMD`, see [`crate::simd`]). Rust never fuses a multiply and an add on its own,
+    /// so every version gives the same bits.
     #[inline]
     fn dispatch<const P: usize>(&self, qs: &[[f64; 3]], out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F, checked just above.
+        if simd::level() >= simd::Level::Avx512 {
+            // SAFETY: the CPU has AVX-512F (`simd::level` never exceeds what it detected).
             #[allow(unsafe_code)]
             unsafe {
                 self.eval_block_avx512::<P>(qs, out)
@@ -302,8 +291,8 @@ impl FastWindingNumber {
             return;
         }
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2, checked just above.
+        if simd::level() >= simd::Level::Avx2 {
+            // SAFETY: the CPU has AVX2 (`simd::level` never exceeds what it detected).
             #[allow(unsafe_code)]
             unsafe {
                 self.eval_block_avx2::<P>(qs, out)
@@ -473,36 +462,53 @@ impl FastWindingNumber {
     }
 }
 
+/// The fast winding number: [`InsideOutside::value`] at one query (without input checks),
+/// [`InsideOutside::values`] for a batch in packets of nearby queries, in parallel, with the same
+/// bits for any thread count and as one query at a time.
+impl InsideOutside for FastWindingNumber {
+    fn value(&self, q: Point3<f64>) -> f64 {
+        self.single::<false>(q).0
+    }
+
+    fn values(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
+        match self.order {
+            ExpansionOrder::Zeroth => map_blocks(queries, |q, o| self.dispatch::<0>(q, o)),
+            ExpansionOrder::First => map_blocks(queries, |q, o| self.dispatch::<1>(q, o)),
+            ExpansionOrder::Second => map_blocks(queries, |q, o| self.dispatch::<2>(q, o)),
+        }
+    }
+}
+
 /// One expansion per node: the leaves' from their elements (in parallel), every other node's
 /// by merging its children's (children follow their parent in pre-order, so a reverse sweep
 /// meets them first), then thresholds and expansions in parallel.
-fn expansions<I, F>(bvh: &Bvh, beta: f64, elements: F) -> (Vec<Hot>, Vec<Expansion>)
+fn expansions<I, F>(nodes: &[FlatNode], beta: f64, elements: F) -> (Vec<Hot>, Vec<Expansion>)
 where
     I: Iterator<Item = Element>,
     F: Fn(usize, usize) -> I + Sync,
 {
-    let mut raw: Vec<Moments> = bvh
-        .nodes
+    let mut raw: Vec<Moments> = nodes
         .par_iter()
         .map(|n| {
             let (s, e) = (n.start as usize, n.end as usize);
             if n.is_leaf() {
-                Moments::of(|| elements(s, e), n.lo, n.hi)
+                Moments::of(|| elements(s, e), n.bounds.min, n.bounds.max)
             } else {
                 Moments::default()
             }
         })
         .collect();
-    for (i, n) in bvh.nodes.iter().enumerate().rev() {
+    for (i, n) in nodes.iter().enumerate().rev() {
         if !n.is_leaf() {
-            raw[i] = Moments::merge(&raw[i + 1], &raw[n.right as usize], n.lo, n.hi);
+            let (lo, hi) = (n.bounds.min, n.bounds.max);
+            raw[i] = Moments::merge(&raw[i + 1], &raw[n.right as usize], lo, hi);
         }
     }
-    bvh.nodes
+    nodes
         .par_iter()
         .zip(&raw)
         .map(|(n, m)| {
-            let (mut hot, x) = m.finish(n.lo, n.hi, beta);
+            let (mut hot, x) = m.finish(n.bounds.min, n.bounds.max, beta);
             hot.start = n.start;
             hot.end = n.end;
             hot.right = n.right;

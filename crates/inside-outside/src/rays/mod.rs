@@ -33,6 +33,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
 use crate::error::{InsideOutsideError, Result};
+use crate::field::InsideOutside;
 use crate::query::{BLOCK, check_queries, map_blocks};
 
 /// From this many queries, each direction buckets them by grid cell before casting
@@ -43,6 +44,19 @@ const BUCKET_FROM: usize = 4096;
 const QUERY_CHUNK: usize = 4096;
 use grid::DirectionGrid;
 use rayon::prelude::*;
+
+/// Multi-ray voting as an [`InsideOutside`] field: the value is the fraction of all
+/// [`RayTest::directions`] with an odd crossing count ([`RayTest::votes`]); a test with one
+/// direction is the parity test. [`InsideOutside::value`] gives NaN for a non-finite query.
+impl InsideOutside for RayTest {
+    fn value(&self, q: Point3<f64>) -> f64 {
+        self.votes(&[q]).map_or(f64::NAN, |v| v[0])
+    }
+
+    fn values(&self, queries: &[Point3<f64>]) -> Result<Vec<f64>> {
+        self.votes(queries)
+    }
+}
 
 /// Parameters of [`RayTest`].
 #[derive(Clone, Debug, PartialEq)]

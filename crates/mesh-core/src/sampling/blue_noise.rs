@@ -88,7 +88,7 @@ pub fn sample_blue_noise(
     }
     let points: Vec<_> = candidates.iter().map(|s| s.point).collect();
     let tree = KdTree::new(&points)?;
-    let neighbours = tree.within_batch(&points, radius)?;
+    let neighbours = tree.in_radius_lists(&points, radius)?;
     let weight = |d2: f64| {
         let d = d2.sqrt().max(d_min);
         // Never 0 below the radius (no underflow), so a weight is 0 exactly when no neighbour is left.
@@ -215,7 +215,7 @@ mod tests {
     fn min_distance(s: &[SurfaceSample]) -> Result<f64> {
         let pts: Vec<_> = s.iter().map(|s| s.point).collect();
         let tree = KdTree::new(&pts)?;
-        let nn = tree.nearest_batch(&pts, 2)?;
+        let nn = tree.k_nearest_lists(&pts, 2)?;
         Ok(nn.iter().map(|n| n[1].distance_squared.sqrt()).fold(f64::INFINITY, f64::min))
     }
 

@@ -14,6 +14,14 @@
 //! split of least surface-area cost (MacDonald and Booth 1990; binning after Wald 2007). Subtrees
 //! above [`PAR_THRESHOLD`] triangles are built with `rayon::join`. The result does not depend on
 //! the thread count: every decision is a function of the node's triangles only.
+//!
+//! [`Split::Median`] builds the other tree the workspace needs: median splits along the longest
+//! centroid extent, a balanced tree at most [`MEDIAN_MAX_DEPTH`] deep. The winding numbers of
+//! `meridian-inside-outside` walk it with packets of queries on fixed-size stacks and keep one
+//! expansion (or boundary cap) per node, which [`Bvh::flat_nodes`] serves: every node's exact
+//! `f64` box, its contiguous range of the permutation and its right child. SAH's leaner trees
+//! answer rays and closest points faster; a balanced tree with leaves of a chosen size is what a
+//! per-node far field wants (its cost is per node, its accuracy is per leaf).
 
 use nalgebra::Point3;
 use rayon::prelude::*;
@@ -26,6 +34,48 @@ pub const BINS: usize = 16;
 pub const MAX_LEAF: usize = 8;
 /// Subtrees with more triangles than this are built in parallel.
 pub const PAR_THRESHOLD: usize = 4096;
+/// Deepest tree [`Split::Median`] builds (a leaf this deep keeps all its primitives): traversal
+/// stacks of median trees are sized from it.
+pub const MEDIAN_MAX_DEPTH: usize = 60;
+
+/// How a node's primitives are split between its children.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Split {
+    /// Binned surface-area heuristic, leaves of one to [`MAX_LEAF`] primitives: the tree of ray
+    /// casting and closest points.
+    #[default]
+    Sah,
+    /// At the median centroid along the longest centroid extent (ties by index), until a node has
+    /// at most `leaf_size` primitives (`0` counts as `1`): a balanced tree, at most
+    /// [`MEDIAN_MAX_DEPTH`] deep, whose shape depends on the primitive count alone.
+    Median {
+        /// Most primitives per leaf.
+        leaf_size: usize,
+    },
+}
+
+/// A node as the per-node algorithms read it ([`Bvh::flat_nodes`]): its exact box, its range of
+/// [`Bvh::primitives`] and its right child.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlatNode {
+    /// The smallest box holding the node's primitives' boxes (exact, not rounded to `f32`).
+    pub bounds: Aabb,
+    /// First entry of [`Bvh::primitives`] under the node.
+    pub start: u32,
+    /// One past the last entry under the node.
+    pub end: u32,
+    /// Index of the right child, `0` for a leaf (the root is nobody's child); the left child of
+    /// an internal node is the next node.
+    pub right: u32,
+}
+
+impl FlatNode {
+    /// True for a leaf.
+    #[inline(always)]
+    pub fn is_leaf(&self) -> bool {
+        self.right == 0
+    }
+}
 
 /// An axis-aligned box in `f64`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -181,22 +231,24 @@ impl Bvh {
     /// # Ok::<(), meridian_mesh_core::MeshError>(())
     /// ```
     pub fn build(mesh: &TriMesh) -> Self {
-        let (bounds, centroids): (Vec<Aabb>, Vec<[f64; 3]>) = (0..mesh.n_faces())
-            .into_par_iter()
-            .map(|f| {
-                let mut b = Aabb::EMPTY;
-                for p in mesh.triangle(f) {
-                    b.grow_point(&[p.x, p.y, p.z]);
-                }
-                let c = [
-                    0.5 * (b.min[0] + b.max[0]),
-                    0.5 * (b.min[1] + b.max[1]),
-                    0.5 * (b.min[2] + b.max[2]),
-                ];
-                (b, c)
-            })
-            .unzip();
-        Self::from_bounds(&bounds, &centroids)
+        Self::build_with(mesh, Split::Sah)
+    }
+
+    /// Builds the tree over every face of `mesh` with the given split rule; the triangles'
+    /// boxes are [`triangle_bounds`].
+    ///
+    /// ```
+    /// use meridian_mesh_core::{shapes, spatial::bvh::{Bvh, Split}};
+    /// let mesh = shapes::icosphere(3)?;
+    /// let bvh = Bvh::build_with(&mesh, Split::Median { leaf_size: 8 });
+    /// let nodes = bvh.flat_nodes(&meridian_mesh_core::spatial::bvh::triangle_bounds(&mesh).0);
+    /// assert_eq!((nodes[0].start, nodes[0].end), (0, mesh.n_faces() as u32));
+    /// assert!(nodes.iter().all(|n| !n.is_leaf() || n.end - n.start <= 8));
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    pub fn build_with(mesh: &TriMesh, split: Split) -> Self {
+        let (bounds, centroids) = triangle_bounds(mesh);
+        Self::from_bounds_with(&bounds, &centroids, split)
     }
 
     /// Builds the tree over arbitrary primitives given their boxes and reference points (the
@@ -206,6 +258,15 @@ impl Bvh {
     /// When the lengths differ or are zero (a contract between our modules).
     #[track_caller]
     pub fn from_bounds(bounds: &[Aabb], centroids: &[[f64; 3]]) -> Self {
+        Self::from_bounds_with(bounds, centroids, Split::Sah)
+    }
+
+    /// [`Bvh::from_bounds`] with the given split rule.
+    ///
+    /// # Panics
+    /// When the lengths differ or are zero (a contract between our modules).
+    #[track_caller]
+    pub fn from_bounds_with(bounds: &[Aabb], centroids: &[[f64; 3]], split: Split) -> Self {
         assert!(
             !bounds.is_empty() && bounds.len() == centroids.len(),
             "Bvh::from_bounds: bad input"
@@ -216,7 +277,16 @@ impl Bvh {
             .enumerate()
             .map(|(i, (b, c))| PrimRef { bounds: *b, centroid: *c, id: i as u32 })
             .collect();
-        let nodes = build_node(&mut refs, 0);
+        let nodes = match split {
+            Split::Sah => build_node(&mut refs, 0),
+            Split::Median { leaf_size } => {
+                let median = Median { leaf_size: leaf_size.max(1) };
+                let empty = Node { min: [0.0; 3], max: [0.0; 3], first: 0, count: 0 };
+                let mut nodes = vec![empty; median.count(refs.len(), 0)];
+                median.fill(&mut refs, &mut nodes, 0, 0);
+                nodes
+            }
+        };
         let prims = refs.iter().map(|r| r.id).collect();
         Bvh { nodes, prims }
     }
@@ -241,6 +311,136 @@ impl Bvh {
     pub fn bounds(&self) -> Aabb {
         self.nodes[0].bounds()
     }
+
+    /// Every node with its exact box, its range of [`Bvh::primitives`] and its right child, in
+    /// the order of [`Bvh::nodes`]. `bounds` are the primitives' boxes the tree was built from
+    /// (indexed by primitive); the node boxes are their unions, in `f64`, where [`Node::bounds`]
+    /// is rounded outward to `f32`. Every node's primitives are contiguous in the permutation
+    /// (the builders partition it in place), leaves and internal nodes alike.
+    ///
+    /// # Panics
+    /// When `bounds` is shorter than the primitive count (a contract between our modules).
+    pub fn flat_nodes(&self, bounds: &[Aabb]) -> Vec<FlatNode> {
+        let mut out =
+            vec![FlatNode { bounds: Aabb::EMPTY, start: 0, end: 0, right: 0 }; self.nodes.len()];
+        // Children follow their parent, so a reverse sweep meets them first.
+        for i in (0..self.nodes.len()).rev() {
+            let node = &self.nodes[i];
+            out[i] = if node.is_leaf() {
+                let range = node.leaf_range();
+                let mut b = Aabb::EMPTY;
+                for &p in &self.prims[range.clone()] {
+                    b.grow(&bounds[p as usize]);
+                }
+                FlatNode { bounds: b, start: range.start as u32, end: range.end as u32, right: 0 }
+            } else {
+                let right = node.right_child(i);
+                let (l, r) = (&out[i + 1], &out[right]);
+                let mut b = l.bounds;
+                b.grow(&r.bounds);
+                FlatNode { bounds: b, start: l.start, end: r.end, right: right as u32 }
+            };
+        }
+        out
+    }
+}
+
+/// Every face's box and the box's centre (the point the builders split by), in parallel.
+pub fn triangle_bounds(mesh: &TriMesh) -> (Vec<Aabb>, Vec<[f64; 3]>) {
+    (0..mesh.n_faces())
+        .into_par_iter()
+        .map(|f| {
+            let mut b = Aabb::EMPTY;
+            for p in mesh.triangle(f) {
+                b.grow_point(&[p.x, p.y, p.z]);
+            }
+            let c = [
+                0.5 * (b.min[0] + b.max[0]),
+                0.5 * (b.min[1] + b.max[1]),
+                0.5 * (b.min[2] + b.max[2]),
+            ];
+            (b, c)
+        })
+        .unzip()
+}
+
+/// The box of some primitives and the box of their centroids; large runs in parallel chunks
+/// (merging boxes is exact, so the result is the serial one).
+fn span(refs: &[PrimRef]) -> (Aabb, Aabb) {
+    let serial = |refs: &[PrimRef]| {
+        let mut bounds = Aabb::EMPTY;
+        let mut cbounds = Aabb::EMPTY;
+        for r in refs {
+            bounds.grow(&r.bounds);
+            cbounds.grow_point(&r.centroid);
+        }
+        (bounds, cbounds)
+    };
+    if refs.len() > PAR_BIN {
+        refs.par_chunks(PAR_BIN / 4).map(serial).reduce(
+            || (Aabb::EMPTY, Aabb::EMPTY),
+            |(mut a, mut b), (c, d)| {
+                a.grow(&c);
+                b.grow(&d);
+                (a, b)
+            },
+        )
+    } else {
+        serial(refs)
+    }
+}
+
+/// The median builder ([`Split::Median`]). The tree's shape depends on the primitive count
+/// alone, so every subtree's place in the pre-order array is known before it is built: the two
+/// halves of a large node are built in parallel, each into its own slice of the node array.
+struct Median {
+    leaf_size: usize,
+}
+
+impl Median {
+    /// Nodes of the subtree over `n` primitives at `depth`.
+    fn count(&self, n: usize, depth: usize) -> usize {
+        if n <= self.leaf_size || depth + 1 >= MEDIAN_MAX_DEPTH {
+            1
+        } else {
+            1 + self.count(n / 2, depth + 1) + self.count(n - n / 2, depth + 1)
+        }
+    }
+
+    /// Builds the subtree over `refs` (entries `offset..` of the permutation) into `nodes`.
+    fn fill(&self, refs: &mut [PrimRef], nodes: &mut [Node], offset: usize, depth: usize) {
+        let n = refs.len();
+        let (bounds, cb) = span(refs);
+        if n <= self.leaf_size || depth + 1 >= MEDIAN_MAX_DEPTH {
+            nodes[0] = Node::new(&bounds, offset as u32, n as u32);
+            return;
+        }
+        let extent = [0, 1, 2].map(|a| cb.max[a] - cb.min[a]);
+        let axis = if extent[0] >= extent[1] && extent[0] >= extent[2] {
+            0
+        } else if extent[1] >= extent[2] {
+            1
+        } else {
+            2
+        };
+        let mid = n / 2;
+        // Ties broken by index, so the tree does not depend on the unstable selection's whims.
+        refs.select_nth_unstable_by(mid, |a, b| {
+            a.centroid[axis].total_cmp(&b.centroid[axis]).then(a.id.cmp(&b.id))
+        });
+        let left_nodes = self.count(mid, depth + 1);
+        nodes[0] = Node::new(&bounds, (1 + left_nodes) as u32, 0);
+        let (ln, rn) = nodes[1..].split_at_mut(left_nodes);
+        let (lo, hi) = refs.split_at_mut(mid);
+        let mut left = move || self.fill(lo, ln, offset, depth + 1);
+        let mut right = move || self.fill(hi, rn, offset + mid, depth + 1);
+        if n > PAR_THRESHOLD {
+            rayon::join(left, right);
+        } else {
+            left();
+            right();
+        }
+    }
 }
 
 /// Builds the subtree of `refs` (which start at `offset` in the full permutation) and returns
@@ -253,27 +453,7 @@ fn build_node(refs: &mut [PrimRef], offset: usize) -> Vec<Node> {
 
 fn build_into(refs: &mut [PrimRef], offset: usize, out: &mut Vec<Node>) {
     let n = refs.len();
-    let span = |refs: &[PrimRef]| {
-        let mut bounds = Aabb::EMPTY;
-        let mut cbounds = Aabb::EMPTY;
-        for r in refs {
-            bounds.grow(&r.bounds);
-            cbounds.grow_point(&r.centroid);
-        }
-        (bounds, cbounds)
-    };
-    let (bounds, cbounds) = if n > PAR_BIN {
-        refs.par_chunks(PAR_BIN / 4).map(span).reduce(
-            || (Aabb::EMPTY, Aabb::EMPTY),
-            |(mut a, mut b), (c, d)| {
-                a.grow(&c);
-                b.grow(&d);
-                (a, b)
-            },
-        )
-    } else {
-        span(refs)
-    };
+    let (bounds, cbounds) = span(refs);
     let leaf = |out: &mut Vec<Node>| out.push(Node::new(&bounds, offset as u32, n as u32));
     if n <= 2 {
         return leaf(out);
@@ -484,6 +664,64 @@ mod tests {
         let bvh = Bvh::build(&mesh);
         check_tree(&mesh, &bvh);
         Ok(())
+    }
+
+    /// Point primitives on a scrambled lattice, enough for the parallel splits.
+    fn points(n: usize) -> (Vec<Aabb>, Vec<[f64; 3]>) {
+        let c: Vec<[f64; 3]> = (0..n)
+            .map(|i| [(i * 7919 % 10007) as f64, (i * 31 % 97) as f64, (i % 13) as f64])
+            .collect();
+        (c.iter().map(|p| Aabb { min: *p, max: *p }).collect(), c)
+    }
+
+    #[test]
+    fn median_tree_is_balanced_nested_and_ranged() {
+        let (b, c) = points(3 * PAR_THRESHOLD + 5);
+        let bvh = Bvh::from_bounds_with(&b, &c, Split::Median { leaf_size: 4 });
+        let flat = bvh.flat_nodes(&b);
+        assert_eq!(flat.len(), bvh.nodes().len());
+        assert_eq!((flat[0].start, flat[0].end), (0, c.len() as u32));
+        let mut seen = vec![0; c.len()];
+        for (i, n) in flat.iter().enumerate() {
+            assert_eq!(n.is_leaf(), bvh.nodes()[i].is_leaf());
+            let prims = &bvh.primitives()[n.start as usize..n.end as usize];
+            if n.is_leaf() {
+                assert!(n.end - n.start <= 4 && n.end > n.start);
+                assert_eq!(bvh.nodes()[i].leaf_range(), n.start as usize..n.end as usize);
+                prims.iter().for_each(|&p| seen[p as usize] += 1);
+            } else {
+                let (l, r) = (&flat[i + 1], &flat[n.right as usize]);
+                assert_eq!((l.start, l.end, r.start, r.end), (n.start, l.end, l.end, n.end));
+                // Median: the halves differ by at most one primitive.
+                assert!((l.end - l.start).abs_diff(r.end - r.start) <= 1);
+            }
+            // The exact box is the union of the primitives' boxes, inside the rounded one.
+            let mut u = Aabb::EMPTY;
+            prims.iter().for_each(|&p| u.grow(&b[p as usize]));
+            assert_eq!(u, n.bounds);
+            let r = bvh.nodes()[i].bounds();
+            assert!((0..3).all(|k| r.min[k] <= u.min[k] && u.max[k] <= r.max[k]));
+        }
+        assert!(seen.iter().all(|&s| s == 1));
+    }
+
+    #[test]
+    fn median_tree_is_the_same_for_any_thread_count() {
+        let (b, c) = points(5 * PAR_THRESHOLD);
+        let with = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+            pool.install(|| Bvh::from_bounds_with(&b, &c, Split::Median { leaf_size: 8 }))
+        };
+        assert_eq!(with(1), with(3));
+        // A triangle mesh, and SAH trees get exact ranges too.
+        let mesh = shapes::torus(1.0, 0.3, 64, 32).expect("torus");
+        let (tb, _) = triangle_bounds(&mesh);
+        for split in [Split::Sah, Split::Median { leaf_size: 0 }] {
+            let bvh = Bvh::build_with(&mesh, split);
+            check_tree(&mesh, &bvh);
+            let flat = bvh.flat_nodes(&tb);
+            assert_eq!((flat[0].start, flat[0].end), (0, mesh.n_faces() as u32));
+        }
     }
 
     #[test]

@@ -54,93 +54,67 @@ impl ClosestScratch {
 }
 
 impl MeshBvh {
-    /// Closest point of the mesh to `p`.
+    /// Closest point of the mesh to `p`; with `max_distance`, `None` when nothing is that close
+    /// (the limit also prunes the search). Without a limit the answer is always `Some`.
     ///
     /// # Errors
-    /// [`MeshError::NonFiniteQuery`] when `p` has a NaN or infinite coordinate.
-    pub fn closest_point(&self, p: &Point3<f64>) -> Result<Closest> {
-        check_finite(std::slice::from_ref(p))?;
-        let mut stack = Vec::with_capacity(64);
-        // Finite query, non-empty mesh: some triangle is always within an infinite radius.
-        self.nearest(p, f64::INFINITY, &mut stack).ok_or(MeshError::NonFiniteQuery { index: 0 })
-    }
-
-    /// Closest point of the mesh to `p` if it is within `max_distance`, else `None`.
-    ///
-    /// # Errors
-    /// [`MeshError::NonFiniteQuery`]; [`MeshError::InvalidArgument`] for a negative or NaN
-    /// `max_distance`.
-    pub fn closest_point_within(
+    /// [`MeshError::NonFiniteQuery`] when `p` has a NaN or infinite coordinate;
+    /// [`MeshError::InvalidArgument`] for a negative or NaN `max_distance`.
+    pub fn closest_point(
         &self,
         p: &Point3<f64>,
-        max_distance: f64,
+        max_distance: Option<f64>,
     ) -> Result<Option<Closest>> {
-        check_radius(max_distance)?;
-        check_finite(std::slice::from_ref(p))?;
-        Ok(self.nearest(p, max_distance * max_distance, &mut Vec::with_capacity(64)))
+        self.closest_point_with(p, max_distance, &mut ClosestScratch::new())
     }
 
-    /// [`MeshBvh::closest_point_within`] with a caller-owned traversal stack: no allocation once
-    /// the scratch has grown to the tree's depth.
+    /// [`MeshBvh::closest_point`] with a caller-owned traversal stack: no allocation once the
+    /// scratch has grown to the tree's depth.
     ///
     /// ```
     /// use meridian_mesh_core::{shapes, spatial::{ClosestScratch, MeshBvh}, nalgebra::Point3};
     /// let tree = MeshBvh::new(&shapes::icosphere(2)?);
     /// let mut scratch = ClosestScratch::new();
     /// let far = Point3::new(3.0, 0.0, 0.0);
-    /// assert!(tree.closest_point_within_scratch(&far, 1.0, &mut scratch)?.is_none());
-    /// assert!(tree.closest_point_within_scratch(&far, 2.5, &mut scratch)?.is_some());
+    /// assert!(tree.closest_point_with(&far, Some(1.0), &mut scratch)?.is_none());
+    /// assert!(tree.closest_point_with(&far, Some(2.5), &mut scratch)?.is_some());
     /// # Ok::<(), meridian_mesh_core::MeshError>(())
     /// ```
     ///
     /// # Errors
-    /// As [`MeshBvh::closest_point_within`].
-    pub fn closest_point_within_scratch(
+    /// As [`MeshBvh::closest_point`].
+    pub fn closest_point_with(
         &self,
         p: &Point3<f64>,
-        max_distance: f64,
+        max_distance: Option<f64>,
         scratch: &mut ClosestScratch,
     ) -> Result<Option<Closest>> {
-        check_radius(max_distance)?;
+        let r2 = squared_limit(max_distance)?;
         check_finite(std::slice::from_ref(p))?;
-        Ok(self.nearest(p, max_distance * max_distance, &mut scratch.stack))
+        Ok(self.nearest(p, r2, &mut scratch.stack))
     }
 
-    /// Closest points of many queries, in parallel; output in input order.
+    /// Closest points of many queries, in parallel, in input order (`None` where `max_distance`
+    /// is given and nothing is that close).
     ///
     /// ```
     /// use meridian_mesh_core::{shapes, spatial::MeshBvh, nalgebra::Point3};
     /// let tree = MeshBvh::new(&shapes::icosphere(2)?);
-    /// let c = tree.closest_points(&[Point3::origin(), Point3::new(3.0, 0.0, 0.0)])?;
-    /// let d = c[1].distance_squared.sqrt();
+    /// let c = tree.closest_points(&[Point3::origin(), Point3::new(3.0, 0.0, 0.0)], None)?;
+    /// let d = c[1].expect("no limit").distance_squared.sqrt();
     /// assert!(d >= 2.0 && d < 2.05);
     /// # Ok::<(), meridian_mesh_core::MeshError>(())
     /// ```
     ///
     /// # Errors
-    /// [`MeshError::NonFiniteQuery`] naming the first bad query.
-    pub fn closest_points(&self, points: &[Point3<f64>]) -> Result<Vec<Closest>> {
-        check_finite(points)?;
-        points
-            .par_iter()
-            .map_init(|| Vec::with_capacity(64), |stack, p| self.nearest(p, f64::INFINITY, stack))
-            .map(|c| c.ok_or(MeshError::NonFiniteQuery { index: 0 }))
-            .collect()
-    }
-
-    /// Closest points within `max_distance` of many queries, in parallel (`None` where nothing
-    /// is that close).
-    ///
-    /// # Errors
-    /// As [`MeshBvh::closest_point_within`].
-    pub fn closest_points_within(
+    /// As [`MeshBvh::closest_point`], naming the first bad query.
+    pub fn closest_points(
         &self,
         points: &[Point3<f64>],
-        max_distance: f64,
+        max_distance: Option<f64>,
     ) -> Result<Vec<Option<Closest>>> {
-        check_radius(max_distance)?;
+        let r2 = squared_limit(max_distance)?;
         check_finite(points)?;
-        let r2 = max_distance * max_distance;
         Ok(points
             .par_iter()
             .map_init(|| Vec::with_capacity(64), |stack, p| self.nearest(p, r2, stack))
@@ -204,11 +178,23 @@ impl MeshBvh {
     }
 }
 
-fn check_radius(r: f64) -> Result<()> {
+/// Checks a search radius or distance limit (`what` names it in the error): `>= 0`, not NaN.
+pub(crate) fn check_radius(what: &str, r: f64) -> Result<()> {
     if r >= 0.0 {
         Ok(())
     } else {
-        Err(MeshError::InvalidArgument(format!("maximum distance must be >= 0, got {r}")))
+        Err(MeshError::InvalidArgument(format!("{what} must be >= 0, got {r}")))
+    }
+}
+
+/// The squared search bound of a `max_distance` argument: `∞` for `None`.
+pub(crate) fn squared_limit(max_distance: Option<f64>) -> Result<f64> {
+    match max_distance {
+        None => Ok(f64::INFINITY),
+        Some(d) => {
+            check_radius("maximum distance", d)?;
+            Ok(d * d)
+        }
     }
 }
 
@@ -265,8 +251,9 @@ mod tests {
             let mesh = soup(seed, 300);
             let tree = MeshBvh::new(&mesh);
             let queries: Vec<_> = qs.chunks(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
-            let got = tree.closest_points(&queries).unwrap_or_else(|e| panic!("{e}"));
+            let got = tree.closest_points(&queries, None).unwrap_or_else(|e| panic!("{e}"));
             for (q, c) in queries.iter().zip(&got) {
+                let c = c.unwrap_or_else(|| panic!("no limit, always an answer"));
                 let (_, d) = brute(&mesh, q);
                 prop_assert_eq!(c.distance_squared, d);
                 prop_assert!((c.point - q).norm_squared() - d <= 1e-12);
@@ -278,17 +265,19 @@ mod tests {
     fn within_radius() -> Result<()> {
         let tree = MeshBvh::new(&shapes::icosphere(3)?);
         let far = Point3::new(0.0, 0.0, 3.0);
-        assert!(tree.closest_point_within(&far, 1.5)?.is_none());
-        let hit = tree.closest_point_within(&far, 2.5)?.ok_or(MeshError::EmptyPointSet)?;
+        assert!(tree.closest_point(&far, Some(1.5))?.is_none());
+        let hit = tree.closest_point(&far, Some(2.5))?.ok_or(MeshError::EmptyPointSet)?;
         assert!((hit.distance_squared.sqrt() - 2.0).abs() < 1e-2);
-        assert!(tree.closest_point_within(&far, -1.0).is_err());
-        let all = tree.closest_points_within(&[far, Point3::new(0.0, 0.0, 1.2)], 0.5)?;
+        assert_eq!(tree.closest_point(&far, None)?, Some(hit));
+        assert!(tree.closest_point(&far, Some(-1.0)).is_err());
+        let all = tree.closest_points(&[far, Point3::new(0.0, 0.0, 1.2)], Some(0.5))?;
         assert!(all[0].is_none() && all[1].is_some());
         let mut scratch = ClosestScratch::new();
         for (q, expect) in [far, Point3::new(0.0, 0.0, 1.2)].iter().zip(&all) {
-            assert_eq!(tree.closest_point_within_scratch(q, 0.5, &mut scratch)?, *expect);
+            assert_eq!(tree.closest_point_with(q, Some(0.5), &mut scratch)?, *expect);
         }
-        assert!(tree.closest_point_within_scratch(&far, f64::NAN, &mut scratch).is_err());
+        assert!(tree.closest_point_with(&far, Some(f64::NAN), &mut scratch).is_err());
+        assert!(tree.closest_points(&[far], Some(f64::NAN)).is_err());
         Ok(())
     }
 
@@ -296,7 +285,8 @@ mod tests {
     fn nan_query_is_an_error() -> Result<()> {
         let tree = MeshBvh::new(&shapes::icosphere(1)?);
         let bad = [Point3::origin(), Point3::new(f64::NAN, 0.0, 0.0)];
-        assert!(matches!(tree.closest_points(&bad), Err(MeshError::NonFiniteQuery { index: 1 })));
+        let got = tree.closest_points(&bad, None);
+        assert!(matches!(got, Err(MeshError::NonFiniteQuery { index: 1 })));
         Ok(())
     }
 
@@ -324,7 +314,9 @@ mod tests {
                 rng.random_range(-1.5..1.5),
                 rng.random_range(-1.5..1.5),
             );
-            let (a, b) = (tc.closest_point(&q)?, td.closest_point(&q)?);
+            let none = || MeshError::EmptyPointSet;
+            let a = tc.closest_point(&q, None)?.ok_or_else(none)?;
+            let b = td.closest_point(&q, None)?.ok_or_else(none)?;
             assert!(b.distance_squared.is_finite() && b.barycentric.iter().all(|x| x.is_finite()));
             assert!((a.distance_squared - b.distance_squared).abs() <= 1e-12);
         }

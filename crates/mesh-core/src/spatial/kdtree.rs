@@ -21,7 +21,7 @@
 use nalgebra::Point3;
 use rayon::prelude::*;
 
-use super::closest::check_finite;
+use super::closest::{check_finite, check_radius, squared_limit};
 use crate::error::{MeshError, Result};
 
 /// Points per leaf (at most). With box pruning, 32 measured a little faster than 16 on ICP's
@@ -63,7 +63,7 @@ impl KdTree {
     /// use meridian_mesh_core::{spatial::KdTree, nalgebra::Point3};
     /// let pts: Vec<_> = (0..100).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
     /// let tree = KdTree::new(&pts)?;
-    /// let nn = tree.nearest(&Point3::new(41.2, 1.0, 0.0), 2)?;
+    /// let nn = tree.k_nearest(&Point3::new(41.2, 1.0, 0.0), 2)?;
     /// assert_eq!((nn[0].index, nn[1].index), (41, 42));
     /// # Ok::<(), meridian_mesh_core::MeshError>(())
     /// ```
@@ -109,63 +109,39 @@ impl KdTree {
         self.points.is_empty()
     }
 
-    /// The `k` nearest points to `q`, nearest first (ties by lower index); fewer when the set
-    /// has fewer than `k` points.
-    ///
-    /// # Errors
-    /// [`MeshError::NonFiniteQuery`].
-    pub fn nearest(&self, q: &Point3<f64>, k: usize) -> Result<Vec<Neighbour>> {
-        check_finite(std::slice::from_ref(q))?;
-        let mut out = Vec::with_capacity(k);
-        self.knn(&[q.x, q.y, q.z], k, &mut out);
-        Ok(out)
-    }
-
-    /// The nearest point to `q` (ties by lower index), without allocating: the query of hot
-    /// loops such as ICP's correspondences.
-    ///
-    /// ```
-    /// use meridian_mesh_core::{spatial::KdTree, nalgebra::Point3};
-    /// let pts: Vec<_> = (0..100).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
-    /// let nn = KdTree::new(&pts)?.nearest_one(&Point3::new(41.2, 1.0, 0.0))?;
-    /// assert_eq!(nn.index, 41);
-    /// # Ok::<(), meridian_mesh_core::MeshError>(())
-    /// ```
-    ///
-    /// # Errors
-    /// [`MeshError::NonFiniteQuery`].
-    pub fn nearest_one(&self, q: &Point3<f64>) -> Result<Neighbour> {
-        check_finite(std::slice::from_ref(q))?;
-        // A non-empty tree always has a point within an infinite radius.
-        self.one(&[q.x, q.y, q.z], f64::INFINITY).map(|(_, n)| n).ok_or(MeshError::EmptyPointSet)
-    }
-
-    /// The nearest point to `q` if it is within `max_distance` (inclusive), else `None`; the
-    /// limit also prunes the search. Allocates nothing.
-    ///
-    /// # Errors
-    /// [`MeshError::NonFiniteQuery`]; [`MeshError::InvalidArgument`] for a negative or NaN
-    /// `max_distance`.
-    pub fn nearest_one_within(
-        &self,
-        q: &Point3<f64>,
-        max_distance: f64,
-    ) -> Result<Option<Neighbour>> {
-        check_finite(std::slice::from_ref(q))?;
-        check_radius(max_distance)?;
-        Ok(self.one(&[q.x, q.y, q.z], max_distance * max_distance).map(|(_, n)| n))
-    }
-
-    /// [`KdTree::nearest_one_within`] returning the neighbour's *slot*, its position in the
-    /// tree's storage order, with the squared distance. Callers that keep per-point data in slot
-    /// order ([`KdTree::slot_order`]) read it next to the leaf the search just scanned instead of
-    /// at a random input index: the ICP correspondence search uses this for target normals.
+    /// The nearest point to `q` (ties by lower index), `None` when `max_distance` is given and
+    /// nothing is that close (inclusive); the limit also prunes the search. Allocates nothing:
+    /// the query of hot loops such as ICP's correspondences.
     ///
     /// ```
     /// use meridian_mesh_core::{spatial::KdTree, nalgebra::Point3};
     /// let pts: Vec<_> = (0..100).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
     /// let tree = KdTree::new(&pts)?;
-    /// let (slot, d2) = tree.nearest_slot_within(&Point3::new(41.2, 0.0, 0.0), 1.0)?.expect("near");
+    /// let nn = tree.nearest(&Point3::new(41.2, 1.0, 0.0), None)?.expect("a point");
+    /// assert_eq!(nn.index, 41);
+    /// assert!(tree.nearest(&Point3::new(41.5, 3.0, 0.0), Some(1.0))?.is_none());
+    /// # Ok::<(), meridian_mesh_core::MeshError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`MeshError::NonFiniteQuery`]; [`MeshError::InvalidArgument`] for a negative or NaN
+    /// `max_distance`.
+    pub fn nearest(&self, q: &Point3<f64>, max_distance: Option<f64>) -> Result<Option<Neighbour>> {
+        check_finite(std::slice::from_ref(q))?;
+        let r2 = squared_limit(max_distance)?;
+        Ok(self.one(&[q.x, q.y, q.z], r2).map(|(_, n)| n))
+    }
+
+    /// [`KdTree::nearest`] returning the neighbour's *slot*, its position in the tree's storage
+    /// order, with the squared distance. Callers that keep per-point data in slot order
+    /// ([`KdTree::slot_order`]) read it next to the leaf the search just scanned instead of at a
+    /// random input index: the ICP correspondence search uses this for target normals.
+    ///
+    /// ```
+    /// use meridian_mesh_core::{spatial::KdTree, nalgebra::Point3};
+    /// let pts: Vec<_> = (0..100).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
+    /// let tree = KdTree::new(&pts)?;
+    /// let (slot, d2) = tree.nearest_slot(&Point3::new(41.2, 0.0, 0.0), Some(1.0))?.expect("near");
     /// assert_eq!(tree.slot_order()[slot], 41);
     /// assert_eq!(tree.slot_point(slot), pts[41]);
     /// assert!((d2 - 0.04).abs() < 1e-12);
@@ -173,17 +149,15 @@ impl KdTree {
     /// ```
     ///
     /// # Errors
-    /// As [`KdTree::nearest_one_within`].
-    pub fn nearest_slot_within(
+    /// As [`KdTree::nearest`].
+    pub fn nearest_slot(
         &self,
         q: &Point3<f64>,
-        max_distance: f64,
+        max_distance: Option<f64>,
     ) -> Result<Option<(usize, f64)>> {
         check_finite(std::slice::from_ref(q))?;
-        check_radius(max_distance)?;
-        Ok(self
-            .one(&[q.x, q.y, q.z], max_distance * max_distance)
-            .map(|(s, n)| (s, n.distance_squared)))
+        let r2 = squared_limit(max_distance)?;
+        Ok(self.one(&[q.x, q.y, q.z], r2).map(|(s, n)| (s, n.distance_squared)))
     }
 
     /// The input index of the point in each slot (the tree's storage order).
@@ -198,34 +172,42 @@ impl KdTree {
         Point3::new(p[0], p[1], p[2])
     }
 
-    /// [`KdTree::nearest`] into a caller-owned buffer (cleared first), so that a loop of queries
-    /// allocates nothing once the buffer holds `k` neighbours.
+    /// The `k` nearest points to `q`, nearest first (ties by lower index); fewer when the set
+    /// has fewer than `k` points.
     ///
     /// # Errors
     /// [`MeshError::NonFiniteQuery`].
-    pub fn nearest_into(&self, q: &Point3<f64>, k: usize, out: &mut Vec<Neighbour>) -> Result<()> {
+    pub fn k_nearest(&self, q: &Point3<f64>, k: usize) -> Result<Vec<Neighbour>> {
+        let mut out = Vec::with_capacity(k);
+        self.k_nearest_with(q, k, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`KdTree::k_nearest`] into a caller-owned buffer (cleared first), so that a loop of
+    /// queries allocates nothing once the buffer holds `k` neighbours.
+    ///
+    /// # Errors
+    /// [`MeshError::NonFiniteQuery`].
+    pub fn k_nearest_with(
+        &self,
+        q: &Point3<f64>,
+        k: usize,
+        out: &mut Vec<Neighbour>,
+    ) -> Result<()> {
         check_finite(std::slice::from_ref(q))?;
         self.knn(&[q.x, q.y, q.z], k, out);
         Ok(())
     }
 
-    /// Every point within `radius` of `q` (inclusive), nearest first (ties by lower index).
-    ///
-    /// # Errors
-    /// [`MeshError::NonFiniteQuery`]; [`MeshError::InvalidArgument`] for a negative radius.
-    pub fn within(&self, q: &Point3<f64>, radius: f64) -> Result<Vec<Neighbour>> {
-        check_finite(std::slice::from_ref(q))?;
-        check_radius(radius)?;
-        let mut out = Vec::new();
-        self.radius(&[q.x, q.y, q.z], radius * radius, &mut out);
-        Ok(out)
-    }
-
-    /// [`KdTree::nearest`] for many queries, in parallel, in input order.
+    /// [`KdTree::k_nearest`] for many queries, in parallel, in input order.
     ///
     /// # Errors
     /// [`MeshError::NonFiniteQuery`] naming the first bad query.
-    pub fn nearest_batch(&self, queries: &[Point3<f64>], k: usize) -> Result<Vec<Vec<Neighbour>>> {
+    pub fn k_nearest_lists(
+        &self,
+        queries: &[Point3<f64>],
+        k: usize,
+    ) -> Result<Vec<Vec<Neighbour>>> {
         check_finite(queries)?;
         Ok(queries
             .par_iter()
@@ -237,17 +219,29 @@ impl KdTree {
             .collect())
     }
 
-    /// [`KdTree::within`] for many queries, in parallel, in input order.
+    /// Every point within `radius` of `q` (inclusive), nearest first (ties by lower index).
     ///
     /// # Errors
-    /// As [`KdTree::within`], naming the first bad query.
-    pub fn within_batch(
+    /// [`MeshError::NonFiniteQuery`]; [`MeshError::InvalidArgument`] for a negative radius.
+    pub fn in_radius(&self, q: &Point3<f64>, radius: f64) -> Result<Vec<Neighbour>> {
+        check_finite(std::slice::from_ref(q))?;
+        check_radius("radius", radius)?;
+        let mut out = Vec::new();
+        self.radius(&[q.x, q.y, q.z], radius * radius, &mut out);
+        Ok(out)
+    }
+
+    /// [`KdTree::in_radius`] for many queries, in parallel, in input order.
+    ///
+    /// # Errors
+    /// As [`KdTree::in_radius`], naming the first bad query.
+    pub fn in_radius_lists(
         &self,
         queries: &[Point3<f64>],
         radius: f64,
     ) -> Result<Vec<Vec<Neighbour>>> {
         check_finite(queries)?;
-        check_radius(radius)?;
+        check_radius("radius", radius)?;
         Ok(queries
             .par_iter()
             .map(|q| {
@@ -361,14 +355,6 @@ fn before(a: &Neighbour, b: &Neighbour) -> bool {
 fn d2(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     let (x, y, z) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
     x * x + y * y + z * z
-}
-
-fn check_radius(r: f64) -> Result<()> {
-    if r >= 0.0 {
-        Ok(())
-    } else {
-        Err(MeshError::InvalidArgument(format!("radius must be >= 0, got {r}")))
-    }
 }
 
 /// Squared distance from `q` to the box `[lo, hi]` (zero inside).
@@ -496,18 +482,22 @@ mod tests {
             let q = Point3::new(q[0] * 8.0, q[1] * 8.0, q[2]);
             let tree = KdTree::new(&pts).unwrap_or_else(|e| panic!("{e}"));
             let b = brute(&pts, &q);
-            let got = tree.nearest(&q, k).unwrap_or_else(|e| panic!("{e}"));
+            let got = tree.k_nearest(&q, k).unwrap_or_else(|e| panic!("{e}"));
             prop_assert_eq!(&got[..], &b[..k.min(b.len())]);
-            prop_assert_eq!(tree.nearest_one(&q).unwrap_or_else(|e| panic!("{e}")), b[0]);
+            prop_assert_eq!(tree.nearest(&q, None).unwrap_or_else(|e| panic!("{e}")), Some(b[0]));
             let mut buf = vec![b[0]; 3];
-            tree.nearest_into(&q, k, &mut buf).unwrap_or_else(|e| panic!("{e}"));
+            tree.k_nearest_with(&q, k, &mut buf).unwrap_or_else(|e| panic!("{e}"));
             prop_assert_eq!(&buf[..], &got[..]);
+            let lists = tree.k_nearest_lists(&[q, q], k).unwrap_or_else(|e| panic!("{e}"));
+            prop_assert_eq!(&lists[1][..], &got[..]);
             let rr = r * 8.0;
-            let within = tree.within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
+            let within = tree.in_radius(&q, rr).unwrap_or_else(|e| panic!("{e}"));
             let expect: Vec<_> = b.iter().copied().filter(|n| n.distance_squared <= rr * rr).collect();
-            let one = tree.nearest_one_within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
+            let lists = tree.in_radius_lists(&[q], rr).unwrap_or_else(|e| panic!("{e}"));
+            prop_assert_eq!(&lists[0], &expect);
+            let one = tree.nearest(&q, Some(rr)).unwrap_or_else(|e| panic!("{e}"));
             prop_assert_eq!(one, expect.first().copied());
-            let slot = tree.nearest_slot_within(&q, rr).unwrap_or_else(|e| panic!("{e}"));
+            let slot = tree.nearest_slot(&q, Some(rr)).unwrap_or_else(|e| panic!("{e}"));
             prop_assert_eq!(slot.map(|(s, d)| (tree.slot_order()[s], d)), one.map(|n| (n.index, n.distance_squared)));
             prop_assert_eq!(within, expect);
         }
@@ -539,8 +529,8 @@ mod tests {
             let s = f64::from(j);
             let q = Point3::new((s * 0.37).sin() * 1.3, (s * 0.71).cos() * 0.4, (s * 0.13).sin());
             let b = brute(&pts, &q);
-            assert_eq!(tree.nearest_one(&q).unwrap_or_else(|e| panic!("{e}")), b[0]);
-            let got = tree.nearest(&q, 7).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(tree.nearest(&q, None).unwrap_or_else(|e| panic!("{e}")), Some(b[0]));
+            let got = tree.k_nearest(&q, 7).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(&got[..], &b[..7]);
         }
     }
@@ -551,6 +541,12 @@ mod tests {
         let nan = [Point3::new(0.0, f64::NAN, 0.0)];
         assert!(matches!(KdTree::new(&nan), Err(MeshError::NonFiniteQuery { index: 0 })));
         let tree = KdTree::new(&[Point3::origin()]).unwrap_or_else(|e| panic!("{e}"));
-        assert!(matches!(tree.nearest_one(&nan[0]), Err(MeshError::NonFiniteQuery { index: 0 })));
+        assert!(matches!(tree.nearest(&nan[0], None), Err(MeshError::NonFiniteQuery { index: 0 })));
+        let o = Point3::origin();
+        assert!(matches!(tree.nearest(&o, Some(-1.0)), Err(MeshError::InvalidArgument(_))));
+        assert!(matches!(
+            tree.nearest_slot(&o, Some(f64::NAN)),
+            Err(MeshError::InvalidArgument(_))
+        ));
     }
 }

@@ -1,16 +1,36 @@
 //! Spatial queries on triangle meshes and point sets.
 //!
-//! - [`Bvh`]: a triangle bounding-volume hierarchy (binned SAH, flat nodes, parallel build).
+//! - [`Bvh`]: a bounding-volume hierarchy over triangles or any boxed primitives (binned SAH, or
+//!   median splits for per-node algorithms such as the winding numbers; flat nodes, parallel
+//!   build).
 //! - [`MeshBvh`]: a mesh with its BVH, answering closest-point ([`closest`]), signed-distance
 //!   ([`signed`]) and ray ([`ray`]) queries, one at a time or batched in parallel.
 //! - [`KdTree`]: k-nearest and radius search over point sets ([`kdtree`]).
-//! - [`morton_order`]: a Z-curve processing order for batches of queries ([`morton`]).
+//! - [`morton_order`] and [`morton_points`]: a Z-curve processing order for batches of queries,
+//!   as indices or as the points themselves ([`morton`]).
+//!
+//! ## One naming rule for queries
+//!
+//! Every query of [`MeshBvh`] and [`KdTree`] is named for what one query returns, and its
+//! variants follow one rule:
+//!
+//! - **singular = one query, plural = a batch.** `closest_point` / `closest_points`,
+//!   `first_hit` / `first_hits`; where one query already returns a list (`k_nearest`,
+//!   `in_radius`, `all_hits`) the batch returns lists (`k_nearest_lists`, `in_radius_lists`,
+//!   `all_hits_lists`). A batch takes a slice, runs in parallel and answers in input order,
+//!   with the same results for any thread count.
+//! - **`_with(…, &mut Scratch)` = caller-owned scratch** (a traversal stack or an output
+//!   buffer), so that a loop of queries allocates nothing: `closest_point_with`,
+//!   `hit_count_with`, `k_nearest_with`, `first_hits_with`.
+//! - **a distance limit is an argument, `max_distance: Option<f64>`**, never a `_within` twin:
+//!   `None` searches everywhere, `Some(d)` returns `None` where nothing is within `d` (inclusive)
+//!   and prunes the search with it.
 //!
 //! ```
 //! use meridian_mesh_core::{shapes, spatial::MeshBvh, nalgebra::Point3};
 //! let sphere = shapes::icosphere(3)?;
 //! let tree = MeshBvh::new(&sphere);
-//! let hit = tree.closest_point(&Point3::new(0.0, 0.0, 2.0))?;
+//! let hit = tree.closest_point(&Point3::new(0.0, 0.0, 2.0), None)?.expect("no limit");
 //! assert!((hit.distance_squared.sqrt() - 1.0).abs() < 1e-2);
 //! # Ok::<(), meridian_mesh_core::MeshError>(())
 //! ```
@@ -28,10 +48,10 @@ pub mod triangle;
 pub mod watertight;
 pub mod wide;
 
-pub use bvh::{Aabb, Bvh};
+pub use bvh::{Aabb, Bvh, FlatNode, Split};
 pub use closest::{Closest, ClosestScratch};
 pub use kdtree::{KdTree, Neighbour};
-pub use morton::{MortonGrid, morton_order};
+pub use morton::{MortonGrid, MortonPoint, morton_order, morton_points};
 pub use ray::{Ray, RayHit, RayScratch};
 pub use signed::SignedDistance;
 pub use triangle::{Feature, TrianglePoint, closest_on_triangle};

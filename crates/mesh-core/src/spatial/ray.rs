@@ -210,7 +210,7 @@ impl MeshBvh {
     /// As [`MeshBvh::first_hit`], naming the first bad ray.
     pub fn first_hits(&self, rays: &[Ray]) -> Result<Vec<Option<RayHit>>> {
         let mut out = Vec::new();
-        self.first_hits_into(rays, &mut out)?;
+        self.first_hits_with(rays, &mut out)?;
         Ok(out)
     }
 
@@ -223,7 +223,7 @@ impl MeshBvh {
     /// let rays = [Ray::new(Point3::new(0.0, 0.0, -5.0), Vector3::z())];
     /// let mut hits = Vec::new();
     /// for _ in 0..2 {
-    ///     tree.first_hits_into(&rays, &mut hits)?;
+    ///     tree.first_hits_with(&rays, &mut hits)?;
     /// }
     /// assert_eq!(hits.len(), 1);
     /// # Ok::<(), meridian_mesh_core::MeshError>(())
@@ -231,7 +231,7 @@ impl MeshBvh {
     ///
     /// # Errors
     /// As [`MeshBvh::first_hits`]; `out` is then empty.
-    pub fn first_hits_into(&self, rays: &[Ray], out: &mut Vec<Option<RayHit>>) -> Result<()> {
+    pub fn first_hits_with(&self, rays: &[Ray], out: &mut Vec<Option<RayHit>>) -> Result<()> {
         out.clear();
         check_all(rays)?;
         rays.par_iter()
@@ -245,7 +245,7 @@ impl MeshBvh {
     ///
     /// # Errors
     /// As [`MeshBvh::first_hit`], naming the first bad ray.
-    pub fn all_hits_batch(&self, rays: &[Ray]) -> Result<Vec<Vec<RayHit>>> {
+    pub fn all_hits_lists(&self, rays: &[Ray]) -> Result<Vec<Vec<RayHit>>> {
         check_all(rays)?;
         Ok(rays
             .par_iter()
@@ -550,7 +550,7 @@ mod tests {
                 }
             }
         }
-        for (r, hits) in rays.iter().zip(tree.all_hits_batch(&rays)?) {
+        for (r, hits) in rays.iter().zip(tree.all_hits_lists(&rays)?) {
             assert_eq!(hits.len(), 1, "ray {r:?} hit {hits:?}");
             assert!((hits[0].t - 3.0).abs() < 1e-12);
         }
@@ -564,7 +564,7 @@ mod tests {
         let tree = MeshBvh::new(&mesh);
         let rays: Vec<Ray> =
             mesh.positions().iter().map(|p| Ray::new(Point3::origin(), p.coords)).collect();
-        for hits in tree.all_hits_batch(&rays)? {
+        for hits in tree.all_hits_lists(&rays)? {
             assert_eq!(hits.len(), 1, "{hits:?}");
         }
         Ok(())
@@ -583,7 +583,7 @@ mod tests {
                 Ray::new(o, d)
             }).collect();
             let firsts = tree.first_hits(&rays).unwrap_or_else(|e| panic!("{e}"));
-            let alls = tree.all_hits_batch(&rays).unwrap_or_else(|e| panic!("{e}"));
+            let alls = tree.all_hits_lists(&rays).unwrap_or_else(|e| panic!("{e}"));
             let binary = MeshBvh { wide: None, ..tree.clone() };
             let firsts_binary = binary.first_hits(&rays).unwrap_or_else(|e| panic!("{e}"));
             prop_assert_eq!(&firsts, &firsts_binary);
@@ -600,7 +600,7 @@ mod tests {
     /// The buffer-reusing batch answers what the allocating one does, over batches of several
     /// lengths (more than one rayon task each), and leaves the buffer empty on a bad ray.
     #[test]
-    fn first_hits_into_reuses_and_matches() -> Result<()> {
+    fn first_hits_with_reuses_and_matches() -> Result<()> {
         let tree = MeshBvh::new(&shapes::torus(1.0, 0.3, 48, 24)?);
         let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
         let all: Vec<Ray> = (0..3000)
@@ -612,7 +612,7 @@ mod tests {
             .collect();
         let mut out = Vec::new();
         for n in [3000, 10, 1200, 0] {
-            tree.first_hits_into(&all[..n], &mut out)?;
+            tree.first_hits_with(&all[..n], &mut out)?;
             assert_eq!(out, tree.first_hits(&all[..n])?);
             let one: Vec<_> = all[..n].iter().map(|r| tree.first_hit(r)).collect::<Result<_>>()?;
             assert_eq!(out, one);
@@ -620,7 +620,7 @@ mod tests {
         let mut bad = all.clone();
         bad[2500].direction = Vector3::zeros();
         bad[2700].origin.x = f64::NAN;
-        let err = tree.first_hits_into(&bad, &mut out);
+        let err = tree.first_hits_with(&bad, &mut out);
         assert!(matches!(err, Err(MeshError::ZeroDirection { index: 2500 })), "{err:?}");
         assert!(out.is_empty());
         Ok(())

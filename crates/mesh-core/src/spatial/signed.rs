@@ -86,7 +86,8 @@ impl SignedDistance {
     /// # Errors
     /// [`MeshError::NonFiniteQuery`].
     pub fn signed_distance(&self, p: &Point3<f64>) -> Result<Signed> {
-        let c = self.tree.closest_point(p)?;
+        // Without a limit a finite query always has a closest point.
+        let c = self.tree.closest_point(p, None)?.ok_or(MeshError::NonFiniteQuery { index: 0 })?;
         Ok(self.sign(p, c))
     }
 
@@ -96,8 +97,15 @@ impl SignedDistance {
     /// [`MeshError::NonFiniteQuery`] naming the first bad query.
     pub fn signed_distances(&self, points: &[Point3<f64>]) -> Result<Vec<Signed>> {
         check_finite(points)?;
-        let closest = self.tree.closest_points(points)?;
-        Ok(points.par_iter().zip(closest.par_iter()).map(|(p, c)| self.sign(p, *c)).collect())
+        let closest = self.tree.closest_points(points, None)?;
+        points
+            .par_iter()
+            .zip(closest.par_iter())
+            .enumerate()
+            .map(|(index, (p, c))| {
+                c.map(|c| self.sign(p, c)).ok_or(MeshError::NonFiniteQuery { index })
+            })
+            .collect()
     }
 
     /// The pseudo-normal of the feature `c` lies on.

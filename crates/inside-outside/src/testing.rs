@@ -1,7 +1,11 @@
+//! Test fixtures, not library API: compiled only with the `testing` feature (and in this
+//! crate's own tests).
+//!
 //! Robustness to holes: remove a seeded random fraction of a closed mesh's faces and measure, per
 //! method, how many grid labels still match the closed original's (labelled by its exact winding
-//! number). Behind `meridian demo`'s inside-outside step and the robustness figures
-//! (`cargo xtask robustness`).
+//! number). Behind `meridian demo`'s inside-outside step and the robustness figures of
+//! `examples/robustness.rs` (`cargo run --release -p meridian-inside-outside --features testing
+//! --example robustness`).
 
 use meridian_mesh_core::TriMesh;
 use rand::SeedableRng;
@@ -9,9 +13,11 @@ use rand::seq::SliceRandom;
 use rand_pcg::Pcg64;
 
 use crate::error::{InsideOutsideError, Result};
-use crate::fast::FastParams;
-use crate::rays::RayParams;
-use crate::segment::{Grid, Method, segment_points};
+use crate::exact::WindingNumber;
+use crate::fast::{FastParams, FastWindingNumber};
+use crate::field::InsideOutside;
+use crate::rays::{RayParams, RayTest};
+use crate::segment::{Grid, segment_points};
 
 /// `mesh` without `round(fraction × F)` of its faces, chosen by a seeded shuffle (the same faces
 /// for the same seed on every machine). Vertices are kept.
@@ -35,15 +41,22 @@ pub fn punch_holes(mesh: &TriMesh, fraction: f64, seed: u64) -> Result<TriMesh> 
     Ok(TriMesh::new(mesh.positions().to_vec(), faces)?)
 }
 
-/// The methods compared, with their report names: single-ray parity, 9-ray voting, exact and fast
-/// (β = 2) winding numbers.
-pub fn methods() -> [(&'static str, Method); 4] {
-    [
-        ("parity", Method::Parity),
-        ("rays", Method::Rays(RayParams::default())),
-        ("gwn", Method::Gwn),
-        ("fast", Method::Fast(FastParams::default())),
-    ]
+/// The report names of the methods [`methods`] builds, in its order.
+pub const METHODS: [&str; 4] = ["parity", "rays", "gwn", "fast"];
+
+/// The methods compared, built on `mesh`, with their report names ([`METHODS`]): single-ray
+/// parity, 9-ray voting, exact and fast (β = 2) winding numbers.
+///
+/// # Errors
+/// As the methods' constructors.
+pub fn methods(mesh: &TriMesh) -> Result<Vec<(&'static str, Box<dyn InsideOutside>)>> {
+    let parity = RayTest::new(mesh, &RayParams { rays: 1, ..RayParams::default() })?;
+    Ok(vec![
+        (METHODS[0], Box::new(parity)),
+        (METHODS[1], Box::new(RayTest::new(mesh, &RayParams::default())?)),
+        (METHODS[2], Box::new(WindingNumber::new(mesh)?)),
+        (METHODS[3], Box::new(FastWindingNumber::new(mesh, &FastParams::default())?)),
+    ])
 }
 
 /// One experiment: a mesh with holes against its closed original on a grid.
@@ -57,7 +70,7 @@ pub struct HolesReport {
     pub points: usize,
     /// Grid points inside the closed mesh.
     pub inside: usize,
-    /// Per method (in [`methods`] order): name and fraction of grid labels equal to the closed
+    /// Per method (in [`METHODS`] order): name and fraction of grid labels equal to the closed
     /// mesh's.
     pub agreement: Vec<(&'static str, f64)>,
 }
@@ -66,7 +79,7 @@ pub struct HolesReport {
 /// an `n³` grid around it ([`Grid::around`]) with every method of [`methods`].
 ///
 /// ```
-/// use meridian_inside_outside::holes::holes_experiment;
+/// use meridian_inside_outside::testing::holes_experiment;
 /// let torus = meridian_mesh_core::shapes::torus(1.0, 0.3, 48, 24)?;
 /// let r = holes_experiment(&torus, 0.05, 7, 16)?;
 /// let gwn = r.agreement.iter().find(|m| m.0 == "gwn").map(|m| m.1);
@@ -81,10 +94,10 @@ pub fn holes_experiment(mesh: &TriMesh, fraction: f64, seed: u64, n: usize) -> R
     let holed = punch_holes(mesh, fraction, seed)?;
     let grid = Grid::around(mesh, n)?;
     let q = grid.points();
-    let truth = segment_points(mesh, &q, &Method::Gwn)?;
-    let agreement = methods()
+    let truth = segment_points(&WindingNumber::new(mesh)?, &q)?;
+    let agreement = methods(&holed)?
         .into_iter()
-        .map(|(name, m)| Ok((name, segment_points(&holed, &q, &m)?.agreement(&truth))))
+        .map(|(name, m)| Ok((name, segment_points(m.as_ref(), &q)?.agreement(&truth))))
         .collect::<Result<Vec<_>>>()?;
     Ok(HolesReport {
         faces: mesh.n_faces(),
