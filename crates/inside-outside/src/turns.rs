@@ -12,7 +12,11 @@
 //! Each factor is scaled by a power of two (exact) so that its larger part is in `[1, 2)`, and
 //! the product is rescaled after every chunk: no overflow or underflow whatever the mesh's units.
 //! A multiplication costs a few flops where `atan2` costs tens of nanoseconds, and the factors
-//! of a chunk of triangles are computed in straight vectorisable code.
+//! of a chunk of triangles are computed in straight vectorisable code, then multiplied as a
+//! balanced tree (pairs, then pairs of pairs): three dependent multiplications per chunk of
+//! eight instead of a chain of eight, which is what bounded a leaf's cost. The tree gives other
+//! rounding than the chain (the values move by ulps), and the same bits for a query alone or in
+//! a packet, on any thread count.
 
 use std::f64::consts::TAU;
 
@@ -58,6 +62,14 @@ impl Turns {
         let wrap_down = !up_z && !up_w && (ni > 0.0 || (ni == 0.0 && nr < 0.0));
         self.k += f64::from(u8::from(wrap_up)) - f64::from(u8::from(wrap_down));
         (self.re, self.im) = (nr, ni);
+    }
+
+    /// Multiplies in another running product: the turns add, plus the wrap of the product (the
+    /// rule of [`Turns::mul`] holds for any two nonzero factors).
+    #[inline(always)]
+    pub(crate) fn mul_turns(&mut self, o: &Turns) {
+        self.mul(o.re, o.im);
+        self.k += o.k;
     }
 
     /// Rescales the product by a power of two (changes no argument).
@@ -144,12 +156,35 @@ pub(crate) fn fold(
                 );
             }
         }
-        for j in 0..m {
-            t.mul(wr[j], wi[j]);
+        // Lanes past `m` (computed from the window beyond `end`) multiply by one.
+        for j in m..CHUNK {
+            (wr[j], wi[j]) = (1.0, 0.0);
         }
+        t.mul_turns(&product(&wr, &wi));
         t.rescale();
         i += m;
     }
+}
+
+/// The product of a chunk of factors with its turns, multiplied as a balanced tree: the four
+/// pair products are independent (one vector operation), then two, then one, so the chain of
+/// dependent multiplications is three long instead of eight. Every factor's larger part is in
+/// `[1, 2)`, so the product of eight stays between `1` and `2^12` in magnitude: no rescaling
+/// inside the tree.
+#[inline(always)]
+fn product(wr: &[f64; CHUNK], wi: &[f64; CHUNK]) -> Turns {
+    let mut level: [Turns; CHUNK] = std::array::from_fn(|j| Turns { re: wr[j], im: wi[j], k: 0.0 });
+    let mut n = CHUNK;
+    while n > 1 {
+        n /= 2;
+        for j in 0..n {
+            let o = level[2 * j + 1];
+            let mut z = level[2 * j];
+            z.mul_turns(&o);
+            level[j] = z;
+        }
+    }
+    level[0]
 }
 
 /// Stand-in for the unused corner arrays of a cap.
@@ -192,6 +227,31 @@ mod tests {
         assert!((angle_of(&[up; 7]) - 7.0 * PI).abs() < 1e-12);
         assert!((angle_of(&[down; 7]) + 7.0 * PI).abs() < 1e-12);
         assert!((angle_of(&[up, down, up, up]) - 2.0 * PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_tree_product_counts_the_turns_of_a_chain() {
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..500 {
+            let (mut wr, mut wi) = ([0.0; CHUNK], [0.0; CHUNK]);
+            let mut sum = 0.0;
+            for j in 0..CHUNK {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                // Many factors near the negative real axis, from either side.
+                let th = if s % 3 == 0 {
+                    PI * (1.0 - 1e-9 * ((s >> 40) as f64 / 16e6))
+                        * if s % 2 == 0 { 1.0 } else { -1.0 }
+                } else {
+                    ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2.0 * PI * 0.999
+                };
+                let mag = 1.0 + (s & 0xff) as f64 / 256.0;
+                (wr[j], wi[j]) = (mag * th.cos(), mag * th.sin());
+                sum += wi[j].atan2(wr[j]);
+            }
+            let mut t = Turns::default();
+            t.mul_turns(&product(&wr, &wi));
+            assert!((t.angle() - sum).abs() < 1e-12, "{} vs {sum}", t.angle());
+        }
     }
 
     #[test]
