@@ -88,7 +88,9 @@ fn to_mesh(mesh: &TriMesh, queries: &[Point3<f64>], unsigned: bool) -> Result<Ro
             )
         }
         None => {
-            let c = MeshBvh::new(mesh).closest_points(queries)?;
+            let c = MeshBvh::new(mesh).closest_points(queries, None)?;
+            // No limit: every query has a closest point.
+            let c: Vec<_> = c.into_iter().flatten().collect();
             let d: Vec<f64> = c.iter().map(|c| c.distance_squared.sqrt()).collect();
             (c, d, if unsigned { "unsigned" } else { "unsigned (the mesh is not closed)" })
         }
@@ -107,7 +109,7 @@ fn to_cloud(
     queries: &[Point3<f64>],
     unsigned: bool,
 ) -> Result<Rows, MeshError> {
-    let nearest = cloud.kd_tree()?.nearest_batch(queries, 1)?;
+    let nearest = cloud.kd_tree()?.k_nearest_lists(queries, 1)?;
     let normals = if unsigned { None } else { cloud.normals() };
     let mut rows = Rows {
         element: "point",

@@ -13,9 +13,11 @@
 
 use std::path::{Path, PathBuf};
 
-use meridian_inside_outside::rays::RayParams;
-use meridian_inside_outside::segment::{Grid, Method, Segmentation, segment_points};
-use meridian_inside_outside::{FastParams, FastWindingNumber, InsideOutsideError, OrientedPoints};
+use meridian_inside_outside::rays::{RayParams, RayTest};
+use meridian_inside_outside::segment::{Grid, Segmentation, segment_points};
+use meridian_inside_outside::{
+    FastParams, FastWindingNumber, InsideOutside, InsideOutsideError, OrientedPoints, WindingNumber,
+};
 use meridian_mesh_core::io::{self, values::Column};
 use meridian_mesh_core::{MeshError, PointCloud};
 
@@ -64,18 +66,28 @@ fn err(path: &Path, e: InsideOutsideError) -> MeshError {
     }
 }
 
+/// The field of `method` over `mesh`.
+fn build(
+    mesh: &meridian_mesh_core::TriMesh,
+    method: MethodArg,
+) -> Result<Box<dyn InsideOutside>, InsideOutsideError> {
+    Ok(match method {
+        MethodArg::Gwn => Box::new(WindingNumber::new(mesh)?),
+        MethodArg::Fast => Box::new(FastWindingNumber::new(mesh, &FastParams::default())?),
+        MethodArg::Parity => {
+            Box::new(RayTest::new(mesh, &RayParams { rays: 1, ..RayParams::default() })?)
+        }
+        MethodArg::Rays => Box::new(RayTest::new(mesh, &RayParams::default())?),
+    })
+}
+
 /// Runs the classification.
 pub fn run(args: &Args) -> CliResult {
     let mesh = match read_shape(&args.mesh)? {
         Shape::Mesh(m) => m,
         Shape::Cloud(c) => return run_on_cloud(args, c),
     };
-    let method = match args.method {
-        MethodArg::Gwn => Method::Gwn,
-        MethodArg::Fast => Method::Fast(FastParams::default()),
-        MethodArg::Parity => Method::Parity,
-        MethodArg::Rays => Method::Rays(RayParams::default()),
-    };
+    let field = build(&mesh, args.method).map_err(|e| err(&args.mesh, e))?;
     let (queries, source) = match (&args.points, args.grid) {
         (Some(p), _) => (io::points::read_points(p)?.positions().to_vec(), p.as_path()),
         (None, Some(n)) => {
@@ -96,7 +108,7 @@ pub fn run(args: &Args) -> CliResult {
         }
     };
     let Segmentation { values, inside } =
-        segment_points(&mesh, &queries, &method).map_err(|e| err(source, e))?;
+        segment_points(field.as_ref(), &queries).map_err(|e| err(source, e))?;
     write_rows(&args.out, &values, &inside)
 }
 
@@ -119,7 +131,7 @@ fn run_on_cloud(args: &Args, cloud: PointCloud) -> CliResult {
     let oriented = OrientedPoints::from_cloud(cloud, None).map_err(|e| err(&args.mesh, e))?;
     let fwn = FastWindingNumber::from_points(&oriented, &FastParams::default())
         .map_err(|e| err(&args.mesh, e))?;
-    let values = fwn.evaluate(queries.positions()).map_err(|e| err(points, e))?;
+    let values = fwn.values(queries.positions()).map_err(|e| err(points, e))?;
     let Segmentation { values, inside } = Segmentation::from_values(values);
     write_rows(&args.out, &values, &inside)
 }

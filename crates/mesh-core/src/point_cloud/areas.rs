@@ -62,7 +62,7 @@ pub fn point_areas(cloud: &PointCloud, k: usize) -> Result<Vec<f64>> {
             |found: &mut Vec<Neighbour>, i| {
                 // The point itself is among its k + 1 nearest unless k + 1 duplicates of it
                 // with lower indices come first; either way, keep the k nearest others.
-                if tree.nearest_into(&positions[i], k + 1, found).is_err() {
+                if tree.k_nearest_with(&positions[i], k + 1, found).is_err() {
                     return 0.0;
                 }
                 match found.iter().position(|n| n.index as usize == i) {

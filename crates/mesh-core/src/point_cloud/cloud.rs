@@ -364,7 +364,13 @@ mod tests {
         let moved = c.with_positions(pts().iter().map(|p| p * 2.0).collect()).unwrap();
         assert_ne!(t, moved.kd_tree().unwrap() as *const KdTree);
         assert_eq!(
-            moved.kd_tree().unwrap().nearest_one(&Point3::new(2.0, 0.1, 0.0)).unwrap().index,
+            moved
+                .kd_tree()
+                .unwrap()
+                .nearest(&Point3::new(2.0, 0.1, 0.0), None)
+                .unwrap()
+                .unwrap()
+                .index,
             1
         );
     }

@@ -196,13 +196,13 @@ fn neighbours(tree: &KdTree, p: &Point3<f64>, hood: Neighbourhood, out: &mut Vec
     // The tree's queries fail only for non-finite queries, and `p` is a finite point of the set.
     match hood {
         Neighbourhood::Nearest(k) => {
-            if tree.nearest_into(p, k, out).is_err() {
+            if tree.k_nearest_with(p, k, out).is_err() {
                 out.clear();
             }
         }
-        Neighbourhood::Radius(r) => *out = tree.within(p, r).unwrap_or_default(),
+        Neighbourhood::Radius(r) => *out = tree.in_radius(p, r).unwrap_or_default(),
         Neighbourhood::NearestWithin { k, radius } => {
-            if tree.nearest_into(p, k, out).is_err() {
+            if tree.k_nearest_with(p, k, out).is_err() {
                 out.clear();
             }
             let r2 = radius * radius;
