@@ -36,6 +36,9 @@ pub use meridian_registration as registration;
 #[cfg(feature = "parameterization")]
 pub use meridian_parameterization as parameterization;
 
+/// Deformation: k-harmonic handles and as-rigid-as-possible (feature `deformation`).
+#[cfg(feature = "deformation")]
+pub use meridian_deformation as deformation;
 /// DeepSDF on the CPU: auto-decoder training, extraction, interpolation with the genus of every
 /// step, genus-keeping latent paths (feature `neural-sdf`).
 #[cfg(feature = "neural-sdf")]
@@ -44,6 +47,3 @@ pub use meridian_neural_sdf as neural_sdf;
 /// trimming (feature `reconstruction`).
 #[cfg(feature = "reconstruction")]
 pub use meridian_reconstruction as reconstruction;
-/// Deformation: k-harmonic handles and as-rigid-as-possible (feature `deformation`).
-#[cfg(feature = "deformation")]
-pub use meridian_deformation as deformation;

@@ -13,7 +13,7 @@
 
 use std::path::Path;
 
-use meridian_inside_outside::WindingNumber;
+use meridian_inside_outside::{InsideOutside, WindingNumber};
 use meridian_mesh_core::geometry::{bounding_box, normalize_to_volume};
 use meridian_mesh_core::io::npy::{NpyArray, NpyData};
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
@@ -248,13 +248,13 @@ pub fn signed_distances(mesh: &TriMesh, points: &[Point3<f64>]) -> Result<(Vec<f
         return Ok((d, SignMethod::PseudoNormal));
     }
     let tree = MeshBvh::new(mesh);
-    let closest = tree.closest_points(points)?;
-    let w = WindingNumber::new(mesh)?.evaluate(points)?;
+    let closest = tree.closest_points(points, None)?;
+    let w = WindingNumber::new(mesh)?.values(points)?;
     let d = closest
         .iter()
         .zip(&w)
         .map(|(c, w)| {
-            let d = c.distance_squared.sqrt();
+            let d = c.map_or(f64::INFINITY, |c| c.distance_squared.sqrt());
             if *w > 0.5 { -d } else { d }
         })
         .collect();

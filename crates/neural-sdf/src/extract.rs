@@ -202,7 +202,9 @@ pub fn chamfer(a: &TriMesh, b: &TriMesh, n: usize, seed: u64) -> Result<f64> {
         let tree = KdTree::new(to)?;
         let d: Vec<f64> = from
             .par_iter()
-            .map(|p| tree.nearest_one(p).map(|nb| nb.distance_squared))
+            .map(|p| {
+                tree.nearest(p, None).map(|nb| nb.map_or(f64::INFINITY, |n| n.distance_squared))
+            })
             .collect::<std::result::Result<_, _>>()?;
         Ok(meridian_mesh_core::par::sum_in_order(&d) / d.len() as f64)
     };

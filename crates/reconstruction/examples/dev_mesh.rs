@@ -20,7 +20,11 @@ use meridian_reconstruction::{OrientParams, PoissonParams, orient_mst, reconstru
 /// Mean squared and largest nearest distance from samples of `a` to `b`.
 fn one_way(a: &TriMesh, b: &MeshBvh, n: usize) -> Result<(f64, f64), Box<dyn std::error::Error>> {
     let pts: Vec<_> = sample_uniform(a, n, 11)?.into_iter().map(|s| s.point).collect();
-    let d: Vec<f64> = b.closest_points(&pts)?.iter().map(|c| c.distance_squared).collect();
+    let d: Vec<f64> = b
+        .closest_points(&pts, None)?
+        .iter()
+        .map(|c| c.map_or(f64::INFINITY, |c| c.distance_squared))
+        .collect();
     Ok((d.iter().sum::<f64>() / n as f64, d.iter().copied().fold(0.0, f64::max).sqrt()))
 }
 

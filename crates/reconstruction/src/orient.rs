@@ -7,7 +7,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use meridian_inside_outside::{FastParams, FastWindingNumber, OrientedPoints};
+use meridian_inside_outside::{FastParams, FastWindingNumber, InsideOutside, OrientedPoints};
 use meridian_mesh_core::PointCloud;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_mesh_core::spatial::KdTree;
@@ -179,7 +179,7 @@ pub fn orient_mst(
     }
     let n = points.len();
     let tree = KdTree::new(points)?;
-    let knn = tree.nearest_batch(points, params.k + 1)?;
+    let knn = tree.k_nearest_lists(points, params.k + 1)?;
     // Symmetric adjacency (CSR), neighbours sorted: the graph does not depend on query order.
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(n * params.k * 2);
     for (i, nb) in knn.iter().enumerate() {
@@ -255,7 +255,7 @@ pub fn orient_mst(
             queries.push(points[p] - out[p] * e);
             queries.push(points[p] + out[p] * e);
         }
-        let w = fwn.evaluate(&queries)?;
+        let w = fwn.values(&queries)?;
         let s: f64 = w.chunks_exact(2).map(|c| (c[0] + c[1]).clamp(-1.0, 1.0)).sum();
         Ok(s / probes.len().max(1) as f64)
     };
@@ -273,7 +273,7 @@ pub fn orient_mst(
                 queries.push(points[p] - out[p] * e);
                 queries.push(points[p] + out[p] * e);
             }
-            let w = fwn.evaluate(&queries)?;
+            let w = fwn.values(&queries)?;
             let s: f64 = w.chunks_exact(2).map(|c| (c[0] + c[1]).clamp(-1.0, 1.0)).sum();
             all.push(s / probes.len().max(1) as f64);
         }

@@ -225,9 +225,9 @@ fn reconstruction_step() -> CliResult {
             .map_err(CliError::demo("reconstruction"))?;
     let bvh = MeshBvh::new(&torus);
     let d: Vec<f64> = bvh
-        .closest_points(rec.mesh.positions())?
+        .closest_points(rec.mesh.positions(), None)?
         .iter()
-        .map(|c| c.distance_squared.sqrt())
+        .map(|c| c.map_or(f64::INFINITY, |c| c.distance_squared.sqrt()))
         .collect();
     let mean = d.iter().sum::<f64>() / d.len() as f64;
     let max = d.iter().copied().fold(0.0, f64::max);

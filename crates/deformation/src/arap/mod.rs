@@ -24,8 +24,8 @@ use meridian_operators::solver::MinQuadWithFixed;
 
 use crate::error::{DeformError, Result};
 use crate::handles::{FixedSet, Unhandled};
-use meridian_operators::solver::negated;
 use anderson::Anderson;
+use meridian_operators::solver::negated;
 use terms::Terms;
 
 /// Which ARAP energy: which edges each rotation sees.
