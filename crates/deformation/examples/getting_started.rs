@@ -1,7 +1,7 @@
 //! Read a mesh, bend it with two handles by ARAP, write it:
 //! `cargo run --release -p meridian-deformation --example getting_started [IN] [OUT]`.
 //!
-//! Without arguments the mesh is the built-in bar (`demo::bar`) and the output `bar-bent.obj`.
+//! Without arguments the mesh is the built-in bar (`demo::bar`) and the output `bar-bent.obj` in the system's temporary folder.
 //! The handles are the vertices within 5% of each end along z: the low end stays, the high end
 //! turns 90° (`demo::bend_handles`).
 #![allow(clippy::print_stdout)]
@@ -16,7 +16,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(path) => io::read(path)?,
         None => bar()?,
     };
-    let out = args.next().unwrap_or_else(|| "bar-bent.obj".to_owned());
+    let out = args.next().map_or_else(|| std::env::temp_dir().join("bar-bent.obj"), Into::into);
     let (handles, targets) = bend_handles(&mesh);
     // Factor once for these handles; each new pose would be another `deform`.
     let solver = ArapSolver::new(&mesh, &handles, &ArapParams::default())?;
@@ -30,6 +30,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         result.energy()
     );
     io::write(&out, &mesh.with_positions(result.positions)?)?;
-    println!("wrote {out}");
+    println!("wrote {}", out.display());
     Ok(())
 }
