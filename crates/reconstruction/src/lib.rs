@@ -100,30 +100,7 @@ pub fn reconstruct(
     normals: &[Vector3<f64>],
     params: &PoissonParams,
 ) -> Result<Reconstruction> {
-    if points.is_empty() {
-        return Err(ReconstructionError::Empty);
-    }
-    if normals.len() != points.len() {
-        return Err(ReconstructionError::LengthMismatch {
-            points: points.len(),
-            normals: normals.len(),
-        });
-    }
-    if let Some(index) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
-        return Err(ReconstructionError::NonFinitePoint { index });
-    }
-    let unit_normals: Vec<Vector3<f64>> = normals
-        .iter()
-        .enumerate()
-        .map(|(index, n)| {
-            let l = n.norm();
-            if l.is_finite() && l > 0.0 {
-                Ok(n / l)
-            } else {
-                Err(ReconstructionError::InvalidNormal { index })
-            }
-        })
-        .collect::<Result<_>>()?;
+    let unit_normals = orient::check_inputs(points, normals)?;
     if params.depth == 0 || params.depth > MAX_DEPTH {
         return Err(ReconstructionError::InvalidParameter(format!(
             "depth {} is outside 1..={MAX_DEPTH}",

@@ -56,7 +56,12 @@ pub struct Oriented {
     pub components: Vec<ComponentSign>,
 }
 
-fn check(points: &[Point3<f64>], normals: &[Vector3<f64>]) -> Result<Vec<Vector3<f64>>> {
+/// The checks every entry point makes of a cloud and its normals: non-empty, matching lengths,
+/// finite points, finite non-zero normals (returned normalised).
+pub(crate) fn check_inputs(
+    points: &[Point3<f64>],
+    normals: &[Vector3<f64>],
+) -> Result<Vec<Vector3<f64>>> {
     if points.is_empty() {
         return Err(ReconstructionError::Empty);
     }
@@ -116,7 +121,7 @@ pub fn orient_towards_cameras(
     normals: &[Vector3<f64>],
     cameras: &[Point3<f64>],
 ) -> Result<Oriented> {
-    let input = check(points, normals)?;
+    let input = check_inputs(points, normals)?;
     if cameras.len() != points.len() || cameras.iter().any(|c| !c.iter().all(|x| x.is_finite())) {
         return Err(ReconstructionError::InvalidParameter(format!(
             "{} camera positions for {} points (all must be finite)",
@@ -166,7 +171,7 @@ pub fn orient_mst(
     normals: &[Vector3<f64>],
     params: &OrientParams,
 ) -> Result<Oriented> {
-    let input = check(points, normals)?;
+    let input = check_inputs(points, normals)?;
     if params.k == 0 {
         return Err(ReconstructionError::InvalidParameter("k must be at least 1".into()));
     }
@@ -244,27 +249,9 @@ pub fn orient_mst(
     let mut components = Vec::with_capacity(parts.len());
     let diag = bbox_diag(points);
     let eps_floor = diag * 1e-4;
-    let score = |out: &[Vector3<f64>], members: &[u32]| -> Result<f64> {
-        let cloud = OrientedPoints::new(points.to_vec(), Some(out.to_vec()), None)?;
-        let fwn = FastWindingNumber::from_points(&cloud, &FastParams::default())?;
-        let step = (members.len() / params.probes.max(1)).max(1);
-        let probes: Vec<usize> = members.iter().step_by(step).map(|&m| m as usize).collect();
-        let mut queries = Vec::with_capacity(probes.len() * 2);
-        for &p in &probes {
-            let e = (0.5 * spacing[p]).max(eps_floor);
-            queries.push(points[p] - out[p] * e);
-            queries.push(points[p] + out[p] * e);
-        }
-        let w = fwn.values(&queries)?;
-        let s: f64 = w.chunks_exact(2).map(|c| (c[0] + c[1]).clamp(-1.0, 1.0)).sum();
-        Ok(s / probes.len().max(1) as f64)
-    };
-    // One winding-number structure for all parts' decisions: parts are decided together.
-    let scores: Vec<f64> = {
-        let cloud = OrientedPoints::new(points.to_vec(), Some(out.clone()), None)?;
-        let fwn = FastWindingNumber::from_points(&cloud, &FastParams::default())?;
-        let mut all = Vec::with_capacity(parts.len());
-        for members in &parts {
+    // A part's sign score: w(p − εn) + w(p + εn) at probe points (+1 outward, −1 inward).
+    let part_score =
+        |fwn: &FastWindingNumber, out: &[Vector3<f64>], members: &[u32]| -> Result<f64> {
             let step = (members.len() / params.probes.max(1)).max(1);
             let probes: Vec<usize> = members.iter().step_by(step).map(|&m| m as usize).collect();
             let mut queries = Vec::with_capacity(probes.len() * 2);
@@ -275,7 +262,20 @@ pub fn orient_mst(
             }
             let w = fwn.values(&queries)?;
             let s: f64 = w.chunks_exact(2).map(|c| (c[0] + c[1]).clamp(-1.0, 1.0)).sum();
-            all.push(s / probes.len().max(1) as f64);
+            Ok(s / probes.len().max(1) as f64)
+        };
+    let score = |out: &[Vector3<f64>], members: &[u32]| -> Result<f64> {
+        let cloud = OrientedPoints::new(points.to_vec(), Some(out.to_vec()), None)?;
+        let fwn = FastWindingNumber::from_points(&cloud, &FastParams::default())?;
+        part_score(&fwn, out, members)
+    };
+    // One winding-number structure for all parts' decisions: parts are decided together.
+    let scores: Vec<f64> = {
+        let cloud = OrientedPoints::new(points.to_vec(), Some(out.clone()), None)?;
+        let fwn = FastWindingNumber::from_points(&cloud, &FastParams::default())?;
+        let mut all = Vec::with_capacity(parts.len());
+        for members in &parts {
+            all.push(part_score(&fwn, &out, members)?);
         }
         all
     };
