@@ -92,6 +92,77 @@ pub enum DeformError {
         /// What is wrong, and what is expected (`vertex x y z`).
         reason: String,
     },
+    /// A line of a skeleton (`.tgf`) file could not be read.
+    #[error("skeleton file line {line}: {reason}")]
+    SkeletonFile {
+        /// 1-based line number (0 for the file as a whole).
+        line: usize,
+        /// What is wrong, and what is expected.
+        reason: String,
+    },
+    /// A line of a pose file could not be read.
+    #[error("pose file line {line}: {reason}")]
+    PoseFile {
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong, and what is expected.
+        reason: String,
+    },
+    /// A bone has no mesh vertex within the tolerance, so nothing ties the mesh to it.
+    #[error(
+        "bone {bone} (joints {from} to {to}) touches no mesh vertex within {tolerance:e}: move \
+         the skeleton onto the mesh's vertices or raise the bone tolerance"
+    )]
+    BoneOffMesh {
+        /// Bone index (0-based, file order).
+        bone: usize,
+        /// Its first joint (0-based).
+        from: u32,
+        /// Its second joint (0-based).
+        to: u32,
+        /// The distance tolerance used.
+        tolerance: f64,
+    },
+    /// A bone transform is not a rotation plus a translation, which dual quaternion skinning
+    /// needs.
+    #[error(
+        "the transform of bone {bone} is not rigid ({reason}); dual quaternion skinning needs \
+         rotations, use linear blend skinning for general affine maps"
+    )]
+    NonRigidTransform {
+        /// Bone index.
+        bone: usize,
+        /// What is wrong (deviation from orthonormality, a reflection, a non-unit quaternion).
+        reason: String,
+    },
+    /// Two inputs disagree in size (weights and vertices, transforms and bones, cage and its
+    /// deformed copy).
+    #[error("{what}: expected {expected}, got {got}")]
+    SizeMismatch {
+        /// What was counted.
+        what: &'static str,
+        /// The count the other input implies.
+        expected: usize,
+        /// The count given.
+        got: usize,
+    },
+    /// A cage mesh cannot enclose anything: it has holes, non-manifold edges, flipped faces.
+    #[error("invalid cage: {reason}")]
+    InvalidCage {
+        /// What is wrong and what to change.
+        reason: String,
+    },
+    /// A point lies outside the cage and points outside were not allowed.
+    #[error(
+        "point {point} lies outside the cage (winding number {winding:.3}): enlarge the cage, or \
+         allow points outside (mean value coordinates extend there)"
+    )]
+    OutsideCage {
+        /// Index of the point (mesh vertex).
+        point: usize,
+        /// The cage's winding number at the point (1 inside, 0 outside).
+        winding: f64,
+    },
     /// A parameter is out of its valid range.
     #[error("invalid parameter: {0}")]
     InvalidParameter(String),

@@ -12,8 +12,12 @@
 //! - [`handles`]: checking handles, reading `vertex x y z` handle files, and what happens to
 //!   components without a handle ([`Unhandled`]: they stay in place, or are refused).
 //!
-//! Not built yet (issue 20): cage coordinates (mean value, harmonic), skeletons with bounded
-//! biharmonic weights, linear blend and dual quaternion skinning.
+//! - [`skinning`]: skeletons (libigl's `.tgf`), bounded biharmonic weights (libigl's `bbw`, an
+//!   active-set QP on the fixed-value solver), linear blend and dual quaternion skinning.
+//! - [`cage`]: mean value coordinates of a closed triangle cage (Ju et al. 2005) and the cage
+//!   deformation they give.
+//!
+//! Not built yet (issue 20): harmonic cage coordinates, libigl's `biharmonic_coordinates`.
 //!
 //! ```
 //! use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams};
@@ -36,10 +40,12 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod arap;
+pub mod cage;
 pub mod demo;
 pub mod error;
 pub mod handles;
 pub mod harmonic;
+pub mod skinning;
 mod sparse;
 
 pub use arap::{Acceleration, ArapEnergy, ArapParams, ArapResult, ArapSolver};
