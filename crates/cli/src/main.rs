@@ -54,6 +54,8 @@ enum Command {
     Reconstruct(cmd::reconstruct::Args),
     /// Deform a mesh by moving handle vertices (harmonic, biharmonic, triharmonic, ARAP).
     Deform(cmd::deform::Args),
+    /// Pose a mesh by a skeleton: bone weights (bounded biharmonic, harmonic), LBS or DQS.
+    Skin(cmd::skin::Args),
 }
 
 fn main() {
@@ -74,6 +76,7 @@ fn main() {
         Command::Normals(args) => cmd::normals::run(&args),
         Command::Reconstruct(args) => cmd::reconstruct::run(&args),
         Command::Deform(args) => cmd::deform::run(&args),
+        Command::Skin(args) => cmd::skin::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

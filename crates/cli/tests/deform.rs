@@ -129,3 +129,54 @@ fn bad_handle_files_fail_with_one_line_naming_the_cause() {
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn a_cage_moved_by_an_affine_map_moves_the_mesh_by_it() {
+    let d = dir("cage");
+    let (mesh, _, _) = setup(&d);
+    let cube = shapes::cube().unwrap();
+    let box_of = |scale: f64| {
+        let p = cube
+            .positions()
+            .iter()
+            .map(|p| meridian_mesh_core::nalgebra::Point3::new(p.x * scale, p.y * scale, p.z * 3.0))
+            .collect();
+        cube.with_positions(p).unwrap()
+    };
+    let cage = box_of(1.0);
+    let shear = |p: &meridian_mesh_core::nalgebra::Point3<f64>| {
+        meridian_mesh_core::nalgebra::Point3::new(p.x + 0.5 * p.z, p.y, 1.2 * p.z + 0.1)
+    };
+    let moved = cage.with_positions(cage.positions().iter().map(shear).collect()).unwrap();
+    let (cage_path, moved_path, out) = (d.join("cage.obj"), d.join("cage2.obj"), d.join("out.obj"));
+    io::write(&cage_path, &cage).unwrap();
+    io::write(&moved_path, &moved).unwrap();
+    let args = |cage: &Path| -> Vec<std::ffi::OsString> {
+        vec![
+            "deform".into(),
+            mesh.clone().into(),
+            "--cage".into(),
+            cage.into(),
+            "--cage-to".into(),
+            moved_path.clone().into(),
+            "--out".into(),
+            out.clone().into(),
+        ]
+    };
+    let a = args(&cage_path);
+    let o = meridian(&a.iter().map(|s| s.as_os_str()).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rest = io::read(&mesh).unwrap();
+    let posed = io::read(&out).unwrap();
+    for (p, q) in rest.positions().iter().zip(posed.positions()) {
+        assert!((shear(p) - q).norm() < 1e-9);
+    }
+    // A cage that does not hold the bar is refused, naming a vertex outside it.
+    let small = d.join("small.obj");
+    io::write(&small, &box_of(0.2)).unwrap();
+    let a = args(&small);
+    let o = meridian(&a.iter().map(|s| s.as_os_str()).collect::<Vec<_>>());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("outside the cage"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

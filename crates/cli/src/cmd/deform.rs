@@ -1,15 +1,18 @@
 //! `meridian deform MESH --handles FILE --method M --out OUT`: moves handle vertices to their
-//! targets and lets the rest follow (k-harmonic or as-rigid-as-possible).
+//! targets and lets the rest follow (k-harmonic or as-rigid-as-possible);
+//! `meridian deform MESH --cage CAGE --cage-to CAGE2 --out OUT`: moves the mesh with a cage
+//! (mean value coordinates).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use meridian_deformation::cage::{Cage, Outside, cage_deform};
 use meridian_deformation::handles::{parse_handles, split_handles};
 use meridian_deformation::{
     Acceleration, ArapEnergy, ArapParams, ArapSolver, DeformError, KHarmonic, KHarmonicParams,
     Unhandled,
 };
-use meridian_mesh_core::io;
+use meridian_mesh_core::{TriMesh, io};
 
 use crate::error::{CliError, CliResult};
 
@@ -52,8 +55,18 @@ pub struct Args {
     /// Input mesh.
     pub input: PathBuf,
     /// Handle file: `vertex x y z` rows (target positions), `#` lines are comments.
+    #[arg(long, required_unless_present = "cage", conflicts_with = "cage")]
+    pub handles: Option<PathBuf>,
+    /// Cage mesh (closed, outward faces) around the input, at rest: deform by the cage instead
+    /// of handles (mean value coordinates).
+    #[arg(long, requires = "cage_to")]
+    pub cage: Option<PathBuf>,
+    /// The cage moved: the same mesh as --cage (vertex for vertex), other positions.
+    #[arg(long, visible_alias = "cage-deformed", requires = "cage")]
+    pub cage_to: Option<PathBuf>,
+    /// With --cage: allow mesh vertices outside the cage (their coordinates extend there).
     #[arg(long)]
-    pub handles: PathBuf,
+    pub allow_outside: bool,
     /// Method.
     #[arg(long, value_enum, default_value = "arap")]
     pub method: MethodArg,
@@ -88,9 +101,15 @@ fn named(path: &Path) -> impl Fn(DeformError) -> CliError + '_ {
 /// Runs `meridian deform`.
 pub fn run(args: &Args) -> CliResult {
     let mesh = io::read(&args.input)?;
-    let text = std::fs::read_to_string(&args.handles).map_err(CliError::io(&args.handles))?;
+    if let (Some(cage), Some(cage_to)) = (&args.cage, &args.cage_to) {
+        return run_cage(args, &mesh, cage, cage_to);
+    }
+    let Some(handles_path) = &args.handles else {
+        return Err(CliError::Usage("give --handles FILE, or --cage and --cage-to".into()));
+    };
+    let text = std::fs::read_to_string(handles_path).map_err(CliError::io(handles_path))?;
     let (handles, targets) =
-        parse_handles(&text).and_then(|h| split_handles(&h)).map_err(named(&args.handles))?;
+        parse_handles(&text).and_then(|h| split_handles(&h)).map_err(named(handles_path))?;
     let unhandled = match args.unhandled {
         UnhandledArg::Stay => Unhandled::Stay,
         UnhandledArg::Error => Unhandled::Error,
@@ -166,6 +185,40 @@ pub fn run(args: &Args) -> CliResult {
         "{} vertices, {} handles; largest displacement {moved:.6}",
         mesh.n_vertices(),
         handles.len()
+    );
+    io::write(&args.out, &mesh.with_positions(positions)?)?;
+    println!("wrote {}", args.out.display());
+    Ok(())
+}
+
+/// `meridian deform MESH --cage CAGE --cage-to CAGE2`.
+fn run_cage(args: &Args, mesh: &TriMesh, cage: &Path, cage_to: &Path) -> CliResult {
+    let rest = io::read(cage)?;
+    let moved = io::read(cage_to)?;
+    if moved.faces() != rest.faces() {
+        return Err(CliError::Usage(format!(
+            "{} must be {} with its vertices moved: same vertex count and faces (got {} vertices \
+             and {} faces, expected {} and {})",
+            cage_to.display(),
+            cage.display(),
+            moved.n_vertices(),
+            moved.n_faces(),
+            rest.n_vertices(),
+            rest.n_faces()
+        )));
+    }
+    let cage_rest = Cage::new(rest).map_err(named(cage))?;
+    let outside = if args.allow_outside { Outside::Allow } else { Outside::Refuse };
+    let positions = cage_deform(&cage_rest, moved.positions(), mesh.positions(), outside)
+        .map_err(named(&args.input))?;
+    let shift =
+        positions.iter().zip(mesh.positions()).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
+    println!(
+        "cage: {} vertices, {} faces; {} mesh vertices moved by mean value coordinates, largest \
+         displacement {shift:.6}",
+        cage_rest.n_vertices(),
+        cage_rest.mesh().n_faces(),
+        mesh.n_vertices()
     );
     io::write(&args.out, &mesh.with_positions(positions)?)?;
     println!("wrote {}", args.out.display());

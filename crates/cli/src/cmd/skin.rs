@@ -1,0 +1,159 @@
+//! `meridian skin MESH --skeleton S.tgf --pose POSE --out OUT`: poses a mesh by a skeleton:
+//! bone weights (bounded biharmonic or harmonic), then linear blend or dual quaternion skinning.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use meridian_deformation::skinning::{
+    BbwParams, BoneTransform, LIBIGL_BONE_TOLERANCE, Skeleton, bone_conditions,
+    bounded_biharmonic_weights, dual_quaternion_skinning, linear_blend_skinning, normalize_rows,
+    parse_pose,
+};
+use meridian_deformation::{DeformError, KHarmonic, KHarmonicParams, Unhandled};
+use meridian_mesh_core::io;
+use meridian_operators::faer::Mat;
+
+use crate::error::{CliError, CliResult};
+
+/// How the bone weights are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum WeightsArg {
+    /// Bounded biharmonic weights (biharmonic energy, 0 ≤ w ≤ 1; libigl's bbw).
+    Bbw,
+    /// Harmonic weights (Dirichlet energy, no bounds needed).
+    Harmonic,
+}
+
+/// How the bone transforms are blended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BlendArg {
+    /// Linear blend skinning (any affine transforms).
+    Lbs,
+    /// Dual quaternion skinning (rigid transforms; keeps volume at twisting joints).
+    Dqs,
+}
+
+/// Arguments of `meridian skin`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Input mesh (rest pose).
+    pub input: PathBuf,
+    /// Skeleton, libigl's `.tgf` (joints, then bones after a `#` line). Bones must pass through
+    /// mesh vertices (within --bone-tolerance).
+    #[arg(long)]
+    pub skeleton: PathBuf,
+    /// Pose: one transform per bone, rest to posed. Text: rows of 16 numbers (4x4, row-major)
+    /// or 7 (quaternion w x y z, translation x y z). `.json`: an array of such rows.
+    #[arg(long)]
+    pub pose: PathBuf,
+    /// Bone weights.
+    #[arg(long, value_enum, default_value = "bbw")]
+    pub weights: WeightsArg,
+    /// Skinning method.
+    #[arg(long, value_enum, default_value = "lbs")]
+    pub method: BlendArg,
+    /// A vertex within this distance of a bone is held by it (default: libigl's, 3.2e-4).
+    #[arg(long, default_value_t = LIBIGL_BONE_TOLERANCE)]
+    pub bone_tolerance: f64,
+    /// Also write the (normalised) weights as CSV, one row per vertex, one column per bone.
+    #[arg(long, value_name = "FILE")]
+    pub weights_out: Option<PathBuf>,
+    /// Output mesh (format from the extension).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Reads the pose: `.json` (an array of rows) or text rows.
+fn read_pose(path: &Path) -> CliResult<Vec<BoneTransform>> {
+    let text = std::fs::read_to_string(path).map_err(CliError::io(path))?;
+    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if !is_json {
+        return parse_pose(&text).map_err(CliError::algorithm(path));
+    }
+    let rows: Vec<Vec<f64>> = serde_json::from_str(&text).map_err(|e| {
+        CliError::Usage(format!(
+            "{}: not a pose (an array of rows of 16 or 7 numbers): {e}",
+            path.display()
+        ))
+    })?;
+    rows.iter()
+        .enumerate()
+        .map(|(i, r)| {
+            BoneTransform::from_row(r)
+                .map_err(|reason| CliError::Usage(format!("{}: row {i}: {reason}", path.display())))
+        })
+        .collect()
+}
+
+/// Runs `meridian skin`.
+pub fn run(args: &Args) -> CliResult {
+    let mesh = io::read(&args.input)?;
+    let text = std::fs::read_to_string(&args.skeleton).map_err(CliError::io(&args.skeleton))?;
+    let skeleton = Skeleton::from_tgf(&text).map_err(CliError::algorithm(&args.skeleton))?;
+    let pose = read_pose(&args.pose)?;
+    if pose.len() != skeleton.n_bones() {
+        return Err(CliError::Usage(format!(
+            "{}: {} transforms for {} bones: give one per bone, in the skeleton's bone order",
+            args.pose.display(),
+            pose.len(),
+            skeleton.n_bones()
+        )));
+    }
+    let fail = |e: DeformError| CliError::algorithm(&args.input)(e);
+    let c = bone_conditions(&mesh, &skeleton, args.bone_tolerance).map_err(fail)?;
+    let mut weights: Mat<f64> = match args.weights {
+        WeightsArg::Bbw => {
+            let r = bounded_biharmonic_weights(
+                &mesh,
+                &c.vertices,
+                c.values.as_ref(),
+                &BbwParams::default(),
+            )
+            .map_err(fail)?;
+            let worst = r.status.iter().map(|s| s.iterations).max().unwrap_or(0);
+            let unconverged = r.status.iter().filter(|s| !s.converged).count();
+            println!(
+                "bbw: {} bones, active set: at most {worst} iterations, {unconverged} not converged",
+                skeleton.n_bones()
+            );
+            r.weights
+        }
+        WeightsArg::Harmonic => {
+            let params = KHarmonicParams { k: 1, unhandled: Unhandled::Stay, ..Default::default() };
+            KHarmonic::new(&mesh, &c.vertices, &params)
+                .and_then(|k| k.interpolate(c.values.as_ref()))
+                .map_err(fail)?
+        }
+    };
+    normalize_rows(weights.as_mut());
+    let (lo, hi) = weights
+        .col_iter()
+        .flat_map(|c| c.iter().copied().collect::<Vec<_>>())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)));
+    println!(
+        "{} vertices, {} held by the bones; weights in [{lo:.3e}, {hi:.6}]",
+        mesh.n_vertices(),
+        c.vertices.len()
+    );
+    if let Some(path) = &args.weights_out {
+        let mut csv = String::new();
+        for v in 0..weights.nrows() {
+            let row: Vec<String> =
+                (0..weights.ncols()).map(|b| format!("{:.17e}", weights[(v, b)])).collect();
+            let _ = writeln!(csv, "{}", row.join(","));
+        }
+        std::fs::write(path, csv).map_err(CliError::io(path))?;
+        println!("weights written to {}", path.display());
+    }
+    let positions = match args.method {
+        BlendArg::Lbs => linear_blend_skinning(mesh.positions(), weights.as_ref(), &pose),
+        BlendArg::Dqs => dual_quaternion_skinning(mesh.positions(), weights.as_ref(), &pose),
+    }
+    .map_err(|e| CliError::algorithm(&args.pose)(e))?;
+    let moved =
+        positions.iter().zip(mesh.positions()).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
+    println!("largest displacement {moved:.6}");
+    io::write(&args.out, &mesh.with_positions(positions)?)?;
+    println!("wrote {}", args.out.display());
+    Ok(())
+}
