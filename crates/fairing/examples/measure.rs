@@ -11,10 +11,10 @@
 
 use std::path::PathBuf;
 
-use meridian_fairing::demo::{demo_methods, demo_shapes};
 use meridian_fairing::method::fair;
 use meridian_fairing::noise::gaussian_noise;
 use meridian_fairing::quality::{analytic_distances, surface_distances, triangle_quality, volume};
+use meridian_fairing::testing::{demo_methods, demo_shapes};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(

@@ -18,8 +18,11 @@
 //!   them;
 //! - [`quality`]: triangle quality (angles, aspect ratios), enclosed volume, RMS and Hausdorff
 //!   distances to a reference surface;
-//! - [`noise`]: seeded Gaussian noise on procedural shapes, and [`demo`], the fairing step of
-//!   `meridian demo`.
+//! - [`noise`]: seeded Gaussian noise on procedural shapes.
+//!
+//! The fixtures of the tests, the benches and `meridian demo` (the demo's shapes and methods, its
+//! fairing step) are in the `testing` module behind the `testing` feature; they are not part of
+//! the library API.
 //!
 //! The first program to write with this crate is `examples/getting_started.rs`
 //! (`cargo run -p meridian-fairing --example fairing_getting_started -- MESH`).
@@ -48,7 +51,6 @@
 //! ```
 
 pub mod bilaplacian;
-pub mod demo;
 pub mod descent;
 pub mod energy;
 pub mod error;
@@ -59,6 +61,8 @@ pub mod noise;
 pub mod quality;
 pub mod signal;
 pub mod smoothing;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 mod topology;
 
 pub use error::{FairingError, Result};

@@ -4,11 +4,11 @@
 
 #![allow(clippy::unwrap_used, clippy::print_stdout)]
 
-use meridian_fairing::demo::{demo_shapes, fairing_demo};
 use meridian_fairing::descent::{EnergyFairingParams, StopCriteria, fair_energy};
 use meridian_fairing::energy::{Laplacian, TermWeights};
 use meridian_fairing::noise::gaussian_noise;
 use meridian_fairing::quality::triangle_quality;
+use meridian_fairing::testing::{demo_shapes, fairing_demo};
 
 #[test]
 fn three_terms_leave_triangles_closer_to_equilateral_than_membrane_only() {

@@ -13,8 +13,10 @@
 //!   any thread count; [`infer`]: a new shape's code with the network frozen;
 //! - [`model`]: safetensors files plus a JSON of the settings;
 //! - [`extract`]: grid evaluation (coarse to fine), marching cubes, Chamfer distance;
-//! - [`interpolate`] and [`path`]: topology along straight interpolations, genus-keeping paths;
-//! - [`demo`]: the short run of `meridian demo`.
+//! - [`interpolate`] and [`path`]: topology along straight interpolations, genus-keeping paths.
+//!
+//! The short run of `meridian demo` (a torus and a cup-like solid) is a test fixture in the
+//! `testing` module behind the `testing` feature, not part of the library API.
 //!
 //! ```
 //! use meridian_mesh_core::shapes;
@@ -34,7 +36,6 @@
 //! ```
 
 pub mod data;
-pub mod demo;
 pub mod error;
 pub mod extract;
 pub mod infer;
@@ -42,6 +43,8 @@ pub mod interpolate;
 pub mod model;
 pub mod network;
 pub mod path;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 pub mod train;
 
 pub use error::{NeuralSdfError, Result};

@@ -13,7 +13,7 @@ use meridian_mesh_core::nalgebra::Vector3;
 use meridian_mesh_core::point_cloud::{NormalParams, estimate_normals_with_tree};
 use meridian_mesh_core::spatial::KdTree;
 use meridian_mesh_core::{TriMesh, io, sampling};
-use meridian_registration::synthetic::{extent, lumpy, motion};
+use meridian_registration::testing::synthetic::{extent, lumpy, motion};
 use meridian_registration::{IcpParams, Method, Source, Target, register};
 
 fn data(name: &str) -> Option<TriMesh> {

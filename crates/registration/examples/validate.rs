@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::io;
 use meridian_mesh_core::nalgebra::Vector3;
-use meridian_registration::synthetic::{extent, motion, motion_error, partial};
+use meridian_registration::testing::synthetic::{extent, motion, motion_error, partial};
 use meridian_registration::{IcpParams, Method, Sampling, Source, Target, register};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -15,11 +15,14 @@
 //!
 //! ```
 //! use meridian_registration::{register, IcpParams, Method, Sampling, Source, Target};
-//! use meridian_registration::synthetic::{lumpy, motion};
-//! use meridian_mesh_core::{geometry::transform_isometry, nalgebra::{Point3, Vector3}};
+//! use meridian_mesh_core::nalgebra::{Isometry3, Point3, Vector3};
+//! use meridian_mesh_core::{geometry::transform_isometry, shapes};
 //!
-//! let shape = lumpy(3)?;
-//! let g = motion(&Vector3::z(), 20.0, &Point3::origin(), &Vector3::new(0.1, 0.0, 0.0));
+//! // An ellipsoid with three different semi-axes: no rotational symmetry near the start.
+//! let sphere = shapes::icosphere(3)?;
+//! let stretched = sphere.positions().iter().map(|p| Point3::new(p.x, 0.7 * p.y, 0.5 * p.z));
+//! let shape = sphere.with_positions(stretched.collect())?;
+//! let g = Isometry3::new(Vector3::new(0.1, 0.0, 0.0), Vector3::z() * 20f64.to_radians());
 //! let scan = transform_isometry(&shape, &g)?;
 //! let source = Source::mesh(&scan, 2000, Sampling::Fixed, 7)?;
 //! let target = Target::mesh(&shape)?;
@@ -33,7 +36,6 @@
 
 pub mod anderson;
 mod check;
-pub mod demo;
 pub mod error;
 pub mod icp;
 pub mod multistart;
@@ -42,8 +44,9 @@ pub mod params;
 pub mod reduce;
 pub mod rigid;
 pub mod source;
-pub mod synthetic;
 pub mod target;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 
 pub use error::{RegistrationError, Result, Role};
 pub use icp::{Registration, register};

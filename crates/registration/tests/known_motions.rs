@@ -3,7 +3,7 @@
 use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::nalgebra::{Isometry3, Point3, Vector3};
 use meridian_mesh_core::shapes;
-use meridian_registration::synthetic::{extent, lumpy, motion, motion_error, partial};
+use meridian_registration::testing::synthetic::{extent, lumpy, motion, motion_error, partial};
 use meridian_registration::{
     IcpParams, Kernel, Method, RegistrationError, Result, Sampling, Source, Target, register,
     register_multistart,
@@ -303,7 +303,7 @@ fn bad_inputs_are_typed_errors() -> Result<()> {
 #[test]
 fn anderson_acceleration_converges_where_plain_point_to_point_stalls() -> Result<()> {
     use meridian_registration::Acceleration;
-    let d = meridian_registration::demo::known_motion(Method::PointToPoint, 1)?;
+    let d = meridian_registration::testing::demo::known_motion(Method::PointToPoint, 1)?;
     assert!(d.registration.converged, "{:?}", d.registration);
     assert!(d.rotation_error_degrees < 0.01, "{}", d.rotation_error_degrees);
     assert!(d.translation_error < 1e-4, "{}", d.translation_error);
@@ -315,7 +315,7 @@ fn anderson_acceleration_converges_where_plain_point_to_point_stalls() -> Result
         seed: 1,
         ..IcpParams::default()
     };
-    let r = meridian_registration::demo::known_motion_with(&plain)?.registration;
+    let r = meridian_registration::testing::demo::known_motion_with(&plain)?.registration;
     assert!(!r.converged && r.iterations == 100, "{r:?}");
     Ok(())
 }

@@ -19,7 +19,7 @@ use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_mesh_core::point_cloud::{NormalParams, estimate_normals_with_tree};
 use meridian_mesh_core::spatial::KdTree;
 use meridian_mesh_core::{TriMesh, io, sampling};
-use meridian_registration::synthetic::{extent, motion};
+use meridian_registration::testing::synthetic::{extent, motion};
 use meridian_registration::{IcpParams, Method, Source, Target, register};
 
 use super::cases::{Peer, Timed};

@@ -9,7 +9,7 @@
 use anyhow::Result;
 use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::nalgebra::Vector3;
-use meridian_registration::synthetic::{extent, motion, motion_error, partial};
+use meridian_registration::testing::synthetic::{extent, motion, motion_error, partial};
 use meridian_registration::{IcpParams, Method, Sampling, Source, Target, register};
 
 use super::compare::Outcome;

@@ -145,7 +145,7 @@ fn fairing_step() -> CliResult {
         "{:<9} {:<32} {:>10} {:>10} {:>12} {:>12}",
         "shape", "method", "rms before", "rms after", "|θ-60°| bef", "|θ-60°| aft"
     );
-    for r in meridian_fairing::demo::fairing_demo(0.01, 7).map_err(CliError::demo("fairing"))? {
+    for r in meridian_fairing::testing::fairing_demo(0.01, 7).map_err(CliError::demo("fairing"))? {
         println!(
             "{:<9} {:<32} {:>10.5} {:>10.5} {:>12.2} {:>12.2}",
             r.shape,
@@ -162,7 +162,7 @@ fn fairing_step() -> CliResult {
 /// Step 5: a built-in asymmetric shape moved by a known motion (25°, 10% shift) and registered
 /// back by ICP; the error of the recovered motion.
 fn registration_step() -> CliResult {
-    use meridian_registration::{Method, demo::known_motion};
+    use meridian_registration::{Method, testing::demo::known_motion};
     println!("\n== registration (known motion: 25 degrees, 10% of the diagonal) ==");
     println!(
         "{:<16} {:>10} {:>14} {:>16}",

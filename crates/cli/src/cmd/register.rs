@@ -132,7 +132,7 @@ mod tests {
     #[test]
     fn point_clouds_register_point_to_plane_with_their_normals() {
         let dir = crate::input::test_dir("register-pc");
-        let shape = meridian_registration::synthetic::lumpy(3).unwrap();
+        let shape = meridian_registration::testing::synthetic::lumpy(3).unwrap();
         let n = meridian_mesh_core::geometry::vertex_normals(
             &shape,
             meridian_mesh_core::geometry::NormalWeighting::Area,

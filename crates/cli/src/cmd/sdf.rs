@@ -365,7 +365,7 @@ fn run_path(a: &PathArgs) -> CliResult {
 /// (both genus 1), printing each reconstruction's genus and Chamfer distance, the straight
 /// interpolation's genus table and the genus-keeping path.
 pub fn demo_step() -> CliResult {
-    use meridian_neural_sdf::demo::{DemoParams, run};
+    use meridian_neural_sdf::testing::{DemoParams, run};
     let p = DemoParams::default();
     println!(
         "\n== neural SDF (torus + cup, latent {}, {}x{} network, {} epochs) ==",

@@ -61,7 +61,7 @@
 //!   factorisation (one column per constrained vertex, computed once per source set, not per
 //!   round) and a small dense system. Each column costs a patch solve, which is why the disk is
 //!   small (1.5 mean edge lengths: at 3, its ~30 columns were most of the time on meshes with a
-//!   small band, e.g. spot 0.031 s per source against 0.007 s).
+//!   small band; the timings are in `docs/geodesics.md`).
 //! - Not a full exact solve: the exact part covers the band and the disk, and a patch interior
 //!   is never propagated through exactly.
 //!

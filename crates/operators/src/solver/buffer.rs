@@ -14,8 +14,8 @@ use super::cholesky::FactorScalar;
 const HUGE_MIN_BYTES: usize = 4 << 20;
 /// Above this many bytes too: with the `defrag = madvise` setting a fault in an
 /// advised range compacts memory synchronously when no huge page is free, and a factor of
-/// hundreds of megabytes met that often. The 1M-face LSCM factor (549 MB) took 0.76–2.2 s with
-/// huge pages and a steady 0.9–1.2 s without; the 24–44 MB cap factors gain from them.
+/// hundreds of megabytes met that often, making the largest factors slower and their time
+/// erratic, while factors of tens of megabytes gain (the measurements: `docs/solver.md`).
 const HUGE_MAX_BYTES: usize = 64 << 20;
 
 /// A vector of `len` zeros for a factor's values, its pages huge where the OS supports it.

@@ -2,7 +2,8 @@
 //!
 //! faer's supernodal solve calls a dense triangular solve and a matrix product per supernode;
 //! mesh Laplacians have tens of thousands of small supernodes (a few columns each), where that
-//! per-call overhead made a single-column solve about 3× slower than a simplicial one. Here each
+//! per-call overhead made a single-column solve several times slower than a simplicial one
+//! (`docs/solver.md`). Here each
 //! supernode column is one contiguous slice of the factor, swept once for all right-hand sides:
 //! the work is held row-major (`x[i·k + j]`), so every factor entry updates `k` contiguous values.
 //!

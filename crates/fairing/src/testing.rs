@@ -1,5 +1,6 @@
-//! The fairing step of `meridian demo`: built-in shapes, noised with a fixed seed, faired by each
-//! method, with the distances to the clean shape.
+//! Test fixtures (feature `testing`, not library API): the fairing step of `meridian demo`,
+//! built-in shapes noised with a fixed seed and faired by each method, with the distances to the
+//! clean shape. The tests, the `measure` example and the CLI's demo use it.
 
 use meridian_mesh_core::{TriMesh, shapes};
 
@@ -83,7 +84,7 @@ pub fn demo_methods() -> Vec<(&'static str, Method)> {
 /// every demo method and measures the result against the clean analytic surface.
 ///
 /// ```
-/// let rows = meridian_fairing::demo::fairing_demo(0.01, 7)?;
+/// let rows = meridian_fairing::testing::fairing_demo(0.01, 7)?;
 /// assert!(rows.iter().any(|r| r.after.rms < r.before.rms));
 /// # Ok::<(), meridian_fairing::FairingError>(())
 /// ```

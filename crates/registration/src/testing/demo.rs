@@ -8,8 +8,8 @@ use crate::error::Result;
 use crate::icp::{Registration, register};
 use crate::params::{IcpParams, Method};
 use crate::source::{Sampling, Source};
-use crate::synthetic::{extent, lumpy, motion, motion_error};
 use crate::target::Target;
+use crate::testing::synthetic::{extent, lumpy, motion, motion_error};
 
 /// What the demo measured.
 #[derive(Clone, Debug)]
@@ -30,7 +30,7 @@ pub struct DemoResult {
 /// `method`. The recovered transform should be the inverse of the motion.
 ///
 /// ```
-/// use meridian_registration::{demo::known_motion, Method};
+/// use meridian_registration::{testing::demo::known_motion, Method};
 /// let d = known_motion(Method::PointToPlane, 1)?;
 /// assert!(d.registration.converged && d.rotation_error_degrees < 0.01);
 /// # Ok::<(), meridian_registration::RegistrationError>(())

@@ -1,4 +1,4 @@
-//! A short run on built-in shapes for `meridian demo`: a torus and a cup-like solid (a cylinder
+//! Test fixtures (feature `testing`, not library API): the short run of `meridian demo` on built-in shapes: a torus and a cup-like solid (a cylinder
 //! with a ring handle, genus 1), one small network for both, each reconstruction's genus and
 //! Chamfer distance, the straight interpolation's genus table and a genus-keeping path.
 
