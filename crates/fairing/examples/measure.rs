@@ -1,5 +1,5 @@
 //! Measured quality of every fairing method:
-//! `cargo run --release -p meridian-fairing --example measure [MESH]`.
+//! `cargo run --release -p meridian-fairing --features testing --example measure [MESH]`.
 //!
 //! For the procedural shapes (icosphere, torus) noised with σ = 1% of the bounding-box diagonal
 //! (seed 1): the RMS distance of the vertices to the analytic clean surface and the symmetric

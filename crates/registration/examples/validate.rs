@@ -2,7 +2,7 @@
 //! errors per method, and the basin of convergence (largest rotation recovered about six fixed
 //! axes, 10° steps, success = rotation error under 0.5°).
 //!
-//! `MERIDIAN_DATA=/work/shared/meshes cargo run --release -p meridian-registration --example validate [--basin | --no-basin] [MESH...]`
+//! `MERIDIAN_DATA=/work/shared/meshes cargo run --release -p meridian-registration --features testing --example validate [--basin | --no-basin] [MESH...]`
 //!
 //! The peers' side of the same cases: `scripts/peers_validate.py`.
 #![allow(clippy::print_stdout)]
