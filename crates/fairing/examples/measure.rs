@@ -1,5 +1,5 @@
 //! Measured quality of every fairing method:
-//! `cargo run --release -p meridian-fairing --example measure [MESH]`.
+//! `cargo run --release -p meridian-fairing --features testing --example measure [MESH]`.
 //!
 //! For the procedural shapes (icosphere, torus) noised with σ = 1% of the bounding-box diagonal
 //! (seed 1): the RMS distance of the vertices to the analytic clean surface and the symmetric
@@ -11,10 +11,10 @@
 
 use std::path::PathBuf;
 
-use meridian_fairing::demo::{demo_methods, demo_shapes};
 use meridian_fairing::method::fair;
 use meridian_fairing::noise::gaussian_noise;
 use meridian_fairing::quality::{analytic_distances, surface_distances, triangle_quality, volume};
+use meridian_fairing::testing::{demo_methods, demo_shapes};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(

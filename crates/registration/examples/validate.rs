@@ -2,7 +2,7 @@
 //! errors per method, and the basin of convergence (largest rotation recovered about six fixed
 //! axes, 10° steps, success = rotation error under 0.5°).
 //!
-//! `MERIDIAN_DATA=/work/shared/meshes cargo run --release -p meridian-registration --example validate [--basin | --no-basin] [MESH...]`
+//! `MERIDIAN_DATA=/work/shared/meshes cargo run --release -p meridian-registration --features testing --example validate [--basin | --no-basin] [MESH...]`
 //!
 //! The peers' side of the same cases: `scripts/peers_validate.py`.
 #![allow(clippy::print_stdout)]
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::io;
 use meridian_mesh_core::nalgebra::Vector3;
-use meridian_registration::synthetic::{extent, motion, motion_error, partial};
+use meridian_registration::testing::synthetic::{extent, motion, motion_error, partial};
 use meridian_registration::{IcpParams, Method, Sampling, Source, Target, register};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
