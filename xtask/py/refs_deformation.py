@@ -27,6 +27,16 @@ sideways by a fifth of the extent: a bend.
   neighbourhoods get rotations good to far less than float precision: this replay says which
   part of a difference to libigl is that.
 
+Skinning (BBW_MESHES only: the active set refactors per iteration, and these two keep
+`cargo xtask validate` quick):
+
+- `bbw_handles`: six point handles, the vertices extreme along -x, +x, -y, +y, -z, +z (the
+  lowest index on ties, repeats dropped); `bbw_weights`: igl.bbw(V, F, b, I) with its defaults
+  (unnormalised weights, #V x #handles);
+- `lbs_transforms` (two bones, rows [A | t] of 3 x 4, row-major: a rotation and an anisotropic
+  scale, so general affine) and `lbs_positions`: igl.lbs_matrix(V, W) @ T for the weights W of a
+  smoothstep along the longest axis (1 - s, s), which both sides compute from V.
+
 Meshes: DEFORMATION_MESHES (a disk, a closed mid-size mesh and the procedural tube that stands in
 for a bar).
 """
@@ -38,6 +48,7 @@ import scipy.sparse as sp
 import refs_common as rc
 
 DEFORMATION_MESHES = {"camelhead", "armadillo", "cylinder_32x8"}
+BBW_MESHES = {"camelhead", "cylinder_32x8"}
 ARAP_ITERATIONS = 10
 END_FRACTION = 0.04
 BEND_ANGLE = 0.5
@@ -128,6 +139,63 @@ def arap_double(V, F, C, b, targets, iterations):
     return energies
 
 
+def bbw_handles(V):
+    idx = []
+    for a in range(3):
+        for v in (int(np.argmin(V[:, a])), int(np.argmax(V[:, a]))):
+            if v not in idx:
+                idx.append(v)
+    return np.array(idx, dtype=np.int64)
+
+
+def smoothstep_weights(V):
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    a = int(np.argmax(hi - lo))
+    t = (V[:, a] - lo[a]) / (hi[a] - lo[a])
+    s = t * t * (3.0 - 2.0 * t)
+    return np.stack([1.0 - s, s], axis=1)
+
+
+def axis_rotation(axis, angle):
+    w = np.zeros(3)
+    w[axis] = 1.0
+    k = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+
+
+def lbs_transforms(V):
+    """Two affine bone transforms [A | t] scaled to the mesh's extent."""
+    ext = float(np.max(V.max(axis=0) - V.min(axis=0)))
+    a0 = axis_rotation(0, 0.2)
+    a1 = axis_rotation(1, 0.7) @ np.diag([1.1, 0.9, 1.0])
+    t0 = np.array([0.1, 0.0, -0.05]) * ext
+    t1 = np.array([-0.2, 0.3, 0.1]) * ext
+    return [np.hstack([a0, t0[:, None]]), np.hstack([a1, t1[:, None]])]
+
+
+def skinning(d, V, F):
+    b = bbw_handles(V)
+    d.small_array("bbw_handles", b, peer="numpy: the vertices extreme along -x, +x, -y, +y, -z, +z")
+    W = igl.bbw(V, F, b, np.eye(len(b)))
+    d.per_element("bbw_weights", W, peer="igl.bbw(V, F, b, I), defaults, unnormalised")
+    W = smoothstep_weights(V)
+    T = lbs_transforms(V)
+    m = len(T)
+    # igl.lbs_matrix (the Python binding, checked on random data) holds W[:, i] * V[:, j] in
+    # column 4i + j (j < 3) and W[:, i] in column 4i + 3, so row 4i + j of the stacked
+    # transforms is column j of bone i's [A | t]; the assert below checks it.
+    S = np.zeros((4 * m, 3))
+    for i, At in enumerate(T):
+        for j in range(4):
+            S[4 * i + j] = At[:, j]
+    U = igl.lbs_matrix(V, W) @ S
+    direct = sum(W[:, [i]] * (V @ At[:, :3].T + At[:, 3]) for i, At in enumerate(T))
+    assert np.abs(U - direct).max() <= 1e-12 * max(1.0, np.abs(direct).max())
+    d.small_array("lbs_transforms", np.concatenate([At.ravel() for At in T]),
+                  peer="numpy: two affine maps [A | t], row-major 3 x 4")
+    d.per_element("lbs_positions", U, peer="igl.lbs_matrix(V, W) @ T, W a smoothstep along the longest axis")
+
+
 def deformation(mesh, out):
     V, F = np.asarray(mesh.V, dtype=np.float64), mesh.F.astype(np.int64)
     d = rc.Dump("deformation", mesh, out)
@@ -158,6 +226,8 @@ def deformation(mesh, out):
     d.per_element("arap_sr_positions", U, peer="igl.arap_solve after 10 iterations")
     d.small_array("arap_sr_energies_f64", arap_double(V, F, C, b, targets, ARAP_ITERATIONS),
                   peer="numpy/scipy replay of arap_solve in double precision")
+    if mesh.name in BBW_MESHES:
+        skinning(d, V, F)
     d.close()
 
 

@@ -2,14 +2,22 @@
 //! iterations) against libigl (`xtask/py/refs_deformation.py`), on the few meshes it lists
 //! (others have no deformation references and are skipped here, not reported missing). The
 //! handles and their targets come from the dump, so both sides solve the same problem.
+//! Skinning (on the meshes whose dump has `bbw_handles`): bounded biharmonic weights against
+//! `igl.bbw`, their bounds and partition of unity, and linear blend skinning against
+//! `igl.lbs_matrix`.
 
 use anyhow::{Result, bail};
 use faer::Mat;
 use meridian_deformation::harmonic::k_harmonic_matrix;
+use meridian_deformation::skinning::{
+    BbwParams, BoneTransform, bounded_biharmonic_weights, linear_blend_skinning, normalize_rows,
+};
 use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams};
+use meridian_mesh_core::nalgebra::Matrix3;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_operators::mass::MassKind;
 
+use super::compare::{Outcome, Rows};
 use super::{Ctx, MeshCase, Tol};
 
 /// One factorisation and solve of a k-harmonic system each side (our supernodal Cholesky
@@ -36,6 +44,15 @@ const ARAP_ENERGY: Tol = Tol::rel(1e-6);
 const ARAP_ENERGY_IGL: Tol = Tol::rel(1e-4);
 /// Positions after those 10 iterations against libigl, for the same reason.
 const ARAP_POSITIONS: Tol = Tol::rel(1e-4);
+
+/// BBW against igl.bbw: the same QP by the same active-set rule, stopped when the squared
+/// change of an iteration falls below 1e-14; what is left is the QP tolerance (the issue's 1e-4).
+const BBW: Tol = Tol::rel(1e-4);
+/// Our raw weights' excursion outside [0, 1], and the normalised rows' distance from summing to
+/// one: rounding only.
+const BBW_BOUNDS: Tol = Tol::abs(1e-12);
+/// Linear blend skinning is a weighted sum of affine maps: rounding only (the issue's 1e-10).
+const LBS: Tol = Tol::rel(1e-10);
 
 /// Compares the deformation quantities on one mesh.
 pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
@@ -79,5 +96,76 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     ctx.compare_array("arap_sr_energies", case, &out.energies, ARAP_ENERGY_IGL);
     ctx.compare_array("arap_sr_energies_f64", case, &out.energies, ARAP_ENERGY);
     ctx.compare_per_element("arap_sr_positions", case, &out.positions[..], ARAP_POSITIONS);
+    if case.refs.quantities.contains_key("bbw_handles") {
+        skinning(ctx, case)?;
+    }
+    Ok(())
+}
+
+/// BBW weights, their bounds and partition of unity, and LBS (see the module docs).
+fn skinning(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
+    let m = &case.mesh;
+    let n = m.n_vertices();
+    let b: Vec<u32> = ctx.small_array(case, "bbw_handles")?.iter().map(|&v| v as u32).collect();
+    let values = Mat::<f64>::identity(b.len(), b.len());
+    let r = bounded_biharmonic_weights(m, &b, values.as_ref(), &BbwParams::default())?;
+    let w = &r.weights;
+    let flat: Vec<f64> = (0..n).flat_map(|v| (0..b.len()).map(move |h| w[(v, h)])).collect();
+    ctx.compare_per_element("bbw_weights", case, &Rows(&flat, b.len()), BBW);
+    let worst = r.status.iter().map(|s| s.iterations).max().unwrap_or(0);
+    let excursion = flat.iter().fold(0.0f64, |e, &x| e.max(-x).max(x - 1.0));
+    let o = |e: f64, count: usize| Outcome { n: count, max_abs: e, rel: e, note: None };
+    ctx.derived(
+        case,
+        "bbw_bounds",
+        o(excursion, flat.len()),
+        BBW_BOUNDS,
+        &format!(
+            "largest excursion of our weights outside [0, 1]; active set: at most {worst} \
+             iterations, {} of {} handles converged, final clamp {:.1e}",
+            r.status.iter().filter(|s| s.converged).count(),
+            b.len(),
+            r.clamped
+        ),
+    );
+    let mut normalized = w.clone();
+    normalize_rows(normalized.as_mut());
+    let partition = (0..n)
+        .map(|v| ((0..b.len()).map(|h| normalized[(v, h)]).sum::<f64>() - 1.0).abs())
+        .fold(0.0f64, f64::max);
+    ctx.derived(
+        case,
+        "bbw_partition",
+        o(partition, n),
+        BBW_BOUNDS,
+        "largest |row sum - 1| of our weights after normalize_rows",
+    );
+    // LBS with weights both sides compute from V: a smoothstep along the longest axis.
+    let t = ctx.small_array(case, "lbs_transforms")?;
+    if t.len() != 24 {
+        bail!("lbs_transforms has {} values, expected two 3x4 rows", t.len());
+    }
+    let transforms: Vec<BoneTransform> = t
+        .chunks_exact(12)
+        .map(|a| BoneTransform {
+            linear: Matrix3::from_fn(|i, j| a[4 * i + j]),
+            translation: Vector3::new(a[3], a[7], a[11]),
+        })
+        .collect();
+    let p = m.positions();
+    let (lo, hi) = p
+        .iter()
+        .fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(l, h), q| {
+            (l.inf(&q.coords), h.sup(&q.coords))
+        });
+    let ext = hi - lo;
+    let a = ext.imax();
+    let sw = Mat::from_fn(n, 2, |v, bone| {
+        let t = (p[v][a] - lo[a]) / ext[a];
+        let s = t * t * (3.0 - 2.0 * t);
+        if bone == 0 { 1.0 - s } else { s }
+    });
+    let u = linear_blend_skinning(p, sw.as_ref(), &transforms)?;
+    ctx.compare_per_element("lbs_positions", case, &u[..], LBS);
     Ok(())
 }

@@ -113,8 +113,10 @@ pub fn run(args: &Args) -> CliResult {
             let worst = r.status.iter().map(|s| s.iterations).max().unwrap_or(0);
             let unconverged = r.status.iter().filter(|s| !s.converged).count();
             println!(
-                "bbw: {} bones, active set: at most {worst} iterations, {unconverged} not converged",
-                skeleton.n_bones()
+                "bbw: {} bones, active set: at most {worst} iterations, {unconverged} not \
+                 converged, final clamp to [0, 1] {:.1e}",
+                skeleton.n_bones(),
+                r.clamped
             );
             r.weights
         }

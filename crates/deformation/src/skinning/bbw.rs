@@ -10,6 +10,11 @@
 //! constraint of the QP — libigl's `bbw` refuses `partition_unity` — but the per-handle weights
 //! nearly sum to one, and [`normalize_rows`] divides each row by its sum afterwards, as libigl's
 //! tutorial does; the bounds survive that division.
+//!
+//! The active set can cycle without converging: on the camel head one of six handles runs
+//! libigl's 99 iterations and leaves weights 3.6e-6 below zero (libigl's `bbw` returns the same
+//! excursion). The returned weights are therefore clamped to `[0, 1]` at the end, a change far
+//! below the QP tolerance (1e-4 against libigl); [`BbwWeights::clamped`] says how much was cut.
 
 use faer::{Mat, MatRef};
 use meridian_mesh_core::TriMesh;
@@ -47,10 +52,14 @@ impl Default for BbwParams {
 /// The result of [`bounded_biharmonic_weights`].
 #[derive(Clone, Debug)]
 pub struct BbwWeights {
-    /// `n × handles`, as the QP returns them (not normalised; see [`normalize_rows`]).
+    /// `n × handles`, as the QP returns them clamped to `[0, 1]` (not normalised; see
+    /// [`normalize_rows`]).
     pub weights: Mat<f64>,
     /// How each handle's active-set iterations ended.
     pub status: Vec<ActiveSetStatus>,
+    /// The largest excursion outside `[0, 1]` the final clamp removed (0 when every handle's
+    /// iterations converged inside the bounds).
+    pub clamped: f64,
 }
 
 /// Bounded biharmonic weights for handle vertices `vertices` (distinct) with values `values`
@@ -66,7 +75,7 @@ pub struct BbwWeights {
 /// let mut w = bounded_biharmonic_weights(&grid, &vertices, values.as_ref(), &BbwParams::default())?
 ///     .weights;
 /// normalize_rows(w.as_mut());
-/// assert!(w.col(0).iter().all(|&x| (-1e-12..=1.0 + 1e-12).contains(&x)));
+/// assert!(w.col(0).iter().all(|&x| (0.0..=1.0).contains(&x)));
 /// assert!((w[(4, 0)] + w[(4, 1)] - 1.0).abs() < 1e-12);
 /// # Ok::<(), meridian_deformation::DeformError>(())
 /// ```
@@ -125,11 +134,16 @@ pub fn bounded_biharmonic_weights(
             box_qp(&q, &fixed.known, &yh, (0.0, 1.0), &mut z, &qp).map(|s| (z, s))
         })
         .collect::<Result<_>>()?;
-    let weights = Mat::from_fn(n, m, |v, h| columns[h].0[v]);
-    if !weights.as_ref().is_all_finite() {
+    let raw = Mat::from_fn(n, m, |v, h| columns[h].0[v]);
+    if !raw.as_ref().is_all_finite() {
         return Err(DeformError::NonFinite { what: "a bounded biharmonic weight", iteration: 0 });
     }
-    Ok(BbwWeights { weights, status: columns.into_iter().map(|c| c.1).collect() })
+    let clamped = raw
+        .col_iter()
+        .flat_map(|c| c.iter().copied().collect::<Vec<_>>())
+        .fold(0.0f64, |e, x| e.max(-x).max(x - 1.0));
+    let weights = Mat::from_fn(n, m, |v, h| raw[(v, h)].clamp(0.0, 1.0));
+    Ok(BbwWeights { weights, status: columns.into_iter().map(|c| c.1).collect(), clamped })
 }
 
 /// Divides every row by its sum so the weights form a partition of unity; rows summing to zero
