@@ -197,9 +197,11 @@ impl TriMesh {
     /// Connectivity summary (components, boundary loops, manifoldness, orientability, χ, genus),
     /// built once on first use from [`TriMesh::edges`] and cached.
     pub fn topology(&self) -> &Topology {
-        self.cache
-            .topology
-            .get_or_init(|| Topology::build(&self.faces, self.edges(), self.vertex_faces()))
+        self.cache.topology.get_or_init(|| {
+            Topology::build_with(&self.faces, self.edges(), self.positions.len(), || {
+                self.vertex_faces()
+            })
+        })
     }
 
     /// Half-edge connectivity, built once and cached.

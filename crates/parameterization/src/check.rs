@@ -3,7 +3,6 @@
 use meridian_mesh_core::TriMesh;
 
 use crate::error::{ParameterizationError, Result};
-use crate::quick_check::quick_patches;
 
 /// One face-connected component with its (longest) boundary loop.
 #[derive(Clone, Debug)]
@@ -18,41 +17,15 @@ pub(crate) fn patches(mesh: &TriMesh) -> Result<Vec<Patch>> {
     Ok(patches_and_components(mesh)?.0)
 }
 
-/// [`patches`] and the component of every vertex.
-pub(crate) fn patches_and_components(mesh: &TriMesh) -> Result<(Vec<Patch>, Vec<u32>)> {
-    if mesh.n_faces() == 0 {
-        return Err(ParameterizationError::Empty);
-    }
-    // Valid input passes the cheap checks; anything else takes the full topology, which names
-    // the defect.
-    if let Some(q) = quick_patches(mesh) {
-        let p = mesh.positions();
-        let patches = q
-            .loops
-            .into_iter()
-            .map(|loops| {
-                let mut best: Option<(f64, Vec<u32>)> = None;
-                for lp in loops {
-                    let len = loop_length(p, &lp);
-                    if best.as_ref().is_none_or(|(l, _)| len > *l) {
-                        best = Some((len, lp));
-                    }
-                }
-                Patch { boundary: best.map(|b| b.1).unwrap_or_default() }
-            })
-            .collect();
-        return Ok((patches, q.vertex_component));
-    }
-    full_patches(mesh)
-}
-
+/// Length of a closed loop of vertices.
 fn loop_length(p: &[nalgebra::Point3<f64>], lp: &[u32]) -> f64 {
     let n = lp.len();
     (0..n).map(|i| (p[lp[(i + 1) % n] as usize] - p[lp[i] as usize]).norm()).sum()
 }
 
-/// [`patches_and_components`] through the full topology.
-pub(crate) fn full_patches(mesh: &TriMesh) -> Result<(Vec<Patch>, Vec<u32>)> {
+/// [`patches`] and the component of every vertex, from the mesh's cached topology (cheap on
+/// the oriented manifolds the maps accept: mesh-core builds it from the edges alone there).
+pub(crate) fn patches_and_components(mesh: &TriMesh) -> Result<(Vec<Patch>, Vec<u32>)> {
     if mesh.n_faces() == 0 {
         return Err(ParameterizationError::Empty);
     }

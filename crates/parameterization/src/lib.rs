@@ -37,7 +37,6 @@ pub mod error;
 mod fixed;
 mod lscm;
 mod lscm_solve;
-mod quick_check;
 mod spectral;
 
 pub use boundary::{BoundaryShape, map_to_shape};

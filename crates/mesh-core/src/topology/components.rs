@@ -53,6 +53,15 @@ impl Components {
         Self { face_component, vertex_component, face_counts }
     }
 
+    /// From labels already computed (the oriented-manifold fast path).
+    pub(crate) fn from_labels(
+        face_component: Vec<u32>,
+        vertex_component: Vec<Option<u32>>,
+        face_counts: Vec<usize>,
+    ) -> Self {
+        Self { face_component, vertex_component, face_counts }
+    }
+
     /// Number of components.
     pub fn len(&self) -> usize {
         self.face_counts.len()

@@ -19,6 +19,7 @@ mod defects;
 mod halfedges;
 mod manifold;
 mod orientation;
+mod oriented_manifold;
 mod summary;
 mod union_find;
 mod vertex_faces;
@@ -36,5 +37,7 @@ pub use union_find::UnionFind;
 pub use vertex_faces::VertexFaces;
 pub use vertex_neighbours::VertexNeighbours;
 
+#[cfg(test)]
+mod oriented_manifold_tests;
 #[cfg(test)]
 mod tests;

@@ -44,6 +44,19 @@ impl Orientation {
         o
     }
 
+    /// The result of the propagation on a consistently oriented mesh whose patches are its
+    /// `n_components` components (`patch` the component of every face): nothing flips.
+    pub(crate) fn consistent(patch: Vec<u32>, n_components: usize) -> Self {
+        Self {
+            flip: vec![false; patch.len()],
+            patch,
+            n_patches: n_components,
+            conflicts: Vec::new(),
+            conflict_faces: Vec::new(),
+            orientable: vec![true; n_components],
+        }
+    }
+
     /// The propagation alone (independent of the components, so it can run beside them).
     pub(crate) fn propagate(faces: &[[u32; 3]], edges: &Edges) -> Self {
         let n = faces.len();

@@ -5,6 +5,7 @@ use super::components::Components;
 use super::defects::{duplicate_faces, unreferenced_vertices};
 use super::manifold::{non_manifold_edges, non_manifold_vertices, pinched_components};
 use super::orientation::Orientation;
+use super::oriented_manifold::oriented_manifold;
 use super::vertex_faces::VertexFaces;
 use crate::edges::Edges;
 
@@ -67,6 +68,51 @@ pub struct Topology {
 impl Topology {
     /// Builds the summary from faces, their edges and the vertex–face incidence.
     pub fn build(faces: &[[u32; 3]], edges: &Edges, vf: &VertexFaces) -> Self {
+        Self::build_with(faces, edges, vf.n_vertices(), || vf)
+    }
+
+    /// [`Topology::build`], asking for the vertex–face incidence only when the mesh is not a
+    /// consistently oriented manifold (the common case needs its edges alone).
+    pub(crate) fn build_with<'a>(
+        faces: &[[u32; 3]],
+        edges: &Edges,
+        n_vertices: usize,
+        vf: impl FnOnce() -> &'a VertexFaces,
+    ) -> Self {
+        oriented_manifold(faces, edges, n_vertices)
+            .unwrap_or_else(|| Self::general(faces, edges, vf()))
+    }
+
+    /// The summary from the pieces the oriented-manifold pass computed.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn from_parts(
+        n_vertices: usize,
+        n_edges: usize,
+        n_faces: usize,
+        components: Components,
+        per_component: Vec<ComponentTopology>,
+        boundary_loops: Vec<BoundaryLoop>,
+        unreferenced_vertices: Vec<u32>,
+        duplicate_faces: Vec<[u32; 2]>,
+        orientation: Orientation,
+    ) -> Self {
+        Self {
+            n_vertices,
+            n_edges,
+            n_faces,
+            components,
+            per_component,
+            boundary_loops,
+            non_manifold_edges: Vec::new(),
+            non_manifold_vertices: Vec::new(),
+            unreferenced_vertices,
+            duplicate_faces,
+            orientation,
+        }
+    }
+
+    /// The general build, for any mesh: every check made in full.
+    pub(crate) fn general(faces: &[[u32; 3]], edges: &Edges, vf: &VertexFaces) -> Self {
         let n_vertices = vf.n_vertices();
         // Four independent passes; the sequential ones (components, orientation) run beside the
         // parallel ones.
