@@ -9,7 +9,9 @@
 mod cmd;
 mod error;
 mod input;
+mod output;
 mod report;
+mod texture;
 
 use clap::{Parser, Subcommand};
 

@@ -45,6 +45,7 @@ pub mod mesh;
 pub mod par;
 pub mod point_cloud;
 pub mod sampling;
+pub mod seamed;
 pub mod shapes;
 pub mod spatial;
 pub mod subdivide;

@@ -9,7 +9,6 @@ use meridian_deformation::{
     Acceleration, ArapEnergy, ArapParams, ArapSolver, DeformError, KHarmonic, KHarmonicParams,
     Unhandled,
 };
-use meridian_mesh_core::io;
 
 use crate::error::{CliError, CliResult};
 
@@ -87,7 +86,9 @@ fn named(path: &Path) -> impl Fn(DeformError) -> CliError + '_ {
 
 /// Runs `meridian deform`.
 pub fn run(args: &Args) -> CliResult {
-    let mesh = io::read(&args.input)?;
+    // Deformation moves vertices only: UVs (with their seams) and colours are written back.
+    let seamed = crate::output::read_seamed(&args.input)?;
+    let mesh = seamed.mesh().clone();
     let text = std::fs::read_to_string(&args.handles).map_err(CliError::io(&args.handles))?;
     let (handles, targets) =
         parse_handles(&text).and_then(|h| split_handles(&h)).map_err(named(&args.handles))?;
@@ -167,7 +168,7 @@ pub fn run(args: &Args) -> CliResult {
         mesh.n_vertices(),
         handles.len()
     );
-    io::write(&args.out, &mesh.with_positions(positions)?)?;
+    crate::output::write_seamed(&args.out, &seamed.with_positions(positions)?)?;
     println!("wrote {}", args.out.display());
     Ok(())
 }

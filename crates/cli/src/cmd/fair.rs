@@ -108,7 +108,10 @@ pub struct Args {
 
 /// Runs `meridian fair`.
 pub fn run(args: &Args) -> CliResult {
-    let mesh = io::read(&args.input)?;
+    // Fairing moves vertices only: the input's UVs (with their seams) and colours are written
+    // back on the faired positions.
+    let seamed = crate::output::read_seamed(&args.input)?;
+    let mesh = seamed.mesh().clone();
     let reference = match &args.reference {
         Some(p) => io::read(p)?,
         None => mesh.clone(),
@@ -126,7 +129,16 @@ pub fn run(args: &Args) -> CliResult {
     })
     .map_err(fail)?;
     bar.finish_and_clear();
-    io::write(&args.output, &out.mesh)?;
+    if seamed.normals().is_some() {
+        crate::output::warn(
+            &args.input,
+            "the input's normals describe the unfaired surface: not written (glTF gets fresh ones)",
+        );
+    }
+    crate::output::write_seamed(
+        &args.output,
+        &seamed.with_positions(out.mesh.positions().to_vec())?,
+    )?;
 
     println!(
         "{}: {} vertices, {} faces, method {:?}",

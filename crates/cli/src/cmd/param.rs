@@ -1,13 +1,19 @@
 //! `meridian param MESH --method tutte|harmonic|mvc|lscm|scp [--pins V1,V2] --out FILE`.
 //!
-//! Writes the mesh with UVs (`.obj`, `.ply`) or one row `u v` per vertex (`.txt`, `.csv`,
-//! `.npy`) and prints the distortion summary. `--pins V1,V2` (LSCM only) pins `V1` at `(0, 0)`
-//! and `V2` at `(d, 0)`, `d` their distance on the surface's embedding. `--cut FILE` (one edge
-//! `A B` per line) cuts a closed mesh open along those seams first; the output is then the cut
-//! mesh (seam vertices duplicated), whose UVs are written.
+//! Writes the mesh with UVs (`.obj`, `.ply`, `.glb`, `.gltf`: `TEXCOORD_0` in glTF) or one row
+//! `u v` per vertex (`.txt`, `.csv`, `.npy`) and prints the distortion summary. `--normalize`
+//! scales and moves the UVs into `[0, 1]²` (one scale for both axes, so angles and aspect are
+//! kept); `--texture` writes a checkerboard PNG next to the mesh (`<out>.png`) and references it
+//! (OBJ through a `.mtl`, glTF as the base colour texture, PLY as `comment TextureFile`).
+//! `--pins V1,V2` (LSCM only) pins `V1` at `(0, 0)` and `V2` at `(d, 0)`, `d` their distance on
+//! the surface's embedding. `--cut FILE` (one edge `A B` per line) cuts a closed mesh open along
+//! those seams first; a mesh output is then the input mesh, welded, with per-corner UVs that
+//! are discontinuous along the cut (an OBJ keeps the seams as `vt` indices; PLY and glTF split
+//! the seam vertices), and a table output has one row per vertex of the cut mesh.
 
 use std::path::PathBuf;
 
+use meridian_mesh_core::seamed::{CornerAttribute, SeamedMesh};
 use meridian_mesh_core::{
     TriMesh, VertexAttributes,
     io::{self, values::Column},
@@ -48,6 +54,38 @@ pub struct Args {
     /// Output file; its extension chooses the format.
     #[arg(long)]
     pub out: PathBuf,
+    /// Scale and move the UVs into [0, 1]² (one scale for both axes).
+    #[arg(long)]
+    pub normalize: bool,
+    /// Also write a checkerboard texture `<out>.png` and reference it from the mesh file.
+    #[arg(long)]
+    pub texture: bool,
+    /// Squares along each side of the checkerboard (`--texture`).
+    #[arg(long, default_value_t = 16, requires = "texture")]
+    pub checks: u32,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Maps `uv` into `[0, 1]²` with one scale: the longer side of the bounding box becomes 1.
+/// Degenerate (a point) or non-finite UVs are left as they are.
+pub fn normalize_uvs(uv: &mut [[f64; 2]]) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for q in uv.iter() {
+        for k in 0..2 {
+            lo[k] = lo[k].min(q[k]);
+            hi[k] = hi[k].max(q[k]);
+        }
+    }
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    if !(extent.is_finite() && extent > 0.0) {
+        return;
+    }
+    for q in uv.iter_mut() {
+        *q = [(q[0] - lo[0]) / extent, (q[1] - lo[1]) / extent];
+    }
 }
 
 fn parse_pins(s: &str, mesh: &TriMesh) -> Result<Vec<(u32, [f64; 2])>, String> {
@@ -100,9 +138,10 @@ pub fn run(args: &Args) -> CliResult {
             Some(cut_along(&mesh, &seams).map_err(CliError::algorithm(&args.mesh))?)
         }
     };
-    let mesh = match cut {
-        Some(c) => c.mesh,
-        None => mesh,
+    // With a cut, UVs are computed on the cut mesh and written on the welded input.
+    let (mesh, welded) = match cut {
+        Some(c) => (c.mesh, Some(mesh)),
+        None => (mesh, None),
     };
     let method = match args.method {
         MethodArg::Tutte => Method::Tutte,
@@ -112,24 +151,76 @@ pub fn run(args: &Args) -> CliResult {
         MethodArg::Scp => Method::Spectral,
     };
     let pins = args.pins.as_deref().map(|s| parse_pins(s, &mesh)).transpose().map_err(usage)?;
-    let uv =
+    let ext = args.out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let mesh_output = io::Format::from_path(&args.out).is_ok();
+    if args.texture && !mesh_output {
+        return Err(CliError::Usage(format!(
+            "--texture needs a mesh output (.obj, .ply, .glb, .gltf) to reference it, not `.{ext}`"
+        )));
+    }
+    let mut uv =
         parameterize(&mesh, method, pins.as_deref()).map_err(CliError::algorithm(&args.mesh))?;
     let summary = summarize(&mesh, &uv).map_err(CliError::algorithm(&args.mesh))?;
-    let ext = args.out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    if ext == "obj" || ext == "ply" {
-        let attributes = VertexAttributes { uvs: Some(uv), ..mesh.attributes().clone() };
-        let out =
-            TriMesh::with_attributes(mesh.positions().to_vec(), mesh.faces().to_vec(), attributes)?;
-        io::write(&args.out, &out)?;
+    if args.normalize {
+        normalize_uvs(&mut uv);
+    }
+    if mesh_output {
+        let seamed = with_uvs(&mesh, &welded, uv)?;
+        let texture = if args.texture {
+            let png = args.out.with_extension("png");
+            crate::texture::write_checkerboard(&png, 512, args.checks)?;
+            png.file_name().map(|n| n.to_string_lossy().into_owned())
+        } else {
+            None
+        };
+        let options = io::MeshWriteOptions { texture };
+        for w in io::write_seamed_with(&args.out, &seamed, &options)? {
+            crate::output::warn(&args.out, &w);
+        }
     } else {
         let u: Vec<f64> = uv.iter().map(|q| q[0]).collect();
         let v: Vec<f64> = uv.iter().map(|q| q[1]).collect();
         let columns = [Column { name: "u", values: &u }, Column { name: "v", values: &v }];
         io::values::write_values(&args.out, &columns, Some(&mesh))?;
     }
-    println!("{}", args.mesh.display());
-    println!("{summary}");
+    if args.json {
+        let json = serde_json::json!({
+            "mesh": args.mesh,
+            "method": format!("{:?}", args.method).to_lowercase(),
+            "out": args.out,
+            "normalized": args.normalize,
+            "faces": summary.n_faces,
+            "flipped": summary.flipped,
+            "angle_mean": summary.angle_mean,
+            "angle_max": summary.angle_max,
+            "area_mean": summary.area_mean,
+            "area_max": summary.area_max,
+            "stretch_l2": summary.stretch_l2,
+            "stretch_linf": summary.stretch_linf,
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+    } else {
+        println!("{}", args.mesh.display());
+        println!("{summary}");
+    }
     Ok(())
+}
+
+/// The mesh to write: the welded input `welded` with per-corner UVs when it was cut, else `mesh`
+/// with per-vertex UVs.
+fn with_uvs(mesh: &TriMesh, welded: &Option<TriMesh>, uv: Vec<[f64; 2]>) -> CliResult<SeamedMesh> {
+    Ok(match welded {
+        // The cut mesh has the input's faces in the same order; its vertex indices are the
+        // corner indices into the UV table.
+        Some(welded) => {
+            let uvs = CornerAttribute::new(uv, mesh.faces().to_vec())?;
+            SeamedMesh::new(welded.clone(), Some(uvs), None)?
+        }
+        None => {
+            let attributes = VertexAttributes { uvs: Some(uv), ..mesh.attributes().clone() };
+            SeamedMesh::from_mesh(mesh.with_vertex_attributes(attributes)?)
+        }
+    })
 }
 
 #[cfg(test)]

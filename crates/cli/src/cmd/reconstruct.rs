@@ -13,9 +13,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use meridian_mesh_core::MeshError;
 use meridian_mesh_core::io::points::read_points;
 use meridian_mesh_core::io::values::{Column, write_values};
-use meridian_mesh_core::{MeshError, io};
 use meridian_reconstruction::{Boundary, Degree, PoissonParams, TrimParams, reconstruct, trim};
 
 use super::normals::{Orient, describe, estimate, named};
@@ -135,7 +135,7 @@ pub fn run(args: &Args) -> CliResult {
     if is_ply {
         write_values(&args.out, &[Column { name: "density", values: &density }], Some(&mesh))?;
     } else {
-        io::write(&args.out, &mesh)?;
+        crate::output::write_mesh(&args.out, &mesh)?;
     }
     bar.inc(1);
     bar.finish_and_clear();

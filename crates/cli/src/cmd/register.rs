@@ -12,7 +12,6 @@
 use std::path::{Path, PathBuf};
 
 use meridian_mesh_core::geometry::transform_isometry;
-use meridian_mesh_core::io;
 use meridian_mesh_core::io::points::write_points;
 use meridian_registration::{IcpParams, Method, Registration, Sampling, Source, Target, register};
 use serde::Serialize;
@@ -90,7 +89,9 @@ pub fn run(args: &Args) -> CliResult {
     let transform: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
     if let Some(out) = &args.out {
         match &source_in {
-            Shape::Mesh(mesh) => io::write(out, &transform_isometry(mesh, &r.transform)?)?,
+            Shape::Mesh(mesh) => {
+                crate::output::write_mesh(out, &transform_isometry(mesh, &r.transform)?)?
+            }
             Shape::Cloud(cloud) => write_points(out, &cloud.transformed(&r.transform)?)?,
         }
     }

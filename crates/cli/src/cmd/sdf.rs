@@ -260,7 +260,7 @@ fn run_mesh(a: &MeshArgs) -> CliResult {
     } else {
         mesh
     };
-    io::write(&a.out, &mesh)?;
+    crate::output::write_mesh(&a.out, &mesh)?;
     println!(
         "shape {} ({}): {}; written to {}",
         a.shape,
@@ -288,7 +288,7 @@ fn run_interpolate(a: &InterpolateArgs) -> CliResult {
     create_dir(&a.out)?;
     for (i, m) in it.meshes.iter().enumerate() {
         if let Some(m) = m {
-            io::write(a.out.join(format!("step-{i:02}.obj")), m)?;
+            crate::output::write_mesh(&a.out.join(format!("step-{i:02}.obj")), m)?;
         }
     }
     let table = it.table();
@@ -338,7 +338,7 @@ fn run_path(a: &PathArgs) -> CliResult {
     let ex = params.extraction;
     for (i, s) in path.steps.iter().enumerate() {
         if let Ok(m) = extract(&model, &s.z, &ex) {
-            io::write(a.out.join(format!("step-{i:02}.obj")), &m)?;
+            crate::output::write_mesh(&a.out.join(format!("step-{i:02}.obj")), &m)?;
         }
     }
     let genus = path.target.genus.map_or_else(|| "-".to_string(), |g| g.to_string());

@@ -5,11 +5,16 @@
 //! (normals by the inverse transpose) and concatenates the primitives without welding them.
 //! Indexed and non-indexed primitives are both read. Buffers come from the GLB binary chunk, from
 //! base64 data URIs or from files next to the `.gltf` (URIs are used as relative paths, without
-//! percent-decoding). Normals are kept only when every primitive has them; UVs and colours are not
-//! read. Other modes (points, lines) are skipped.
+//! percent-decoding). `NORMAL`, `TEXCOORD_0` (v flipped to OBJ's bottom-left origin) and
+//! `COLOR_0` are kept when every primitive has them, and dropped with a warning when only some
+//! do. glTF vertices are not welded: a file split at its seams reads as a mesh cut along them.
+//! Other modes (points, lines) are skipped.
 //!
 //! Writing produces one mesh, one node, `POSITION` (f32, with the required min/max), `NORMAL`
-//! (the mesh's normals or area-weighted ones), `u32` indices and optionally `COLOR_0` (RGBA f32).
+//! (the mesh's normals or area-weighted ones), `TEXCOORD_0` when the mesh has UVs, `COLOR_0`
+//! (RGBA f32: baked values or the mesh's colours) and `u32` indices. A [`SeamedMesh`] is split
+//! at its seams first. With a texture image (a URI relative to the file), the primitive gets a
+//! material whose base colour texture is that image.
 
 use std::borrow::Cow;
 use std::fmt::Write as _;
@@ -20,7 +25,8 @@ use nalgebra::{Matrix3, Matrix4, Point3, Vector3};
 
 use super::{RawMesh, base64, colormap, parse_err};
 use crate::error::{MeshError, Result};
-use crate::mesh::TriMesh;
+use crate::mesh::{TriMesh, VertexAttributes};
+use crate::seamed::SeamedMesh;
 
 pub(crate) fn read(bytes: &[u8], path: &Path) -> Result<RawMesh> {
     if bytes.is_empty() {
@@ -67,7 +73,12 @@ fn read_inner(bytes: &[u8], path: &Path) -> Result<RawMesh> {
         .or_else(|| doc.scenes().next())
         .ok_or_else(|| parse_err(path, "file", "no scene"))?;
     let mut out = RawMesh::default();
-    let mut normals = Some(Vec::new());
+    let mut attrs = PerVertex {
+        normals: Some(Vec::new()),
+        uvs: Some(Vec::new()),
+        colors: Some(Vec::new()),
+        seen: [false; 3],
+    };
     let mut stack: Vec<(gltf::Node<'_>, Matrix4<f64>, usize)> =
         scene.nodes().map(|n| (n, Matrix4::identity(), 0)).collect();
     while let Some((node, parent, depth)) = stack.pop() {
@@ -82,12 +93,26 @@ fn read_inner(bytes: &[u8], path: &Path) -> Result<RawMesh> {
         let m = parent * Matrix4::from_fn(|r, c| f64::from(local[c][r]));
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
-                add_primitive(&prim, &m, &buffers, &mut out, &mut normals, path)?;
+                add_primitive(&prim, &m, &buffers, &mut out, &mut attrs, path)?;
             }
         }
         stack.extend(node.children().map(|c| (c, m, depth + 1)));
     }
-    out.normals = normals.filter(|n| !n.is_empty() && n.len() == out.positions.len());
+    let n = out.positions.len();
+    let PerVertex { normals, uvs, colors, seen } = attrs;
+    let mut partial = |name: &str, had_some: bool, kept: bool| {
+        if had_some && !kept {
+            out.warnings.push(format!(
+                "{name} is on some primitives only: dropped (it must be on every primitive)"
+            ));
+        }
+    };
+    partial("NORMAL", seen[0], normals.as_ref().is_some_and(|v| v.len() == n));
+    partial("TEXCOORD_0", seen[1], uvs.as_ref().is_some_and(|v| v.len() == n));
+    partial("COLOR_0", seen[2], colors.as_ref().is_some_and(|v| v.len() == n));
+    out.normals = normals.filter(|v| !v.is_empty() && v.len() == n);
+    out.uvs = uvs.filter(|v| !v.is_empty() && v.len() == n);
+    out.colors = colors.filter(|v| !v.is_empty() && v.len() == n);
     Ok(out)
 }
 
@@ -105,12 +130,21 @@ fn load_uri(uri: &str, path: &Path, index: usize) -> Result<Vec<u8>> {
     std::fs::read(&file).map_err(|source| MeshError::Io { path: file, source })
 }
 
+/// Per-vertex attributes gathered over the primitives: an entry becomes `None` as soon as one
+/// primitive lacks it; `seen` says which were on at least one primitive (for the warning).
+struct PerVertex {
+    normals: Option<Vec<Vector3<f64>>>,
+    uvs: Option<Vec<[f64; 2]>>,
+    colors: Option<Vec<[f32; 4]>>,
+    seen: [bool; 3],
+}
+
 fn add_primitive(
     prim: &gltf::Primitive<'_>,
     m: &Matrix4<f64>,
     buffers: &[Cow<'_, [u8]>],
     out: &mut RawMesh,
-    normals: &mut Option<Vec<Vector3<f64>>>,
+    attrs: &mut PerVertex,
     path: &Path,
 ) -> Result<()> {
     let mode = prim.mode();
@@ -129,23 +163,26 @@ fn add_primitive(
         out.positions.push(q);
     }
     let n_new = out.positions.len() - base;
-    if let Some(acc) = normals.as_mut() {
-        match reader.read_normals() {
-            Some(ns) => {
-                let nm = lin.try_inverse().map(|i| i.transpose()).unwrap_or(lin);
-                let before = acc.len();
-                acc.extend(ns.map(|n| {
-                    let v = nm * Vector3::new(f64::from(n[0]), f64::from(n[1]), f64::from(n[2]));
-                    let l = v.norm();
-                    if l > 0.0 { v / l } else { v }
-                }));
-                if acc.len() - before != n_new {
-                    *normals = None;
-                }
-            }
-            None => *normals = None,
-        }
-    }
+    let nm = lin.try_inverse().map(|i| i.transpose()).unwrap_or(lin);
+    let normals = reader.read_normals().map(|ns| {
+        ns.map(|n| {
+            let v = nm * Vector3::new(f64::from(n[0]), f64::from(n[1]), f64::from(n[2]));
+            let l = v.norm();
+            if l > 0.0 { v / l } else { v }
+        })
+        .collect::<Vec<_>>()
+    });
+    // glTF's UV origin is the image's top-left corner, ours (OBJ's) the bottom-left.
+    let uvs = reader
+        .read_tex_coords(0)
+        .map(|t| t.into_f32().map(|[u, v]| [f64::from(u), 1.0 - f64::from(v)]).collect::<Vec<_>>());
+    let colors = reader.read_colors(0).map(|c| c.into_rgba_f32().collect::<Vec<_>>());
+    attrs.seen[0] |= normals.is_some();
+    attrs.seen[1] |= uvs.is_some();
+    attrs.seen[2] |= colors.is_some();
+    append(&mut attrs.normals, normals, n_new);
+    append(&mut attrs.uvs, uvs, n_new);
+    append(&mut attrs.colors, colors, n_new);
     let idx: Vec<u32> = match reader.read_indices() {
         Some(i) => i.into_u32().collect(),
         None => (0..n_new as u32).collect(),
@@ -190,52 +227,161 @@ fn add_primitive(
     Ok(())
 }
 
+/// `s` as a JSON string literal (quotes, backslashes and control characters escaped).
+fn json_string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if u32::from(c) < 0x20 => {
+                let _ = write!(out, "\\u{:04x}", u32::from(c));
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// Appends one primitive's values of an attribute, or gives the attribute up when the primitive
+/// lacks it (or has the wrong count).
+fn append<T>(acc: &mut Option<Vec<T>>, values: Option<Vec<T>>, n_new: usize) {
+    match (acc.as_mut(), values) {
+        (Some(acc), Some(v)) if v.len() == n_new => acc.extend(v),
+        _ => *acc = None,
+    }
+}
+
 /// Writes a GLB, optionally with `values` (one per vertex) baked into `COLOR_0` by
 /// [`colormap::bake`] (linear from the values' finite min to max).
 ///
 /// # Errors
 /// [`MeshError::InvalidArgument`] when `values` has the wrong length.
 pub fn write_glb(mesh: &TriMesh, values: Option<&[f64]>) -> Result<Vec<u8>> {
-    write(mesh, values, true)
+    write(mesh, values, true, None)
 }
 
-pub(crate) fn write(mesh: &TriMesh, values: Option<&[f64]>, glb: bool) -> Result<Vec<u8>> {
+/// Writes a seamed mesh: its vertices split at the seams ([`SeamedMesh::split`]), because glTF
+/// stores one UV and one normal per vertex. Without corner normals, the normals are the welded
+/// mesh's (area-weighted), copied to every split vertex, so shading stays smooth across UV seams.
+pub(crate) fn write_seamed(
+    seamed: &SeamedMesh,
+    glb: bool,
+    texture: Option<&str>,
+) -> Result<Vec<u8>> {
+    let split = seamed.split()?;
+    let mesh = if split.mesh.attributes().normals.is_some() {
+        split.mesh
+    } else {
+        let welded =
+            crate::geometry::vertex_normals(seamed.mesh(), crate::geometry::NormalWeighting::Area);
+        let normals = split.original.iter().map(|&o| welded[o as usize]).collect();
+        let attributes =
+            VertexAttributes { normals: Some(normals), ..split.mesh.attributes().clone() };
+        split.mesh.with_vertex_attributes(attributes)?
+    };
+    write(&mesh, None, glb, texture)
+}
+
+/// One vertex attribute of the written primitive: its glTF name, type, packed `f32` data.
+struct Attribute {
+    name: &'static str,
+    kind: &'static str,
+    data: Vec<f32>,
+}
+
+pub(crate) fn write(
+    mesh: &TriMesh,
+    values: Option<&[f64]>,
+    glb: bool,
+    texture: Option<&str>,
+) -> Result<Vec<u8>> {
     let n = mesh.n_vertices();
+    let a = mesh.attributes();
     let colors = match values {
         Some(v) if v.len() != n => {
             return Err(MeshError::InvalidArgument(format!("{} values for {n} vertices", v.len())));
         }
         Some(v) => Some(colormap::bake(v)),
-        None => None,
+        None => a.colors.clone(),
     };
-    let normals = mesh.attributes().normals.clone().unwrap_or_else(|| {
+    let normals = a.normals.clone().unwrap_or_else(|| {
         crate::geometry::vertex_normals(mesh, crate::geometry::NormalWeighting::Area)
     });
-    let mut bin: Vec<u8> =
-        Vec::with_capacity(n * 24 + mesh.n_faces() * 12 + colors.as_ref().map_or(0, |_| n * 16));
+    let mut attributes = vec![
+        Attribute {
+            name: "POSITION",
+            kind: "VEC3",
+            data: mesh
+                .positions()
+                .iter()
+                .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+                .collect(),
+        },
+        Attribute {
+            name: "NORMAL",
+            kind: "VEC3",
+            data: normals.iter().flat_map(|v| [v.x as f32, v.y as f32, v.z as f32]).collect(),
+        },
+    ];
+    if let Some(uv) = &a.uvs {
+        // glTF's UV origin is the top-left corner of the image, OBJ's (ours) the bottom-left.
+        let data = uv.iter().flat_map(|t| [t[0] as f32, (1.0 - t[1]) as f32]).collect();
+        attributes.push(Attribute { name: "TEXCOORD_0", kind: "VEC2", data });
+    }
+    if let Some(c) = &colors {
+        attributes.push(Attribute {
+            name: "COLOR_0",
+            kind: "VEC4",
+            data: c.iter().flatten().copied().collect(),
+        });
+    }
     let mut lo = [f32::INFINITY; 3];
     let mut hi = [f32::NEG_INFINITY; 3];
-    for p in mesh.positions() {
+    for p in attributes[0].data.chunks_exact(3) {
         for k in 0..3 {
-            let c = p[k] as f32;
-            lo[k] = lo[k].min(c);
-            hi[k] = hi[k].max(c);
-            bin.extend_from_slice(&c.to_le_bytes());
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
         }
     }
-    let nrm_off = bin.len();
-    for v in &normals {
-        for k in 0..3 {
-            bin.extend_from_slice(&(v[k] as f32).to_le_bytes());
+    let float_bytes: usize = attributes.iter().map(|x| x.data.len() * 4).sum();
+    let mut bin: Vec<u8> = Vec::with_capacity(float_bytes + mesh.n_faces() * 12);
+    let mut views = String::new();
+    let mut accessors = String::new();
+    let mut names = String::new();
+    for (k, attr) in attributes.iter().enumerate() {
+        let offset = bin.len();
+        for x in &attr.data {
+            bin.extend_from_slice(&x.to_le_bytes());
         }
-    }
-    let col_off = bin.len();
-    if let Some(c) = &colors {
-        for c in c {
-            for x in c {
-                bin.extend_from_slice(&x.to_le_bytes());
-            }
-        }
+        let sep = if k == 0 { "" } else { "," };
+        let _ = write!(
+            views,
+            r#"{sep}{{"buffer":0,"byteOffset":{offset},"byteLength":{},"target":34962}}"#,
+            bin.len() - offset
+        );
+        let bounds = if k == 0 {
+            let f = |x: f32| format!("{x:?}");
+            format!(
+                r#","min":[{},{},{}],"max":[{},{},{}]"#,
+                f(lo[0]),
+                f(lo[1]),
+                f(lo[2]),
+                f(hi[0]),
+                f(hi[1]),
+                f(hi[2])
+            )
+        } else {
+            String::new()
+        };
+        let _ = write!(
+            accessors,
+            r#"{sep}{{"bufferView":{k},"componentType":5126,"count":{n},"type":"{}"{bounds}}}"#,
+            attr.kind
+        );
+        let _ = write!(names, r#"{sep}"{}":{k}"#, attr.name);
     }
     let idx_off = bin.len();
     for f in mesh.faces() {
@@ -244,6 +390,17 @@ pub(crate) fn write(mesh: &TriMesh, values: Option<&[f64]>, glb: bool) -> Result
         }
     }
     let total = bin.len();
+    let idx = attributes.len();
+    let _ = write!(
+        views,
+        r#",{{"buffer":0,"byteOffset":{idx_off},"byteLength":{},"target":34963}}"#,
+        total - idx_off
+    );
+    let _ = write!(
+        accessors,
+        r#",{{"bufferView":{idx},"componentType":5125,"count":{},"type":"SCALAR"}}"#,
+        mesh.n_faces() * 3
+    );
     let uri = if glb {
         String::new()
     } else {
@@ -254,51 +411,23 @@ pub(crate) fn write(mesh: &TriMesh, values: Option<&[f64]>, glb: bool) -> Result
         j,
         r#"{{"asset":{{"version":"2.0","generator":"meridian"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],"#
     );
-    let color_attr = if colors.is_some() { r#","COLOR_0":2"# } else { "" };
-    let idx_acc = if colors.is_some() { 3 } else { 2 };
+    let material = match texture {
+        Some(uri) => {
+            let uri = json_string(uri);
+            let _ = write!(
+                j,
+                r#""materials":[{{"pbrMetallicRoughness":{{"baseColorTexture":{{"index":0}},"metallicFactor":0.0}}}}],"textures":[{{"source":0}}],"images":[{{"uri":{uri}}}],"#
+            );
+            r#","material":0"#
+        }
+        None => "",
+    };
     let _ = write!(
         j,
-        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1{color_attr}}},"indices":{idx_acc},"mode":4}}]}}],"#
+        r#""meshes":[{{"primitives":[{{"attributes":{{{names}}},"indices":{idx},"mode":4{material}}}]}}],"#
     );
-    let _ = write!(j, r#""buffers":[{{"byteLength":{total}{uri}}}],"bufferViews":["#);
-    let _ = write!(j, r#"{{"buffer":0,"byteOffset":0,"byteLength":{},"target":34962}},"#, nrm_off);
-    let _ = write!(
-        j,
-        r#"{{"buffer":0,"byteOffset":{nrm_off},"byteLength":{},"target":34962}},"#,
-        col_off - nrm_off
-    );
-    if colors.is_some() {
-        let _ = write!(
-            j,
-            r#"{{"buffer":0,"byteOffset":{col_off},"byteLength":{},"target":34962}},"#,
-            idx_off - col_off
-        );
-    }
-    let _ = write!(
-        j,
-        r#"{{"buffer":0,"byteOffset":{idx_off},"byteLength":{},"target":34963}}],"#,
-        total - idx_off
-    );
-    let f = |x: f32| format!("{x:?}");
-    let _ = write!(
-        j,
-        r#""accessors":[{{"bufferView":0,"componentType":5126,"count":{n},"type":"VEC3","min":[{},{},{}],"max":[{},{},{}]}},"#,
-        f(lo[0]),
-        f(lo[1]),
-        f(lo[2]),
-        f(hi[0]),
-        f(hi[1]),
-        f(hi[2])
-    );
-    let _ = write!(j, r#"{{"bufferView":1,"componentType":5126,"count":{n},"type":"VEC3"}},"#);
-    if colors.is_some() {
-        let _ = write!(j, r#"{{"bufferView":2,"componentType":5126,"count":{n},"type":"VEC4"}},"#);
-    }
-    let _ = write!(
-        j,
-        r#"{{"bufferView":{idx_acc},"componentType":5125,"count":{},"type":"SCALAR"}}]}}"#,
-        mesh.n_faces() * 3
-    );
+    let _ = write!(j, r#""buffers":[{{"byteLength":{total}{uri}}}],"bufferViews":[{views}],"#);
+    let _ = write!(j, r#""accessors":[{accessors}]}}"#);
     if !glb {
         return Ok(j.into_bytes());
     }

@@ -9,12 +9,12 @@
 //! - `v x y z [w]` and `v x y z r g b` (colours kept when every vertex has them);
 //! - `f` with `v`, `v/vt`, `v//vn`, `v/vt/vn`, negative (relative) indices; polygons are
 //!   triangulated by ear clipping in their best-fit plane, in file order;
-//! - `vn`/`vt`: a position gets the normal/UV of the corners that use it. When one position is
-//!   used with two different values (a seam) the whole attribute is dropped rather than keeping an
-//!   arbitrary one: a mesh with wrong UVs at seams would be silently wrong. Split the seams
-//!   upstream if you need them. The attribute is also dropped when a face refers to a vertex
-//!   defined later in the file (a forward reference, allowed for positions). A file without
-//!   faces (a point cloud) pairs `vn` with `v` by order when their counts are equal;
+//! - `vn`/`vt`: kept per face corner ([`crate::seamed::CornerAttribute`]), so seams survive;
+//!   [`super::read_seamed`] returns them, and the welded mesh also gets per-vertex normals/UVs
+//!   where a position has one value. A corner without `vt` (or `vn`) in a file that has them
+//!   takes its vertex's value at its other corners; when that vertex has none or several, the
+//!   attribute cannot be kept and is dropped with a warning. A file without faces (a point cloud) pairs
+//!   `vn` with `v` by order when their counts are equal;
 //! - `l`, `p`, `o`, `g`, `s`, `usemtl`, `mtllib` and unknown keywords are ignored; line
 //!   continuations (`\`) are not supported.
 
@@ -29,53 +29,82 @@ use super::source::{Source, parse_f64, parse_i64, show, tokens};
 use crate::error::Result;
 use crate::mesh::TriMesh;
 use crate::point_cloud::PointCloud;
+use crate::seamed::{CornerAttribute, SeamedMesh};
 use crate::triangulate::triangulate_polygon;
 
-const UNSET: u32 = u32::MAX;
-const SEAM: u32 = u32::MAX - 1;
+/// The material name used with a texture.
+pub(crate) const MATERIAL: &str = "textured";
 
-/// Per-position attribute index, with seam detection by value.
-struct AttrMap {
-    of_pos: Vec<u32>,
-    seam: bool,
-    used: bool,
+/// A corner without a `vt` or `vn` index.
+const UNSET: u32 = u32::MAX;
+
+/// The per-corner indices of one attribute as the faces are read: empty until a corner names a
+/// value (files without `vt`/`vn` pay nothing), then one triple per triangle, [`UNSET`] where a
+/// corner names none.
+#[derive(Default)]
+struct CornerIndices {
+    of_face: Vec<[u32; 3]>,
 }
 
-impl AttrMap {
-    fn new() -> Self {
-        Self { of_pos: Vec::new(), seam: false, used: false }
+impl CornerIndices {
+    /// Records the corners of triangle number `face`.
+    fn push(&mut self, face: usize, t: [u32; 3]) {
+        if self.of_face.is_empty() {
+            if t == [UNSET; 3] {
+                return;
+            }
+            self.of_face.resize(face, [UNSET; 3]);
+        }
+        self.of_face.push(t);
     }
-    fn set<T: PartialEq>(&mut self, pos: usize, idx: u32, values: &[T], n_positions: usize) {
-        self.used = true;
-        if pos >= n_positions {
-            // A forward reference to a vertex not read yet: give up on the attribute rather than
-            // growing the table to an index that may be out of range.
-            self.seam = true;
-            return;
-        }
-        if self.of_pos.len() <= pos {
-            self.of_pos.resize(pos + 1, UNSET);
-        }
-        let cur = self.of_pos[pos];
-        if cur == UNSET {
-            self.of_pos[pos] = idx;
-        } else if cur != idx && cur != SEAM && values[cur as usize] != values[idx as usize] {
-            self.of_pos[pos] = SEAM;
-            self.seam = true;
-        }
-    }
-    /// The attribute per position when every used position has one consistent value.
-    fn resolve<T: Copy>(self, values: &[T], n: usize, default: T) -> Option<Vec<T>> {
-        if !self.used || self.seam {
+
+    /// The attribute, or `None` when no corner names a value. A corner without a value takes the
+    /// one its vertex has at its other corners (files that give `vt` on some faces only); when
+    /// its vertex has none or several, the attribute cannot be kept: `None` and a warning.
+    fn resolve<T: Copy + PartialEq>(
+        mut self,
+        values: Vec<T>,
+        what: &str,
+        faces: &[[u32; 3]],
+        n_vertices: usize,
+        warnings: &mut Vec<String>,
+    ) -> Option<CornerAttribute<T>> {
+        if self.of_face.is_empty() {
             return None;
         }
-        let mut out = vec![default; n];
-        for (p, &i) in self.of_pos.iter().enumerate() {
-            if i != UNSET && p < n {
-                out[p] = values[i as usize];
+        if self.of_face.iter().flatten().any(|&i| i == UNSET) {
+            // The value of each vertex at its named corners; SEAM when they disagree.
+            const SEAM: u32 = UNSET - 1;
+            let mut of_vertex = vec![UNSET; n_vertices];
+            for (t, c) in faces.iter().zip(&self.of_face) {
+                for (&v, &i) in t.iter().zip(c).filter(|(_, i)| **i != UNSET) {
+                    let slot = &mut of_vertex[v as usize];
+                    if *slot == UNSET {
+                        *slot = i;
+                    } else if *slot != SEAM && values[*slot as usize] != values[i as usize] {
+                        *slot = SEAM;
+                    }
+                }
+            }
+            let mut unresolved = 0;
+            for (t, c) in faces.iter().zip(&mut self.of_face) {
+                for (&v, i) in t.iter().zip(c.iter_mut()).filter(|(_, i)| **i == UNSET) {
+                    match of_vertex[v as usize] {
+                        UNSET | SEAM => unresolved += 1,
+                        value => *i = value,
+                    }
+                }
+            }
+            if unresolved > 0 {
+                warnings.push(format!(
+                    "{unresolved} of {} face corners have no `{what}` index and no single value at their vertex: `{what}` dropped",
+                    self.of_face.len() * 3
+                ));
+                return None;
             }
         }
-        Some(out)
+        // In range: `resolve` checked every index against the values defined so far.
+        CornerAttribute::new(values, self.of_face).ok()
     }
 }
 
@@ -88,10 +117,11 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
     let mut faces: Vec<[u32; 3]> = Vec::new();
     // Polygons with more than three corners: (insert position in `faces`, range in `poly_idx`, line).
     let mut polys: Vec<(usize, usize, usize, usize)> = Vec::new();
-    let mut poly_idx: Vec<u32> = Vec::new();
-    let mut n_map = AttrMap::new();
-    let mut t_map = AttrMap::new();
-    let mut corner: Vec<u32> = Vec::with_capacity(8);
+    // Corners of those polygons: (vertex, `vt`, `vn`).
+    let mut poly_idx: Vec<[u32; 3]> = Vec::new();
+    let mut t_corners = CornerIndices::default();
+    let mut n_corners = CornerIndices::default();
+    let mut corner: Vec<[u32; 3]> = Vec::with_capacity(8);
     let mut all_colored = true;
     let mut max_index: i64 = 0;
     let mut max_index_line = 0;
@@ -146,27 +176,32 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
                     let pv = parts.next().unwrap_or_default();
                     let pi = resolve(pv, positions.len(), true)
                         .map_err(|m| err(format!("vertex {}: {m}", show(pv))))?;
+                    let mut ti = UNSET;
                     if let Some(tv) = parts.next().filter(|s| !s.is_empty()) {
-                        let ti = resolve(tv, uvs.len(), false)
+                        ti = resolve(tv, uvs.len(), false)
                             .map_err(|m| err(format!("texture index {}: {m}", show(tv))))?;
-                        t_map.set(pi as usize, ti, &uvs, positions.len());
                     }
+                    let mut ni = UNSET;
                     if let Some(nv) = parts.next().filter(|s| !s.is_empty()) {
-                        let ni = resolve(nv, normals.len(), false)
+                        ni = resolve(nv, normals.len(), false)
                             .map_err(|m| err(format!("normal index {}: {m}", show(nv))))?;
-                        n_map.set(pi as usize, ni, &normals, positions.len());
                     }
                     if i64::from(pi) >= max_index {
                         max_index = i64::from(pi) + 1;
                         max_index_line = line_no;
                     }
-                    corner.push(pi);
+                    corner.push([pi, ti, ni]);
                 }
                 match corner.len() {
                     n if n < 3 => {
                         return Err(err(format!("a face needs at least 3 vertices, found {n}")));
                     }
-                    3 => faces.push([corner[0], corner[1], corner[2]]),
+                    3 => {
+                        let [a, b, c] = [corner[0], corner[1], corner[2]];
+                        t_corners.push(faces.len(), [a[1], b[1], c[1]]);
+                        n_corners.push(faces.len(), [a[2], b[2], c[2]]);
+                        faces.push([a[0], b[0], c[0]]);
+                    }
                     n => {
                         polys.push((faces.len(), poly_idx.len(), n, line_no));
                         poly_idx.extend_from_slice(&corner);
@@ -184,18 +219,37 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
         ));
     }
     if !polys.is_empty() {
-        faces = merge_polygons(path, &positions, faces, &polys, &poly_idx)?;
+        // An attribute named only at polygon corners starts its table here.
+        for (a, c) in [&mut t_corners, &mut n_corners].into_iter().enumerate() {
+            if c.of_face.is_empty() && poly_idx.iter().any(|p| p[a + 1] != UNSET) {
+                c.of_face.resize(faces.len(), [UNSET; 3]);
+            }
+        }
+        [faces, t_corners.of_face, n_corners.of_face] = merge_polygons(
+            path,
+            &positions,
+            [faces, t_corners.of_face, n_corners.of_face],
+            &polys,
+            &poly_idx,
+        )?;
     }
     let n = positions.len();
     let colors = (all_colored && !colors.is_empty()).then_some(colors);
+    let mut warnings = Vec::new();
     // A file without faces (a point cloud) pairs `vn` with `v` by order when the counts match,
     // as the point-cloud writers of CloudCompare, Open3D and ours do.
-    let normals = if faces.is_empty() && !n_map.used && n > 0 && normals.len() == n {
-        Some(normals)
+    let (normals, corner_normals) = if faces.is_empty() && n > 0 && normals.len() == n {
+        (Some(normals), None)
     } else {
-        n_map.resolve(&normals, n, Vector3::zeros())
+        (None, n_corners.resolve(normals, "vn", &faces, n, &mut warnings))
     };
-    Ok(RawMesh { normals, uvs: t_map.resolve(&uvs, n, [0.0, 0.0]), colors, positions, faces })
+    let corner_uvs = t_corners.resolve(uvs, "vt", &faces, n, &mut warnings);
+    // Per-vertex values where a position has one (what `io::read` and point readers use); the
+    // positions are in range, checked above.
+    let normals =
+        normals.or_else(|| corner_normals.as_ref()?.to_per_vertex(&faces, n, Vector3::zeros()));
+    let uvs = corner_uvs.as_ref().and_then(|c| c.to_per_vertex(&faces, n, [0.0, 0.0]));
+    Ok(RawMesh { normals, uvs, colors, positions, faces, corner_uvs, corner_normals, warnings })
 }
 
 fn read3<'a>(toks: &mut impl Iterator<Item = &'a [u8]>) -> std::result::Result<[f64; 3], String> {
@@ -224,30 +278,58 @@ fn resolve(tok: &[u8], count: usize, forward_ok: bool) -> std::result::Result<u3
     Ok(idx as u32)
 }
 
+/// Triangulates the polygons and puts their triangles where they stood in the file, with the
+/// corner indices of `vt` and `vn` (`tris[1]`, `tris[2]`) following the vertices (`tris[0]`);
+/// an empty corner array (an attribute no corner names) stays empty.
 fn merge_polygons(
     path: &Path,
     positions: &[Point3<f64>],
-    tris: Vec<[u32; 3]>,
+    tris: [Vec<[u32; 3]>; 3],
     polys: &[(usize, usize, usize, usize)],
-    idx: &[u32],
-) -> Result<Vec<[u32; 3]>> {
+    idx: &[[u32; 3]],
+) -> Result<[Vec<[u32; 3]>; 3]> {
     let extra: usize = polys.iter().map(|p| p.2 - 2).sum();
-    let mut out = Vec::with_capacity(tris.len() + extra);
+    let mut out: [Vec<[u32; 3]>; 3] =
+        std::array::from_fn(|_| Vec::with_capacity(tris[0].len() + extra));
+    let keep = [true, !tris[1].is_empty(), !tris[2].is_empty()];
+    let mut local_positions = Vec::new();
+    let mut local_tris = Vec::new();
     let mut next = 0;
     for (k, &(at, start, n, line)) in polys.iter().enumerate() {
-        out.extend_from_slice(&tris[next..at]);
+        for (a, (o, t)) in out.iter_mut().zip(&tris).enumerate() {
+            if keep[a] {
+                o.extend_from_slice(&t[next..at]);
+            }
+        }
         next = at;
         let poly = &idx[start..start + n];
-        if let Some(w) = poly.windows(2).position(|w| w[0] == w[1]) {
+        if let Some(w) = poly.windows(2).position(|w| w[0][0] == w[1][0]) {
             return Err(super::parse_err(
                 path,
                 format!("line {line}"),
-                format!("polygon repeats vertex {} at corner {w}", poly[w] + 1),
+                format!("polygon repeats vertex {} at corner {w}", poly[w][0] + 1),
             ));
         }
-        triangulate_polygon(positions, poly, k, &mut out)?;
+        // Triangulate over the polygon's own corners, so each triangle corner brings its `vt`
+        // and `vn` along. Positions are in range: they were checked before merging.
+        local_positions.clear();
+        local_positions.extend(poly.iter().map(|c| positions[c[0] as usize]));
+        let local: Vec<u32> = (0..n as u32).collect();
+        local_tris.clear();
+        triangulate_polygon(&local_positions, &local, k, &mut local_tris)?;
+        for t in &local_tris {
+            for (a, o) in out.iter_mut().enumerate() {
+                if keep[a] {
+                    o.push(t.map(|c| poly[c as usize][a]));
+                }
+            }
+        }
     }
-    out.extend_from_slice(&tris[next..]);
+    for (a, (o, t)) in out.iter_mut().zip(&tris).enumerate() {
+        if keep[a] {
+            o.extend_from_slice(&t[next..]);
+        }
+    }
     Ok(out)
 }
 
@@ -269,35 +351,56 @@ pub(crate) fn write_cloud(out: &mut Vec<u8>, cloud: &PointCloud) {
     out.extend_from_slice(s.as_bytes());
 }
 
-/// Writes positions, triangles and, when present, `vn`/`vt` (one per vertex, same index).
-/// Numbers use Rust's shortest round-trip formatting, so reading gives back the same `f64`s.
+/// Writes positions (`v x y z r g b` with colours; alpha is not stored), triangles and, when
+/// present, `vn`/`vt` (one per vertex, same index).
 pub(crate) fn write(out: &mut Vec<u8>, mesh: &TriMesh) {
+    write_seamed(out, &SeamedMesh::from_mesh(mesh.clone()), None);
+}
+
+/// Writes positions, the corner tables `vt` and `vn` as they are, and faces naming each corner's
+/// `v/vt/vn`: seams are kept as the file had them. Numbers use Rust's shortest round-trip
+/// formatting, so reading gives back the same `f64`s. `mtllib` names a material library whose
+/// material `textured` every face uses.
+pub(crate) fn write_seamed(out: &mut Vec<u8>, seamed: &SeamedMesh, mtllib: Option<&str>) {
+    let mesh = seamed.mesh();
     let mut s = String::with_capacity(mesh.n_vertices() * 40 + mesh.n_faces() * 24);
-    let a = mesh.attributes();
     s.push_str("# written by meridian\n");
-    for p in mesh.positions() {
+    let colors = mesh.attributes().colors.as_deref();
+    for (i, p) in mesh.positions().iter().enumerate() {
         let _ = write!(s, "v {} {} {}", p.x, p.y, p.z);
+        if let Some(c) = colors {
+            let _ = write!(s, " {} {} {}", c[i][0], c[i][1], c[i][2]);
+        }
         s.push('\n');
     }
-    if let Some(n) = &a.normals {
-        for v in n {
-            let _ = writeln!(s, "vn {} {} {}", v.x, v.y, v.z);
-        }
+    let (uvs, normals) = (seamed.uvs(), seamed.normals());
+    for v in normals.map(CornerAttribute::values).unwrap_or_default() {
+        let _ = writeln!(s, "vn {} {} {}", v.x, v.y, v.z);
     }
-    if let Some(t) = &a.uvs {
-        for v in t {
-            let _ = writeln!(s, "vt {} {}", v[0], v[1]);
-        }
+    for v in uvs.map(CornerAttribute::values).unwrap_or_default() {
+        let _ = writeln!(s, "vt {} {}", v[0], v[1]);
     }
-    let (hn, ht) = (a.normals.is_some(), a.uvs.is_some());
-    for f in mesh.faces() {
-        let [i, j, k] = f.map(|x| x + 1);
-        let _ = match (ht, hn) {
-            (false, false) => writeln!(s, "f {i} {j} {k}"),
-            (true, false) => writeln!(s, "f {i}/{i} {j}/{j} {k}/{k}"),
-            (false, true) => writeln!(s, "f {i}//{i} {j}//{j} {k}//{k}"),
-            (true, true) => writeln!(s, "f {i}/{i}/{i} {j}/{j}/{j} {k}/{k}/{k}"),
-        };
+    if let Some(lib) = mtllib {
+        let _ = writeln!(s, "mtllib {lib}\nusemtl {MATERIAL}");
+    }
+    for (f, face) in mesh.faces().iter().enumerate() {
+        s.push('f');
+        for (k, v) in face.iter().enumerate() {
+            let _ = write!(s, " {}", v + 1);
+            match (uvs, normals) {
+                (None, None) => {}
+                (Some(t), None) => {
+                    let _ = write!(s, "/{}", t.indices()[f][k] + 1);
+                }
+                (None, Some(n)) => {
+                    let _ = write!(s, "//{}", n.indices()[f][k] + 1);
+                }
+                (Some(t), Some(n)) => {
+                    let _ = write!(s, "/{}/{}", t.indices()[f][k] + 1, n.indices()[f][k] + 1);
+                }
+            }
+        }
+        s.push('\n');
     }
     out.extend_from_slice(s.as_bytes());
 }

@@ -188,6 +188,7 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
         uvs: st.then_some(uvs),
         positions,
         faces,
+        ..RawMesh::default()
     })
 }
 

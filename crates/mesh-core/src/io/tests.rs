@@ -55,7 +55,9 @@ fn attributes_round_trip() {
         assert_eq!(back.attributes().normals, m.attributes().normals, "{format:?}");
         assert_eq!(back.attributes().uvs, m.attributes().uvs, "{format:?}");
     }
-    let ascii = ply::write_ply(&m, &PlyWriteOptions { ascii: true, extra: vec![] }).expect("w");
+    let ascii =
+        ply::write_ply(&m, &PlyWriteOptions { ascii: true, extra: vec![], ..Default::default() })
+            .expect("w");
     assert!(ascii.starts_with(b"ply\nformat ascii"));
     let back = read_bytes(&ascii, Format::Ply, "t").expect("r");
     assert_eq!(back, m);
@@ -99,7 +101,8 @@ fn ply_big_endian_types_and_extra_properties() {
     assert_eq!(m.faces(), &[[0, 1, 2]]);
     let ico = shapes::icosphere(0).expect("ico");
     let vals: Vec<f64> = (0..ico.n_vertices()).map(|i| i as f64 * 0.25).collect();
-    let opts = PlyWriteOptions { ascii: false, extra: vec![("dist".into(), vals)] };
+    let opts =
+        PlyWriteOptions { ascii: false, extra: vec![("dist".into(), vals)], ..Default::default() };
     let bytes = ply::write_ply(&ico, &opts).expect("w");
     assert!(String::from_utf8_lossy(&bytes[..400]).contains("property double dist"));
     assert_eq!(read_bytes(&bytes, Format::Ply, "t").expect("r").faces(), ico.faces());
@@ -127,10 +130,15 @@ fn obj_features() {
     let n = m.attributes().normals.as_ref().expect("normals");
     assert_eq!(n[0], Vector3::new(0.0, 0.0, 1.0));
     assert_eq!(m.attributes().uvs.as_ref().expect("uvs")[2], [1.0, 1.0]);
-    // A seam (one position with two UVs) drops the UVs.
+    // A seam (one position with two UVs): no per-vertex UVs, the corners keep both.
     let seam = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nf 1/1 2/1 3/1\nf 1/2 3/1 2/1\n";
     let m = read_bytes(seam.as_bytes(), Format::Obj, "s.obj").expect("read");
     assert!(m.attributes().uvs.is_none());
+    let (s, _) = read_seamed_bytes(seam.as_bytes(), Format::Obj, "s.obj").expect("read");
+    assert_eq!(
+        (s.uvs().expect("uvs").at(0, 0), s.uvs().expect("uvs").at(1, 0)),
+        ([0.0, 0.0], [1.0, 0.0])
+    );
 }
 
 #[test]
@@ -273,7 +281,8 @@ fn samples() -> Vec<(Format, Vec<u8>)> {
         Format::ALL.iter().map(|&f| (f, write_bytes(&m, f).expect("write"))).collect();
     v.push((
         Format::Ply,
-        ply::write_ply(&m, &PlyWriteOptions { ascii: true, extra: vec![] }).expect("w"),
+        ply::write_ply(&m, &PlyWriteOptions { ascii: true, extra: vec![], ..Default::default() })
+            .expect("w"),
     ));
     let mut stl_ascii = String::from("solid x\n");
     for f in 0..m.n_faces().min(6) {

@@ -61,15 +61,22 @@ fn every_format_round_trips_bit_for_bit() {
             let back = read_points_bytes(&bytes, format, "t").expect("read");
             assert_eq!(back, c, "{format:?} normals: {}", c.normals().is_some());
         }
-        let ascii =
-            write_ply_cloud(&c, &PlyWriteOptions { ascii: true, extra: vec![] }).expect("w");
+        let ascii = write_ply_cloud(
+            &c,
+            &PlyWriteOptions { ascii: true, extra: vec![], ..Default::default() },
+        )
+        .expect("w");
         assert!(ascii.starts_with(b"ply\nformat ascii"));
         assert_eq!(read_points_bytes(&ascii, PointFormat::Ply, "a.ply").expect("r"), c);
     }
     // Colours: PLY (ascii and binary) and OBJ keep them.
     for c in [with_colors(&plain), with_colors(&with_normals(&plain))] {
         for ascii in [false, true] {
-            let b = write_ply_cloud(&c, &PlyWriteOptions { ascii, extra: vec![] }).expect("w");
+            let b = write_ply_cloud(
+                &c,
+                &PlyWriteOptions { ascii, extra: vec![], ..Default::default() },
+            )
+            .expect("w");
             assert_eq!(read_points_bytes(&b, PointFormat::Ply, "c.ply").expect("r"), c);
         }
         let b = write_points_bytes(&c, PointFormat::Obj).expect("w");

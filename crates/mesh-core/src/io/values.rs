@@ -101,7 +101,7 @@ pub fn encode_values(
         Some("ply") => {
             let m = per_vertex()?;
             let extra = columns.iter().map(|c| (c.name.to_string(), c.values.to_vec())).collect();
-            write_ply(m, &PlyWriteOptions { ascii: false, extra })
+            write_ply(m, &PlyWriteOptions { ascii: false, extra, ..Default::default() })
         }
         Some("glb") => super::write_glb(per_vertex()?, Some(first.values)),
         _ => Err(MeshError::UnsupportedFormat {

@@ -29,7 +29,7 @@ pub use icosphere::icosphere;
 pub use noise::{NoiseDirection, add_noise};
 pub use pants::pants;
 pub use planar::{disk, grid};
-pub use torus::torus;
+pub use torus::{textured_torus, torus};
 pub use uv_sphere::uv_sphere;
 
 #[cfg(test)]

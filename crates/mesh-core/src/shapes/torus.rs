@@ -43,3 +43,42 @@ pub fn torus(major: f64, minor: f64, n_major: u32, n_minor: u32) -> Result<TriMe
     }
     TriMesh::new(pos, faces)
 }
+
+/// [`torus`] with texture coordinates: the `(n_major + 1) × (n_minor + 1)` grid of `(i / n_major,
+/// j / n_minor)`, per face corner, so the UVs have seams along the two circles where an angle
+/// wraps (`n_major + n_minor` seam edges), as every textured closed mesh does.
+///
+/// ```
+/// let t = meridian_mesh_core::shapes::textured_torus(1.0, 0.25, 8, 4)?;
+/// assert_eq!(t.uv_seam_edges().len(), 8 + 4);
+/// assert_eq!(t.split()?.mesh.n_vertices(), 9 * 5);
+/// # Ok::<(), meridian_mesh_core::MeshError>(())
+/// ```
+///
+/// # Errors
+/// As [`torus`].
+pub fn textured_torus(
+    major: f64,
+    minor: f64,
+    n_major: u32,
+    n_minor: u32,
+) -> Result<crate::seamed::SeamedMesh> {
+    let mesh = torus(major, minor, n_major, n_minor)?;
+    let (nu, nv) = (n_major as usize, n_minor as usize);
+    let uv = (0..=nu)
+        .flat_map(|i| (0..=nv).map(move |j| [i as f64 / nu as f64, j as f64 / nv as f64]))
+        .collect();
+    // Face order as in `torus`: two faces per grid cell (i, j), the wrapped corners at i = nu
+    // or j = nv getting UV 1 instead of 0.
+    let id = |i: usize, j: usize| (i * (nv + 1) + j) as u32;
+    let mut corners = Vec::with_capacity(2 * nu * nv);
+    for i in 0..nu {
+        for j in 0..nv {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            corners.push([a, b, c]);
+            corners.push([a, c, d]);
+        }
+    }
+    let uvs = crate::seamed::CornerAttribute::new(uv, corners)?;
+    crate::seamed::SeamedMesh::new(mesh, Some(uvs), None)
+}

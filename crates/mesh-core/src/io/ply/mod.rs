@@ -275,6 +275,7 @@ pub(crate) fn read<R: Read>(reader: R, path: &Path) -> Result<RawMesh> {
         colors: v.has[3].then_some(v.colors),
         positions: v.positions,
         faces,
+        ..RawMesh::default()
     };
     raw.check_finite(path)?;
     Ok(raw)

@@ -15,6 +15,9 @@ pub struct PlyWriteOptions {
     pub ascii: bool,
     /// Extra per-vertex `double` properties: (name, one value per vertex).
     pub extra: Vec<(String, Vec<f64>)>,
+    /// An image to name as the texture, in a `comment TextureFile NAME` header line (MeshLab's
+    /// convention; PLY has no standard field for it).
+    pub texture_file: Option<String>,
 }
 
 /// Writes a mesh as PLY with optional extra per-vertex properties.
@@ -98,6 +101,12 @@ fn write_elements(
     let mut h = String::from("ply\n");
     h.push_str(if opt.ascii { "format ascii 1.0\n" } else { "format binary_little_endian 1.0\n" });
     h.push_str("comment written by meridian\n");
+    if let Some(t) = &opt.texture_file {
+        if t.is_empty() || t.contains(['\n', '\r']) {
+            return Err(MeshError::InvalidArgument(format!("bad PLY texture file name `{t}`")));
+        }
+        let _ = writeln!(h, "comment TextureFile {t}");
+    }
     let _ = writeln!(h, "element vertex {n}");
     h.push_str("property double x\nproperty double y\nproperty double z\n");
     if v.normals.is_some() {
