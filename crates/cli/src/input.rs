@@ -8,6 +8,7 @@
 use std::path::Path;
 
 use meridian_mesh_core::io::points::{PointFormat, read_points};
+use meridian_mesh_core::seamed::SeamedMesh;
 use meridian_mesh_core::{PointCloud, TriMesh, io};
 
 use crate::error::CliResult;
@@ -37,6 +38,32 @@ pub fn read_shape(path: &Path) -> CliResult<Shape> {
         // neither, the mesh reader's error says what is wrong.
         Err(e) => read_points(path).map(Shape::Cloud).map_err(|_| e.into()),
     }
+}
+
+/// [`read_shape`] keeping a mesh's per-corner UVs and normals (for `meridian info`); the
+/// reader's warnings go to stderr.
+///
+/// # Errors
+/// As [`read_shape`].
+pub fn read_seamed_shape(path: &Path) -> CliResult<SeamedShape> {
+    if matches!(
+        PointFormat::from_path(path),
+        Ok(PointFormat::Xyz | PointFormat::Pts | PointFormat::Csv | PointFormat::Npy)
+    ) {
+        return Ok(SeamedShape::Cloud(read_points(path)?));
+    }
+    match crate::output::read_seamed(path) {
+        Ok(m) => Ok(SeamedShape::Mesh(m)),
+        Err(e) => read_points(path).map(SeamedShape::Cloud).map_err(|_| e),
+    }
+}
+
+/// What [`read_seamed_shape`] found.
+pub enum SeamedShape {
+    /// Triangles with their per-corner attributes.
+    Mesh(SeamedMesh),
+    /// Points.
+    Cloud(PointCloud),
 }
 
 /// A fresh scratch folder for a test (named after it and the process).

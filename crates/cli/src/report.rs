@@ -1,6 +1,7 @@
 //! The mesh and point-cloud summaries behind `meridian info` (and the demo's per-shape report).
 
 use meridian_mesh_core::geometry::{bounding_box, signed_volume, total_area};
+use meridian_mesh_core::seamed::SeamedMesh;
 use meridian_mesh_core::topology::{DEGENERATE_TOLERANCE, degenerate_faces};
 use meridian_mesh_core::{PointCloud, TriMesh};
 use serde::Serialize;
@@ -53,12 +54,35 @@ pub struct MeshReport {
     pub bbox_min: [f64; 3],
     /// Bounding-box maximum corner.
     pub bbox_max: [f64; 3],
+    /// Texture coordinates: entries of the file's UV table (one per vertex without seams; 0
+    /// without UVs).
+    pub uvs: usize,
+    /// Welded edges where the UVs are discontinuous (seams).
+    pub uv_seam_edges: usize,
+    /// Normals: `"per corner"`, `"per vertex"` or `null`.
+    pub normals: Option<&'static str>,
+    /// The file carries one colour per vertex.
+    pub colors: bool,
 }
 
 impl MeshReport {
+    /// Summarises a mesh with its per-corner attributes (what `meridian info` reads).
+    pub fn seamed(mesh: &SeamedMesh) -> Self {
+        let mut r = Self::new(mesh.mesh());
+        r.uvs = mesh.uvs().map_or(0, |u| u.values().len());
+        r.uv_seam_edges = mesh.uv_seam_edges().len();
+        r.normals = match (mesh.normals(), &mesh.mesh().attributes().normals) {
+            (_, Some(_)) => Some("per vertex"),
+            (Some(_), None) => Some("per corner"),
+            (None, None) => None,
+        };
+        r
+    }
+
     /// Summarises `mesh`.
     pub fn new(mesh: &TriMesh) -> Self {
         let t = mesh.topology();
+        let a = mesh.attributes();
         let bbox = bounding_box(mesh);
         Self {
             vertices: mesh.n_vertices(),
@@ -83,6 +107,10 @@ impl MeshReport {
             volume: signed_volume(mesh),
             bbox_min: bbox.min.coords.into(),
             bbox_max: bbox.max.coords.into(),
+            uvs: a.uvs.as_ref().map_or(0, Vec::len),
+            uv_seam_edges: 0,
+            normals: a.normals.as_ref().map(|_| "per vertex"),
+            colors: a.colors.is_some(),
         }
     }
 
@@ -96,7 +124,12 @@ impl MeshReport {
                 self.boundary_loop_lengths.iter().map(ToString::to_string).collect();
             format!("{} (edges: {})", self.boundary_loops, lens.join(", "))
         };
-        let rows: [(&str, String); 21] = [
+        let uvs = match (self.uvs, self.uv_seam_edges) {
+            (0, _) => "none".to_string(),
+            (n, 0) => format!("{n}"),
+            (n, s) => format!("{n} ({s} seam edges)"),
+        };
+        let rows: [(&str, String); 24] = [
             ("vertices", self.vertices.to_string()),
             ("faces", self.faces.to_string()),
             ("edges", self.edges.to_string()),
@@ -118,6 +151,9 @@ impl MeshReport {
             ("volume", format!("{:.6}", self.volume)),
             ("bbox min", v3(self.bbox_min)),
             ("bbox max", v3(self.bbox_max)),
+            ("uvs", uvs),
+            ("normals", self.normals.unwrap_or("none").into()),
+            ("colors", yes(self.colors).into()),
         ];
         aligned(&rows)
     }
@@ -173,6 +209,22 @@ impl CloudReport {
     }
 }
 
+/// Minimum, maximum and mean of the finite entries of `values`, and how many are not finite, as
+/// JSON (the per-element summary of `--json` outputs).
+pub fn value_stats(values: &[f64]) -> serde_json::Value {
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    let min = finite.iter().copied().reduce(f64::min);
+    let max = finite.iter().copied().reduce(f64::max);
+    let mean = (!finite.is_empty()).then(|| finite.iter().sum::<f64>() / finite.len() as f64);
+    serde_json::json!({
+        "count": values.len(),
+        "min": min,
+        "max": max,
+        "mean": mean,
+        "non_finite": values.len() - finite.len(),
+    })
+}
+
 /// `key value` lines with the values aligned in one column.
 fn aligned(rows: &[(&str, String)]) -> String {
     rows.iter().map(|(k, v)| format!("{k:<22} {v}\n")).collect()
@@ -197,6 +249,14 @@ mod tests {
     fn torus_table_snapshot() {
         let t = shapes::torus(1.0, 0.25, 32, 16).unwrap();
         insta::assert_snapshot!(MeshReport::new(&t).table());
+    }
+
+    #[test]
+    fn seams_are_reported() {
+        let t = shapes::textured_torus(1.0, 0.25, 8, 4).unwrap();
+        let r = MeshReport::seamed(&t);
+        assert_eq!((r.uvs, r.uv_seam_edges, r.normals, r.colors), (45, 12, None, false));
+        assert!(r.table().contains("uvs                    45 (12 seam edges)"));
     }
 
     #[test]

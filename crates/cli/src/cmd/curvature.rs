@@ -27,6 +27,9 @@ pub struct Args {
     /// Output file; its extension chooses the format.
     #[arg(long)]
     pub out: PathBuf,
+    /// Print the summary (range and mean of each curvature) as one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs `meridian curvature`.
@@ -48,5 +51,28 @@ pub fn run(args: &Args) -> CliResult {
         columns.swap(0, 1);
     }
     io::values::write_values(&args.out, &columns, Some(&mesh))?;
+    let stats: serde_json::Map<String, serde_json::Value> = columns
+        .iter()
+        .map(|c| (c.name.to_string(), crate::report::value_stats(c.values)))
+        .collect();
+    if args.json {
+        let json = serde_json::json!({
+            "mesh": args.mesh,
+            "out": args.out,
+            "vertices": mesh.n_vertices(),
+            "curvatures": stats,
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+    } else {
+        println!(
+            "{}: {} vertices; wrote {}",
+            args.mesh.display(),
+            mesh.n_vertices(),
+            args.out.display()
+        );
+        for (name, s) in &stats {
+            println!("{name:<9} min {:>14} max {:>14} mean {:>14}", s["min"], s["max"], s["mean"]);
+        }
+    }
     Ok(())
 }

@@ -1,5 +1,7 @@
-//! `meridian distance SHAPE POINTS --out FILE [--unsigned]`: closest points and distances from
-//! the query POINTS (any point file, or a mesh file's vertices) to SHAPE.
+//! `meridian distance SHAPE --points POINTS --out FILE [--unsigned] [--json]`: closest points
+//! and distances from the query POINTS (any point file, or a mesh file's vertices) to SHAPE.
+//! `--points` is the flag every command takes for point inputs; the older positional
+//! `distance SHAPE POINTS` still works.
 //!
 //! When SHAPE is a mesh, one row per query: `face cx cy cz distance` (closest face, closest
 //! point, distance). The distance is signed (negative inside, libigl's convention, by
@@ -20,7 +22,7 @@ use meridian_mesh_core::nalgebra::Point3;
 use meridian_mesh_core::spatial::{MeshBvh, SignedDistance};
 use meridian_mesh_core::{MeshError, PointCloud, TriMesh};
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 use crate::input::{Shape, read_shape};
 
 /// Arguments of `meridian distance`.
@@ -29,14 +31,21 @@ pub struct Args {
     /// The mesh (.obj, .ply, .off, .stl, .glb) or point cloud (.ply, .obj, .xyz, .pts, .txt,
     /// .csv, .npy) to measure to.
     pub mesh: PathBuf,
+    /// Query points (the older positional form of `--points`).
+    #[arg(value_name = "POINTS", conflicts_with = "points")]
+    pub points_positional: Option<PathBuf>,
     /// Query points (.ply, .obj, .xyz, .pts, .txt, .csv, .npy, or a mesh file's vertices).
-    pub points: PathBuf,
+    #[arg(long)]
+    pub points: Option<PathBuf>,
     /// Output file (.txt, .csv or .npy), rows `face cx cy cz distance` (`point …` for a cloud).
     #[arg(long)]
     pub out: PathBuf,
     /// Unsigned distances even for a closed mesh or a cloud with normals.
     #[arg(long)]
     pub unsigned: bool,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Per-query results: the index of the closest element, the closest point, the distance.
@@ -50,10 +59,12 @@ struct Rows {
 
 /// Runs the command.
 pub fn run(args: &Args) -> CliResult {
+    let points = args.points.as_ref().or(args.points_positional.as_ref()).ok_or_else(|| {
+        CliError::Usage("distance: give the query points (`--points FILE`)".into())
+    })?;
     let shape = read_shape(&args.mesh)?;
-    let queries = read_points(&args.points)?;
-    let in_points =
-        |e: MeshError| MeshError::InvalidArgument(format!("{}: {e}", args.points.display()));
+    let queries = read_points(points)?;
+    let in_points = |e: MeshError| MeshError::InvalidArgument(format!("{}: {e}", points.display()));
     let rows = match &shape {
         Shape::Mesh(mesh) => {
             to_mesh(mesh, queries.positions(), args.unsigned).map_err(in_points)?
@@ -72,7 +83,18 @@ pub fn run(args: &Args) -> CliResult {
         Column { name: "distance", values: &rows.distance },
     ];
     write_values(&args.out, &columns, None)?;
-    println!("{} {} distances written to {}", queries.len(), rows.kind, args.out.display());
+    if args.json {
+        let json = serde_json::json!({
+            "shape": args.mesh,
+            "points": points,
+            "out": args.out,
+            "kind": rows.kind,
+            "distance": crate::report::value_stats(&rows.distance),
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+    } else {
+        println!("{} {} distances written to {}", queries.len(), rows.kind, args.out.display());
+    }
     Ok(())
 }
 
@@ -167,7 +189,14 @@ mod tests {
         )
         .unwrap();
         let out = dir.join("d.csv");
-        let mut args = Args { mesh: target, points: queries, out: out.clone(), unsigned: false };
+        let mut args = Args {
+            mesh: target,
+            points_positional: None,
+            points: Some(queries),
+            out: out.clone(),
+            unsigned: false,
+            json: false,
+        };
         let read = |out: &Path| -> Vec<Vec<f64>> {
             std::fs::read_to_string(out)
                 .unwrap()

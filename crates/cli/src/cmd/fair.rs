@@ -1,4 +1,4 @@
-//! `meridian fair IN OUT`: fairs a mesh by energy descent, implicit fairing, Taubin or Laplacian
+//! `meridian fair IN --out OUT` (or `fair IN OUT`): fairs a mesh by energy descent, implicit fairing, Taubin or Laplacian
 //! smoothing, and prints the quality measures before and after.
 
 use std::io::{IsTerminal, Write};
@@ -53,28 +53,36 @@ pub enum BoundaryArg {
 pub struct Args {
     /// Input mesh.
     pub input: PathBuf,
+    /// Output mesh (the older positional form of `--out`).
+    #[arg(conflicts_with = "out", value_name = "OUTPUT")]
+    pub output: Option<PathBuf>,
     /// Output mesh (format from the extension).
-    pub output: PathBuf,
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
     /// Method.
     #[arg(long, value_enum, default_value = "energy")]
     pub method: MethodArg,
-    /// Membrane (spring) weight (energy method).
-    #[arg(long, default_value_t = 1.0)]
-    pub membrane: f64,
-    /// Bending (Laplacian) weight (energy method).
-    #[arg(long, default_value_t = 0.0)]
-    pub bending: f64,
-    /// Angle (equilateral) weight (energy method).
-    #[arg(long, default_value_t = 0.0)]
-    pub angle: f64,
-    /// Edge weights of the membrane/bending terms and of the implicit Laplacian.
-    #[arg(long, value_enum, default_value = "cotangent")]
-    pub weights: WeightsArg,
+    /// Membrane (spring) weight (energy method; default 1).
+    #[arg(long)]
+    pub membrane: Option<f64>,
+    /// Bending (Laplacian) weight (energy method; default 0).
+    #[arg(long)]
+    pub bending: Option<f64>,
+    /// Angle (equilateral) weight (energy method; default 0).
+    #[arg(long)]
+    pub angle: Option<f64>,
+    /// Edge weights of the membrane/bending terms and of the implicit Laplacian (energy,
+    /// implicit; default cotangent).
+    #[arg(long, value_enum)]
+    pub weights: Option<WeightsArg>,
     /// Freeze weights and areas per step (energy) or keep the input operator (implicit; default)
     /// instead of differentiating them (energy; default) or reassembling them (implicit).
     #[arg(long)]
     pub frozen: bool,
-    /// Reassemble the implicit operator at every step.
+    /// Reassemble the implicit operator at every step (implicit).
     #[arg(long, conflicts_with = "frozen")]
     pub reassemble: bool,
     /// Iterations (default: energy 100, implicit 1, taubin 10, laplacian 10).
@@ -87,9 +95,9 @@ pub struct Args {
     /// Taubin λ (default 0.5).
     #[arg(long)]
     pub lambda: Option<f64>,
-    /// Taubin's inflation step ν.
-    #[arg(long, default_value_t = 0.5)]
-    pub nu: f64,
+    /// Taubin's inflation step ν (taubin; default 0.5).
+    #[arg(long)]
+    pub nu: Option<f64>,
     /// Restore the input volume after each step by a uniform offset along the vertex normals
     /// (implicit, laplacian).
     #[arg(long)]
@@ -106,8 +114,47 @@ pub struct Args {
     pub history: Option<Option<PathBuf>>,
 }
 
+/// Which methods use each method-specific flag: `(flag, given, methods)`.
+fn method_flags(args: &Args) -> [(&'static str, bool, &'static [MethodArg]); 10] {
+    use MethodArg::{Energy, Implicit, Laplacian, Taubin};
+    [
+        ("--membrane", args.membrane.is_some(), &[Energy]),
+        ("--bending", args.bending.is_some(), &[Energy]),
+        ("--angle", args.angle.is_some(), &[Energy]),
+        ("--step", args.step.is_some(), &[Energy]),
+        ("--history", args.history.is_some(), &[Energy]),
+        ("--weights", args.weights.is_some(), &[Energy, Implicit]),
+        ("--frozen", args.frozen, &[Energy, Implicit]),
+        ("--reassemble", args.reassemble, &[Implicit]),
+        ("--nu", args.nu.is_some(), &[Taubin]),
+        ("--keep-volume", args.keep_volume, &[Implicit, Laplacian]),
+    ]
+}
+
+/// A method-specific flag given with another method is an error naming the method(s) it
+/// belongs to, rather than a setting silently ignored.
+fn check_method_flags(args: &Args) -> CliResult {
+    let name = |m: &MethodArg| format!("{m:?}").to_lowercase();
+    for (flag, given, methods) in method_flags(args) {
+        if given && !methods.contains(&args.method) {
+            let owners: Vec<String> = methods.iter().map(name).collect();
+            return Err(CliError::Usage(format!(
+                "{flag} belongs to --method {}; it does nothing with --method {} (drop it or choose {})",
+                owners.join(" or "),
+                name(&args.method),
+                owners.join(" or ")
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Runs `meridian fair`.
 pub fn run(args: &Args) -> CliResult {
+    check_method_flags(args)?;
+    let output = args.out.as_ref().or(args.output.as_ref()).ok_or_else(|| {
+        CliError::Usage("fair: give the output file (`--out OUT`, or `fair IN OUT`)".into())
+    })?;
     // Fairing moves vertices only: the input's UVs (with their seams) and colours are written
     // back on the faired positions.
     let seamed = crate::output::read_seamed(&args.input)?;
@@ -135,10 +182,46 @@ pub fn run(args: &Args) -> CliResult {
             "the input's normals describe the unfaired surface: not written (glTF gets fresh ones)",
         );
     }
-    crate::output::write_seamed(
-        &args.output,
-        &seamed.with_positions(out.mesh.positions().to_vec())?,
-    )?;
+    crate::output::write_seamed(output, &seamed.with_positions(out.mesh.positions().to_vec())?)?;
+    let (qb, qa) = (quality::triangle_quality(&mesh), quality::triangle_quality(&out.mesh));
+    let (vb, va) = (quality::volume(&mesh), quality::volume(&out.mesh));
+    let db = quality::surface_distances(&mesh, &reference).map_err(fail)?;
+    let da = quality::surface_distances(&out.mesh, &reference).map_err(fail)?;
+    let volume_change = (vb != 0.0).then(|| 100.0 * (va / vb - 1.0));
+    if args.json {
+        let q = |q: &TriangleQuality| {
+            serde_json::json!({
+                "mean_angle_deviation_deg": q.mean_angle_deviation,
+                "min_angle_deg": q.min_angle,
+                "max_angle_deg": q.max_angle,
+                "mean_aspect_ratio": q.mean_aspect_ratio,
+                "max_aspect_ratio": q.max_aspect_ratio,
+                "degenerate": q.degenerate,
+            })
+        };
+        let json = serde_json::json!({
+            "input": args.input,
+            "output": output,
+            "vertices": mesh.n_vertices(),
+            "faces": mesh.n_faces(),
+            "method": format!("{:?}", args.method).to_lowercase(),
+            "before": q(&qb),
+            "after": q(&qa),
+            "volume_before": vb,
+            "volume_after": va,
+            "volume_change_percent": volume_change,
+            "rms_distance_before": db.rms,
+            "rms_distance_after": da.rms,
+            "hausdorff_before": db.hausdorff,
+            "hausdorff_after": da.hausdorff,
+            "stopped": out.stop.as_ref().map(ToString::to_string),
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+        if let (Some(Some(path)), Some(h)) = (&args.history, &out.history) {
+            std::fs::write(path, history_csv(h)).map_err(CliError::io(path))?;
+        }
+        return Ok(());
+    }
 
     println!(
         "{}: {} vertices, {} faces, method {:?}",
@@ -147,7 +230,6 @@ pub fn run(args: &Args) -> CliResult {
         mesh.n_faces(),
         args.method
     );
-    let (qb, qa) = (quality::triangle_quality(&mesh), quality::triangle_quality(&out.mesh));
     println!("{:<28} {:>12} {:>12}", "", "before", "after");
     row("mean |angle - 60| (deg)", qb.mean_angle_deviation, qa.mean_angle_deviation);
     row("min angle (deg)", qb.min_angle, qa.min_angle);
@@ -155,14 +237,11 @@ pub fn run(args: &Args) -> CliResult {
     row("mean aspect ratio", qb.mean_aspect_ratio, qa.mean_aspect_ratio);
     row("max aspect ratio", qb.max_aspect_ratio, qa.max_aspect_ratio);
     degenerate(&qb, &qa);
-    let (vb, va) = (quality::volume(&mesh), quality::volume(&out.mesh));
     row("volume", vb, va);
-    let db = quality::surface_distances(&mesh, &reference).map_err(fail)?;
-    let da = quality::surface_distances(&out.mesh, &reference).map_err(fail)?;
     row("RMS distance to reference", db.rms, da.rms);
     row("Hausdorff to reference", db.hausdorff, da.hausdorff);
-    if vb != 0.0 {
-        println!("volume change: {:+.4}%", 100.0 * (va / vb - 1.0));
+    if let Some(change) = volume_change {
+        println!("volume change: {change:+.4}%");
     }
     if let Some(stop) = out.stop {
         println!("stopped: {stop}");
@@ -176,13 +255,13 @@ pub fn run(args: &Args) -> CliResult {
         (Some(_), None) => println!("no energy history: only the energy method records one"),
         (None, _) => {}
     }
-    println!("wrote {}", args.output.display());
+    println!("wrote {}", output.display());
     let _ = std::io::stdout().flush();
     Ok(())
 }
 
 fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
-    let laplacian = match args.weights {
+    let laplacian = match args.weights.unwrap_or(WeightsArg::Cotangent) {
         WeightsArg::Cotangent => Laplacian::Cotangent,
         WeightsArg::Uniform => Laplacian::Uniform,
     };
@@ -196,9 +275,9 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
     Ok(match args.method {
         MethodArg::Energy => Method::Energy(EnergyFairingParams {
             weights: TermWeights {
-                membrane: args.membrane,
-                bending: args.bending,
-                angle: args.angle,
+                membrane: args.membrane.unwrap_or(1.0),
+                bending: args.bending.unwrap_or(0.0),
+                angle: args.angle.unwrap_or(0.0),
             },
             laplacian,
             linearisation: if args.frozen {
@@ -228,7 +307,7 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
         }),
         MethodArg::Taubin => Method::Taubin(TaubinParams {
             lambda: args.lambda.unwrap_or(0.5),
-            nu: args.nu,
+            nu: args.nu.unwrap_or(0.5),
             iterations: args.iterations.unwrap_or(10),
             boundary: boundary(Boundary::Free),
         }),

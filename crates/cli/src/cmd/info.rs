@@ -1,10 +1,11 @@
-//! `meridian info FILE`: counts, topology and measures of a mesh file, or the count,
+//! `meridian info FILE`: counts, topology, measures and attributes (UVs with their seams,
+//! normals, colours) of a mesh file, or the count,
 //! attributes and bounding box of a point cloud (a point file, or a mesh file without faces).
 
 use std::path::PathBuf;
 
 use crate::error::CliResult;
-use crate::input::{Shape, read_shape};
+use crate::input::{SeamedShape, read_seamed_shape};
 use crate::report::{CloudReport, MeshReport};
 
 /// Arguments of `meridian info`.
@@ -20,12 +21,12 @@ pub struct Args {
 
 /// Reads the file and prints its report.
 pub fn run(args: &Args) -> CliResult {
-    let (json, table) = match read_shape(&args.file)? {
-        Shape::Mesh(mesh) => {
-            let r = MeshReport::new(&mesh);
+    let (json, table) = match read_seamed_shape(&args.file)? {
+        SeamedShape::Mesh(mesh) => {
+            let r = MeshReport::seamed(&mesh);
             (serde_json::to_string_pretty(&r), r.table())
         }
-        Shape::Cloud(cloud) => {
+        SeamedShape::Cloud(cloud) => {
             let r = CloudReport::new(&cloud);
             (serde_json::to_string_pretty(&r), r.table())
         }

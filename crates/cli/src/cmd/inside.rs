@@ -9,7 +9,10 @@
 //! `value` is the winding number (gwn, fast), the fraction of odd rays (rays) or the parity
 //! (parity, 0/1); `inside` is 1 when `value ≥ ½`. With `--grid N`
 //! the rows run over the N³ grid of the mesh's bounding box enlarged by 5% of its largest extent
-//! on every side, x fastest, and the grid's origin and spacing are printed.
+//! on every side, x fastest; the grid's origin, spacing and dimensions are printed and written
+//! next to the values as `<out>.json` (`{"origin", "spacing", "dims", "order": "x fastest",
+//! "columns"}`), so the rows can be put back on the grid (row `i + N·j + N²·k` is the point
+//! `origin + (i, j, k) · spacing`). `--json` prints the summary as one JSON object.
 
 use std::path::{Path, PathBuf};
 
@@ -21,7 +24,7 @@ use meridian_inside_outside::{
 use meridian_mesh_core::io::{self, values::Column};
 use meridian_mesh_core::{MeshError, PointCloud};
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 use crate::input::{Shape, read_shape};
 
 /// The classification method.
@@ -56,6 +59,16 @@ pub struct Args {
     /// Output file (`.txt`, `.csv` or `.npy`): columns `value inside`.
     #[arg(long)]
     pub out: PathBuf,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Where the grid's metadata goes: `<out>.json` (e.g. `inside.npy.json`).
+pub fn grid_sidecar(out: &Path) -> PathBuf {
+    let mut name = out.as_os_str().to_owned();
+    name.push(".json");
+    PathBuf::from(name)
 }
 
 /// One line naming the file for an error of the inside-outside layer.
@@ -88,19 +101,31 @@ pub fn run(args: &Args) -> CliResult {
         Shape::Cloud(c) => return run_on_cloud(args, c),
     };
     let field = build(&mesh, args.method).map_err(|e| err(&args.mesh, e))?;
+    let mut grid_meta = None;
     let (queries, source) = match (&args.points, args.grid) {
         (Some(p), _) => (io::points::read_points(p)?.positions().to_vec(), p.as_path()),
         (None, Some(n)) => {
             let grid = Grid::around(&mesh, n).map_err(|e| err(&args.mesh, e))?;
-            println!(
-                "grid {n}^3, x fastest: origin {} {} {}, spacing {} {} {}",
-                grid.origin.x,
-                grid.origin.y,
-                grid.origin.z,
-                grid.spacing.x,
-                grid.spacing.y,
-                grid.spacing.z
-            );
+            let meta = serde_json::json!({
+                "origin": [grid.origin.x, grid.origin.y, grid.origin.z],
+                "spacing": [grid.spacing.x, grid.spacing.y, grid.spacing.z],
+                "dims": [n, n, n],
+                "order": "x fastest",
+                "columns": ["value", "inside"],
+                "values": args.out,
+            });
+            if !args.json {
+                println!(
+                    "grid {n}^3, x fastest: origin {} {} {}, spacing {} {} {}",
+                    grid.origin.x,
+                    grid.origin.y,
+                    grid.origin.z,
+                    grid.spacing.x,
+                    grid.spacing.y,
+                    grid.spacing.z
+                );
+            }
+            grid_meta = Some(meta);
             (grid.points(), args.mesh.as_path())
         }
         (None, None) => {
@@ -109,7 +134,16 @@ pub fn run(args: &Args) -> CliResult {
     };
     let Segmentation { values, inside } =
         segment_points(field.as_ref(), &queries).map_err(|e| err(source, e))?;
-    write_rows(&args.out, &values, &inside)
+    let sidecar = match &grid_meta {
+        Some(meta) => {
+            let path = grid_sidecar(&args.out);
+            let text = serde_json::to_string_pretty(meta).map_err(CliError::json)?;
+            std::fs::write(&path, text + "\n").map_err(CliError::io(&path))?;
+            Some(path)
+        }
+        None => None,
+    };
+    write_rows(args, &values, &inside, grid_meta, sidecar)
 }
 
 /// The winding number of an oriented point cloud at the `--points` queries.
@@ -133,11 +167,18 @@ fn run_on_cloud(args: &Args, cloud: PointCloud) -> CliResult {
         .map_err(|e| err(&args.mesh, e))?;
     let values = fwn.values(queries.positions()).map_err(|e| err(points, e))?;
     let Segmentation { values, inside } = Segmentation::from_values(values);
-    write_rows(&args.out, &values, &inside)
+    write_rows(args, &values, &inside, None, None)
 }
 
-/// Writes the `value inside` rows and prints the summary line.
-fn write_rows(out: &Path, values: &[f64], inside: &[bool]) -> CliResult {
+/// Writes the `value inside` rows and prints the summary (a line, or JSON with `--json`).
+fn write_rows(
+    args: &Args,
+    values: &[f64],
+    inside: &[bool],
+    grid: Option<serde_json::Value>,
+    sidecar: Option<PathBuf>,
+) -> CliResult {
+    let out = &args.out;
     let inside: Vec<f64> = inside.iter().map(|&b| f64::from(u8::from(b))).collect();
     io::values::write_values(
         out,
@@ -145,7 +186,23 @@ fn write_rows(out: &Path, values: &[f64], inside: &[bool]) -> CliResult {
         None,
     )?;
     let n_in = inside.iter().filter(|&&v| v > 0.0).count();
-    println!("{} queries, {n_in} inside; wrote {}", values.len(), out.display());
+    if args.json {
+        let json = serde_json::json!({
+            "mesh": args.mesh,
+            "method": format!("{:?}", args.method).to_lowercase(),
+            "queries": values.len(),
+            "inside": n_in,
+            "out": out,
+            "grid": grid,
+            "grid_metadata": sidecar,
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+    } else {
+        println!("{} queries, {n_in} inside; wrote {}", values.len(), out.display());
+        if let Some(p) = sidecar {
+            println!("grid metadata (origin, spacing, dims): {}", p.display());
+        }
+    }
     Ok(())
 }
 
@@ -173,6 +230,7 @@ mod tests {
             grid: None,
             method: MethodArg::Gwn,
             out: out.clone(),
+            json: false,
         };
         run(&args).unwrap();
         let rows: Vec<Vec<f64>> = std::fs::read_to_string(&out)

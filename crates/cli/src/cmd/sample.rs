@@ -30,6 +30,9 @@ pub struct Args {
     /// Output file: .ply (points with normals), .txt, .csv or .npy (rows x y z).
     #[arg(long)]
     pub out: PathBuf,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs the command.
@@ -58,7 +61,18 @@ pub fn run(args: &Args) -> CliResult {
         ];
         write_values(&args.out, &columns, None)?;
     }
-    println!("{} points written to {}", samples.len(), args.out.display());
+    if args.json {
+        let json = serde_json::json!({
+            "mesh": args.mesh,
+            "points": samples.len(),
+            "blue_noise": args.blue_noise,
+            "seed": args.seed,
+            "out": args.out,
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+    } else {
+        println!("{} points written to {}", samples.len(), args.out.display());
+    }
     Ok(())
 }
 

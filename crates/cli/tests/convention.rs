@@ -1,0 +1,162 @@
+//! End-to-end tests of the CLI conventions: `--out`, `--points`, `--json` summaries on stdout,
+//! method-specific flags refused with another method, attributes in `info`, grid metadata.
+#![allow(clippy::unwrap_used)]
+
+use std::ffi::OsStr;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use meridian_mesh_core::{io, shapes};
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("meridian-conv-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn meridian<S: AsRef<OsStr>>(args: &[S]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_meridian")).args(args).output().unwrap()
+}
+
+/// The stdout of a successful run, parsed as JSON.
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "stderr: {}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&o.stdout)))
+}
+
+#[test]
+fn fair_refuses_flags_of_another_method_and_takes_out_and_json() {
+    let d = dir("fair");
+    let input = d.join("noisy.obj");
+    let noisy = shapes::add_noise(
+        &shapes::icosphere(2).unwrap(),
+        0.01,
+        shapes::NoiseDirection::AlongNormals,
+        7,
+    )
+    .unwrap();
+    io::write(&input, &noisy).unwrap();
+    let out = d.join("faired.ply");
+    let o = meridian(&[
+        OsStr::new("fair"),
+        input.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--method"),
+        OsStr::new("taubin"),
+        OsStr::new("--bending"),
+        OsStr::new("2"),
+    ]);
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("--bending belongs to --method energy"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(!out.exists(), "nothing written on a usage error");
+    let o = meridian(&[
+        OsStr::new("fair"),
+        input.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--method"),
+        OsStr::new("taubin"),
+        OsStr::new("--json"),
+    ]);
+    let j = json(&o);
+    assert_eq!(j["method"], "taubin");
+    assert_eq!(j["vertices"], noisy.n_vertices());
+    let (vb, va) = (j["volume_before"].as_f64().unwrap(), j["volume_after"].as_f64().unwrap());
+    let change = j["volume_change_percent"].as_f64().unwrap();
+    assert!((change - 100.0 * (va / vb - 1.0)).abs() < 1e-9);
+    assert_eq!(io::read(&out).unwrap().n_vertices(), noisy.n_vertices());
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn info_reports_uvs_seams_and_normals() {
+    let d = dir("info");
+    let path = d.join("torus.obj");
+    io::write_seamed(&path, &shapes::textured_torus(1.0, 0.25, 16, 8).unwrap()).unwrap();
+    let j = json(&meridian(&[OsStr::new("info"), path.as_os_str(), OsStr::new("--json")]));
+    assert_eq!(j["uvs"], 153);
+    assert_eq!(j["uv_seam_edges"], 24);
+    assert_eq!(j["normals"], serde_json::Value::Null);
+    let table = meridian(&[OsStr::new("info"), path.as_os_str()]);
+    assert!(String::from_utf8_lossy(&table.stdout).contains("153 (24 seam edges)"));
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn inside_grid_writes_origin_spacing_and_dims_next_to_the_values() {
+    let d = dir("inside");
+    let mesh = d.join("cube.off");
+    io::write(&mesh, &shapes::cube().unwrap()).unwrap();
+    let out = d.join("inside.npy");
+    let j = json(&meridian(&[
+        OsStr::new("inside"),
+        mesh.as_os_str(),
+        OsStr::new("--grid"),
+        OsStr::new("6"),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--json"),
+    ]));
+    assert_eq!(j["queries"], 216);
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("inside.npy.json")).unwrap()).unwrap();
+    assert_eq!(meta["dims"], serde_json::json!([6, 6, 6]));
+    assert_eq!(meta["order"], "x fastest");
+    // The unit cube [-½, ½]³ enlarged by 5% per side: origin -0.55, spacing 1.1 / 5.
+    for k in 0..3 {
+        let (o, s) = (meta["origin"][k].as_f64().unwrap(), meta["spacing"][k].as_f64().unwrap());
+        assert!((o + 0.55).abs() < 1e-12 && (s - 1.1 / 5.0).abs() < 1e-12, "{meta}");
+    }
+    // The centre cells are inside: 4³ grid points fall inside the cube.
+    assert_eq!(j["inside"], 64);
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn distance_takes_points_by_flag_or_position_and_curvature_has_json() {
+    let d = dir("distance");
+    let mesh = d.join("sphere.ply");
+    io::write(&mesh, &shapes::icosphere(3).unwrap()).unwrap();
+    let points = d.join("q.xyz");
+    std::fs::write(&points, "0 0 0\n3 0 0\n").unwrap();
+    let out = d.join("d.csv");
+    let by_flag = json(&meridian(&[
+        OsStr::new("distance"),
+        mesh.as_os_str(),
+        OsStr::new("--points"),
+        points.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--json"),
+    ]));
+    let by_position = json(&meridian(&[
+        OsStr::new("distance"),
+        mesh.as_os_str(),
+        points.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--json"),
+    ]));
+    assert_eq!(by_flag["distance"], by_position["distance"]);
+    // Signed: the centre is about one radius inside, (3, 0, 0) two outside.
+    let (lo, hi) = (
+        by_flag["distance"]["min"].as_f64().unwrap(),
+        by_flag["distance"]["max"].as_f64().unwrap(),
+    );
+    assert!((lo + 1.0).abs() < 0.01 && (hi - 2.0).abs() < 0.01, "{by_flag}");
+    let c = json(&meridian(&[
+        OsStr::new("curvature"),
+        mesh.as_os_str(),
+        OsStr::new("--out"),
+        d.join("k.csv").as_os_str(),
+        OsStr::new("--json"),
+    ]));
+    // Unit sphere: mean curvature 1 everywhere (up to discretisation).
+    let mean = &c["curvatures"]["mean"];
+    assert!((mean["mean"].as_f64().unwrap().abs() - 1.0).abs() < 0.02, "{c}");
+    std::fs::remove_dir_all(&d).ok();
+}
