@@ -12,7 +12,7 @@ use meridian_deformation::{
     Acceleration, ArapEnergy, ArapParams, ArapSolver, DeformError, KHarmonic, KHarmonicParams,
     Unhandled,
 };
-use meridian_mesh_core::{TriMesh, io};
+use meridian_mesh_core::io;
 
 use crate::error::{CliError, CliResult};
 
@@ -100,9 +100,11 @@ fn named(path: &Path) -> impl Fn(DeformError) -> CliError + '_ {
 
 /// Runs `meridian deform`.
 pub fn run(args: &Args) -> CliResult {
-    let mesh = io::read(&args.input)?;
+    // Deformation moves vertices only: UVs (with their seams) and colours are written back.
+    let seamed = crate::output::read_seamed(&args.input)?;
+    let mesh = seamed.mesh().clone();
     if let (Some(cage), Some(cage_to)) = (&args.cage, &args.cage_to) {
-        return run_cage(args, &mesh, cage, cage_to);
+        return run_cage(args, &seamed, cage, cage_to);
     }
     let Some(handles_path) = &args.handles else {
         return Err(CliError::Usage("give --handles FILE, or --cage and --cage-to".into()));
@@ -186,13 +188,19 @@ pub fn run(args: &Args) -> CliResult {
         mesh.n_vertices(),
         handles.len()
     );
-    io::write(&args.out, &mesh.with_positions(positions)?)?;
+    crate::output::write_seamed(&args.out, &seamed.with_positions(positions)?)?;
     println!("wrote {}", args.out.display());
     Ok(())
 }
 
 /// `meridian deform MESH --cage CAGE --cage-to CAGE2`.
-fn run_cage(args: &Args, mesh: &TriMesh, cage: &Path, cage_to: &Path) -> CliResult {
+fn run_cage(
+    args: &Args,
+    seamed: &meridian_mesh_core::seamed::SeamedMesh,
+    cage: &Path,
+    cage_to: &Path,
+) -> CliResult {
+    let mesh = seamed.mesh();
     let rest = io::read(cage)?;
     let moved = io::read(cage_to)?;
     if moved.faces() != rest.faces() {
@@ -220,7 +228,7 @@ fn run_cage(args: &Args, mesh: &TriMesh, cage: &Path, cage_to: &Path) -> CliResu
         cage_rest.mesh().n_faces(),
         mesh.n_vertices()
     );
-    io::write(&args.out, &mesh.with_positions(positions)?)?;
+    crate::output::write_seamed(&args.out, &seamed.with_positions(positions)?)?;
     println!("wrote {}", args.out.display());
     Ok(())
 }
