@@ -11,7 +11,6 @@
 //!   energy change; every iteration's energy is returned.
 //! - [`handles`]: checking handles, reading `vertex x y z` handle files, and what happens to
 //!   components without a handle ([`Unhandled`]: they stay in place, or are refused).
-//!
 //! - [`skinning`]: skeletons (libigl's `.tgf`), bounded biharmonic weights (libigl's `bbw`, an
 //!   active-set QP on the fixed-value solver), linear blend and dual quaternion skinning.
 //! - [`cage`]: mean value coordinates of a closed triangle cage (Ju et al. 2005) and the cage
