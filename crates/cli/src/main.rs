@@ -6,9 +6,11 @@
 //! per-element results go to `--out FILE` (`.txt`, `.csv`, `.npy`, `.ply`, `.glb`).
 #![allow(clippy::print_stdout)]
 
+mod args;
 mod cmd;
 mod error;
 mod input;
+mod orient;
 mod report;
 
 use clap::{Parser, Subcommand};
@@ -17,8 +19,17 @@ use clap::{Parser, Subcommand};
 #[derive(Parser)]
 #[command(name = "meridian", version, about)]
 struct Cli {
+    /// Memory the command may use (e.g. `512M`, `8G`; default: the memory available). Commands
+    /// whose memory grows with a number you give (`--grid`, sample counts, `--depth`, ...)
+    /// estimate it first and refuse, naming the option to lower, when it would not fit.
+    #[arg(long, global = true, value_name = "SIZE", value_parser = parse_memory)]
+    max_memory: Option<u64>,
     #[command(subcommand)]
     command: Command,
+}
+
+fn parse_memory(text: &str) -> Result<u64, String> {
+    meridian_mesh_core::memory::parse_size("--max-memory", text).map_err(|e| e.to_string())
 }
 
 /// One variant per subcommand; each lives in `cmd/<name>.rs` with its `Args` and `run`.
@@ -57,7 +68,11 @@ enum Command {
 }
 
 fn main() {
-    let cli = Cli::parse();
+    // Negative numbers after a space, one-line usage errors (args.rs).
+    let cli: Cli = args::parse();
+    if let Some(bytes) = cli.max_memory {
+        meridian_mesh_core::memory::set_limit(bytes);
+    }
     let result = match cli.command {
         Command::Info(args) => cmd::info::run(&args),
         Command::Convert(args) => cmd::convert::run(&args),

@@ -112,7 +112,7 @@ fn reconstruct_writes_a_closed_mesh_with_density() {
         .args(["reconstruct"])
         .arg(&pts)
         .arg(&out)
-        .args(["--depth", "7", "--max-memory", "12"])
+        .args(["--depth", "7", "--max-memory", "12M"])
         .output()
         .unwrap();
     let s = ok(&o);

@@ -33,7 +33,8 @@ pub enum DeformError {
     },
     /// One vertex is given twice with different targets.
     #[error(
-        "vertex {vertex} is given twice with different targets ({first:?} and {second:?}); keep one"
+        "vertex {vertex} is given twice with different targets ({} {} {} and {} {} {}); keep one",
+        first[0], first[1], first[2], second[0], second[1], second[2]
     )]
     ConflictingHandle {
         /// The vertex.
@@ -92,9 +93,14 @@ pub enum DeformError {
         /// What is wrong, and what is expected (`vertex x y z`).
         reason: String,
     },
-    /// A parameter is out of its valid range.
-    #[error("invalid parameter: {0}")]
-    InvalidParameter(String),
+    /// A parameter is out of its valid range (the shape shared by every crate).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter (a field of the `…Params`).
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
     /// A computation produced a non-finite value; the positions are not returned.
     #[error("{what} became non-finite at iteration {iteration}")]
     NonFinite {

@@ -97,9 +97,12 @@ pub fn k_harmonic_matrix(
     mass: MassKind,
 ) -> Result<meridian_operators::SparseMatrix> {
     if !(1..=MAX_K).contains(&k) {
-        return Err(DeformError::InvalidParameter(format!(
-            "the order k must be 1, 2 or 3 (harmonic, biharmonic, triharmonic), got {k}"
-        )));
+        return Err(DeformError::InvalidParameter {
+            name: "k",
+            reason: format!(
+                "the order must be 1, 2 or 3 (harmonic, biharmonic, triharmonic), got {k}"
+            ),
+        });
     }
     let minus_l = negated(&cotan_laplacian(mesh)?);
     let mut q = minus_l.clone();
@@ -282,7 +285,7 @@ mod tests {
         let m = shapes::icosphere(1).unwrap();
         assert!(matches!(
             KHarmonic::new(&m, &[0], &KHarmonicParams::with_k(5)),
-            Err(DeformError::InvalidParameter(_))
+            Err(DeformError::InvalidParameter { .. })
         ));
         let s = KHarmonic::new(&m, &[0, 1], &KHarmonicParams::with_k(1)).unwrap();
         assert!(matches!(s.deform(&[Point3::origin()]), Err(DeformError::TargetCount { .. })));

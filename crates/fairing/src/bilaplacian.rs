@@ -42,7 +42,7 @@ pub struct BiLaplacianParams {
 ///
 /// # Errors
 /// [`FairingError::Empty`] for an empty region, [`FairingError::InvalidParameter`] for an index
-/// out of range, [`FairingError::NonManifold`], [`FairingError::InvalidParameter`] when a piece of the
+/// out of range, [`FairingError::NotEdgeManifold`], [`FairingError::InvalidParameter`] when a piece of the
 /// region touches no fixed vertex (a closed component selected entirely),
 /// [`FairingError::Operators`] when the solve fails.
 pub fn bilaplacian_fairing(
@@ -60,9 +60,10 @@ pub fn bilaplacian_fairing(
     for &v in region {
         let vi = v as usize;
         if vi >= n {
-            return Err(FairingError::InvalidParameter(format!(
-                "region vertex {v} is out of range ({n} vertices)"
-            )));
+            return Err(FairingError::InvalidParameter {
+                name: "region",
+                reason: format!("region vertex {v} is out of range ({n} vertices)"),
+            });
         }
         if index[vi].is_none() {
             index[vi] = Some(free.len());
@@ -130,9 +131,13 @@ fn require_fixed_neighbour(mesh: &TriMesh, index: &[Option<usize>]) -> Result<()
         }
     }
     match (0..n).find(|&v| index[v].is_some() && !anchored[pieces.find(v as u32) as usize]) {
-        Some(v) => Err(FairingError::InvalidParameter(format!(
-            "the region's piece containing vertex {v} touches no fixed vertex, so its fairing is undetermined"
-        ))),
+        Some(v) => Err(FairingError::InvalidParameter {
+            name: "region",
+            reason: format!(
+                "the region's piece containing vertex {v} touches no fixed vertex, so its \
+                 fairing is undetermined; leave a vertex of that piece out of the region"
+            ),
+        }),
         None => Ok(()),
     }
 }
@@ -149,7 +154,7 @@ mod tests {
         let all: Vec<u32> = (0..s.n_vertices() as u32).collect();
         assert!(matches!(
             bilaplacian_fairing(&s, &all, &BiLaplacianParams::default()),
-            Err(FairingError::InvalidParameter(_))
+            Err(FairingError::InvalidParameter { .. })
         ));
         assert!(matches!(
             bilaplacian_fairing(&s, &[], &BiLaplacianParams::default()),

@@ -92,9 +92,10 @@ impl EnergyFairingParams {
         self.weights.check()?;
         match self.step {
             StepRule::Fixed(t) if !(t > 0.0 && t.is_finite()) => {
-                return Err(FairingError::InvalidParameter(format!(
-                    "the step must be positive, got {t}"
-                )));
+                return Err(FairingError::InvalidParameter {
+                    name: "step",
+                    reason: format!("the descent step must be positive and finite, got {t}"),
+                });
             }
             StepRule::Armijo { shrink, sufficient_decrease, .. }
                 if !(shrink > 0.0
@@ -102,14 +103,21 @@ impl EnergyFairingParams {
                     && sufficient_decrease > 0.0
                     && sufficient_decrease < 1.0) =>
             {
-                return Err(FairingError::InvalidParameter(format!(
-                    "the line search needs shrink and sufficient_decrease in (0, 1), got {shrink} and {sufficient_decrease}"
-                )));
+                return Err(FairingError::InvalidParameter {
+                    name: "step",
+                    reason: format!(
+                        "the line search needs shrink and sufficient_decrease in (0, 1), got \
+                         {shrink} and {sufficient_decrease}"
+                    ),
+                });
             }
             _ => {}
         }
         if !(self.stop.energy_tolerance >= 0.0 && self.stop.gradient_tolerance >= 0.0) {
-            return Err(FairingError::InvalidParameter("tolerances must be non-negative".into()));
+            return Err(FairingError::InvalidParameter {
+                name: "stop",
+                reason: "the energy and gradient tolerances must be non-negative".into(),
+            });
         }
         Ok(())
     }
@@ -200,7 +208,7 @@ pub struct EnergyFairing {
 /// ```
 ///
 /// # Errors
-/// [`FairingError::InvalidParameter`], [`FairingError::NonManifold`] and
+/// [`FairingError::InvalidParameter`], [`FairingError::NotEdgeManifold`] and
 /// [`FairingError::Degenerate`] (bending term only), [`FairingError::NonFinite`] if the energy of
 /// the input is not finite.
 pub fn fair_energy(mesh: &TriMesh, params: &EnergyFairingParams) -> Result<EnergyFairing> {

@@ -25,10 +25,10 @@ pub enum FairingError {
     /// smoothing) are not, because a Laplacian summed over three or more sheets approximates no
     /// Laplace–Beltrami operator.
     #[error(
-        "{what} needs an edge-manifold mesh, but {} edge(s) have more than two faces (first: {:?}); the membrane and angle terms are still defined there",
-        edges.len(), edges.first()
+        "{what} needs an edge-manifold mesh, but {} edge(s) have more than two faces{}; the membrane and angle terms are still defined there",
+        edges.len(), meridian_mesh_core::error::first_edge(edges)
     )]
-    NonManifold {
+    NotEdgeManifold {
         /// The term or method that refused the mesh.
         what: &'static str,
         /// Offending edges as vertex pairs.
@@ -40,9 +40,15 @@ pub enum FairingError {
         /// What is degenerate.
         what: String,
     },
-    /// A parameter is out of its valid range (a negative weight, a non-positive step, ...).
-    #[error("invalid parameter: {0}")]
-    InvalidParameter(String),
+    /// A parameter is out of its valid range (a negative weight, a non-positive step, an
+    /// explicit step outside the stable range, ...).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter (field of the method's `…Params`; the CLI option of the same name).
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
     /// An input signal holds a NaN or an infinite value.
     #[error("the input signal is not finite at vertex {vertex}")]
     NonFiniteSignal {

@@ -67,12 +67,23 @@ impl TimeStep {
             Self::EdgeScaled(f) => f * mean_edge_length(mesh).powi(2),
         };
         if t > 0.0 && t.is_finite() {
-            Ok(t)
-        } else {
-            Err(FairingError::InvalidParameter(format!(
-                "the time step must be positive, got {self:?}"
-            )))
+            return Ok(t);
         }
+        // Name the number the user gave, not this enum.
+        Err(FairingError::InvalidParameter {
+            name: "lambda",
+            reason: match *self {
+                Self::Absolute(a) => format!("the time step must be positive and finite, got {a}"),
+                Self::EdgeScaled(f) if f > 0.0 && f.is_finite() => format!(
+                    "the time step {f} × (mean edge length)² is {t:e}, not a positive finite \
+                     number; rescale the mesh or give a time step in absolute units"
+                ),
+                Self::EdgeScaled(f) => format!(
+                    "the time step (in units of the squared mean edge length) must be positive \
+                     and finite, got {f}"
+                ),
+            },
+        })
     }
 }
 
@@ -214,7 +225,7 @@ impl System {
 /// ```
 ///
 /// # Errors
-/// [`FairingError::InvalidParameter`] for a bad time step, [`FairingError::NonManifold`],
+/// [`FairingError::InvalidParameter`] for a bad time step, [`FairingError::NotEdgeManifold`],
 /// [`FairingError::Empty`] when every vertex is fixed, [`FairingError::Operators`] when the system is
 /// singular (e.g. zero-area triangles everywhere), [`FairingError::Degenerate`] when volume
 /// restoration meets a zero volume.

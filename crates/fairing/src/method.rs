@@ -6,7 +6,7 @@ use crate::descent::{EnergyFairingParams, EnergyRecord, StopReason, fair_energy_
 use crate::error::Result;
 use crate::implicit::{ImplicitParams, implicit_fairing};
 use crate::smoothing::{
-    LaplacianSmoothingParams, TaubinParams, laplacian_smoothing, taubin_smoothing,
+    LaplacianSmoothingParams, TaubinParams, laplacian_smoothing_with, taubin_smoothing_with,
 };
 
 /// A fairing method with its parameters.
@@ -58,6 +58,20 @@ pub fn fair_with(
     method: &Method,
     observe: impl FnMut(&EnergyRecord),
 ) -> Result<Faired> {
+    fair_with_progress(mesh, method, observe, |_| {})
+}
+
+/// [`fair_with`] that also reports the passes done by the explicit smoothers (Taubin,
+/// Laplacian) to `progress`, every [`crate::smoothing::PROGRESS_EVERY`] passes, for long runs.
+///
+/// # Errors
+/// Those of the method.
+pub fn fair_with_progress(
+    mesh: &TriMesh,
+    method: &Method,
+    observe: impl FnMut(&EnergyRecord),
+    progress: impl FnMut(usize),
+) -> Result<Faired> {
     Ok(match method {
         Method::Energy(p) => {
             let out = fair_energy_with(mesh, p, observe)?;
@@ -67,8 +81,10 @@ pub fn fair_with(
             Faired { mesh: implicit_fairing(mesh, p)?, history: None, stop: None }
         }
         Method::Laplacian(p) => {
-            Faired { mesh: laplacian_smoothing(mesh, p)?, history: None, stop: None }
+            Faired { mesh: laplacian_smoothing_with(mesh, p, progress)?, history: None, stop: None }
         }
-        Method::Taubin(p) => Faired { mesh: taubin_smoothing(mesh, p)?, history: None, stop: None },
+        Method::Taubin(p) => {
+            Faired { mesh: taubin_smoothing_with(mesh, p, progress)?, history: None, stop: None }
+        }
     })
 }

@@ -28,9 +28,10 @@ pub fn bbox_diagonal(mesh: &TriMesh) -> f64 {
 /// [`FairingError::InvalidParameter`] unless `fraction` is finite and non-negative.
 pub fn gaussian_noise(mesh: &TriMesh, fraction: f64, seed: u64) -> Result<TriMesh> {
     if !(fraction >= 0.0 && fraction.is_finite()) {
-        return Err(FairingError::InvalidParameter(format!(
-            "the noise level must be finite and non-negative, got {fraction}"
-        )));
+        return Err(FairingError::InvalidParameter {
+            name: "fraction",
+            reason: format!("the noise level must be finite and non-negative, got {fraction}"),
+        });
     }
     let sigma = fraction * bbox_diagonal(mesh);
     Ok(add_noise(mesh, sigma, NoiseDirection::Isotropic, seed)?)

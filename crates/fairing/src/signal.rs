@@ -52,7 +52,7 @@ impl SignalSmoother {
     /// Assembles and factors the system.
     ///
     /// # Errors
-    /// [`FairingError::NonManifold`], [`FairingError::InvalidParameter`] for a bad time,
+    /// [`FairingError::NotEdgeManifold`], [`FairingError::InvalidParameter`] for a bad time,
     /// [`FairingError::Operators`] when the system is singular.
     pub fn new(mesh: &TriMesh, params: &SignalParams) -> Result<Self> {
         require_manifold(mesh, "signal smoothing")?;
@@ -159,7 +159,7 @@ mod tests {
                 &s,
                 &SignalParams { time: TimeStep::Absolute(-1.0), ..Default::default() }
             ),
-            Err(FairingError::InvalidParameter(_))
+            Err(FairingError::InvalidParameter { .. })
         ));
     }
 }

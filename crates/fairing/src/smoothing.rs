@@ -52,6 +52,8 @@ pub struct LaplacianSmoothingParams {
     pub volume: VolumeRescale,
     /// Whether boundary vertices move (trimesh moves them).
     pub boundary: Boundary,
+    /// Run even when λ is outside the stable range (see [`check_stable_laplacian`]).
+    pub allow_unstable: bool,
 }
 
 impl Default for LaplacianSmoothingParams {
@@ -61,6 +63,7 @@ impl Default for LaplacianSmoothingParams {
             iterations: 10,
             volume: VolumeRescale::AboutOrigin,
             boundary: Boundary::Free,
+            allow_unstable: false,
         }
     }
 }
@@ -76,12 +79,91 @@ pub struct TaubinParams {
     pub iterations: usize,
     /// Whether boundary vertices move (trimesh moves them).
     pub boundary: Boundary,
+    /// Run even when λ and ν are outside the stable range (see [`check_stable_taubin`]).
+    pub allow_unstable: bool,
 }
 
 impl Default for TaubinParams {
     fn default() -> Self {
-        Self { lambda: 0.5, nu: 0.5, iterations: 10, boundary: Boundary::Free }
+        Self {
+            lambda: 0.5,
+            nu: 0.5,
+            iterations: 10,
+            boundary: Boundary::Free,
+            allow_unstable: false,
+        }
     }
+}
+
+/// Largest growth per Taubin λ|ν pair that counts as stable: 1% (100 pairs then amplify a
+/// frequency at most 2.7×; Taubin's own λ = 0.5, ν = 0.53 gives 0.09%, trimesh's λ = ν = 0.5
+/// none).
+pub const MAX_PAIR_GAIN: f64 = 1.01;
+
+/// Checks that an explicit umbrella step cannot diverge: `λ ∈ (0, 1]`.
+///
+/// A pass multiplies each eigencomponent of the positions by `1 − λk`, with `k ∈ [0, 2]` the
+/// eigenvalues of `I − A` (`A` the row-normalised adjacency); `|1 − λk| ≤ 1` for every such `k`
+/// exactly when `0 ≤ λ ≤ 1`, and `λ = 0` does nothing.
+///
+/// # Errors
+/// [`FairingError::InvalidParameter`] naming `lambda` and the range.
+pub fn check_stable_laplacian(lambda: f64) -> Result<()> {
+    if lambda > 0.0 && lambda <= 1.0 {
+        return Ok(());
+    }
+    Err(FairingError::InvalidParameter {
+        name: "lambda",
+        reason: format!(
+            "explicit smoothing is stable for lambda in (0, 1], got {lambda}; use implicit \
+             fairing for larger steps, or force it"
+        ),
+    })
+}
+
+/// Growth of the worst frequency over one Taubin pair, `max |(1 − λk)(1 + νk)|` over
+/// `k ∈ [0, 2]` (a concave quadratic in `k`: its ends and its vertex).
+fn pair_gain(lambda: f64, nu: f64) -> f64 {
+    let f = |k: f64| ((1.0 - lambda * k) * (1.0 + nu * k)).abs();
+    let mut g = f(0.0).max(f(2.0));
+    if lambda * nu > 0.0 {
+        let vertex = (nu - lambda) / (2.0 * lambda * nu);
+        if (0.0..=2.0).contains(&vertex) {
+            g = g.max(f(vertex));
+        }
+    }
+    g
+}
+
+/// Checks that Taubin smoothing cannot diverge: `λ ∈ (0, 1]`, `ν ≥ 0`, and no frequency grows
+/// by more than [`MAX_PAIR_GAIN`] per λ|ν pair.
+///
+/// # Errors
+/// [`FairingError::InvalidParameter`] naming `lambda` or `nu` and, for `nu`, the stable range
+/// at this `lambda`.
+pub fn check_stable_taubin(lambda: f64, nu: f64) -> Result<()> {
+    check_stable_laplacian(lambda)?;
+    let gain = pair_gain(lambda, nu);
+    if nu >= 0.0 && gain <= MAX_PAIR_GAIN {
+        return Ok(());
+    }
+    // The stable ν at this λ, to say what to change (an interval: the gain is convex in ν
+    // near λ; scanned in steps of 0.001).
+    let ok: Vec<f64> = (0..=4000)
+        .map(|i| f64::from(i) * 1e-3)
+        .filter(|&v| pair_gain(lambda, v) <= MAX_PAIR_GAIN)
+        .collect();
+    let range = match (ok.first(), ok.last()) {
+        (Some(lo), Some(hi)) => format!("at lambda {lambda}, nu must lie in [{lo:.3}, {hi:.3}]"),
+        _ => format!("lambda {lambda} leaves no stable nu; use lambda at most 0.7"),
+    };
+    Err(FairingError::InvalidParameter {
+        name: "nu",
+        reason: format!(
+            "nu {nu} makes Taubin smoothing unstable (some frequency grows {gain:.3e}× per \
+             λ|ν pair); {range}, or force it"
+        ),
+    })
 }
 
 /// Explicit umbrella smoothing with optional volume restoration.
@@ -96,10 +178,30 @@ impl Default for TaubinParams {
 /// ```
 ///
 /// # Errors
-/// [`FairingError::InvalidParameter`] for a non-finite λ, [`FairingError::Degenerate`] when volume
-/// restoration is asked for and the volume is zero or changes sign.
+/// [`FairingError::InvalidParameter`] for a non-finite λ or, unless
+/// [`LaplacianSmoothingParams::allow_unstable`], one outside the stable range (0, 1]
+/// ([`check_stable_laplacian`]); [`FairingError::NonFinitePosition`] when a forced unstable run
+/// overflows; [`FairingError::Degenerate`] when volume restoration is asked for and the volume is
+/// zero or changes sign.
 pub fn laplacian_smoothing(mesh: &TriMesh, params: &LaplacianSmoothingParams) -> Result<TriMesh> {
+    laplacian_smoothing_with(mesh, params, |_| {})
+}
+
+/// [`laplacian_smoothing`] calling `progress` with the number of passes done, at most every
+/// [`PROGRESS_EVERY`] passes, and stopping early once a pass moves no vertex by more than
+/// [`STATIONARY`] of the bounding-box diagonal (further passes would change nothing visible).
+///
+/// # Errors
+/// As [`laplacian_smoothing`].
+pub fn laplacian_smoothing_with(
+    mesh: &TriMesh,
+    params: &LaplacianSmoothingParams,
+    mut progress: impl FnMut(usize),
+) -> Result<TriMesh> {
     finite("lambda", params.lambda)?;
+    if !params.allow_unstable {
+        check_stable_laplacian(params.lambda)?;
+    }
     let umbrella = Umbrella::new(mesh, params.boundary);
     let v0 = volume(mesh);
     if params.volume != VolumeRescale::Off && (v0 == 0.0 || !v0.is_finite()) {
@@ -109,12 +211,42 @@ pub fn laplacian_smoothing(mesh: &TriMesh, params: &LaplacianSmoothingParams) ->
     }
     let mut x = coords(mesh);
     let mut next = x.clone();
-    for _ in 0..params.iterations {
+    let tol = STATIONARY * diagonal(&x);
+    for i in 0..params.iterations {
         umbrella.step(&x, params.lambda, &mut next);
         std::mem::swap(&mut x, &mut next);
         rescale_positions(mesh, &mut x, v0, params.volume)?;
+        if (i + 1) % PROGRESS_EVERY == 0 {
+            progress(i + 1);
+        }
+        if largest_move(&x, &next) <= tol {
+            break;
+        }
     }
     to_mesh(mesh, x)
+}
+
+/// Passes between two progress calls of the `_with` smoothers.
+pub const PROGRESS_EVERY: usize = 1000;
+
+/// A run stops once a pass (Laplacian) or a λ|ν pair (Taubin) moves no vertex by more than
+/// this fraction of the bounding-box diagonal: a few hundred ulps, so the result is what the
+/// remaining passes would give, to rounding.
+pub const STATIONARY: f64 = 1e-13;
+
+/// The diagonal of the bounding box of `x`.
+fn diagonal(x: &[Vector3<f64>]) -> f64 {
+    let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
+    for p in x {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    (hi - lo).norm()
+}
+
+/// `max |a_v − b_v|` over the vertices (order-free, so the same for any thread count).
+fn largest_move(a: &[Vector3<f64>], b: &[Vector3<f64>]) -> f64 {
+    a.par_iter().zip(b).map(|(p, q)| (p - q).norm()).reduce(|| 0.0, f64::max)
 }
 
 /// Taubin λ|μ smoothing (μ = −ν).
@@ -130,17 +262,48 @@ pub fn laplacian_smoothing(mesh: &TriMesh, params: &LaplacianSmoothingParams) ->
 /// ```
 ///
 /// # Errors
-/// [`FairingError::InvalidParameter`] for a non-finite λ or ν.
+/// [`FairingError::InvalidParameter`] for a non-finite λ or ν or, unless
+/// [`TaubinParams::allow_unstable`], a pair outside the stable range ([`check_stable_taubin`]);
+/// [`FairingError::NonFinitePosition`] when a forced unstable run overflows.
 pub fn taubin_smoothing(mesh: &TriMesh, params: &TaubinParams) -> Result<TriMesh> {
+    taubin_smoothing_with(mesh, params, |_| {})
+}
+
+/// [`taubin_smoothing`] calling `progress` with the number of passes done, at most every
+/// [`PROGRESS_EVERY`] passes, and stopping early once a λ|ν pair moves no vertex by more than
+/// [`STATIONARY`] of the bounding-box diagonal.
+///
+/// # Errors
+/// As [`taubin_smoothing`].
+pub fn taubin_smoothing_with(
+    mesh: &TriMesh,
+    params: &TaubinParams,
+    mut progress: impl FnMut(usize),
+) -> Result<TriMesh> {
     finite("lambda", params.lambda)?;
     finite("nu", params.nu)?;
+    if !params.allow_unstable {
+        check_stable_taubin(params.lambda, params.nu)?;
+    }
     let umbrella = Umbrella::new(mesh, params.boundary);
     let mut x = coords(mesh);
     let mut next = x.clone();
+    let mut pair_start = x.clone();
+    let tol = STATIONARY * diagonal(&x);
     for i in 0..params.iterations {
         let step = if i % 2 == 0 { params.lambda } else { -params.nu };
         umbrella.step(&x, step, &mut next);
         std::mem::swap(&mut x, &mut next);
+        if (i + 1) % PROGRESS_EVERY == 0 {
+            progress(i + 1);
+        }
+        if i % 2 == 1 {
+            // Compared over a whole pair: each pass alone moves back and forth.
+            if largest_move(&x, &pair_start) <= tol {
+                break;
+            }
+            pair_start.copy_from_slice(&x);
+        }
     }
     to_mesh(mesh, x)
 }
@@ -265,11 +428,11 @@ fn offset_along_normals(mesh: &TriMesh, x: &mut [Vector3<f64>], v0: f64) -> Resu
     Ok(())
 }
 
-fn finite(name: &str, v: f64) -> Result<()> {
+fn finite(name: &'static str, v: f64) -> Result<()> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(FairingError::InvalidParameter(format!("{name} must be finite, got {v}")))
+        Err(FairingError::InvalidParameter { name, reason: format!("must be finite, got {v}") })
     }
 }
 
@@ -315,16 +478,58 @@ mod tests {
         }
         assert!(matches!(
             taubin_smoothing(&open, &TaubinParams { nu: f64::NAN, ..Default::default() }),
-            Err(FairingError::InvalidParameter(_))
+            Err(FairingError::InvalidParameter { .. })
         ));
         // Far beyond the stability limit: an error, not NaN.
         let wild = LaplacianSmoothingParams {
             lambda: 1e300,
             iterations: 50,
             volume: VolumeRescale::Off,
+            allow_unstable: true,
             ..Default::default()
         };
         let noisy = crate::noise::gaussian_noise(&s, 0.01, 1).unwrap();
         assert!(laplacian_smoothing(&noisy, &wild).is_err());
+    }
+
+    #[test]
+    fn unstable_explicit_steps_are_refused_unless_forced() {
+        let noisy = crate::noise::gaussian_noise(&shapes::icosphere(2).unwrap(), 0.01, 1).unwrap();
+        let v0 = volume(&noisy);
+        // The issue's cases: λ = 2, 1e10, −1; ν = 1e10.
+        for lambda in [2.0, 1e10, -1.0, 0.0] {
+            let p = LaplacianSmoothingParams { lambda, ..Default::default() };
+            let e = laplacian_smoothing(&noisy, &p).unwrap_err().to_string();
+            assert!(e.contains("`lambda`") && e.contains("(0, 1]"), "{e}");
+            let t = TaubinParams { lambda, ..Default::default() };
+            assert!(taubin_smoothing(&noisy, &t).is_err());
+        }
+        let t = TaubinParams { nu: 1e10, ..Default::default() };
+        let e = taubin_smoothing(&noisy, &t).unwrap_err().to_string();
+        assert!(e.contains("`nu`") && e.contains("nu must lie in [0.000, 0.610]"), "{e}");
+        assert!(taubin_smoothing(&noisy, &TaubinParams { nu: -0.6, ..t }).is_err());
+        // Forced, λ = 2 explodes the mesh (what the check prevents).
+        let forced = LaplacianSmoothingParams {
+            lambda: 2.0,
+            iterations: 30,
+            volume: VolumeRescale::Off,
+            allow_unstable: true,
+            ..Default::default()
+        };
+        let out = laplacian_smoothing(&noisy, &forced).unwrap();
+        assert!(volume(&out).abs() > 1e3 * v0, "{}", volume(&out));
+        // A run far longer than needed stops once nothing moves, with progress on the way.
+        let flat = shapes::grid(4, 4).unwrap();
+        let mut calls = 0;
+        let p = TaubinParams { iterations: 1_000_000_000, ..Default::default() };
+        let out = taubin_smoothing_with(&flat, &p, |_| calls += 1).unwrap();
+        assert!(out.positions().iter().all(|q| q.z == 0.0));
+        assert!(calls < 1000, "{calls}");
+        // The stable settings pass: trimesh's defaults, Taubin's λ = 0.5, ν = 0.53, and the
+        // range's ends.
+        for (lambda, nu) in [(0.5, 0.5), (0.5, 0.53), (1.0, 0.0), (0.3, 0.3)] {
+            assert!(check_stable_taubin(lambda, nu).is_ok(), "{lambda} {nu}");
+            assert!(pair_gain(lambda, nu) <= MAX_PAIR_GAIN);
+        }
     }
 }

@@ -78,11 +78,11 @@ impl Corners {
     }
 }
 
-/// Fails with [`FairingError::NonManifold`] when some edge has more than two faces.
+/// Fails with [`FairingError::NotEdgeManifold`] when some edge has more than two faces.
 pub(crate) fn require_manifold(mesh: &TriMesh, what: &'static str) -> Result<()> {
     let edges = mesh.edges();
     let bad: Vec<[u32; 2]> = edges.non_manifold().map(|e| edges.vertices()[e]).collect();
-    if bad.is_empty() { Ok(()) } else { Err(FairingError::NonManifold { what, edges: bad }) }
+    if bad.is_empty() { Ok(()) } else { Err(FairingError::NotEdgeManifold { what, edges: bad }) }
 }
 
 /// Sum of `f(item)` over fixed-size chunks combined in order: the same bits for any thread count.

@@ -32,7 +32,11 @@ pub enum GeodesicsError {
         n_edges: usize,
     },
     /// Barycentric coordinates that are not finite, negative or do not sum to one.
-    #[error("point in face {face} has invalid barycentric coordinates {bary:?}")]
+    #[error(
+        "the point in face {face} has barycentric coordinates {}, {}, {}; they must be finite, \
+         non-negative and sum to 1",
+        bary[0], bary[1], bary[2]
+    )]
     InvalidBarycentric {
         /// The face.
         face: u32,

@@ -55,9 +55,14 @@ pub enum InsideOutsideError {
         /// Actual length.
         got: usize,
     },
-    /// A parameter is out of its valid range.
-    #[error("invalid parameter: {0}")]
-    InvalidParameter(String),
+    /// A parameter is out of its valid range (the shape shared by every crate).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter.
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
     /// An error of the mesh layer.
     #[error(transparent)]
     Mesh(#[from] MeshError),

@@ -6,11 +6,12 @@ use rayon::prelude::*;
 
 use crate::error::{InsideOutsideError, Result};
 
-/// Fails on the first query with a NaN or infinite coordinate.
+/// Fails on the first query with a NaN or infinite coordinate, or one beyond the safe range of
+/// `mesh_core::geometry::range` (the mesh layer's error, as [`InsideOutsideError::Mesh`]).
 pub(crate) fn check_queries(queries: &[Point3<f64>]) -> Result<()> {
     match queries.iter().position(|q| !(q.x.is_finite() && q.y.is_finite() && q.z.is_finite())) {
         Some(index) => Err(InsideOutsideError::NonFiniteQuery { index }),
-        None => Ok(()),
+        None => Ok(meridian_mesh_core::geometry::range::check_queries(queries)?),
     }
 }
 

@@ -7,6 +7,7 @@
 //! gracefully (a hole is bridged by the harmonic field rather than leaking the inside out).
 
 use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::memory::{self, MemoryNeed};
 use nalgebra::{Point3, Vector3};
 
 use crate::error::{InsideOutsideError, Result};
@@ -58,13 +59,19 @@ impl Grid {
     /// extent on every side.
     ///
     /// # Errors
-    /// [`InsideOutsideError::InvalidParameter`] for `n < 2`.
+    /// [`InsideOutsideError::InvalidParameter`] for `n < 2`; [`meridian_mesh_core::MeshError::OutOfMemory`]
+    /// (as [`InsideOutsideError::Mesh`]) when the `n³` points would not fit in memory.
     pub fn around(mesh: &TriMesh, n: usize) -> Result<Self> {
         if n < 2 {
-            return Err(InsideOutsideError::InvalidParameter(format!(
-                "a grid needs at least 2 points per axis, got {n}"
-            )));
+            return Err(InsideOutsideError::InvalidParameter {
+                name: "n",
+                reason: format!("a grid needs at least 2 points per axis, got {n}"),
+            });
         }
+        // Before anything is allocated: n³ points must fit in memory (and in usize).
+        MemoryNeed::new(format!("a {n}³ grid"), "lower the grid resolution")
+            .array::<Point3<f64>>(memory::count(&[n, n, n]))
+            .check()?;
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         for f in mesh.faces() {

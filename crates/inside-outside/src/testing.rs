@@ -26,9 +26,10 @@ use crate::segment::{Grid, segment_points};
 /// [`InsideOutsideError::InvalidParameter`] unless `0 ≤ fraction < 1`.
 pub fn punch_holes(mesh: &TriMesh, fraction: f64, seed: u64) -> Result<TriMesh> {
     if !(0.0..1.0).contains(&fraction) {
-        return Err(InsideOutsideError::InvalidParameter(format!(
-            "the fraction of faces to remove must be in [0, 1), got {fraction}"
-        )));
+        return Err(InsideOutsideError::InvalidParameter {
+            name: "fraction",
+            reason: format!("the fraction of faces to remove must be in [0, 1), got {fraction}"),
+        });
     }
     let mut idx: Vec<usize> = (0..mesh.n_faces()).collect();
     idx.shuffle(&mut Pcg64::seed_from_u64(seed));

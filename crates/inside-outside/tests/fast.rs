@@ -87,7 +87,7 @@ fn oriented_points_of_a_sphere() {
 fn bad_input_is_typed() {
     let s = shapes::icosphere(1).expect("sphere");
     let bad = FastWindingNumber::new(&s, &FastParams { beta: 1.0, ..Default::default() });
-    assert!(matches!(bad, Err(InsideOutsideError::InvalidParameter(_))));
+    assert!(matches!(bad, Err(InsideOutsideError::InvalidParameter { .. })));
     let p = vec![Point3::origin(); 3];
     assert!(matches!(
         OrientedPoints::new(p.clone(), None, None),

@@ -47,7 +47,7 @@ fn bad_input() {
     let s = shapes::icosphere(1).expect("sphere");
     assert!(matches!(
         RayTest::new(&s, &RayParams { rays: 0, seed: 0 }),
-        Err(InsideOutsideError::InvalidParameter(_))
+        Err(InsideOutsideError::InvalidParameter { .. })
     ));
     let t = RayTest::new(&s, &RayParams::default()).expect("rays");
     assert!(matches!(

@@ -63,14 +63,23 @@ pub enum MeshError {
         n: usize,
     },
     /// An operation needs an edge-manifold mesh; these edges have more than two faces.
-    #[error("the mesh is not edge-manifold: {} edge(s) have more than two faces (first: {:?})", edges.len(), edges.first())]
+    #[error(
+        "the mesh is not edge-manifold: {} edge(s) have more than two faces{}",
+        edges.len(),
+        first_edge(edges)
+    )]
     NotEdgeManifold {
         /// Offending edges as vertex pairs.
         edges: Vec<[u32; 2]>,
     },
     /// An operation needs consistently oriented faces; these edges are traversed in the same
     /// direction by both of their faces.
-    #[error("the faces are not consistently oriented: {} edge(s) are traversed the same way by both faces (first: {:?})", edges.len(), edges.first())]
+    #[error(
+        "the faces are not consistently oriented: {} edge(s) are traversed the same way by both \
+         faces{}; re-orient the mesh (topology::reorient, `meridian convert --reorient`)",
+        edges.len(),
+        first_edge(edges)
+    )]
     InconsistentOrientation {
         /// Offending edges as vertex pairs.
         edges: Vec<[u32; 2]>,
@@ -107,6 +116,28 @@ pub enum MeshError {
     NonFiniteQuery {
         /// Index of the query in the batch (0 for a single query).
         index: usize,
+    },
+    /// A coordinate beyond the safe range of [`crate::geometry::range`].
+    #[error(
+        "{what} {index} has a coordinate of magnitude {magnitude:e}, beyond the safe range \
+         |x| <= 1e75 (where squared lengths, areas and volumes stay finite); rescale the input"
+    )]
+    OutOfRange {
+        /// "vertex", "query" or "point".
+        what: &'static str,
+        /// Its index.
+        index: usize,
+        /// Its largest coordinate magnitude.
+        magnitude: f64,
+    },
+    /// A mesh or point set so small that squared areas underflow ([`crate::geometry::range`]).
+    #[error(
+        "the input spans only {extent:e}, below the safe extent 1e-75 (where squared areas \
+         underflow to zero); rescale the input"
+    )]
+    TooSmall {
+        /// The largest side of its bounding box.
+        extent: f64,
     },
     /// A point set given to a spatial index or sampler is empty.
     #[error("the point set is empty")]
@@ -151,7 +182,7 @@ pub enum MeshError {
         index: usize,
     },
     /// A regular grid has a zero dimension (or is too small to hold a cell).
-    #[error("grid of {dims:?} points has a dimension below 2")]
+    #[error("a grid of {}×{}×{} points has a dimension below 2", dims[0], dims[1], dims[2])]
     GridDimension {
         /// Points along x, y and z.
         dims: [usize; 3],
@@ -178,6 +209,50 @@ pub enum MeshError {
     /// An argument is out of its valid range.
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
+    /// A named parameter is out of its valid range (the shape every crate's parameter errors
+    /// share: the parameter's name and what is wrong with its value).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter (a field of a `…Params`, or a command-line option).
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
+    /// A computation would need more memory than the limit; nothing was allocated
+    /// (see [`crate::memory`]).
+    #[error(
+        "{what} needs about {}, more than {limit_source} ({}); {remedy}, or raise --max-memory \
+         if the memory is there",
+        crate::memory::human(u128::from(*needed)),
+        crate::memory::human(u128::from(*limit))
+    )]
+    OutOfMemory {
+        /// What needed it ("a 1000³ grid of queries").
+        what: String,
+        /// Bytes needed (an estimate of the peak arrays; `u64::MAX` for anything beyond).
+        needed: u64,
+        /// The limit in bytes.
+        limit: u64,
+        /// Where the limit comes from ("the memory available", "the limit set by --max-memory").
+        limit_source: &'static str,
+        /// What shrinks the need ("lower --grid").
+        remedy: &'static str,
+    },
+}
+
+/// `" (first: vertices 3–7)"` for a message about edges given as vertex pairs, empty for none.
+pub fn first_edge(edges: &[[u32; 2]]) -> String {
+    edges.first().map_or(String::new(), |[a, b]| format!(" (first: between vertices {a} and {b})"))
+}
+
+/// `" (first: 3, 8, 11)"` for a message about elements, up to `shown` of them, empty for none.
+pub fn first_items<T: std::fmt::Display>(items: &[T], shown: usize) -> String {
+    if items.is_empty() {
+        return String::new();
+    }
+    let list: Vec<String> = items.iter().take(shown).map(ToString::to_string).collect();
+    let more = if items.len() > shown { ", ..." } else { "" };
+    format!(" (first: {}{more})", list.join(", "))
 }
 
 /// Shorthand for `Result<T, MeshError>`.

@@ -11,6 +11,8 @@
 //!   `.xyz`/`.pts`/`.txt`/`.csv`, `.npy`) and per-element values;
 //! - [`geometry`]: per-element areas, normals, angles, lengths, whole-mesh measures, transforms;
 //! - [`spatial`]: BVH, closest points, signed distance, rays, kd-tree, Morton order;
+//! - [`memory`]: the memory a computation will need, checked against the available memory
+//!   (or `--max-memory`) before allocating;
 //! - [`sampling`], [`marching`], [`subdivide`], [`triangulate`], [`shapes`]: surface samples,
 //!   marching cubes and tetrahedra, subdivision, polygon triangulation, procedural shapes.
 //!
@@ -41,6 +43,7 @@ pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod marching;
+pub mod memory;
 pub mod mesh;
 pub mod par;
 pub mod point_cloud;

@@ -48,8 +48,9 @@ impl Extraction {
 /// The grid of `[−1, 1]³` with `n` points per axis.
 ///
 /// # Errors
-/// [`NeuralSdfError::InvalidArgument`] below 2 points; [`NeuralSdfError::TooLarge`] beyond the
-/// memory limit (16 bytes per point).
+/// [`NeuralSdfError::InvalidArgument`] below 2 points; [`NeuralSdfError::TooLarge`] beyond
+/// `max_bytes` (16 bytes per point); [`meridian_mesh_core::MeshError::OutOfMemory`] beyond the
+/// memory limit of [`meridian_mesh_core::memory`].
 pub fn grid(params: &Extraction) -> Result<Grid> {
     let n = params.resolution;
     if n < 2 {
@@ -65,6 +66,14 @@ pub fn grid(params: &Extraction) -> Result<Grid> {
             limit: params.max_bytes,
         });
     }
+    // And against the memory the machine has (or `--max-memory`): the values and the
+    // marching-cubes pass over them.
+    meridian_mesh_core::memory::MemoryNeed::new(
+        format!("a {n}³ extraction grid"),
+        "lower the grid resolution",
+    )
+    .items(meridian_mesh_core::memory::count(&[n, n, n]), 16)
+    .check()?;
     let h = 2.0 / (n - 1) as f64;
     Ok(Grid::new(Point3::new(-1.0, -1.0, -1.0), Vector3::repeat(h), [n, n, n])?)
 }

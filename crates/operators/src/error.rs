@@ -13,9 +13,9 @@ pub enum OperatorsError {
     /// [`crate::laplacian::intrinsic_delaunay_laplacian`], which has no negative weights and
     /// tolerates needles (but not zero-length edges).
     #[error(
-        "{} degenerate (zero-area) face(s), first: {:?}; remove them, opt into Degenerate::Skip, or use the intrinsic Delaunay Laplacian",
+        "{} degenerate (zero-area) face(s){}; remove them, opt into Degenerate::Skip, or use the intrinsic Delaunay Laplacian",
         faces.len(),
-        &faces[..faces.len().min(8)]
+        meridian_mesh_core::error::first_items(faces, 8)
     )]
     DegenerateFaces {
         /// Offending face indices, increasing.
@@ -23,9 +23,9 @@ pub enum OperatorsError {
     },
     /// The operator needs edge-manifold input; these edges have more than two faces.
     #[error(
-        "the mesh is not edge-manifold: {} edge(s) have more than two faces (first: {:?})",
+        "the mesh is not edge-manifold: {} edge(s) have more than two faces{}",
         edges.len(),
-        edges.first()
+        meridian_mesh_core::error::first_edge(edges)
     )]
     NotEdgeManifold {
         /// Offending edges as vertex pairs `[a < b]`.
@@ -34,11 +34,11 @@ pub enum OperatorsError {
     /// The two faces of an edge traverse it in the same direction (inconsistent orientation or a
     /// non-orientable mesh), which the operator cannot handle.
     #[error(
-        "the mesh is not consistently oriented: {} edge(s) are traversed twice in the same direction (first: {:?})",
+        "the faces are not consistently oriented: {} edge(s) are traversed the same way by both faces{}; re-orient the mesh (mesh_core::topology::reorient)",
         edges.len(),
-        edges.first()
+        meridian_mesh_core::error::first_edge(edges)
     )]
-    NotOriented {
+    InconsistentOrientation {
         /// Offending edges as vertex pairs `[a < b]`.
         edges: Vec<[u32; 2]>,
     },
@@ -99,7 +99,7 @@ pub enum OperatorsError {
         nnz: usize,
     },
     /// faer ran out of memory or overflowed its index type.
-    #[error("sparse linear algebra failed: {0:?}")]
+    #[error("sparse linear algebra failed: {}", resource_message(.0))]
     Resource(faer::sparse::FaerError),
     /// A mesh-level error.
     #[error(transparent)]
@@ -109,6 +109,15 @@ pub enum OperatorsError {
 impl From<faer::sparse::FaerError> for OperatorsError {
     fn from(e: faer::sparse::FaerError) -> Self {
         Self::Resource(e)
+    }
+}
+
+/// faer's resource errors in words (their `Debug` form is a type name).
+fn resource_message(e: &faer::sparse::FaerError) -> &'static str {
+    match e {
+        faer::sparse::FaerError::IndexOverflow => "the matrix is too large for its index type",
+        faer::sparse::FaerError::OutOfMemory => "out of memory; try a smaller mesh",
+        _ => "an unexpected resource error",
     }
 }
 

@@ -65,8 +65,14 @@ pub(crate) fn full_patches(mesh: &TriMesh) -> Result<(Vec<Patch>, Vec<u32>)> {
     }
     let orientation = topo.orientation();
     if !orientation.is_consistent() {
-        return Err(ParameterizationError::NotOriented {
-            n_conflicts: orientation.conflicting_edges().len(),
+        // The edges both faces traverse the same way (what a flipped face produces; the
+        // propagation's contradictions alone are 0 for an orientable mesh with flipped faces).
+        let n_edges = match mesh.halfedges() {
+            Err(meridian_mesh_core::MeshError::InconsistentOrientation { edges }) => edges.len(),
+            _ => orientation.conflicting_edges().len(),
+        };
+        return Err(ParameterizationError::InconsistentOrientation {
+            n_edges,
             orientable: orientation.is_orientable(),
         });
     }
@@ -129,7 +135,7 @@ pub(crate) fn full_patches(mesh: &TriMesh) -> Result<(Vec<Patch>, Vec<u32>)> {
 ///
 /// # Errors
 /// [`ParameterizationError::Empty`], [`ParameterizationError::NotManifold`],
-/// [`ParameterizationError::NotOriented`], [`ParameterizationError::UnreferencedVertices`],
+/// [`ParameterizationError::InconsistentOrientation`], [`ParameterizationError::UnreferencedVertices`],
 /// [`ParameterizationError::BoundaryTouchesItself`], [`ParameterizationError::Closed`].
 pub fn flattening_loops(mesh: &TriMesh) -> Result<Vec<Vec<u32>>> {
     Ok(patches(mesh)?.into_iter().map(|p| p.boundary).collect())

@@ -65,20 +65,35 @@ fn uv_area(uv: &[[f64; 2]], t: [u32; 3]) -> f64 {
 /// Per-face distortion of `uv` (one per vertex).
 ///
 /// # Errors
-/// [`ParameterizationError::InvalidPins`] when `uv` has the wrong length or non-finite entries;
-/// [`ParameterizationError::Empty`] without faces or with zero total (surface or UV) area.
+/// [`ParameterizationError::InvalidParameter`] when `uv` has the wrong length or non-finite
+/// entries; [`ParameterizationError::Empty`] without faces; [`ParameterizationError::ZeroArea`]
+/// with zero total surface or UV area.
 pub fn face_distortion(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Vec<FaceDistortion>> {
-    if uv.len() != mesh.n_vertices() || uv.iter().flatten().any(|x| !x.is_finite()) {
-        return Err(ParameterizationError::InvalidPins(format!(
-            "{} UVs for {} vertices, or non-finite UVs",
-            uv.len(),
-            mesh.n_vertices()
-        )));
+    if uv.len() != mesh.n_vertices() {
+        return Err(ParameterizationError::InvalidParameter {
+            name: "uv",
+            reason: format!("{} UVs for {} vertices", uv.len(), mesh.n_vertices()),
+        });
+    }
+    if let Some(v) = uv.iter().position(|q| !q.iter().all(|x| x.is_finite())) {
+        return Err(ParameterizationError::InvalidParameter {
+            name: "uv",
+            reason: format!(
+                "the UV of vertex {v} is not finite (the map is degenerate: check for \
+                 zero-area faces)"
+            ),
+        });
+    }
+    if mesh.n_faces() == 0 {
+        return Err(ParameterizationError::Empty);
     }
     let a3 = meridian_mesh_core::geometry::total_area(mesh);
+    if a3.is_nan() || a3 <= 0.0 {
+        return Err(ParameterizationError::ZeroArea("the mesh"));
+    }
     let auv: f64 = mesh.faces().iter().map(|&t| uv_area(uv, t).abs()).sum();
-    if mesh.n_faces() == 0 || a3 <= 0.0 || auv <= 0.0 {
-        return Err(ParameterizationError::Empty);
+    if auv.is_nan() || auv <= 0.0 {
+        return Err(ParameterizationError::ZeroArea("the UV map"));
     }
     let s = (a3 / auv).sqrt();
     let p = mesh.positions();

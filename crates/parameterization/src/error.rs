@@ -32,11 +32,17 @@ pub enum ParameterizationError {
     /// orientable (a Möbius strip) or not consistently oriented (reorient it first, see
     /// `meridian_mesh_core::topology::reorient`).
     #[error(
-        "the faces are not consistently oriented ({n_conflicts} conflicting edge(s); orientable: {orientable})"
+        "the faces are not consistently oriented: {n_edges} edge(s) are traversed the same way \
+         by both faces; {}",
+        if *orientable {
+            "re-orient the mesh first (mesh_core::topology::reorient)"
+        } else {
+            "the mesh is not orientable (a Möbius-like twist), so no orientation fixes it"
+        }
     )]
-    NotOriented {
-        /// Edges where the orientation propagation met a contradiction.
-        n_conflicts: usize,
+    InconsistentOrientation {
+        /// Edges whose two faces traverse them in the same direction.
+        n_edges: usize,
         /// Whether reorienting can fix it.
         orientable: bool,
     },
@@ -59,6 +65,18 @@ pub enum ParameterizationError {
     /// Two pinned vertices are the same vertex or sit at the same position.
     #[error("pinned vertices {0} and {1} coincide")]
     CoincidentPins(u32, u32),
+    /// The surface or the computed map has zero total area: every triangle is degenerate (or
+    /// collapsed by the map), so no distortion is defined.
+    #[error("{0} has zero total area: every triangle is degenerate")]
+    ZeroArea(&'static str),
+    /// A parameter is out of its valid range (the shape shared by every crate).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter.
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
     /// A pin (or a vertex list) is out of range or wrongly sized.
     #[error("invalid pins: {0}")]
     InvalidPins(String),

@@ -174,7 +174,7 @@ fn errors_are_typed() {
     let turned = TriMesh::new(d.positions().to_vec(), faces).expect("mesh");
     assert!(matches!(
         fixed_boundary(&turned, Weights::Cotangent, &BoundaryShape::Circle),
-        Err(ParameterizationError::NotOriented { orientable: true, .. })
+        Err(ParameterizationError::InconsistentOrientation { orientable: true, .. })
     ));
     // A Möbius strip: a 12 × 1 strip whose ends are glued with a half twist.
     let k = 12u32;
@@ -197,7 +197,7 @@ fn errors_are_typed() {
     let strip = TriMesh::new(p, faces).expect("mesh");
     assert!(matches!(
         lscm(&strip),
-        Err(ParameterizationError::NotOriented { orientable: false, .. })
+        Err(ParameterizationError::InconsistentOrientation { orientable: false, .. })
     ));
 }
 

@@ -48,9 +48,14 @@ pub enum ReconstructionError {
     /// The points span no volume (all on one point, a line or a plane) where one is needed.
     #[error("the points are degenerate: {0}")]
     Degenerate(String),
-    /// A parameter is out of its valid range.
-    #[error("invalid parameter: {0}")]
-    InvalidParameter(String),
+    /// A parameter is out of its valid range (the shape shared by every crate).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter (a field of the `…Params`).
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
     /// Even the coarsest octree would not fit in the memory bound.
     #[error(
         "the memory bound of {max_bytes} bytes is below what depth {depth} needs ({needed} bytes): raise max_memory"

@@ -102,27 +102,34 @@ pub fn reconstruct(
 ) -> Result<Reconstruction> {
     let unit_normals = orient::check_inputs(points, normals)?;
     if params.depth == 0 || params.depth > MAX_DEPTH {
-        return Err(ReconstructionError::InvalidParameter(format!(
-            "depth {} is outside 1..={MAX_DEPTH}",
-            params.depth
-        )));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "depth",
+            reason: format!("depth {} is outside 1..={MAX_DEPTH}", params.depth),
+        });
     }
     if !(params.screening.is_finite() && params.screening >= 0.0) {
-        return Err(ReconstructionError::InvalidParameter(format!(
-            "screening weight {} must be finite and non-negative",
-            params.screening
-        )));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "screening",
+            reason: format!(
+                "the screening weight must be finite and non-negative, got {}",
+                params.screening
+            ),
+        });
     }
     if !(params.scale.is_finite() && params.scale >= 1.0) {
-        return Err(ReconstructionError::InvalidParameter(format!(
-            "scale {} must be at least 1",
-            params.scale
-        )));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "scale",
+            reason: format!("must be at least 1, got {}", params.scale),
+        });
     }
     if params.iterations == 0 || params.tolerance.is_nan() || params.tolerance < 0.0 {
-        return Err(ReconstructionError::InvalidParameter(
-            "iterations must be at least 1 and the tolerance non-negative".into(),
-        ));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "iterations",
+            reason: format!(
+                "iterations must be at least 1 and the tolerance non-negative, got {} and {}",
+                params.iterations, params.tolerance
+            ),
+        });
     }
     let mut lo = points[0];
     let mut hi = points[0];

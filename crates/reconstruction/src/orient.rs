@@ -103,9 +103,13 @@ pub fn orient_towards(
     viewpoint: Point3<f64>,
 ) -> Result<Oriented> {
     if !viewpoint.iter().all(|x| x.is_finite()) {
-        return Err(ReconstructionError::InvalidParameter(format!(
-            "viewpoint {viewpoint:?} is not finite"
-        )));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "viewpoint",
+            reason: format!(
+                "the viewpoint ({}, {}, {}) is not finite",
+                viewpoint[0], viewpoint[1], viewpoint[2]
+            ),
+        });
     }
     let cams = vec![viewpoint; points.len()];
     orient_towards_cameras(points, normals, &cams)
@@ -123,11 +127,14 @@ pub fn orient_towards_cameras(
 ) -> Result<Oriented> {
     let input = check_inputs(points, normals)?;
     if cameras.len() != points.len() || cameras.iter().any(|c| !c.iter().all(|x| x.is_finite())) {
-        return Err(ReconstructionError::InvalidParameter(format!(
-            "{} camera positions for {} points (all must be finite)",
-            cameras.len(),
-            points.len()
-        )));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "cameras",
+            reason: format!(
+                "{} camera positions for {} points (one finite position per point expected)",
+                cameras.len(),
+                points.len()
+            ),
+        });
     }
     let out: Vec<Vector3<f64>> = input
         .par_iter()
@@ -173,7 +180,10 @@ pub fn orient_mst(
 ) -> Result<Oriented> {
     let input = check_inputs(points, normals)?;
     if params.k == 0 {
-        return Err(ReconstructionError::InvalidParameter("k must be at least 1".into()));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "k",
+            reason: "must be at least 1, got 0".into(),
+        });
     }
     if points.len() <= params.k {
         return Err(ReconstructionError::TooFewPoints {

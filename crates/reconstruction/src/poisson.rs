@@ -742,10 +742,9 @@ pub(crate) fn solve_indicator(
                 break;
             }
             peak_bytes = peak_bytes.max(need);
-            let coarse = levels.last().ok_or_else(|| {
-                ReconstructionError::InvalidParameter(
-                    "full_depth must reach the first depth".into(),
-                )
+            let coarse = levels.last().ok_or_else(|| ReconstructionError::InvalidParameter {
+                name: "full_depth",
+                reason: "must reach the first depth".into(),
             })?;
             band_level(d, degree, &cells, keys, coarse)
         };

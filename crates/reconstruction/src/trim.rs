@@ -45,17 +45,23 @@ pub struct Trimmed {
 /// [`ReconstructionError::Mesh`] when nothing is left.
 pub fn trim(mesh: &TriMesh, density: &[f64], params: &TrimParams) -> Result<Trimmed> {
     if !(0.0..=1.0).contains(&params.quantile) || !(0.0..=1.0).contains(&params.island_fraction) {
-        return Err(ReconstructionError::InvalidParameter(format!(
-            "trim quantile {} and island fraction {} must lie in [0, 1]",
-            params.quantile, params.island_fraction
-        )));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "quantile",
+            reason: format!(
+                "the trim quantile {} and island fraction {} must lie in [0, 1]",
+                params.quantile, params.island_fraction
+            ),
+        });
     }
     if density.len() != mesh.n_vertices() || density.iter().any(|d| !d.is_finite()) {
-        return Err(ReconstructionError::InvalidParameter(format!(
-            "{} densities for {} vertices (all must be finite)",
-            density.len(),
-            mesh.n_vertices()
-        )));
+        return Err(ReconstructionError::InvalidParameter {
+            name: "density",
+            reason: format!(
+                "{} densities for {} vertices (one finite density per vertex expected)",
+                density.len(),
+                mesh.n_vertices()
+            ),
+        });
     }
     let mut sorted = density.to_vec();
     sorted.sort_unstable_by(f64::total_cmp);

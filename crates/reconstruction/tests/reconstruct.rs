@@ -178,10 +178,13 @@ fn bad_input_gives_typed_errors() {
     ));
     for depth in [0, 17] {
         let q = PoissonParams { depth, ..Default::default() };
-        assert!(matches!(reconstruct(&p, &n, &q), Err(ReconstructionError::InvalidParameter(_))));
+        assert!(matches!(
+            reconstruct(&p, &n, &q),
+            Err(ReconstructionError::InvalidParameter { .. })
+        ));
     }
     let q = PoissonParams { screening: -1.0, ..params.clone() };
-    assert!(matches!(reconstruct(&p, &n, &q), Err(ReconstructionError::InvalidParameter(_))));
+    assert!(matches!(reconstruct(&p, &n, &q), Err(ReconstructionError::InvalidParameter { .. })));
     let same = vec![Point3::new(1.0, 2.0, 3.0); 10];
     let up = vec![Vector3::z(); 10];
     assert!(matches!(reconstruct(&same, &up, &params), Err(ReconstructionError::Degenerate(_))));

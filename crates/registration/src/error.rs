@@ -61,9 +61,14 @@ pub enum RegistrationError {
         /// Number of normals.
         normals: usize,
     },
-    /// An option is out of its range.
-    #[error("invalid option: {0}")]
-    InvalidOption(String),
+    /// A parameter is out of its valid range (the shape shared by every crate).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter (a field of the `…Params`).
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
     /// No source point has a correspondence within the maximum distance.
     #[error("no correspondences within the maximum distance at iteration {iteration}")]
     NoCorrespondences {

@@ -59,7 +59,7 @@ impl Registration {
 /// Registers `source` onto `target`.
 ///
 /// # Errors
-/// [`RegistrationError::InvalidOption`]; [`RegistrationError::MissingNormals`] for
+/// [`RegistrationError::InvalidParameter`]; [`RegistrationError::MissingNormals`] for
 /// point-to-plane onto a cloud without normals when estimation is disabled;
 /// [`RegistrationError::NoCorrespondences`] when no pair is within the distance limit.
 pub fn register(source: &Source, target: &Target, options: &IcpParams) -> Result<Registration> {

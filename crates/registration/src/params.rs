@@ -139,21 +139,21 @@ impl IcpParams {
     /// Checks the ranges.
     ///
     /// # Errors
-    /// [`RegistrationError::InvalidOption`] naming the option.
+    /// [`RegistrationError::InvalidParameter`] naming the parameter.
     pub fn validate(&self) -> Result<()> {
-        let bad = |m: String| Err(RegistrationError::InvalidOption(m));
+        let bad = |name, reason: String| Err(RegistrationError::InvalidParameter { name, reason });
         if !crate::check::positive(self.max_correspondence_distance) {
-            return bad(format!(
-                "max_correspondence_distance must be > 0, got {}",
-                self.max_correspondence_distance
-            ));
+            return bad(
+                "max_correspondence_distance",
+                format!("must be > 0, got {}", self.max_correspondence_distance),
+            );
         }
         if !(0.0..1.0).contains(&self.trim_fraction) {
-            return bad(format!("trim_fraction must be in [0, 1), got {}", self.trim_fraction));
+            return bad("trim_fraction", format!("must be in [0, 1), got {}", self.trim_fraction));
         }
         match self.kernel {
             Kernel::Huber(k) | Kernel::Tukey(k) if !(k > 0.0 && k.is_finite()) => {
-                return bad(format!("kernel scale must be positive and finite, got {k}"));
+                return bad("kernel", format!("the scale must be positive and finite, got {k}"));
             }
             _ => {}
         }
@@ -162,10 +162,10 @@ impl IcpParams {
             && self.fitness_change_tolerance >= 0.0
             && self.rmse_change_tolerance >= 0.0)
         {
-            return bad("tolerances must be >= 0".into());
+            return bad("tolerance", "the convergence tolerances must be >= 0".into());
         }
         if !self.initial.to_homogeneous().iter().all(|x| x.is_finite()) {
-            return bad("initial transform is not finite".into());
+            return bad("initial", "the initial transform is not finite".into());
         }
         Ok(())
     }

@@ -231,10 +231,9 @@ fn same_bits_for_any_thread_count() -> Result<()> {
     let g =
         motion(&Vector3::new(1.0, 0.0, 1.0), 20.0, &centre, &(Vector3::new(0.1, 0.0, 0.0) * diag));
     let run = |threads: usize| -> Result<_> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| RegistrationError::InvalidOption(e.to_string()))?;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| {
+            RegistrationError::InvalidParameter { name: "threads", reason: e.to_string() }
+        })?;
         pool.install(|| {
             let source =
                 Source::mesh(&transform_isometry(&shape, &g)?, 20_000, Sampling::Redraw, 5)?;
@@ -283,7 +282,7 @@ fn bad_inputs_are_typed_errors() -> Result<()> {
         IcpParams { max_correspondence_distance: f64::NAN, ..IcpParams::default() },
         IcpParams { kernel: Kernel::Tukey(-1.0), ..IcpParams::default() },
     ] {
-        assert!(matches!(register(&s, &t, &bad), Err(RegistrationError::InvalidOption(_))));
+        assert!(matches!(register(&s, &t, &bad), Err(RegistrationError::InvalidParameter { .. })));
     }
     let far = IcpParams {
         initial: Isometry3::translation(100.0, 0.0, 0.0),

@@ -169,7 +169,9 @@ fn intrinsic(ctx: &mut Ctx, case: &MeshCase, name: &str) -> Result<()> {
                 }
             }
         }
-        Err(OperatorsError::NotEdgeManifold { .. } | OperatorsError::NotOriented { .. }) => {
+        Err(
+            OperatorsError::NotEdgeManifold { .. } | OperatorsError::InconsistentOrientation { .. },
+        ) => {
             ctx.compare_count("idt_rejected", case, 1);
         }
         Err(e) => ctx.note(name, "robust_laplacian", Status::Error, &e.to_string()),

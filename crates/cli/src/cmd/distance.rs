@@ -54,12 +54,18 @@ pub fn run(args: &Args) -> CliResult {
     let queries = read_points(&args.points)?;
     let in_points =
         |e: MeshError| MeshError::InvalidArgument(format!("{}: {e}", args.points.display()));
-    let rows = match &shape {
+    let rows = match shape {
         Shape::Mesh(mesh) => {
-            to_mesh(mesh, queries.positions(), args.unsigned).map_err(in_points)?
+            // Signs follow the faces: misoriented faces are turned back first (with a warning).
+            let mesh = if args.unsigned {
+                mesh
+            } else {
+                crate::orient::outward(mesh, &args.mesh, "signed distances")?
+            };
+            to_mesh(&mesh, queries.positions(), args.unsigned).map_err(in_points)?
         }
         Shape::Cloud(cloud) => {
-            to_cloud(cloud, queries.positions(), args.unsigned).map_err(in_points)?
+            to_cloud(&cloud, queries.positions(), args.unsigned).map_err(in_points)?
         }
     };
     let coord = |k: usize| rows.closest.iter().map(|c| c[k]).collect::<Vec<f64>>();

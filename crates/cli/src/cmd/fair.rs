@@ -10,7 +10,7 @@ use meridian_fairing::descent::{
 };
 use meridian_fairing::energy::{Laplacian, Linearisation, TermWeights};
 use meridian_fairing::implicit::{ImplicitParams, OperatorUpdate, TimeStep};
-use meridian_fairing::method::{Method, fair_with};
+use meridian_fairing::method::{Method, fair_with_progress};
 use meridian_fairing::quality::{self, TriangleQuality};
 use meridian_fairing::smoothing::{LaplacianSmoothingParams, TaubinParams, VolumeRescale};
 use meridian_mesh_core::{TriMesh, io};
@@ -104,6 +104,10 @@ pub struct Args {
     /// CSV written there (`iteration,membrane,bending,angle,total,gradient_norm,step`).
     #[arg(long, value_name = "FILE", num_args = 0..=1)]
     pub history: Option<Option<PathBuf>>,
+    /// Run Taubin or Laplacian smoothing even with a step outside the stable range (λ in (0, 1],
+    /// ν close to λ); the result may explode.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs `meridian fair`.
@@ -117,13 +121,20 @@ pub fn run(args: &Args) -> CliResult {
     let method = method(args, &mesh).map_err(fail)?;
     let total = match method {
         Method::Energy(p) => p.stop.max_iterations,
-        _ => 0,
+        Method::Taubin(p) => p.iterations,
+        Method::Laplacian(p) => p.iterations,
+        Method::Implicit(_) => 0,
     };
     let bar = progress_bar(total);
-    let out = fair_with(&mesh, &method, |r| {
-        bar.set_position(r.iteration as u64);
-        bar.set_message(format!("E = {:.6e}", r.total));
-    })
+    let out = fair_with_progress(
+        &mesh,
+        &method,
+        |r| {
+            bar.set_position(r.iteration as u64);
+            bar.set_message(format!("E = {:.6e}", r.total));
+        },
+        |pass| bar.set_position(pass as u64),
+    )
     .map_err(fail)?;
     bar.finish_and_clear();
     io::write(&args.output, &out.mesh)?;
@@ -219,12 +230,14 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
             nu: args.nu,
             iterations: args.iterations.unwrap_or(10),
             boundary: boundary(Boundary::Free),
+            allow_unstable: args.force,
         }),
         MethodArg::Laplacian => Method::Laplacian(LaplacianSmoothingParams {
             lambda: args.lambda.unwrap_or(0.5),
             iterations: args.iterations.unwrap_or(10),
             volume: if args.keep_volume { VolumeRescale::AlongNormals } else { VolumeRescale::Off },
             boundary: boundary(Boundary::Free),
+            allow_unstable: args.force,
         }),
     })
 }

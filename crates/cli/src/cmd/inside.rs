@@ -19,7 +19,7 @@ use meridian_inside_outside::{
     FastParams, FastWindingNumber, InsideOutside, InsideOutsideError, OrientedPoints, WindingNumber,
 };
 use meridian_mesh_core::io::{self, values::Column};
-use meridian_mesh_core::{MeshError, PointCloud};
+use meridian_mesh_core::{MeshError, PointCloud, memory};
 
 use crate::error::CliResult;
 use crate::input::{Shape, read_shape};
@@ -81,16 +81,34 @@ fn build(
     })
 }
 
+/// What `--grid n` allocates per grid point: the point (24 bytes), its value (8), its label as a
+/// flag and as a column (9), and its text row (~32).
+fn grid_memory(n: usize) -> memory::MemoryNeed {
+    memory::MemoryNeed::new(format!("a {n}³ query grid"), "lower --grid")
+        .items(memory::count(&[n, n, n]), 24 + 8 + 9 + 32)
+}
+
 /// Runs the classification.
 pub fn run(args: &Args) -> CliResult {
     let mesh = match read_shape(&args.mesh)? {
         Shape::Mesh(m) => m,
         Shape::Cloud(c) => return run_on_cloud(args, c),
     };
+    let mesh = match args.method {
+        // Winding numbers change sign with the faces: misoriented ones are turned back.
+        MethodArg::Gwn | MethodArg::Fast => {
+            crate::orient::outward(mesh, &args.mesh, "winding numbers")?
+        }
+        MethodArg::Parity | MethodArg::Rays => {
+            crate::orient::warn_if_open(&mesh, &args.mesh, "ray parity and voting");
+            mesh
+        }
+    };
     let field = build(&mesh, args.method).map_err(|e| err(&args.mesh, e))?;
     let (queries, source) = match (&args.points, args.grid) {
         (Some(p), _) => (io::points::read_points(p)?.positions().to_vec(), p.as_path()),
         (None, Some(n)) => {
+            grid_memory(n).check()?;
             let grid = Grid::around(&mesh, n).map_err(|e| err(&args.mesh, e))?;
             println!(
                 "grid {n}^3, x fastest: origin {} {} {}, spacing {} {} {}",

@@ -1,12 +1,13 @@
 //! `meridian reconstruct POINTS OUT [--depth D] [--degree 1|2] [--screening A] [--boundary
-//! neumann|dirichlet] [--trim Q] [--max-memory MB] [--k K]`: screened Poisson surface
+//! neumann|dirichlet] [--trim Q] [--max-memory SIZE] [--k K]`: screened Poisson surface
 //! reconstruction.
 //!
 //! POINTS without normals get them estimated (PCA) and oriented (minimum spanning tree and
 //! winding number); normals in the file are used as they are. OUT is any mesh format; a `.ply`
-//! also carries the per-vertex sample density as a `density` property. `--max-memory` defaults
-//! to half the machine's available memory; when the requested depth would exceed it, the
-//! depth is lowered and the report says so.
+//! also carries the per-vertex sample density as a `density` property. The octree's memory bound
+//! is the global `--max-memory` (default: half the available memory, see
+//! `mesh_core::memory`); when the requested depth would exceed it, the depth is lowered and the
+//! report says so.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -15,7 +16,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use meridian_mesh_core::io::points::read_points;
 use meridian_mesh_core::io::values::{Column, write_values};
-use meridian_mesh_core::{MeshError, io};
+use meridian_mesh_core::{MeshError, io, memory};
 use meridian_reconstruction::{Boundary, Degree, PoissonParams, TrimParams, reconstruct, trim};
 
 use super::normals::{Orient, describe, estimate, named};
@@ -43,9 +44,6 @@ pub struct Args {
     /// Remove triangles below this density quantile (0..1), then islands below 0.1% of the area.
     #[arg(long)]
     pub trim: Option<f64>,
-    /// Memory bound in MB (default: half the available memory).
-    #[arg(long)]
-    pub max_memory: Option<u64>,
     /// Neighbours for normal estimation and orientation.
     #[arg(long, default_value_t = 10)]
     pub k: usize,
@@ -53,14 +51,6 @@ pub struct Args {
 
 fn invalid(msg: String) -> CliError {
     CliError::Mesh(MeshError::InvalidArgument(msg))
-}
-
-/// Half of `MemAvailable` from `/proc/meminfo`, if readable.
-fn half_available() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = s.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024 / 2)
 }
 
 fn stages(n: u64) -> ProgressBar {
@@ -86,13 +76,13 @@ pub fn run(args: &Args) -> CliResult {
         "dirichlet" => Boundary::Dirichlet,
         b => return Err(invalid(format!("--boundary {b}: use neumann or dirichlet"))),
     };
-    let max_memory = match args.max_memory {
-        Some(mb) => Some(
-            mb.checked_mul(1 << 20)
-                .ok_or_else(|| invalid(format!("--max-memory {mb} MB is too large")))?,
-        ),
-        None => half_available(),
-    };
+    // `--max-memory` as given; by default half the available memory, leaving room for the
+    // mesh extraction that follows the solve.
+    let limit = memory::limit();
+    let max_memory = Some(match limit.source {
+        memory::LimitSource::Set => limit.bytes,
+        _ => limit.bytes / 2,
+    });
     let t0 = Instant::now();
     let bar = stages(if args.trim.is_some() { 5 } else { 4 });
     bar.set_message("reading");

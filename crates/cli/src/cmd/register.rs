@@ -12,8 +12,8 @@
 use std::path::{Path, PathBuf};
 
 use meridian_mesh_core::geometry::transform_isometry;
-use meridian_mesh_core::io;
 use meridian_mesh_core::io::points::write_points;
+use meridian_mesh_core::{io, memory};
 use meridian_registration::{IcpParams, Method, Registration, Sampling, Source, Target, register};
 use serde::Serialize;
 
@@ -74,6 +74,12 @@ pub fn run(args: &Args) -> CliResult {
         MethodArg::Plane => Method::PointToPlane,
     };
     let source_in = read_shape(&args.source)?;
+    if matches!(source_in, Shape::Mesh(_)) {
+        // Each sample: the surface sample, its point, its correspondence and weights.
+        memory::MemoryNeed::new(format!("{} source samples", args.samples), "lower --samples")
+            .items(args.samples as u128, 160)
+            .check()?;
+    }
     let source = match &source_in {
         Shape::Mesh(m) => Source::mesh(m, args.samples, Sampling::Fixed, args.seed),
         Shape::Cloud(c) => Source::cloud(c.positions().to_vec()),

@@ -10,7 +10,7 @@ use meridian_mesh_core::io::values::{Column, write_values};
 use meridian_mesh_core::sampling::{
     BlueNoiseTarget, SurfaceSample, sample_blue_noise, sample_uniform,
 };
-use meridian_mesh_core::{MeshError, TriMesh, geometry, io};
+use meridian_mesh_core::{MeshError, TriMesh, geometry, io, memory};
 
 use crate::error::{CliError, CliResult};
 
@@ -34,6 +34,13 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: &Args) -> CliResult {
+    if args.n == 0 {
+        return Err(CliError::Usage("the number of points N must be at least 1, got 0".into()));
+    }
+    // The samples, their columns and the text written (the samplers check their own arrays).
+    memory::MemoryNeed::new(format!("{} samples and their output", args.n), "lower N")
+        .items(args.n as u128, 160)
+        .check()?;
     let mesh = io::read(&args.mesh)?;
     let in_mesh = |e: MeshError| CliError::algorithm(&args.mesh)(e);
     let samples = if args.blue_noise {

@@ -186,15 +186,19 @@ impl ArapSolver {
     /// [`DeformError::Operators`] for degenerate faces or a failed factorisation.
     pub fn new(mesh: &TriMesh, handles: &[u32], params: &ArapParams) -> Result<Self> {
         if !(params.tolerance >= 0.0 && params.tolerance.is_finite()) {
-            return Err(DeformError::InvalidParameter(format!(
-                "the ARAP tolerance must be finite and >= 0, got {}",
-                params.tolerance
-            )));
+            return Err(DeformError::InvalidParameter {
+                name: "tolerance",
+                reason: format!(
+                    "the ARAP tolerance must be finite and >= 0, got {}",
+                    params.tolerance
+                ),
+            });
         }
         if params.acceleration == Acceleration::Anderson(0) {
-            return Err(DeformError::InvalidParameter(
-                "the Anderson window must be at least 1 (or use Acceleration::None)".into(),
-            ));
+            return Err(DeformError::InvalidParameter {
+                name: "acceleration",
+                reason: "the Anderson window must be at least 1 (or turn acceleration off)".into(),
+            });
         }
         let fixed = FixedSet::new(mesh, handles, params.unhandled)?;
         let cot = corner_cotangents(mesh, Degenerate::Error)?;

@@ -217,13 +217,13 @@ fn anderson_beats_plain_iterations() {
 fn bad_parameters_are_refused() {
     let m = shapes::icosphere(1).unwrap();
     let e = ArapSolver::new(&m, &[0], &ArapParams { tolerance: -1.0, ..Default::default() });
-    assert!(matches!(e, Err(DeformError::InvalidParameter(_))));
+    assert!(matches!(e, Err(DeformError::InvalidParameter { .. })));
     let e = ArapSolver::new(
         &m,
         &[0],
         &ArapParams { acceleration: Acceleration::Anderson(0), ..Default::default() },
     );
-    assert!(matches!(e, Err(DeformError::InvalidParameter(_))));
+    assert!(matches!(e, Err(DeformError::InvalidParameter { .. })));
     let s = ArapSolver::new(&m, &[0], &ArapParams::default()).unwrap();
     assert!(matches!(s.deform(&[]), Err(DeformError::TargetCount { expected: 1, got: 0 })));
     assert!(s.deform_from(&[Point3::origin()], &[Point3::origin()]).is_err());

@@ -152,6 +152,9 @@ fn observer_sees_every_record_and_bad_steps_are_rejected() {
         StepRule::Armijo { shrink: 1.5, sufficient_decrease: 0.1, max_backtracks: 3 },
     ] {
         let p = EnergyFairingParams { step, ..Default::default() };
-        assert!(matches!(fair_energy(&noisy_sphere(), &p), Err(FairingError::InvalidParameter(_))));
+        assert!(matches!(
+            fair_energy(&noisy_sphere(), &p),
+            Err(FairingError::InvalidParameter { .. })
+        ));
     }
 }

@@ -35,7 +35,7 @@ pub(crate) struct Evaluator {
 
 impl Evaluator {
     /// # Errors
-    /// [`FairingError::NonManifold`] when the bending term is weighted and some edge has more than
+    /// [`FairingError::NotEdgeManifold`] when the bending term is weighted and some edge has more than
     /// two faces; [`FairingError::Degenerate`] when the bending term is weighted and the mesh has
     /// zero area.
     pub(crate) fn new(mesh: &TriMesh, weights: TermWeights, laplacian: Laplacian) -> Result<Self> {

@@ -78,13 +78,19 @@ impl TermWeights {
             [("membrane", self.membrane), ("bending", self.bending), ("angle", self.angle)]
         {
             if !(w >= 0.0 && w.is_finite()) {
-                return Err(FairingError::InvalidParameter(format!(
-                    "the {name} weight must be finite and non-negative, got {w}"
-                )));
+                return Err(FairingError::InvalidParameter {
+                    name,
+                    reason: format!("the weight must be finite and non-negative, got {w}"),
+                });
             }
         }
         if self.membrane + self.bending + self.angle == 0.0 {
-            return Err(FairingError::InvalidParameter("every term weight is zero".into()));
+            return Err(FairingError::InvalidParameter {
+                name: "membrane",
+                reason: "every term weight (membrane, bending, angle) is zero; give one a \
+                         positive weight"
+                    .into(),
+            });
         }
         Ok(())
     }
@@ -125,7 +131,7 @@ impl Energies {
 /// ```
 ///
 /// # Errors
-/// [`FairingError::NonManifold`] (bending needs an edge-manifold mesh),
+/// [`FairingError::NotEdgeManifold`] (bending needs an edge-manifold mesh),
 /// [`FairingError::Degenerate`] when the total area is zero.
 pub fn energies(mesh: &TriMesh, laplacian: Laplacian) -> Result<Energies> {
     let w = TermWeights { membrane: 1.0, bending: 1.0, angle: 1.0 };

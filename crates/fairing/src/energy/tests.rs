@@ -167,7 +167,7 @@ fn non_manifold_meshes_keep_membrane_and_angle() {
         Linearisation::Frozen,
     )
     .unwrap_err();
-    assert!(matches!(err, FairingError::NonManifold { .. }));
+    assert!(matches!(err, FairingError::NotEdgeManifold { .. }));
     assert!(err.to_string().contains("membrane and angle terms are still defined"));
 }
 
@@ -181,7 +181,7 @@ fn bad_weights_are_rejected() {
     ] {
         assert!(matches!(
             gradient(&mesh, &w, Laplacian::Uniform, Linearisation::Frozen),
-            Err(FairingError::InvalidParameter(_))
+            Err(FairingError::InvalidParameter { .. })
         ));
     }
 }

@@ -142,13 +142,16 @@ pub struct FastWindingNumber {
 
 fn check_params(p: &FastParams) -> Result<()> {
     if !(p.beta.is_finite() && p.beta > 1.0) {
-        return Err(InsideOutsideError::InvalidParameter(format!(
-            "beta must be finite and greater than 1, got {}",
-            p.beta
-        )));
+        return Err(InsideOutsideError::InvalidParameter {
+            name: "beta",
+            reason: format!("must be finite and greater than 1, got {}", p.beta),
+        });
     }
     if p.leaf_size == 0 {
-        return Err(InsideOutsideError::InvalidParameter("leaf_size must be at least 1".into()));
+        return Err(InsideOutsideError::InvalidParameter {
+            name: "leaf_size",
+            reason: "must be at least 1, got 0".into(),
+        });
     }
     Ok(())
 }

@@ -108,7 +108,10 @@ impl RayTest {
     /// zero rays.
     pub fn new(mesh: &TriMesh, params: &RayParams) -> Result<Self> {
         if params.rays == 0 {
-            return Err(InsideOutsideError::InvalidParameter("at least one ray is needed".into()));
+            return Err(InsideOutsideError::InvalidParameter {
+                name: "rays",
+                reason: "at least one ray is needed, got 0".into(),
+            });
         }
         let mut rng = Pcg64::seed_from_u64(params.seed);
         let directions = (0..params.rays)
@@ -140,15 +143,19 @@ impl RayTest {
     /// without directions or for a zero or non-finite one.
     pub fn with_directions(mesh: &TriMesh, directions: &[Vector3<f64>]) -> Result<Self> {
         if directions.is_empty() {
-            return Err(InsideOutsideError::InvalidParameter("at least one ray is needed".into()));
+            return Err(InsideOutsideError::InvalidParameter {
+                name: "directions",
+                reason: "at least one ray direction is needed".into(),
+            });
         }
         if let Some(i) = directions
             .iter()
             .position(|d| !d.iter().all(|x| x.is_finite()) || *d == Vector3::zeros())
         {
-            return Err(InsideOutsideError::InvalidParameter(format!(
-                "ray direction {i} is zero or non-finite"
-            )));
+            return Err(InsideOutsideError::InvalidParameter {
+                name: "directions",
+                reason: format!("ray direction {i} is zero or non-finite"),
+            });
         }
         // Largest component ±1, as the error bounds of the grids assume (`|1/d[kz]| ≥ 1`);
         // the direction of a ray, hence its crossings, does not depend on its length.

@@ -1,4 +1,5 @@
-//! Per-element geometry: areas, normals, angles, lengths, and whole-mesh measures.
+//! Per-element geometry: areas, normals, angles, lengths, and whole-mesh measures; the
+//! coordinate range every crate computes in ([`range`]).
 //!
 //! Every function is parallel over faces, edges or vertices and deterministic: per-element
 //! results are independent, and reductions go over fixed chunks combined in order
@@ -9,6 +10,7 @@ mod faces;
 mod lengths;
 mod measures;
 mod normals;
+pub mod range;
 mod transform;
 
 pub use angles::{corner_angles, dihedral_angles};

@@ -227,6 +227,9 @@ impl RawMesh {
             MeshError::AttributeLength { name, expected, got } => {
                 parse_err(path, "file", format!("{got} values of `{name}` for {expected} vertices"))
             }
+            e @ (MeshError::OutOfRange { .. } | MeshError::TooSmall { .. }) => {
+                parse_err(path, "file", e.to_string())
+            }
             other => other,
         })
     }
@@ -240,7 +243,8 @@ impl RawMesh {
     }
 }
 
-/// A [`MeshError::Parse`].
+/// A [`MeshError::Parse`]. The message may echo tokens of the file: its control characters are
+/// escaped ([`escape`]) so that the one error line stays one line and cannot drive the terminal.
 pub(crate) fn parse_err(
     path: &Path,
     location: impl Into<String>,
@@ -249,8 +253,19 @@ pub(crate) fn parse_err(
     MeshError::Parse {
         path: PathBuf::from(path),
         location: location.into(),
-        message: message.into(),
+        message: escape(&message.into()),
     }
+}
+
+/// `text` with every control character (newlines, escape, NUL, DEL, C1 controls) written as a
+/// `\u{..}` escape, for echoing untrusted text (file tokens, option values) in a message.
+pub fn escape(text: &str) -> String {
+    if !text.chars().any(char::is_control) {
+        return text.to_owned();
+    }
+    text.chars()
+        .map(|c| if c.is_control() { c.escape_unicode().to_string() } else { c.to_string() })
+        .collect()
 }
 
 #[cfg(test)]

@@ -202,6 +202,15 @@ fn located(e: MeshError, path: &Path, at: impl Fn(usize) -> String) -> MeshError
         MeshError::TooManyVertices { n } => {
             parse_err(path, "file", format!("{n} points do not fit u32 indices"))
         }
+        MeshError::OutOfRange { index, magnitude, .. } => parse_err(
+            path,
+            at(index),
+            format!(
+                "a coordinate of magnitude {magnitude:e} is beyond the safe range |x| <= 1e75 \
+                 (where squared lengths, areas and volumes stay finite); rescale the input"
+            ),
+        ),
+        e @ MeshError::TooSmall { .. } => parse_err(path, "file", e.to_string()),
         other => other,
     }
 }

@@ -26,11 +26,14 @@ pub(crate) fn read(bytes: &[u8], path: &Path) -> Result<RawMesh> {
             return read_binary(bytes, n as usize, path);
         }
     }
-    let head = &bytes[..bytes.len().min(512)];
+    // An ASCII file may start with a UTF-8 byte-order mark (a binary one is recognised by its
+    // size above, whatever its header holds).
+    let text = bytes.strip_prefix(super::source::BOM).unwrap_or(bytes);
+    let head = &text[..text.len().min(512)];
     let starts_solid = tokens(head).next() == Some(b"solid");
     // Text has no NUL bytes; a binary header that starts with `solid` is followed by binary data.
     if starts_solid && !head.contains(&0) {
-        return read_ascii(bytes, path);
+        return read_ascii(text, path);
     }
     if bytes.len() < 84 {
         return Err(super::parse_err(

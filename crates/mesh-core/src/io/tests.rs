@@ -292,9 +292,15 @@ proptest! {
 
     #[test]
     fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..512), f in 0usize..6) {
-        let _ = read_bytes(&bytes, Format::ALL[f], "fuzz");
+        // Errors are one printable line: tokens echoed from the file have their control bytes
+        // escaped.
+        if let Err(e) = read_bytes(&bytes, Format::ALL[f], "fuzz") {
+            prop_assert!(!e.to_string().chars().any(char::is_control), "{:?}", e.to_string());
+        }
         let _ = npy::NpyArray::from_bytes(&bytes, "fuzz.npy");
-        let _ = points::parse_text(&bytes, Path::new("fuzz.txt"));
+        if let Err(e) = points::parse_text(&bytes, Path::new("fuzz.txt")) {
+            prop_assert!(!e.to_string().chars().any(char::is_control), "{:?}", e.to_string());
+        }
     }
 
     #[test]
@@ -313,12 +319,50 @@ proptest! {
         if truncate {
             bytes.truncate(cut.index(bytes.len()));
         }
-        if let Ok(m) = read_bytes(&bytes, format, "fuzz") {
+        match read_bytes(&bytes, format, "fuzz") {
             // Whatever is accepted is a valid mesh.
-            prop_assert!(m.n_faces() > 0);
+            Ok(m) => prop_assert!(m.n_faces() > 0),
+            Err(e) => prop_assert!(!e.to_string().chars().any(char::is_control), "{:?}", e.to_string()),
         }
         let npy_bytes = npy::NpyArray { shape: vec![2, 3], data: npy::NpyData::F64(vec![1.0; 6]) }.to_bytes();
         let k = cut.index(npy_bytes.len());
         let _ = npy::NpyArray::from_bytes(&npy_bytes[..k], "fuzz.npy");
+    }
+}
+
+#[test]
+fn control_bytes_of_a_bad_token_are_escaped() {
+    let e = read_bytes(b"v 0 0 0\nv 1 0 0\nv 0 \x1b[31mred\x07 0\nf 1 2 3\n", Format::Obj, "c.obj")
+        .unwrap_err()
+        .to_string();
+    assert!(!e.chars().any(char::is_control), "{e:?}");
+    assert!(e.contains("\\u{1b}[31mred\\u{7}"), "{e}");
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped_in_every_text_mesh_format() {
+    // The same 2×2 square (area 4) in each text format.
+    let files: [(Format, &str); 4] = [
+        (Format::Obj, "v 0 0 0\nv 2 0 0\nv 2 2 0\nv 0 2 0\nf 1 2 3\nf 1 3 4\n"),
+        (Format::Off, "OFF\n4 2 0\n0 0 0\n2 0 0\n2 2 0\n0 2 0\n3 0 1 2\n3 0 2 3\n"),
+        (
+            Format::Ply,
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+             property float z\nelement face 2\nproperty list uchar int vertex_indices\n\
+             end_header\n0 0 0\n2 0 0\n2 2 0\n0 2 0\n3 0 1 2\n3 0 2 3\n",
+        ),
+        (
+            Format::Stl,
+            "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 2 0 0\n\
+             vertex 2 2 0\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n\
+             vertex 2 2 0\nvertex 0 2 0\nendloop\nendfacet\nendsolid s\n",
+        ),
+    ];
+    for (format, text) in files {
+        let mut bom = b"\xEF\xBB\xBF".to_vec();
+        bom.extend_from_slice(text.as_bytes());
+        let m = read_bytes(&bom, format, "bom").unwrap();
+        assert_eq!(m.n_faces(), 2, "{format:?}");
+        assert!((crate::geometry::total_area(&m) - 4.0).abs() < 1e-12, "{format:?}");
     }
 }

@@ -247,10 +247,10 @@ fn validate_positions(positions: &[Point3<f64>]) -> Result<()> {
     if positions.len() > u32::MAX as usize {
         return Err(MeshError::TooManyVertices { n: positions.len() });
     }
-    match positions.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
-        Some(vertex) => Err(MeshError::NonFinitePosition { vertex }),
-        None => Ok(()),
+    if let Some(vertex) = positions.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
+        return Err(MeshError::NonFinitePosition { vertex });
     }
+    crate::geometry::range::check_positions(positions)
 }
 
 /// Normals whose length is within this of 1 count as unit and are kept bit for bit.

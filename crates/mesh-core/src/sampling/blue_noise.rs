@@ -16,9 +16,19 @@
 //!
 //! Distances are Euclidean in 3D, as libigl's. Ties in the heap go to the higher index, so the
 //! result is a function of the mesh, the target and the seed only.
+//!
+//! Cost: memory linear in the candidates (about 240 bytes each, so ~1.2 KB per sample against
+//! the uniform sampler's 56 bytes), time `O(M log M)`: the conflict lists are one flat array
+//! built in parallel, and the elimination heap is updated lazily (see [`eliminate`]).
+
+use std::collections::BinaryHeap;
+
+use nalgebra::Point3;
+use rayon::prelude::*;
 
 use super::uniform::{AreaSampler, SurfaceSample};
 use crate::error::{MeshError, Result};
+use crate::memory::MemoryNeed;
 use crate::mesh::TriMesh;
 use crate::spatial::KdTree;
 
@@ -46,7 +56,9 @@ const ALPHA: i32 = 8;
 ///
 /// # Errors
 /// [`MeshError::ZeroArea`]; [`MeshError::InvalidArgument`] for a count of 0 or a radius that is
-/// not positive and finite, or one so small that the candidates would not fit in memory.
+/// not positive and finite; [`MeshError::InvalidParameter`] for a radius so small that the count
+/// is out of range; [`MeshError::OutOfMemory`] when the candidates would not fit in the memory
+/// limit ([`crate::memory`]; about 1.2 KB per sample asked).
 pub fn sample_blue_noise(
     mesh: &TriMesh,
     target: BlueNoiseTarget,
@@ -60,7 +72,8 @@ pub fn sample_blue_noise(
         }
         BlueNoiseTarget::Count(n) => {
             let r_max = (area / (2.0 * 3f64.sqrt() * n as f64)).sqrt();
-            let m = OVERSAMPLING * n;
+            // Saturating: an absurd count is refused by the memory check, not wrapped.
+            let m = OVERSAMPLING.saturating_mul(n);
             let d_min = 2.0 * r_max * (1.0 - (n as f64 / m as f64).powf(1.5)) * 0.65;
             (m, Some(n), 2.0 * r_max, d_min, ALPHA)
         }
@@ -71,10 +84,15 @@ pub fn sample_blue_noise(
                 )));
             }
             let packing = 2.0 * area / (3f64.sqrt() * r * r);
-            if packing > 2e8 {
-                return Err(MeshError::InvalidArgument(format!(
-                    "blue-noise radius {r} needs ~{packing:.0} samples"
-                )));
+            // Checked against the memory limit below; this only keeps the count in range.
+            if packing.is_nan() || packing >= 1e15 {
+                return Err(MeshError::InvalidParameter {
+                    name: "radius",
+                    reason: format!(
+                        "radius {r} on a surface of area {area:e} needs about {packing:.1e} \
+                         samples; give a larger radius"
+                    ),
+                });
             }
             // α = 0: every conflict weighs 1, so the most conflicted sample goes first (a greedy
             // independent set). With α = 8 the close pairs dominate and the last conflicts near r
@@ -82,129 +100,173 @@ pub fn sample_blue_noise(
             ((OVERSAMPLING as f64 * packing).ceil().max(1.0) as usize, None, r, 0.0, 0)
         }
     };
+    MemoryNeed::new(
+        format!("blue-noise sampling ({m} candidates)"),
+        match target {
+            BlueNoiseTarget::Count(_) => "lower the sample count",
+            BlueNoiseTarget::Radius(_) => "raise the radius",
+        },
+    )
+    .items(m as u128, BYTES_PER_CANDIDATE)
+    .check()?;
     let candidates = sampler.sample(m, seed);
     if keep.is_some_and(|n| n >= m) {
         return Ok(candidates);
     }
-    let points: Vec<_> = candidates.iter().map(|s| s.point).collect();
-    let tree = KdTree::new(&points)?;
-    let neighbours = tree.in_radius_lists(&points, radius)?;
     let weight = |d2: f64| {
         let d = d2.sqrt().max(d_min);
         // Never 0 below the radius (no underflow), so a weight is 0 exactly when no neighbour is left.
         if d >= radius { 0.0 } else { (1.0 - d / radius).powi(alpha).max(f64::MIN_POSITIVE) }
     };
-    // Neighbour lists without self and without pairs at distance >= radius (weight 0).
-    let lists: Vec<Vec<(u32, f64)>> = neighbours
-        .iter()
-        .enumerate()
-        .map(|(i, ns)| {
-            ns.iter()
-                .filter(|n| n.index as usize != i && n.distance_squared.sqrt() < radius)
-                .map(|n| (n.index, weight(n.distance_squared)))
-                .collect()
-        })
-        .collect();
-    let mut heap = WeightHeap::new(lists.iter().map(|l| l.iter().map(|x| x.1).sum()).collect());
-    let mut alive_neighbours: Vec<usize> = lists.iter().map(Vec::len).collect();
+    let graph = Conflicts::new(&candidates, radius, &weight)?;
+    let alive = eliminate(&candidates, &graph, keep, &weight);
+    Ok(candidates.into_iter().zip(alive).filter_map(|(s, a)| a.then_some(s)).collect())
+}
+
+/// Peak bytes per candidate: the sample (56), the kd-tree (point, index, nodes: ~48), ~18
+/// neighbour indices of 4 bytes with slack for dense spots (96), the offset (8), the weight (8),
+/// the heap entry (16), the alive flag and neighbour count (5).
+const BYTES_PER_CANDIDATE: usize = 240;
+
+/// Candidates per parallel task when the conflict lists are built.
+const CHUNK: usize = 4096;
+
+/// The conflict graph: for each candidate, the others closer than the radius, as one flat list
+/// (compressed rows, `u32` indices), with each candidate's initial weight.
+///
+/// One flat list instead of a `Vec` per candidate: the per-candidate vectors of the first
+/// version (the kd-tree's answers, then the filtered lists with their weights) cost about
+/// 5 KB per output sample through capacity doubling and 16-byte entries; weights are
+/// recomputed from the two points when needed, with the same formula, so they are the same
+/// bits.
+struct Conflicts {
+    offsets: Vec<usize>,
+    neighbours: Vec<u32>,
+    weights: Vec<f64>,
+}
+
+impl Conflicts {
+    fn new(
+        candidates: &[SurfaceSample],
+        radius: f64,
+        weight: &(impl Fn(f64) -> f64 + Sync),
+    ) -> Result<Self> {
+        let tree = KdTree::new(&candidates.iter().map(|s| s.point).collect::<Vec<_>>())?;
+        let parts = candidates
+            .par_chunks(CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut found = Vec::new();
+                let (mut lens, mut ids, mut ws) =
+                    (Vec::with_capacity(chunk.len()), Vec::new(), Vec::with_capacity(chunk.len()));
+                for (k, s) in chunk.iter().enumerate() {
+                    let i = c * CHUNK + k;
+                    tree.in_radius_with(&s.point, radius, &mut found)?;
+                    let before = ids.len();
+                    let mut w = 0.0;
+                    for n in &found {
+                        let j = n.index as usize;
+                        let d2 = dist2(&s.point, &candidates[j].point);
+                        if j != i && d2.sqrt() < radius {
+                            ids.push(n.index);
+                            w += weight(d2);
+                        }
+                    }
+                    lens.push(ids.len() - before);
+                    ws.push(w);
+                }
+                Ok((lens, ids, ws))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        drop(tree);
+        let total = parts.iter().map(|p| p.1.len()).sum();
+        let mut graph = Self {
+            offsets: Vec::with_capacity(candidates.len() + 1),
+            neighbours: Vec::with_capacity(total),
+            weights: Vec::with_capacity(candidates.len()),
+        };
+        graph.offsets.push(0);
+        for (lens, ids, ws) in parts {
+            for l in lens {
+                graph.offsets.push(graph.offsets[graph.offsets.len() - 1] + l);
+            }
+            graph.neighbours.extend_from_slice(&ids);
+            graph.weights.extend_from_slice(&ws);
+        }
+        Ok(graph)
+    }
+
+    fn of(&self, i: usize) -> &[u32] {
+        &self.neighbours[self.offsets[i]..self.offsets[i + 1]]
+    }
+}
+
+/// Squared distance, one formula for the lists and the weight updates (symmetric in its
+/// arguments to the bit, so `j` is in `i`'s list exactly when `i` is in `j`'s).
+fn dist2(a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+    let (x, y, z) = (a.x - b.x, a.y - b.y, a.z - b.z);
+    x * x + y * y + z * z
+}
+
+/// Removes the candidate of largest weight (ties: the higher index) until `keep` remain, or
+/// (without a count) until no conflict is left; returns the survivors' flags.
+///
+/// The heap is lazy: a weight decrease only updates the weight array, and an entry popped with
+/// an outdated weight goes back with its current one. Weights only decrease, so a stored key is
+/// never below the current weight, and the first entry found current is the largest current
+/// (weight, index): the same choices as a heap updated in place, at a constant cost per
+/// decrease instead of a sift through a heap of millions (random memory accesses, which made
+/// a million samples take more than a minute).
+fn eliminate(
+    candidates: &[SurfaceSample],
+    graph: &Conflicts,
+    keep: Option<usize>,
+    weight: &impl Fn(f64) -> f64,
+) -> Vec<bool> {
+    let m = candidates.len();
+    let mut w = graph.weights.clone();
+    // Non-negative floats order as their bits.
+    let mut heap: BinaryHeap<(u64, u32)> = (0..m).map(|i| (w[i].to_bits(), i as u32)).collect();
+    let mut alive_neighbours: Vec<u32> = (0..m).map(|i| graph.of(i).len() as u32).collect();
     let mut alive = vec![true; m];
     let mut remaining = m;
     loop {
+        // Bring a current entry to the top.
+        let top = loop {
+            let Some(&(bits, i)) = heap.peek() else { break None };
+            let current = w[i as usize].to_bits();
+            if bits == current {
+                break Some((f64::from_bits(bits), i as usize));
+            }
+            heap.pop();
+            heap.push((current, i));
+        };
+        let Some((max_weight, i)) = top else { break };
         let done = match keep {
             Some(n) => remaining <= n,
-            None => heap.max_weight() <= 0.0,
+            None => max_weight <= 0.0,
         };
         if done {
             break;
         }
-        let Some(i) = heap.pop() else { break };
+        heap.pop();
         alive[i] = false;
         remaining -= 1;
-        for &(j, w) in &lists[i] {
+        for &j in graph.of(i) {
             let j = j as usize;
             if alive[j] {
                 alive_neighbours[j] -= 1;
                 // Exactly zero once no neighbour is left, whatever the rounding of the sums.
-                let new = if alive_neighbours[j] == 0 {
+                w[j] = if alive_neighbours[j] == 0 {
                     0.0
                 } else {
-                    (heap.weight(j) - w).max(f64::MIN_POSITIVE)
+                    (w[j] - weight(dist2(&candidates[i].point, &candidates[j].point)))
+                        .max(f64::MIN_POSITIVE)
                 };
-                heap.decrease(j, new);
             }
         }
     }
-    Ok(candidates.into_iter().zip(alive).filter_map(|(s, a)| a.then_some(s)).collect())
-}
-
-/// A max-heap of candidate weights with positions, so that weights can decrease in place.
-struct WeightHeap {
-    heap: Vec<usize>,
-    pos: Vec<usize>,
-    w: Vec<f64>,
-}
-
-impl WeightHeap {
-    fn new(w: Vec<f64>) -> Self {
-        let n = w.len();
-        let mut h = WeightHeap { heap: (0..n).collect(), pos: (0..n).collect(), w };
-        for i in (0..n / 2).rev() {
-            h.down(i);
-        }
-        h
-    }
-
-    fn above(&self, a: usize, b: usize) -> bool {
-        (self.w[a], a) > (self.w[b], b)
-    }
-
-    fn max_weight(&self) -> f64 {
-        self.heap.first().map_or(0.0, |&i| self.w[i])
-    }
-
-    fn weight(&self, i: usize) -> f64 {
-        self.w[i]
-    }
-
-    fn pop(&mut self) -> Option<usize> {
-        let top = *self.heap.first()?;
-        let last = self.heap.len() - 1;
-        self.swap(0, last);
-        self.heap.pop();
-        if !self.heap.is_empty() {
-            self.down(0);
-        }
-        Some(top)
-    }
-
-    fn decrease(&mut self, i: usize, w: f64) {
-        self.w[i] = w;
-        self.down(self.pos[i]);
-    }
-
-    fn swap(&mut self, a: usize, b: usize) {
-        self.heap.swap(a, b);
-        self.pos[self.heap[a]] = a;
-        self.pos[self.heap[b]] = b;
-    }
-
-    fn down(&mut self, mut k: usize) {
-        loop {
-            let (l, r) = (2 * k + 1, 2 * k + 2);
-            let mut top = k;
-            if l < self.heap.len() && self.above(self.heap[l], self.heap[top]) {
-                top = l;
-            }
-            if r < self.heap.len() && self.above(self.heap[r], self.heap[top]) {
-                top = r;
-            }
-            if top == k {
-                return;
-            }
-            self.swap(k, top);
-            k = top;
-        }
-    }
+    alive
 }
 
 #[cfg(test)]
@@ -245,6 +307,63 @@ mod tests {
         assert!(blue > 0.5 * two_r_max, "blue {blue} vs 2r_max {two_r_max}");
         assert!(white < 0.2 * two_r_max, "white {white}");
         assert_eq!(s, sample_blue_noise(&mesh, BlueNoiseTarget::Count(n), 2)?);
+        Ok(())
+    }
+
+    /// The elimination with a heap updated in place (the first version's), as an oracle.
+    fn eager(mesh: &TriMesh, n: usize, seed: u64) -> Result<Vec<SurfaceSample>> {
+        let sampler = AreaSampler::new(mesh)?;
+        let r_max = (sampler.total_area() / (2.0 * 3f64.sqrt() * n as f64)).sqrt();
+        let (m, radius) = (OVERSAMPLING * n, 2.0 * r_max);
+        let d_min = radius * (1.0 - (n as f64 / m as f64).powf(1.5)) * 0.65;
+        let weight = |d2: f64| {
+            let d = d2.sqrt().max(d_min);
+            if d >= radius { 0.0 } else { (1.0 - d / radius).powi(ALPHA).max(f64::MIN_POSITIVE) }
+        };
+        let cands = sampler.sample(m, seed);
+        let g = Conflicts::new(&cands, radius, &weight)?;
+        let mut w = g.weights.clone();
+        let mut left: Vec<usize> = (0..m).map(|i| g.of(i).len()).collect();
+        let mut alive = vec![true; m];
+        for _ in n..m {
+            // The largest (weight, index) among the living, found by a full scan.
+            let i =
+                (0..m).filter(|&i| alive[i]).max_by(|&a, &b| w[a].total_cmp(&w[b]).then(a.cmp(&b)));
+            let Some(i) = i else { break };
+            alive[i] = false;
+            for &j in g.of(i) {
+                let j = j as usize;
+                if alive[j] {
+                    left[j] -= 1;
+                    let d2 = dist2(&cands[i].point, &cands[j].point);
+                    w[j] =
+                        if left[j] == 0 { 0.0 } else { (w[j] - weight(d2)).max(f64::MIN_POSITIVE) };
+                }
+            }
+        }
+        Ok(cands.into_iter().zip(alive).filter_map(|(s, a)| a.then_some(s)).collect())
+    }
+
+    #[test]
+    fn the_lazy_heap_makes_the_eager_choices() -> Result<()> {
+        let mesh = shapes::torus(1.0, 0.4, 24, 12)?;
+        for (n, seed) in [(60, 1), (150, 7)] {
+            assert_eq!(
+                sample_blue_noise(&mesh, BlueNoiseTarget::Count(n), seed)?,
+                eager(&mesh, n, seed)?
+            );
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn an_absurd_count_is_refused_before_allocating() -> Result<()> {
+        let mesh = shapes::icosphere(1)?;
+        for n in [usize::MAX, 1 << 40] {
+            let e = sample_blue_noise(&mesh, BlueNoiseTarget::Count(n), 0).unwrap_err();
+            assert!(matches!(e, MeshError::OutOfMemory { .. }), "{e}");
+            assert!(e.to_string().contains("lower the sample count"), "{e}");
+        }
         Ok(())
     }
 

@@ -129,9 +129,14 @@ pub(crate) fn splitmix64(x: u64) -> u64 {
 /// ```
 ///
 /// # Errors
-/// [`MeshError::ZeroArea`].
+/// [`MeshError::ZeroArea`]; [`MeshError::OutOfMemory`] when `n` samples would not fit in the
+/// memory limit ([`crate::memory`]).
 pub fn sample_uniform(mesh: &TriMesh, n: usize, seed: u64) -> Result<Vec<SurfaceSample>> {
-    Ok(AreaSampler::new(mesh)?.sample(n, seed))
+    let sampler = AreaSampler::new(mesh)?;
+    crate::memory::MemoryNeed::new(format!("{n} surface samples"), "lower the sample count")
+        .array::<SurfaceSample>(n as u128)
+        .check()?;
+    Ok(sampler.sample(n, seed))
 }
 
 #[cfg(test)]

@@ -31,11 +31,10 @@ pub struct Closest {
 }
 
 /// Checks that every query is finite.
+/// Queries must be finite and within the safe coordinate range
+/// ([`crate::geometry::range::check_queries`]).
 pub(crate) fn check_finite(points: &[Point3<f64>]) -> Result<()> {
-    match points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite())) {
-        Some(index) => Err(MeshError::NonFiniteQuery { index }),
-        None => Ok(()),
-    }
+    crate::geometry::range::check_queries(points)
 }
 
 /// Reusable traversal stack of the closest-point queries, for callers that issue many single

@@ -231,6 +231,23 @@ impl KdTree {
         Ok(out)
     }
 
+    /// [`KdTree::in_radius`] into caller scratch: `out` is cleared and filled, so a loop over
+    /// many queries allocates once.
+    ///
+    /// # Errors
+    /// As [`KdTree::in_radius`].
+    pub fn in_radius_with(
+        &self,
+        q: &Point3<f64>,
+        radius: f64,
+        out: &mut Vec<Neighbour>,
+    ) -> Result<()> {
+        check_finite(std::slice::from_ref(q))?;
+        check_radius("radius", radius)?;
+        self.radius(&[q.x, q.y, q.z], radius * radius, out);
+        Ok(())
+    }
+
     /// [`KdTree::in_radius`] for many queries, in parallel, in input order.
     ///
     /// # Errors

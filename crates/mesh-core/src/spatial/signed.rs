@@ -49,7 +49,9 @@ impl SignedDistance {
     /// ```
     ///
     /// # Errors
-    /// [`MeshError::NotClosed`] unless every edge has exactly two faces.
+    /// [`MeshError::NotClosed`] unless every edge has exactly two faces;
+    /// [`MeshError::InconsistentOrientation`] naming the edges both of whose faces traverse them
+    /// the same way (re-orient with [`crate::topology::reorient`] first).
     pub fn new(mesh: &TriMesh) -> Result<Self> {
         let edges = mesh.edges();
         let boundary_edges = (0..edges.len()).filter(|&e| edges.valence(e) < 2).count();
@@ -57,6 +59,9 @@ impl SignedDistance {
         if boundary_edges + non_manifold_edges > 0 {
             return Err(MeshError::NotClosed { boundary_edges, non_manifold_edges });
         }
+        // The pseudo-normals' sign follows the faces: one flipped face flips the sign around
+        // it, so a misoriented mesh is refused (naming its edges) rather than answered wrongly.
+        mesh.halfedges()?;
         let face_normals = crate::geometry::face_normals(mesh);
         let edge_normals: Vec<Vector3<f64>> = (0..edges.len())
             .into_par_iter()

@@ -16,7 +16,7 @@
 //! `intrinsic_delaunay_cotmatrix` keeps boundary edges unflipped and differs there.
 //!
 //! Requirements: edge-manifold (every edge has one or two faces) and consistently oriented
-//! input, else [`OperatorsError::NotEdgeManifold`] / [`OperatorsError::NotOriented`]
+//! input, else [`OperatorsError::NotEdgeManifold`] / [`OperatorsError::InconsistentOrientation`]
 //! (`robust_laplacian` handles those with a tufted cover, not implemented here). Zero-length
 //! edges are rejected as degenerate faces; zero-area faces with positive edge lengths are flipped
 //! away when possible, and an error names any that survive.
@@ -129,7 +129,7 @@ impl Triangulation {
             .map(|e| edges.vertices()[e])
             .collect();
         if !flipped.is_empty() {
-            return Err(OperatorsError::NotOriented { edges: flipped });
+            return Err(OperatorsError::InconsistentOrientation { edges: flipped });
         }
         let pos = mesh.positions();
         let lengths: Vec<[f64; 3]> = faces
@@ -299,7 +299,7 @@ impl Triangulation {
 /// ```
 ///
 /// # Errors
-/// [`OperatorsError::NotEdgeManifold`], [`OperatorsError::NotOriented`],
+/// [`OperatorsError::NotEdgeManifold`], [`OperatorsError::InconsistentOrientation`],
 /// [`OperatorsError::DegenerateFaces`] (zero-length edges, or zero-area faces left after
 /// flipping), [`OperatorsError::NoConvergence`] (a rounding cycle; not observed).
 pub fn intrinsic_delaunay_laplacian(mesh: &TriMesh) -> Result<IntrinsicDelaunay> {
@@ -429,7 +429,7 @@ mod tests {
         let m = TriMesh::new(p, vec![[0, 1, 2], [0, 1, 3]]).unwrap();
         assert!(matches!(
             intrinsic_delaunay_laplacian(&m),
-            Err(OperatorsError::NotOriented { .. })
+            Err(OperatorsError::InconsistentOrientation { .. })
         ));
     }
 }
