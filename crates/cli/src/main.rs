@@ -11,7 +11,9 @@ mod cmd;
 mod error;
 mod input;
 mod orient;
+mod output;
 mod report;
+mod texture;
 
 use clap::{Parser, Subcommand};
 

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use meridian_mesh_core::geometry::transform_isometry;
 use meridian_mesh_core::io::points::write_points;
-use meridian_mesh_core::{io, memory};
+use meridian_mesh_core::memory;
 use meridian_registration::{IcpParams, Method, Registration, Sampling, Source, Target, register};
 use serde::Serialize;
 
@@ -96,7 +96,9 @@ pub fn run(args: &Args) -> CliResult {
     let transform: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
     if let Some(out) = &args.out {
         match &source_in {
-            Shape::Mesh(mesh) => io::write(out, &transform_isometry(mesh, &r.transform)?)?,
+            Shape::Mesh(mesh) => {
+                crate::output::write_mesh(out, &transform_isometry(mesh, &r.transform)?)?
+            }
             Shape::Cloud(cloud) => write_points(out, &cloud.transformed(&r.transform)?)?,
         }
     }
@@ -138,7 +140,7 @@ mod tests {
     #[test]
     fn point_clouds_register_point_to_plane_with_their_normals() {
         let dir = crate::input::test_dir("register-pc");
-        let shape = meridian_registration::synthetic::lumpy(3).unwrap();
+        let shape = meridian_registration::testing::synthetic::lumpy(3).unwrap();
         let n = meridian_mesh_core::geometry::vertex_normals(
             &shape,
             meridian_mesh_core::geometry::NormalWeighting::Area,
