@@ -135,6 +135,22 @@ fn sizes_from_the_user_are_checked_before_allocating() {
     let o = run(&["register", s(&mesh), s(&mesh), "--samples", "1000000000000"]);
     refused(&o, &["lower --samples"]);
     assert!(start.elapsed() < Duration::from_secs(20), "{:?}", start.elapsed());
+    // Exact geodesics cannot count their windows up front: they are checked as they grow.
+    let big = d.join("big.obj");
+    io::write(&big, &shapes::icosphere(5).unwrap()).unwrap();
+    let o = run(&[
+        "geodesic",
+        s(&big),
+        "--source",
+        "0",
+        "--method",
+        "exact",
+        "--out",
+        &out,
+        "--max-memory",
+        "1M",
+    ]);
+    refused(&o, &["exact geodesics", "windows", "--method heat"]);
     // Zero points: refused, not a file the readers then refuse.
     let o = run(&["sample", s(&mesh), "0", "--out", &out]);
     refused(&o, &["at least 1"]);

@@ -67,6 +67,9 @@ pub enum GeodesicsError {
     /// non-manifold input).
     #[error(transparent)]
     Operators(#[from] meridian_operators::OperatorsError),
+    /// A mesh-level failure (the windows of an exact propagation outgrew the memory limit).
+    #[error(transparent)]
+    Mesh(#[from] meridian_mesh_core::MeshError),
     /// A path was asked for a point that no source reaches (another component, or beyond the cutoff).
     #[error("the target is unreachable from the sources")]
     Unreachable,

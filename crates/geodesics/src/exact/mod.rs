@@ -85,7 +85,9 @@ impl ExactGeodesics {
     ///
     /// # Errors
     /// [`GeodesicsError::EmptySources`], out-of-range or invalid points,
-    /// [`GeodesicsError::InvalidParameter`] for a negative or NaN cutoff.
+    /// [`GeodesicsError::InvalidParameter`] for a negative or NaN cutoff;
+    /// [`GeodesicsError::Mesh`] with [`meridian_mesh_core::MeshError::OutOfMemory`] when the
+    /// windows outgrow the memory limit of [`meridian_mesh_core::memory`] (checked as they grow).
     pub fn propagate(&self, sources: &[SurfacePoint], params: &ExactParams) -> Result<ExactField> {
         self.check_sources(sources)?;
         let cutoff = match params.max_distance {
@@ -107,7 +109,11 @@ impl ExactGeodesics {
                 SurfacePoint::Edge { .. } => unreachable!("normalise turns edge points into faces"),
             }
         }
+        prop.check_memory = true;
         prop.run();
+        if let Some(e) = prop.out_of_memory.take() {
+            return Err(e.into());
+        }
         let Propagation { mut pool, mut dist, nearest, .. } = prop;
         // Slots are recycled, so the pool's length is the most windows alive at any one time.
         let peak_windows = pool.w.len();

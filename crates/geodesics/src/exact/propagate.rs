@@ -24,7 +24,15 @@ pub(crate) struct Propagation<'a> {
     cutoff: f64,
     /// Free each edge's windows once the front has passed it (see `ExactParams::distances_only`).
     distances_only: bool,
+    /// Check the windows' memory against `mesh_core::memory`'s limit as they grow (whole-mesh
+    /// propagations; the hybrid method's narrow bands do not need it).
+    pub check_memory: bool,
+    /// Set when the check stopped the run.
+    pub out_of_memory: Option<meridian_mesh_core::MeshError>,
 }
+
+/// Pops between two memory checks: the windows grow by at most a few per pop.
+const MEMORY_CHECK_EVERY: usize = 1 << 16;
 
 impl<'a> Propagation<'a> {
     pub fn new(surf: &'a Surface, n_vertices: usize, cutoff: f64, distances_only: bool) -> Self {
@@ -37,7 +45,22 @@ impl<'a> Propagation<'a> {
             heap: RadixHeap::new(),
             cutoff,
             distances_only,
+            check_memory: false,
+            out_of_memory: None,
         }
+    }
+
+    /// `Err` once the windows (with their heap entries) exceed the memory limit. Windows cannot
+    /// be counted before the run (their number depends on the geometry, from `O(V)` to
+    /// `O(V²)`), so the check follows their growth instead.
+    fn memory_check(&self) -> meridian_mesh_core::Result<()> {
+        let n = self.pool.w.len();
+        meridian_mesh_core::memory::MemoryNeed::new(
+            format!("exact geodesics (at {n} windows and growing)"),
+            "use --method heat or hybrid (or a coarser mesh)",
+        )
+        .items(n as u128, std::mem::size_of::<super::window::Window>() + 32)
+        .check()
     }
 
     /// A source (or pseudo-source) at vertex `v` at distance `d`, spreading whatever its type.
@@ -89,9 +112,17 @@ impl<'a> Propagation<'a> {
 
     /// Runs the propagation until the heap is empty or the cutoff is reached.
     pub fn run(&mut self) {
+        let mut pops = 0usize;
         while let Some((popped, tag, generation)) = self.heap.pop() {
             if popped > self.cutoff {
                 break;
+            }
+            pops += 1;
+            if self.check_memory && pops % MEMORY_CHECK_EVERY == 0 {
+                if let Err(e) = self.memory_check() {
+                    self.out_of_memory = Some(e);
+                    return;
+                }
             }
             if tag & VERTEX_BIT != 0 {
                 // Spread again only for a material improvement over the last spread; the entry
