@@ -32,7 +32,11 @@ pub enum GeodesicsError {
         n_edges: usize,
     },
     /// Barycentric coordinates that are not finite, negative or do not sum to one.
-    #[error("point in face {face} has invalid barycentric coordinates {bary:?}")]
+    #[error(
+        "the point in face {face} has barycentric coordinates {}, {}, {}; they must be finite, \
+         non-negative and sum to 1",
+        bary[0], bary[1], bary[2]
+    )]
     InvalidBarycentric {
         /// The face.
         face: u32,
@@ -63,6 +67,9 @@ pub enum GeodesicsError {
     /// non-manifold input).
     #[error(transparent)]
     Operators(#[from] meridian_operators::OperatorsError),
+    /// A mesh-level failure (the windows of an exact propagation outgrew the memory limit).
+    #[error(transparent)]
+    Mesh(#[from] meridian_mesh_core::MeshError),
     /// A path was asked for a point that no source reaches (another component, or beyond the cutoff).
     #[error("the target is unreachable from the sources")]
     Unreachable,

@@ -167,7 +167,7 @@ fn bbw_refuses_bad_values() {
     let big = Mat::from_fn(2, 1, |_, _| 1.5);
     assert!(matches!(
         bounded_biharmonic_weights(&grid, &[0, 4], big.as_ref(), &p),
-        Err(DeformError::InvalidParameter(_))
+        Err(DeformError::InvalidParameter { .. })
     ));
     assert!(matches!(
         bounded_biharmonic_weights(&grid, &[0, 99], two.as_ref(), &p),
