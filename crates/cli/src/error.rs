@@ -59,12 +59,28 @@ pub enum CliError {
     /// A command-line value is unusable (the message names the option and what to change).
     #[error("{0}")]
     Usage(String),
+    /// ICP stopped at its iteration cap: the results were written and printed, and the exit
+    /// status is [`EXIT_NOT_CONVERGED`] so scripts can tell.
+    #[error("{0}")]
+    NotConverged(String),
     /// Serialising a report failed (not expected for our plain data).
     #[error("could not serialise the report: {0}")]
     Json(String),
 }
 
+/// Exit status of `meridian register` when ICP did not converge (its results are still written).
+pub const EXIT_NOT_CONVERGED: i32 = 3;
+
 impl CliError {
+    /// The process exit status for this error: [`EXIT_NOT_CONVERGED`] for a registration that
+    /// did not converge, 1 for every other failure.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Self::NotConverged(_) => EXIT_NOT_CONVERGED,
+            _ => 1,
+        }
+    }
+
     /// Wraps an algorithm error raised in a demo step.
     pub fn demo<E: std::fmt::Display>(step: &'static str) -> impl FnOnce(E) -> Self {
         move |e| Self::Demo { step, message: e.to_string() }

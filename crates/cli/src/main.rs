@@ -9,6 +9,7 @@
 mod cmd;
 mod error;
 mod input;
+mod matrix;
 mod output;
 mod report;
 mod texture;
@@ -56,6 +57,8 @@ enum Command {
     Reconstruct(cmd::reconstruct::Args),
     /// Deform a mesh by moving handle vertices (harmonic, biharmonic, triharmonic, ARAP).
     Deform(cmd::deform::Args),
+    /// Apply a 4×4 matrix, or a scale, rotation and translation, to a mesh or a point cloud.
+    Transform(cmd::transform::Args),
 }
 
 fn main() {
@@ -76,9 +79,10 @@ fn main() {
         Command::Normals(args) => cmd::normals::run(&args),
         Command::Reconstruct(args) => cmd::reconstruct::run(&args),
         Command::Deform(args) => cmd::deform::run(&args),
+        Command::Transform(args) => cmd::transform::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");
-        std::process::exit(1);
+        std::process::exit(e.exit_code());
     }
 }

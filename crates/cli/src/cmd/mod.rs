@@ -15,3 +15,4 @@ pub mod reconstruct;
 pub mod register;
 pub mod sample;
 pub mod sdf;
+pub mod transform;

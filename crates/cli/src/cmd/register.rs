@@ -1,5 +1,17 @@
-//! `meridian register SOURCE TARGET [--method point|plane] [--samples N] [--seed S] [--out MOVED]
-//! [--json]`: rigid ICP registration of SOURCE onto TARGET.
+//! `meridian register SOURCE TARGET [--method point|plane] [--samples N] [--seed S]
+//! [--multi-start] [--max-distance D] [--trim F] [--kernel huber|tukey [--kernel-scale S]]
+//! [--init T.json] [--iterations N] [--out MOVED] [--json]`: rigid ICP registration of SOURCE
+//! onto TARGET.
+//!
+//! `--multi-start` tries the 24 rotations of the cube about the centroids (after `--init`) for
+//! starts far off (more than ~60°), `--max-distance` ignores pairs farther apart, `--trim`
+//! rejects that fraction of the farthest pairs every iteration, `--kernel` reweights residuals
+//! (scale `--kernel-scale`, default 1% of the target's bounding-box diagonal), `--init` starts
+//! from a rigid 4 × 4 matrix file (the `--json` output of a previous run works as it is).
+//!
+//! Exit status: 0 when ICP converged, 3 (`EXIT_NOT_CONVERGED`) when it stopped at its iteration
+//! cap (the results are still written and printed; `--json` has `"converged": false` and a
+//! `"reason"`), 1 for errors.
 //!
 //! Either input is a mesh (a file with faces: SOURCE is sampled uniformly by area, TARGET is
 //! queried by closest point on its triangles) or a point cloud (`.ply`/`.obj` without faces,
@@ -11,13 +23,21 @@
 
 use std::path::{Path, PathBuf};
 
-use meridian_mesh_core::geometry::transform_isometry;
+use meridian_mesh_core::geometry::{bounding_box, transform_isometry};
 use meridian_mesh_core::io::points::write_points;
-use meridian_registration::{IcpParams, Method, Registration, Sampling, Source, Target, register};
+use meridian_mesh_core::nalgebra::Isometry3;
+use meridian_registration::{
+    IcpParams, Kernel, Method, Registration, Sampling, Source, Target, register,
+    register_multistart,
+};
 use serde::Serialize;
 
 use crate::error::{CliError, CliResult};
 use crate::input::{Shape, read_shape};
+use crate::matrix::{read_matrix, rigid};
+
+/// Iterations of each of the 24 short runs of `--multi-start` before the best is finished.
+const PROBE_ITERATIONS: usize = 20;
 
 /// The error measure.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -26,6 +46,15 @@ pub enum MethodArg {
     Point,
     /// Point-to-plane (Chen and Medioni).
     Plane,
+}
+
+/// `--kernel` values.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum KernelArg {
+    /// Huber: weight 1 up to the scale, `scale/|r|` beyond.
+    Huber,
+    /// Tukey's biweight: zero weight beyond the scale.
+    Tukey,
 }
 
 /// Arguments of `meridian register`.
@@ -44,6 +73,27 @@ pub struct Args {
     /// Seed of the samples.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Try the 24 cube rotations about the centroids and finish the best (large misalignment).
+    #[arg(long)]
+    pub multi_start: bool,
+    /// Ignore pairs farther apart than this (units of the input).
+    #[arg(long)]
+    pub max_distance: Option<f64>,
+    /// Reject this fraction of the farthest pairs every iteration (trimmed ICP), in [0, 1).
+    #[arg(long)]
+    pub trim: Option<f64>,
+    /// Robust kernel on the residuals.
+    #[arg(long, value_enum)]
+    pub kernel: Option<KernelArg>,
+    /// Scale of the kernel (default: 1% of the target's bounding-box diagonal).
+    #[arg(long, requires = "kernel")]
+    pub kernel_scale: Option<f64>,
+    /// Start from this rigid 4 × 4 matrix (JSON rows, or the `--json` output of a registration).
+    #[arg(long, value_name = "T.json")]
+    pub init: Option<PathBuf>,
+    /// Iteration cap.
+    #[arg(long, default_value_t = 100)]
+    pub iterations: usize,
     /// Write the moved SOURCE here.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -64,6 +114,10 @@ struct Output<'a> {
     degenerate: bool,
     method: Method,
     source_points: usize,
+    /// Why ICP did not converge (`null` when it did).
+    reason: Option<String>,
+    /// The winning start of `--multi-start` (index into the 24 cube rotations).
+    multi_start: Option<usize>,
 }
 
 /// Runs the command.
@@ -78,13 +132,49 @@ pub fn run(args: &Args) -> CliResult {
         Shape::Cloud(c) => Source::cloud(c.positions().to_vec()),
     }
     .map_err(named(&args.source))?;
-    let target = match read_shape(&args.target)? {
-        Shape::Mesh(m) => Target::mesh(&m),
-        Shape::Cloud(c) => Target::cloud(c.positions().to_vec(), c.normals().map(<[_]>::to_vec)),
-    }
-    .map_err(named(&args.target))?;
-    let opts = IcpParams { method, seed: args.seed, ..IcpParams::default() };
-    let r = register(&source, &target, &opts).map_err(named(&args.source))?;
+    let target_in = read_shape(&args.target)?;
+    let (target, diagonal) = match &target_in {
+        Shape::Mesh(m) => (Target::mesh(m), bounding_box(m).diagonal()),
+        Shape::Cloud(c) => (
+            Target::cloud(c.positions().to_vec(), c.normals().map(<[_]>::to_vec)),
+            c.bounding_box().diagonal(),
+        ),
+    };
+    let target = target.map_err(named(&args.target))?;
+    let initial = match &args.init {
+        Some(p) => rigid(&read_matrix(p)?, &format!("--init {}", p.display()))?,
+        None => Isometry3::identity(),
+    };
+    let scale = args.kernel_scale.unwrap_or(0.01 * diagonal);
+    let opts = IcpParams {
+        method,
+        seed: args.seed,
+        max_iterations: args.iterations,
+        max_correspondence_distance: args.max_distance.unwrap_or(f64::INFINITY),
+        trim_fraction: args.trim.unwrap_or(0.0),
+        kernel: match args.kernel {
+            None => Kernel::L2,
+            Some(KernelArg::Huber) => Kernel::Huber(scale),
+            Some(KernelArg::Tukey) => Kernel::Tukey(scale),
+        },
+        initial,
+        ..IcpParams::default()
+    };
+    let (r, start) = if args.multi_start {
+        let m = register_multistart(&source, &target, &opts, PROBE_ITERATIONS)
+            .map_err(named(&args.source))?;
+        (m.best, Some(m.start))
+    } else {
+        (register(&source, &target, &opts).map_err(named(&args.source))?, None)
+    };
+    let reason = (!r.converged).then(|| {
+        format!(
+            "stopped at the iteration cap ({} iterations) before a step fell below the tolerances; \
+             raise --iterations, or try --multi-start (a far start) or --max-distance/--trim \
+             (partial overlap)",
+            r.iterations
+        )
+    });
     let m = r.transform.to_homogeneous();
     let transform: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
     if let Some(out) = &args.out {
@@ -102,6 +192,8 @@ pub fn run(args: &Args) -> CliResult {
             degenerate: r.degenerate(),
             method,
             source_points: source.len(),
+            reason: reason.clone(),
+            multi_start: start,
         };
         println!("{}", serde_json::to_string_pretty(&o).map_err(CliError::json)?);
     } else {
@@ -119,7 +211,14 @@ pub fn run(args: &Args) -> CliResult {
             println!("  {:>14.9} {:>14.9} {:>14.9} {:>14.9}", row[0], row[1], row[2], row[3]);
         }
     }
-    Ok(())
+    match reason {
+        Some(why) => Err(CliError::NotConverged(format!(
+            "{} onto {}: ICP did not converge: {why}",
+            args.source.display(),
+            args.target.display()
+        ))),
+        None => Ok(()),
+    }
 }
 
 #[cfg(test)]
@@ -150,6 +249,13 @@ mod tests {
             method: MethodArg::Plane,
             samples: 1000,
             seed: 0,
+            multi_start: false,
+            max_distance: None,
+            trim: None,
+            kernel: None,
+            kernel_scale: None,
+            init: None,
+            iterations: 100,
             out: Some(out.clone()),
             json: false,
         };
