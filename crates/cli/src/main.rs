@@ -7,6 +7,7 @@
 #![allow(clippy::print_stdout)]
 
 mod cmd;
+mod colors;
 mod error;
 mod input;
 mod matrix;

@@ -27,6 +27,9 @@ pub struct Args {
     /// Output file; its extension chooses the format.
     #[arg(long)]
     pub out: PathBuf,
+    /// Colour range of a `.glb` output (coloured by the mean curvature).
+    #[command(flatten)]
+    pub colors: crate::colors::ColorArgs,
     /// Print the summary (range and mean of each curvature) as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -34,6 +37,7 @@ pub struct Args {
 
 /// Runs `meridian curvature`.
 pub fn run(args: &Args) -> CliResult {
+    let range = args.colors.range()?;
     let mesh = io::read(&args.mesh)?;
     let named = |e: meridian_operators::OperatorsError| CliError::algorithm(&args.mesh)(e);
     let gaussian = curvature::gaussian_curvature(&mesh);
@@ -50,7 +54,8 @@ pub fn run(args: &Args) -> CliResult {
         // The glTF writer colours by the first column: put the mean curvature first.
         columns.swap(0, 1);
     }
-    io::values::write_values(&args.out, &columns, Some(&mesh))?;
+    let baked = io::values::write_values_range(&args.out, &columns, Some(&mesh), range)?;
+    let colour = baked.as_ref().map(|b| crate::colors::describe(columns[0].name, range, b));
     let stats: serde_json::Map<String, serde_json::Value> = columns
         .iter()
         .map(|c| (c.name.to_string(), crate::report::value_stats(c.values)))
@@ -61,6 +66,7 @@ pub fn run(args: &Args) -> CliResult {
             "out": args.out,
             "vertices": mesh.n_vertices(),
             "curvatures": stats,
+            "colormap": colour.as_ref().map(|c| &c.1),
         });
         println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
     } else {
@@ -72,6 +78,9 @@ pub fn run(args: &Args) -> CliResult {
         );
         for (name, s) in &stats {
             println!("{name:<9} min {:>14} max {:>14} mean {:>14}", s["min"], s["max"], s["mean"]);
+        }
+        if let Some((line, _)) = &colour {
+            println!("{line}");
         }
     }
     Ok(())

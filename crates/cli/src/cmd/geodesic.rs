@@ -9,6 +9,7 @@ use meridian_geodesics::{
 };
 use meridian_mesh_core::io::{self, values::Column};
 
+use crate::colors::ColorArgs;
 use crate::error::{CliError, CliResult};
 
 /// Which distance to compute.
@@ -41,13 +42,20 @@ pub struct Args {
     /// The method.
     #[arg(long, value_enum, default_value = "exact")]
     pub method: Method,
-    /// Hybrid only: dihedral angle in degrees above which an edge is a crease (a barrier).
-    #[arg(long, default_value_t = 60.0)]
-    pub crease_angle: f64,
+    /// Hybrid only: dihedral angle in degrees above which an edge is a crease (a barrier;
+    /// default 60).
+    #[arg(long)]
+    pub crease_angle: Option<f64>,
     /// Output file: `.txt`, `.csv`, `.npy`, `.ply` or `.glb` (coloured by distance).
     /// Unreachable vertices get `inf`.
     #[arg(long)]
     pub out: PathBuf,
+    /// Colour range of a `.glb` output.
+    #[command(flatten)]
+    pub colors: ColorArgs,
+    /// Print the summary (distance range, colour map) as one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Parses `F:b0,b1,b2` into a face point (the ranges are checked against the mesh later).
@@ -66,6 +74,13 @@ pub fn parse_face_point(s: &str) -> Result<SurfacePoint, String> {
 
 /// Runs the subcommand.
 pub fn run(args: &Args) -> CliResult {
+    if args.crease_angle.is_some() && !matches!(args.method, Method::Hybrid) {
+        return Err(CliError::Usage(format!(
+            "--crease-angle belongs to --method hybrid; it does nothing with --method {} (drop it or choose hybrid)",
+            format!("{:?}", args.method).to_lowercase()
+        )));
+    }
+    let range = args.colors.range()?;
     let mesh = io::read(&args.mesh)?;
     let in_file = |source: GeodesicsError| CliError::Geodesics { path: args.mesh.clone(), source };
     let sources: Vec<SurfacePoint> = args
@@ -93,11 +108,43 @@ pub fn run(args: &Args) -> CliResult {
             .and_then(|s| s.distance(&sources))
             .map_err(in_file)?,
         Method::Hybrid => {
-            let params = HybridParams { crease_angle: args.crease_angle, ..Default::default() };
+            let params = HybridParams {
+                crease_angle: args.crease_angle.unwrap_or(HybridParams::default().crease_angle),
+                ..Default::default()
+            };
             HybridSolver::new(&mesh, &params).and_then(|s| s.distance(&sources)).map_err(in_file)?
         }
     };
-    io::values::write_values(&args.out, &[Column { name: "distance", values: &d }], Some(&mesh))?;
+    let baked = io::values::write_values_range(
+        &args.out,
+        &[Column { name: "distance", values: &d }],
+        Some(&mesh),
+        range,
+    )?;
+    let colour = baked.as_ref().map(|b| crate::colors::describe("distance", range, b));
+    if args.json {
+        let json = serde_json::json!({
+            "mesh": args.mesh,
+            "method": format!("{:?}", args.method).to_lowercase(),
+            "out": args.out,
+            "distance": crate::report::value_stats(&d),
+            "colormap": colour.map(|c| c.1),
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+    } else {
+        let st = crate::report::value_stats(&d);
+        println!(
+            "{}: {} distances (max {}, {} unreachable); wrote {}",
+            args.mesh.display(),
+            d.len(),
+            st["max"],
+            st["non_finite"],
+            args.out.display()
+        );
+        if let Some((line, _)) = colour {
+            println!("{line}");
+        }
+    }
     Ok(())
 }
 
@@ -123,8 +170,10 @@ mod tests {
             source: vec![0],
             source_point: vec![],
             method: Method::Hybrid,
-            crease_angle: 30.0,
+            crease_angle: Some(30.0),
             out: out.clone(),
+            colors: Default::default(),
+            json: false,
         };
         run(&args).unwrap();
         let text = std::fs::read_to_string(&out).unwrap();
@@ -136,7 +185,7 @@ mod tests {
         assert_eq!(values.len(), cube.n_vertices());
         assert_eq!(values[0], 0.0);
         assert!(values.iter().all(|v| v.is_finite() && *v >= 0.0));
-        args.crease_angle = 200.0;
+        args.crease_angle = Some(200.0);
         assert!(matches!(run(&args), Err(CliError::Geodesics { .. })));
         std::fs::remove_dir_all(&dir).ok();
     }
@@ -163,8 +212,10 @@ mod tests {
             source: vec![],
             source_point: points,
             method,
-            crease_angle: 30.0,
+            crease_angle: Some(30.0),
             out: out.clone(),
+            colors: Default::default(),
+            json: false,
         })?;
         let text = std::fs::read_to_string(&out).map_err(CliError::io(&out))?;
         Ok(text.lines().filter_map(|l| l.trim().parse::<f64>().ok()).collect())

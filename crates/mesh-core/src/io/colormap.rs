@@ -1,8 +1,12 @@
 //! A perceptually ordered colour map (viridis-like) for baking scalars into vertex colours.
 //!
-//! Values map linearly from `[min, max]` of their finite entries to `[0, 1]`, then through a
+//! Values map linearly from a range `[lo, hi]` to `[0, 1]` (clamped), then through a
 //! piecewise-linear map over nine control colours sampled from viridis (dark purple → blue →
-//! green → yellow). A constant field maps to the middle colour; NaN or infinite values get grey.
+//! green → yellow). The range is chosen by [`ColorRange`]: by default the 1st to 99th
+//! percentile of the finite values, so one outlier does not paint everything else one colour
+//! (values beyond it get the end colours and are counted); the full min..max, or a fixed range.
+//! A constant field maps to the middle colour; NaN or infinite values get grey. This is the one
+//! colour code of the workspace: every GLB with baked values goes through [`bake_range`].
 
 /// Nine control colours (sRGB in `[0, 1]`), evenly spaced along the map.
 const TABLE: [[f32; 3]; 9] = [
@@ -38,22 +42,144 @@ pub fn finite_range(values: &[f64]) -> Option<(f64, f64)> {
     })
 }
 
-/// Colours for `values` with the linear range mapping described in the module docs.
-pub fn bake(values: &[f64]) -> Vec<[f32; 4]> {
-    let range = finite_range(values);
-    values
+/// The name of the colour map, for summaries.
+pub const MAP_NAME: &str = "viridis";
+
+/// Which values map onto the two ends of the colour map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ColorRange {
+    /// The finite minimum and maximum.
+    Full,
+    /// The `p`-th and `(100 − p)`-th percentiles of the finite values (linear interpolation
+    /// between ranks, numpy's default), `p` in `[0, 50)`.
+    Clip(f64),
+    /// A fixed `(lo, hi)`, `lo < hi`.
+    Fixed(f64, f64),
+}
+
+impl Default for ColorRange {
+    /// The 1st to 99th percentile.
+    fn default() -> Self {
+        Self::Clip(1.0)
+    }
+}
+
+/// Colours baked by [`bake_range`] and what they mean.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Baked {
+    /// One colour per value.
+    pub colors: Vec<[f32; 4]>,
+    /// The values at the two ends of the map (`None` without finite values).
+    pub range: Option<(f64, f64)>,
+    /// Finite values below and above the range (drawn in the end colours).
+    pub below: usize,
+    /// See `below`.
+    pub above: usize,
+}
+
+/// The `p`-th percentile (`0 ≤ p ≤ 100`) of ascending `sorted` values by linear interpolation
+/// between ranks (numpy's default); `None` when empty.
+pub fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
+    let n = sorted.len();
+    if n == 0 {
+        return None;
+    }
+    let x = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
+    let i = (x.floor() as usize).min(n - 1);
+    let j = (i + 1).min(n - 1);
+    Some(sorted[i] + (x - i as f64) * (sorted[j] - sorted[i]))
+}
+
+/// Colours for `values` over the range `range` chooses (see the module docs).
+///
+/// # Errors
+/// [`MeshError::InvalidArgument`] for a clip percentage outside `[0, 50)` or a fixed range that
+/// is not finite with `lo < hi`.
+pub fn bake_range(values: &[f64], range: ColorRange) -> Result<Baked> {
+    let (lo, hi) = match range {
+        ColorRange::Full => match finite_range(values) {
+            Some(r) => r,
+            None => return Ok(unranged(values)),
+        },
+        ColorRange::Clip(p) => {
+            if !(0.0..50.0).contains(&p) {
+                return Err(MeshError::InvalidArgument(format!(
+                    "colour clip {p}%: give a percentage in [0, 50) cut from each end"
+                )));
+            }
+            let mut sorted: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+            sorted.sort_unstable_by(f64::total_cmp);
+            match (percentile(&sorted, p), percentile(&sorted, 100.0 - p)) {
+                (Some(lo), Some(hi)) => (lo, hi),
+                _ => return Ok(unranged(values)),
+            }
+        }
+        ColorRange::Fixed(lo, hi) => {
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(MeshError::InvalidArgument(format!(
+                    "colour range {lo},{hi}: give finite MIN,MAX with MIN < MAX"
+                )));
+            }
+            (lo, hi)
+        }
+    };
+    let colors = values
         .iter()
-        .map(|&v| match range {
+        .map(|&v| match v {
             _ if !v.is_finite() => NAN_COLOR,
-            Some((lo, hi)) if hi > lo => viridis((v - lo) / (hi - lo)),
+            _ if hi > lo => viridis((v - lo) / (hi - lo)),
             _ => viridis(0.5),
         })
-        .collect()
+        .collect();
+    let finite = || values.iter().filter(|v| v.is_finite());
+    Ok(Baked {
+        colors,
+        range: Some((lo, hi)),
+        below: finite().filter(|&&v| v < lo).count(),
+        above: finite().filter(|&&v| v > hi).count(),
+    })
 }
+
+/// No finite value: everything grey.
+fn unranged(values: &[f64]) -> Baked {
+    Baked { colors: vec![NAN_COLOR; values.len()], range: None, below: 0, above: 0 }
+}
+
+/// Colours for `values` over their full finite min..max ([`ColorRange::Full`]).
+pub fn bake(values: &[f64]) -> Vec<[f32; 4]> {
+    bake_range(values, ColorRange::Full).map(|b| b.colors).unwrap_or_default()
+}
+
+use crate::error::{MeshError, Result};
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn percentiles_and_clipping_ignore_one_outlier() {
+        // 0, 1, …, 100: the 1st and 99th percentiles are exactly 1 and 99.
+        let mut v: Vec<f64> = (0..=100).map(f64::from).collect();
+        let sorted = v.clone();
+        assert_eq!((percentile(&sorted, 1.0), percentile(&sorted, 99.0)), (Some(1.0), Some(99.0)));
+        assert_eq!(percentile(&sorted, 50.0), Some(50.0));
+        assert_eq!(percentile(&[], 50.0), None);
+        v.push(1e9);
+        let clipped = bake_range(&v, ColorRange::default()).unwrap();
+        let (lo, hi) = clipped.range.unwrap();
+        assert!((lo - 1.01).abs() < 1e-9 && (hi - 99.99).abs() < 1e-9, "{lo} {hi}");
+        assert_eq!((clipped.below, clipped.above), (2, 2));
+        // Clipped, the middle value is mid-map; with the full range it is at the dark end.
+        assert_eq!(clipped.colors[50], viridis((50.0 - lo) / (hi - lo)));
+        let full = bake_range(&v, ColorRange::Full).unwrap();
+        assert_eq!(full.range, Some((0.0, 1e9)));
+        assert!(full.colors[50][1] < viridis(0.01)[1]);
+        let fixed = bake_range(&v, ColorRange::Fixed(0.0, 10.0)).unwrap();
+        assert_eq!((fixed.below, fixed.above), (0, 91));
+        assert!(bake_range(&v, ColorRange::Clip(50.0)).is_err());
+        assert!(bake_range(&v, ColorRange::Fixed(1.0, 1.0)).is_err());
+        assert!(bake_range(&[f64::NAN], ColorRange::default()).unwrap().range.is_none());
+    }
 
     #[test]
     fn ends_and_ordering() {

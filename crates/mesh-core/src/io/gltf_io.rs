@@ -254,13 +254,36 @@ fn append<T>(acc: &mut Option<Vec<T>>, values: Option<Vec<T>>, n_new: usize) {
     }
 }
 
-/// Writes a GLB, optionally with `values` (one per vertex) baked into `COLOR_0` by
-/// [`colormap::bake`] (linear from the values' finite min to max).
+/// Writes a GLB, optionally with `values` (one per vertex) baked into `COLOR_0` over the
+/// default [`colormap::ColorRange`] (1st to 99th percentile).
 ///
 /// # Errors
 /// [`MeshError::InvalidArgument`] when `values` has the wrong length.
 pub fn write_glb(mesh: &TriMesh, values: Option<&[f64]>) -> Result<Vec<u8>> {
-    write(mesh, values, true, None)
+    Ok(write_glb_range(mesh, values, colormap::ColorRange::default())?.0)
+}
+
+/// [`write_glb`] over a chosen colour range; also returns what was baked (range, clipped
+/// counts) for the caller to report.
+///
+/// # Errors
+/// As [`write_glb`], and [`colormap::bake_range`]'s for a bad range.
+pub fn write_glb_range(
+    mesh: &TriMesh,
+    values: Option<&[f64]>,
+    range: colormap::ColorRange,
+) -> Result<(Vec<u8>, Option<colormap::Baked>)> {
+    let n = mesh.n_vertices();
+    let baked = match values {
+        Some(v) if v.len() != n => {
+            return Err(MeshError::InvalidArgument(format!("{} values for {n} vertices", v.len())));
+        }
+        Some(v) => Some(colormap::bake_range(v, range)?),
+        None => None,
+    };
+    let colors = baked.as_ref().map(|b| b.colors.clone());
+    let glb = write_colored(mesh, colors, true, None)?;
+    Ok((glb, baked))
 }
 
 /// Writes a seamed mesh: its vertices split at the seams ([`SeamedMesh::split`]), because glTF
@@ -282,7 +305,7 @@ pub(crate) fn write_seamed(
             VertexAttributes { normals: Some(normals), ..split.mesh.attributes().clone() };
         split.mesh.with_vertex_attributes(attributes)?
     };
-    write(&mesh, None, glb, texture)
+    write(&mesh, glb, texture)
 }
 
 /// One vertex attribute of the written primitive: its glTF name, type, packed `f32` data.
@@ -292,21 +315,20 @@ struct Attribute {
     data: Vec<f32>,
 }
 
-pub(crate) fn write(
+pub(crate) fn write(mesh: &TriMesh, glb: bool, texture: Option<&str>) -> Result<Vec<u8>> {
+    write_colored(mesh, None, glb, texture)
+}
+
+/// Writes the mesh with `colors` (baked values) instead of its own colours when given.
+fn write_colored(
     mesh: &TriMesh,
-    values: Option<&[f64]>,
+    colors: Option<Vec<[f32; 4]>>,
     glb: bool,
     texture: Option<&str>,
 ) -> Result<Vec<u8>> {
     let n = mesh.n_vertices();
     let a = mesh.attributes();
-    let colors = match values {
-        Some(v) if v.len() != n => {
-            return Err(MeshError::InvalidArgument(format!("{} values for {n} vertices", v.len())));
-        }
-        Some(v) => Some(colormap::bake(v)),
-        None => a.colors.clone(),
-    };
+    let colors = colors.or_else(|| a.colors.clone());
     let normals = a.normals.clone().unwrap_or_else(|| {
         crate::geometry::vertex_normals(mesh, crate::geometry::NormalWeighting::Area)
     });

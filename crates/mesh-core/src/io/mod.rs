@@ -38,7 +38,7 @@ use crate::error::{MeshError, Result};
 use crate::mesh::{TriMesh, VertexAttributes};
 use crate::seamed::{CornerAttribute, SeamedMesh};
 
-pub use gltf_io::write_glb;
+pub use gltf_io::{write_glb, write_glb_range};
 pub use ply::PlyWriteOptions;
 
 /// A mesh file format.
@@ -182,8 +182,8 @@ pub fn write_bytes(mesh: &TriMesh, format: Format) -> Result<Vec<u8>> {
         Format::Ply => ply::write(&mut out, mesh, &PlyWriteOptions::default())?,
         Format::Off => off::write(&mut out, mesh),
         Format::Stl => stl::write(&mut out, mesh),
-        Format::Gltf => return gltf_io::write(mesh, None, false, None),
-        Format::Glb => return gltf_io::write(mesh, None, true, None),
+        Format::Gltf => return gltf_io::write(mesh, false, None),
+        Format::Glb => return gltf_io::write(mesh, true, None),
     }
     Ok(out)
 }

@@ -6,11 +6,13 @@
 //! - `.npy`: `<f8`, shape `(n,)` for one column, `(n, k)` for k columns;
 //! - `.ply`: the mesh with each column as a `double` vertex property (needs per-vertex values);
 //! - `.glb`: the mesh with the first column baked into vertex colours by
-//!   [`super::colormap::bake`] (per-vertex values).
+//!   [`super::colormap::bake_range`] (per-vertex values; by default over the 1st to 99th
+//!   percentile, [`write_values_range`] chooses the range and reports it).
 
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::colormap::{Baked, ColorRange};
 use super::npy::{NpyArray, NpyData};
 use super::ply::{PlyWriteOptions, write_ply};
 use crate::error::{MeshError, Result};
@@ -35,9 +37,25 @@ pub fn write_values(
     columns: &[Column<'_>],
     mesh: Option<&TriMesh>,
 ) -> Result<()> {
+    write_values_range(path, columns, mesh, ColorRange::default()).map(|_| ())
+}
+
+/// [`write_values`] with the colour range of a `.glb`; returns what was baked there (`None` for
+/// other formats).
+///
+/// # Errors
+/// As [`write_values`], and [`super::colormap::bake_range`]'s for a bad range.
+pub fn write_values_range(
+    path: impl AsRef<Path>,
+    columns: &[Column<'_>],
+    mesh: Option<&TriMesh>,
+    range: ColorRange,
+) -> Result<Option<Baked>> {
     let path = path.as_ref();
-    let bytes = encode_values(path, columns, mesh)?;
-    std::fs::write(path, bytes).map_err(|source| MeshError::Io { path: path.to_path_buf(), source })
+    let (bytes, baked) = encode_values_range(path, columns, mesh, range)?;
+    std::fs::write(path, bytes)
+        .map_err(|source| MeshError::Io { path: path.to_path_buf(), source })?;
+    Ok(baked)
 }
 
 /// Encodes the values as [`write_values`] would write them to `path`.
@@ -49,6 +67,19 @@ pub fn encode_values(
     columns: &[Column<'_>],
     mesh: Option<&TriMesh>,
 ) -> Result<Vec<u8>> {
+    Ok(encode_values_range(path, columns, mesh, ColorRange::default())?.0)
+}
+
+/// [`encode_values`] with the colour range of a `.glb`, and what was baked.
+///
+/// # Errors
+/// As [`write_values_range`], except I/O.
+pub fn encode_values_range(
+    path: &Path,
+    columns: &[Column<'_>],
+    mesh: Option<&TriMesh>,
+    range: ColorRange,
+) -> Result<(Vec<u8>, Option<Baked>)> {
     let Some(first) = columns.first() else {
         return Err(MeshError::InvalidArgument("no columns to write".into()));
     };
@@ -90,20 +121,21 @@ pub fn encode_values(
                 }
                 s.push('\n');
             }
-            Ok(s.into_bytes())
+            Ok((s.into_bytes(), None))
         }
         Some("npy") => {
             let k = columns.len();
             let shape = if k == 1 { vec![n] } else { vec![n, k] };
             let data = (0..n * k).map(|i| columns[i % k].values[i / k]).collect();
-            Ok(NpyArray { shape, data: NpyData::F64(data) }.to_bytes())
+            Ok((NpyArray { shape, data: NpyData::F64(data) }.to_bytes(), None))
         }
         Some("ply") => {
             let m = per_vertex()?;
             let extra = columns.iter().map(|c| (c.name.to_string(), c.values.to_vec())).collect();
-            write_ply(m, &PlyWriteOptions { ascii: false, extra, ..Default::default() })
+            let opt = PlyWriteOptions { ascii: false, extra, ..Default::default() };
+            Ok((write_ply(m, &opt)?, None))
         }
-        Some("glb") => super::write_glb(per_vertex()?, Some(first.values)),
+        Some("glb") => super::write_glb_range(per_vertex()?, Some(first.values), range),
         _ => Err(MeshError::UnsupportedFormat {
             path: path.to_path_buf(),
             message: "values go to .txt .csv .npy .ply or .glb".into(),
