@@ -8,8 +8,10 @@
 
 mod args;
 mod cmd;
+mod colors;
 mod error;
 mod input;
+mod matrix;
 mod orient;
 mod output;
 mod report;
@@ -69,6 +71,8 @@ enum Command {
     Deform(cmd::deform::Args),
     /// Pose a mesh by a skeleton: bone weights (bounded biharmonic, harmonic), LBS or DQS.
     Skin(cmd::skin::Args),
+    /// Apply a 4×4 matrix, or a scale, rotation and translation, to a mesh or a point cloud.
+    Transform(cmd::transform::Args),
 }
 
 fn main() {
@@ -94,9 +98,10 @@ fn main() {
         Command::Reconstruct(args) => cmd::reconstruct::run(&args),
         Command::Deform(args) => cmd::deform::run(&args),
         Command::Skin(args) => cmd::skin::run(&args),
+        Command::Transform(args) => cmd::transform::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");
-        std::process::exit(1);
+        std::process::exit(e.exit_code());
     }
 }

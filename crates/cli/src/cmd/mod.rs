@@ -16,3 +16,4 @@ pub mod register;
 pub mod sample;
 pub mod sdf;
 pub mod skin;
+pub mod transform;
