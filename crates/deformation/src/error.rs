@@ -139,7 +139,7 @@ pub enum DeformError {
     /// Two inputs disagree in size (weights and vertices, transforms and bones, cage and its
     /// deformed copy).
     #[error("{what}: expected {expected}, got {got}")]
-    SizeMismatch {
+    LengthMismatch {
         /// What was counted.
         what: &'static str,
         /// The count the other input implies.

@@ -16,6 +16,10 @@
 //! - [`cage`]: mean value coordinates of a closed triangle cage (Ju et al. 2005) and the cage
 //!   deformation they give.
 //!
+//! The fixtures of the tests, the benches and `meridian demo` (the validation's handle rule, the
+//! bent bar) are in the `testing` module behind the `testing` feature; they are not part of the
+//! library API.
+//!
 //! Not built yet (issue 20): harmonic cage coordinates, libigl's `biharmonic_coordinates`.
 //!
 //! ```
@@ -40,12 +44,13 @@
 
 pub mod arap;
 pub mod cage;
-pub mod demo;
 pub mod error;
 pub mod handles;
 pub mod harmonic;
 pub mod skinning;
 mod sparse;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 
 pub use arap::{Acceleration, ArapEnergy, ArapParams, ArapResult, ArapSolver};
 pub use error::{DeformError, Result};

@@ -57,7 +57,7 @@ pub enum FairingError {
     },
     /// A per-vertex input has the wrong length.
     #[error("{what} has {got} entries, expected one per vertex ({expected})")]
-    Length {
+    LengthMismatch {
         /// Which input.
         what: &'static str,
         /// Expected length (the vertex count).

@@ -78,7 +78,7 @@ impl SignalSmoother {
     /// ```
     ///
     /// # Errors
-    /// [`FairingError::Length`] for a wrong length, [`FairingError::NonFiniteSignal`] for NaN or
+    /// [`FairingError::LengthMismatch`] for a wrong length, [`FairingError::NonFiniteSignal`] for NaN or
     /// infinite values.
     pub fn smooth(&self, signal: &[f64]) -> Result<Vec<f64>> {
         self.check(signal.len(), signal.iter().position(|v| !v.is_finite()))?;
@@ -100,7 +100,11 @@ impl SignalSmoother {
 
     fn check(&self, len: usize, bad: Option<usize>) -> Result<()> {
         if len != self.n {
-            return Err(FairingError::Length { what: "the signal", expected: self.n, got: len });
+            return Err(FairingError::LengthMismatch {
+                what: "the signal",
+                expected: self.n,
+                got: len,
+            });
         }
         match bad {
             Some(vertex) => Err(FairingError::NonFiniteSignal { vertex }),
@@ -153,7 +157,7 @@ mod tests {
         let mut f = vec![0.0; s.n_vertices()];
         f[3] = f64::NAN;
         assert!(matches!(sm.smooth(&f), Err(FairingError::NonFiniteSignal { vertex: 3 })));
-        assert!(matches!(sm.smooth(&[1.0]), Err(FairingError::Length { .. })));
+        assert!(matches!(sm.smooth(&[1.0]), Err(FairingError::LengthMismatch { .. })));
         assert!(matches!(
             SignalSmoother::new(
                 &s,

@@ -46,10 +46,10 @@ pub enum InsideOutsideError {
         index: usize,
     },
     /// A per-point array has the wrong length.
-    #[error("{name} has {got} entries, expected {expected} (one per point)")]
+    #[error("{what} has {got} entries, expected {expected} (one per point)")]
     LengthMismatch {
         /// Which array ("normals", "areas").
-        name: &'static str,
+        what: &'static str,
         /// Expected length (the point count).
         expected: usize,
         /// Actual length.

@@ -101,7 +101,7 @@ fn bad_input_is_typed() {
     let n = vec![nalgebra::Vector3::x(); 2];
     assert!(matches!(
         OrientedPoints::new(p, Some(n), None),
-        Err(InsideOutsideError::LengthMismatch { name: "normals", expected: 3, got: 2 })
+        Err(InsideOutsideError::LengthMismatch { what: "normals", expected: 3, got: 2 })
     ));
     let f = FastWindingNumber::new(&s, &FastParams::default()).expect("fwn");
     assert!(matches!(

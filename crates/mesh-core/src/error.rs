@@ -38,11 +38,12 @@ pub enum MeshError {
         /// The repeated vertex.
         vertex: u32,
     },
-    /// A per-vertex attribute array has the wrong length.
-    #[error("attribute `{name}` has {got} entries, expected {expected}")]
-    AttributeLength {
-        /// Name of the attribute.
-        name: &'static str,
+    /// An array has the wrong length (a per-vertex attribute, per-point normals, new positions).
+    /// Every crate names this condition `LengthMismatch { what, expected, got }`.
+    #[error("`{what}` has {got} entries, expected {expected}")]
+    LengthMismatch {
+        /// Which array (the attribute's name).
+        what: &'static str,
         /// Expected length (the vertex count).
         expected: usize,
         /// Actual length.

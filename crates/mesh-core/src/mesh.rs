@@ -24,7 +24,9 @@ pub struct VertexAttributes {
 impl VertexAttributes {
     fn check(&self, n: usize) -> Result<()> {
         let check = |name, got: Option<usize>| match got {
-            Some(got) if got != n => Err(MeshError::AttributeLength { name, expected: n, got }),
+            Some(got) if got != n => {
+                Err(MeshError::LengthMismatch { what: name, expected: n, got })
+            }
             _ => Ok(()),
         };
         check("normals", self.normals.as_ref().map(Vec::len))?;
@@ -97,7 +99,7 @@ impl TriMesh {
     /// Builds a mesh with per-vertex attributes.
     ///
     /// # Errors
-    /// As [`TriMesh::new`], plus [`MeshError::AttributeLength`].
+    /// As [`TriMesh::new`], plus [`MeshError::LengthMismatch`].
     pub fn with_attributes(
         positions: Vec<Point3<f64>>,
         faces: Vec<[u32; 3]>,
@@ -117,11 +119,11 @@ impl TriMesh {
     /// The same connectivity with new positions; cached connectivity is kept.
     ///
     /// # Errors
-    /// [`MeshError::AttributeLength`] when the count differs, [`MeshError::NonFinitePosition`].
+    /// [`MeshError::LengthMismatch`] when the count differs, [`MeshError::NonFinitePosition`].
     pub fn with_positions(&self, positions: Vec<Point3<f64>>) -> Result<Self> {
         if positions.len() != self.positions.len() {
-            return Err(MeshError::AttributeLength {
-                name: "positions",
+            return Err(MeshError::LengthMismatch {
+                what: "positions",
                 expected: self.positions.len(),
                 got: positions.len(),
             });
@@ -133,7 +135,7 @@ impl TriMesh {
     /// The same mesh with other attributes.
     ///
     /// # Errors
-    /// [`MeshError::AttributeLength`].
+    /// [`MeshError::LengthMismatch`].
     pub fn with_vertex_attributes(&self, attributes: VertexAttributes) -> Result<Self> {
         attributes.check(self.positions.len())?;
         Ok(Self { attributes: Arc::new(attributes), ..self.clone() })
@@ -305,7 +307,7 @@ mod tests {
         let attrs = VertexAttributes { uvs: Some(vec![[0.0, 0.0]]), ..Default::default() };
         assert!(matches!(
             TriMesh::with_attributes(p, f, attrs),
-            Err(MeshError::AttributeLength { name: "uvs", expected: 3, got: 1 })
+            Err(MeshError::LengthMismatch { what: "uvs", expected: 3, got: 1 })
         ));
     }
 }

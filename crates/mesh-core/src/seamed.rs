@@ -142,7 +142,7 @@ impl SeamedMesh {
     /// Combines a welded mesh with its per-corner attributes.
     ///
     /// # Errors
-    /// [`MeshError::AttributeLength`] when an attribute does not have one index triple per face.
+    /// [`MeshError::LengthMismatch`] when an attribute does not have one index triple per face.
     pub fn new(
         mesh: TriMesh,
         uvs: Option<CornerAttribute<[f64; 2]>>,
@@ -150,7 +150,7 @@ impl SeamedMesh {
     ) -> Result<Self> {
         let check = |name, got: Option<usize>| match got {
             Some(got) if got != mesh.n_faces() => {
-                Err(MeshError::AttributeLength { name, expected: mesh.n_faces(), got })
+                Err(MeshError::LengthMismatch { what: name, expected: mesh.n_faces(), got })
             }
             _ => Ok(()),
         };
@@ -391,7 +391,7 @@ mod tests {
         let short = CornerAttribute::new(vec![[0.0, 0.0]], vec![[0, 0, 0]]).unwrap();
         assert!(matches!(
             SeamedMesh::new(mesh, Some(short), None),
-            Err(MeshError::AttributeLength { name: "corner uvs", .. })
+            Err(MeshError::LengthMismatch { what: "corner uvs", .. })
         ));
     }
 }

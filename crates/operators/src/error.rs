@@ -55,9 +55,9 @@ pub enum OperatorsError {
         /// What revealed it.
         reason: String,
     },
-    /// Array or matrix dimensions do not match.
-    #[error("dimension mismatch for {what}: expected {expected}, got {got}")]
-    DimensionMismatch {
+    /// Array or matrix dimensions do not match (the name every crate gives a wrong length).
+    #[error("{what}: expected {expected}, got {got}")]
+    LengthMismatch {
         /// What was checked.
         what: &'static str,
         /// Expected size.

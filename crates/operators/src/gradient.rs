@@ -113,7 +113,7 @@ pub fn gradient_matrix_with(mesh: &TriMesh, degenerate: Degenerate) -> Result<Sp
 /// Per-face gradient of a per-vertex function `u`.
 ///
 /// # Errors
-/// [`OperatorsError::DimensionMismatch`] unless `u` has one value per vertex;
+/// [`OperatorsError::LengthMismatch`] unless `u` has one value per vertex;
 /// [`OperatorsError::DegenerateFaces`].
 pub fn face_gradient(mesh: &TriMesh, u: &[f64]) -> Result<Vec<Vector3<f64>>> {
     check_len("per-vertex function", mesh.n_vertices(), u.len())?;
@@ -141,7 +141,7 @@ pub fn face_gradient(mesh: &TriMesh, u: &[f64]) -> Result<Vec<Vector3<f64>>> {
 /// ```
 ///
 /// # Errors
-/// [`OperatorsError::DimensionMismatch`] unless `field` has one vector per face;
+/// [`OperatorsError::LengthMismatch`] unless `field` has one vector per face;
 /// [`OperatorsError::NonFinite`]; [`OperatorsError::DegenerateFaces`].
 pub fn divergence(mesh: &TriMesh, field: &[Vector3<f64>]) -> Result<Vec<f64>> {
     check_len("per-face vector field", mesh.n_faces(), field.len())?;
@@ -162,6 +162,6 @@ pub(crate) fn check_len(what: &'static str, expected: usize, got: usize) -> Resu
     if expected == got {
         Ok(())
     } else {
-        Err(OperatorsError::DimensionMismatch { what, expected, got })
+        Err(OperatorsError::LengthMismatch { what, expected, got })
     }
 }

@@ -38,12 +38,14 @@ pub enum ReconstructionError {
     #[error("the point cloud has no normals: estimate them (PCA) and orient them first")]
     MissingNormals,
     /// Normals and points differ in number.
-    #[error("{normals} normals for {points} points")]
+    #[error("{what} has {got} entries, expected {expected} (one per point)")]
     LengthMismatch {
-        /// Points.
-        points: usize,
-        /// Normals.
-        normals: usize,
+        /// Which array (`normals`).
+        what: &'static str,
+        /// Expected length (the point count).
+        expected: usize,
+        /// Actual length.
+        got: usize,
     },
     /// The points span no volume (all on one point, a line or a plane) where one is needed.
     #[error("the points are degenerate: {0}")]

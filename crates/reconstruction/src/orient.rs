@@ -67,8 +67,9 @@ pub(crate) fn check_inputs(
     }
     if normals.len() != points.len() {
         return Err(ReconstructionError::LengthMismatch {
-            points: points.len(),
-            normals: normals.len(),
+            what: "normals",
+            expected: points.len(),
+            got: normals.len(),
         });
     }
     if let Some(index) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {

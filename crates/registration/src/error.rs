@@ -52,14 +52,14 @@ pub enum RegistrationError {
     )]
     MissingNormals,
     /// The normals do not match the points one to one.
-    #[error("{role} has {points} points but {normals} normals")]
-    NormalCount {
-        /// Which input.
-        role: Role,
-        /// Number of points.
-        points: usize,
-        /// Number of normals.
-        normals: usize,
+    #[error("{what} has {got} entries, expected {expected} (one per point)")]
+    LengthMismatch {
+        /// Which array (`target normals`).
+        what: &'static str,
+        /// Expected length (the point count).
+        expected: usize,
+        /// Actual length.
+        got: usize,
     },
     /// A parameter is out of its valid range (the shape shared by every crate).
     #[error("invalid parameter `{name}`: {reason}")]

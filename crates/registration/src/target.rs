@@ -67,15 +67,15 @@ impl Target {
     /// A point-cloud target with optional normals (one per point, need not be unit).
     ///
     /// # Errors
-    /// As [`Target::mesh`]; [`RegistrationError::NormalCount`]; non-finite normals.
+    /// As [`Target::mesh`]; [`RegistrationError::LengthMismatch`]; non-finite normals.
     pub fn cloud(points: Vec<Point3<f64>>, normals: Option<Vec<Vector3<f64>>>) -> Result<Self> {
         let (diagonal, centroid) = check_points(&points, Role::Target)?;
         let normals = match normals {
             Some(n) if n.len() != points.len() => {
-                return Err(RegistrationError::NormalCount {
-                    role: Role::Target,
-                    points: points.len(),
-                    normals: n.len(),
+                return Err(RegistrationError::LengthMismatch {
+                    what: "target normals",
+                    expected: points.len(),
+                    got: n.len(),
                 });
             }
             Some(n) => {

@@ -273,7 +273,7 @@ fn bad_inputs_are_typed_errors() -> Result<()> {
     let tri = vec![Point3::origin(), Point3::new(1.0, 0.0, 0.0), Point3::new(0.0, 1.0, 0.0)];
     assert!(matches!(
         Target::cloud(tri.clone(), Some(vec![Vector3::z(); 2])),
-        Err(RegistrationError::NormalCount { .. })
+        Err(RegistrationError::LengthMismatch { .. })
     ));
     let s = Source::cloud(tri.clone())?;
     let t = Target::cloud(tri, None)?;

@@ -3,7 +3,7 @@
 //!
 //! The input is the parameterization cases' cap: `camelhead.off` midpoint-subdivided once
 //! (90,816 faces; libigl's side makes the same mesh with `igl.upsample`). The handles are the
-//! validation rule (`meridian_deformation::demo::end_handles`: the lowest and highest 4% along
+//! validation rule (`meridian_deformation::testing::end_handles`: the lowest and highest 4% along
 //! the longest axis, the high end turned 0.5 rad), found by position so that the other vertex
 //! numbering of `igl.upsample` selects the same vertices. Timed: from `V, F` to the deformed
 //! positions (a fresh `TriMesh`, operators, factorisation, solve or iterations).
@@ -11,7 +11,7 @@
 use std::path::Path;
 
 use anyhow::Result;
-use meridian_deformation::demo::end_handles;
+use meridian_deformation::testing::end_handles;
 use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams};
 use meridian_mesh_core::TriMesh;
 

@@ -248,7 +248,7 @@ fn reconstruction_step() -> CliResult {
 fn deformation_step(out: &Path) -> CliResult {
     println!("\n== deformation (bar bent 90 degrees by two end handles) ==");
     let (bar, results) =
-        meridian_deformation::demo::bend_demo().map_err(CliError::demo("deformation"))?;
+        meridian_deformation::testing::bend_demo().map_err(CliError::demo("deformation"))?;
     println!("{:<16} {:>14} {:>10} {:>12}", "method", "arap energy", "iterations", "handle err");
     for r in results {
         println!(

@@ -153,7 +153,7 @@ fn plain_iterations_descend_and_stop() {
 
 /// Handles at both ends along the longest axis, the high end turned 0.8 rad (a bend).
 fn bend(m: &TriMesh) -> (Vec<u32>, Vec<Point3<f64>>) {
-    crate::demo::end_handles(m, 0.05, 0.8)
+    crate::testing::end_handles(m, 0.05, 0.8)
 }
 
 /// Anderson acceleration on meshes the window was not tuned on (a disk-like sheet, a torus, a

@@ -99,7 +99,7 @@ fn outside_points_and_bad_cages_are_refused() {
     let moved = vec![Point3::origin(); 3];
     assert!(matches!(
         cage_deform(&c, &moved, &far[..1], Outside::Refuse),
-        Err(DeformError::SizeMismatch { .. })
+        Err(DeformError::LengthMismatch { .. })
     ));
     // Holes, flipped faces, inward faces.
     let open = shapes::cylinder(1.0, 1.0, 8, 2).unwrap();

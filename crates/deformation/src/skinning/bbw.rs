@@ -83,7 +83,7 @@ pub struct BbwWeights {
 /// # Errors
 /// As [`FixedSet`]'s checks ([`DeformError::NoHandles`], [`DeformError::HandleOutOfRange`],
 /// [`DeformError::DuplicateHandle`], [`DeformError::UnhandledComponent`]),
-/// [`DeformError::SizeMismatch`] when `values` has not one row per vertex,
+/// [`DeformError::LengthMismatch`] when `values` has not one row per vertex,
 /// [`DeformError::InvalidParameter`] for a value outside `[0, 1]` or no handle column,
 /// [`DeformError::Operators`] from the operators and the solves.
 pub fn bounded_biharmonic_weights(
@@ -94,7 +94,7 @@ pub fn bounded_biharmonic_weights(
 ) -> Result<BbwWeights> {
     let fixed = FixedSet::new(mesh, vertices, params.unhandled)?;
     if values.nrows() != vertices.len() {
-        return Err(DeformError::SizeMismatch {
+        return Err(DeformError::LengthMismatch {
             what: "rows of the handle values (one per handle vertex)",
             expected: vertices.len(),
             got: values.nrows(),
@@ -102,17 +102,23 @@ pub fn bounded_biharmonic_weights(
     }
     let m = values.ncols();
     if m == 0 {
-        return Err(DeformError::InvalidParameter { name: "values", reason: "no handle: the values have no column".into() });
+        return Err(DeformError::InvalidParameter {
+            name: "values",
+            reason: "no handle: the values have no column".into(),
+        });
     }
     for r in 0..values.nrows() {
         for h in 0..m {
             let x = values[(r, h)];
             if !(0.0..=1.0).contains(&x) {
-                return Err(DeformError::InvalidParameter { name: "values", reason: format!(
-                    "the value of handle {h} at vertex {} is {x}; bounded weights need values \
+                return Err(DeformError::InvalidParameter {
+                    name: "values",
+                    reason: format!(
+                        "the value of handle {h} at vertex {} is {x}; bounded weights need values \
                      in [0, 1]",
-                    vertices[r]
-                ) });
+                        vertices[r]
+                    ),
+                });
             }
         }
     }

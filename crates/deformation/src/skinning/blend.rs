@@ -38,7 +38,7 @@ pub const PARTITION_TOLERANCE: f64 = 1e-6;
 /// ```
 ///
 /// # Errors
-/// [`DeformError::SizeMismatch`] when the weights are not `n × transforms`,
+/// [`DeformError::LengthMismatch`] when the weights are not `n × transforms`,
 /// [`DeformError::InvalidParameter`] naming the first vertex whose weights are not finite or sum
 /// neither to one nor to zero.
 pub fn linear_blend_skinning(
@@ -138,14 +138,14 @@ fn row_sum(w: MatRef<'_, f64>, v: usize) -> f64 {
 
 fn check_weights(n: usize, weights: MatRef<'_, f64>, bones: usize) -> Result<()> {
     if weights.nrows() != n {
-        return Err(DeformError::SizeMismatch {
+        return Err(DeformError::LengthMismatch {
             what: "weight rows (one per vertex)",
             expected: n,
             got: weights.nrows(),
         });
     }
     if weights.ncols() != bones {
-        return Err(DeformError::SizeMismatch {
+        return Err(DeformError::LengthMismatch {
             what: "weight columns (one per bone transform)",
             expected: bones,
             got: weights.ncols(),
@@ -154,10 +154,13 @@ fn check_weights(n: usize, weights: MatRef<'_, f64>, bones: usize) -> Result<()>
     for v in 0..n {
         let s = row_sum(weights, v);
         if !s.is_finite() || (s != 0.0 && (s - 1.0).abs() > PARTITION_TOLERANCE) {
-            return Err(DeformError::InvalidParameter { name: "weights", reason: format!(
-                "the weights of vertex {v} sum to {s}, not 1: normalise each row \
+            return Err(DeformError::InvalidParameter {
+                name: "weights",
+                reason: format!(
+                    "the weights of vertex {v} sum to {s}, not 1: normalise each row \
                  (skinning::normalize_rows)"
-            ) });
+                ),
+            });
         }
     }
     Ok(())

@@ -162,7 +162,7 @@ fn bbw_refuses_bad_values() {
     let two = Mat::<f64>::identity(2, 2);
     assert!(matches!(
         bounded_biharmonic_weights(&grid, &[0], two.as_ref(), &p),
-        Err(DeformError::SizeMismatch { .. })
+        Err(DeformError::LengthMismatch { .. })
     ));
     let big = Mat::from_fn(2, 1, |_, _| 1.5);
     assert!(matches!(
@@ -263,7 +263,7 @@ fn skinning_refuses_bad_input() {
     let id = BoneTransform::identity();
     assert!(matches!(
         linear_blend_skinning(m.positions(), w.as_ref(), &[id]),
-        Err(DeformError::SizeMismatch { expected: 1, got: 2, .. })
+        Err(DeformError::LengthMismatch { expected: 1, got: 2, .. })
     ));
     let mut raw = w.clone();
     raw[(5, 0)] += 0.5;

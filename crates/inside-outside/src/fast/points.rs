@@ -69,7 +69,7 @@ impl OrientedPoints {
             Some(a) => {
                 if a.len() != cloud.len() {
                     return Err(InsideOutsideError::LengthMismatch {
-                        name: "areas",
+                        what: "areas",
                         expected: cloud.len(),
                         got: a.len(),
                     });
@@ -127,8 +127,8 @@ fn cloud_error(e: MeshError) -> InsideOutsideError {
             InsideOutsideError::NonFinitePoint { index: vertex }
         }
         MeshError::InvalidNormal { index } => InsideOutsideError::InvalidNormal { index },
-        MeshError::AttributeLength { name: "normals", expected, got } => {
-            InsideOutsideError::LengthMismatch { name: "normals", expected, got }
+        MeshError::LengthMismatch { what: "normals", expected, got } => {
+            InsideOutsideError::LengthMismatch { what: "normals", expected, got }
         }
         MeshError::MissingNormals => InsideOutsideError::MissingNormals,
         other => InsideOutsideError::Mesh(other),

@@ -400,10 +400,10 @@ impl RawMesh {
                     format!("face {face}"),
                     format!("degenerate triangle: vertex {vertex} used twice"),
                 ),
-                MeshError::AttributeLength { name, expected, got } => parse_err(
+                MeshError::LengthMismatch { what, expected, got } => parse_err(
                     path,
                     "file",
-                    format!("{got} values of `{name}` for {expected} vertices"),
+                    format!("{got} values of `{what}` for {expected} vertices"),
                 ),
                 e @ (MeshError::OutOfRange { .. } | MeshError::TooSmall { .. }) => {
                     parse_err(path, "file", e.to_string())

@@ -76,7 +76,7 @@ impl PointCloud {
     /// A cloud with optional normals (normalised, see the type's docs) and colours.
     ///
     /// # Errors
-    /// As [`PointCloud::new`], plus [`MeshError::AttributeLength`] when an attribute does not
+    /// As [`PointCloud::new`], plus [`MeshError::LengthMismatch`] when an attribute does not
     /// have one entry per point, [`MeshError::InvalidNormal`] and [`MeshError::NonFiniteColor`]
     /// naming the first bad point.
     pub fn with_attributes(
@@ -111,7 +111,7 @@ impl PointCloud {
     /// cached kd-tree are kept.
     ///
     /// # Errors
-    /// [`MeshError::AttributeLength`], [`MeshError::InvalidNormal`].
+    /// [`MeshError::LengthMismatch`], [`MeshError::InvalidNormal`].
     pub fn with_normals(&self, normals: Vec<Vector3<f64>>) -> Result<Self> {
         let normals = unit_normals(normals, self.len())?;
         Ok(Self { normals: Some(Arc::new(normals)), ..self.clone() })
@@ -142,7 +142,7 @@ impl PointCloud {
     /// The same points with these colours (linear RGBA); normals and the kd-tree are kept.
     ///
     /// # Errors
-    /// [`MeshError::AttributeLength`], [`MeshError::NonFiniteColor`].
+    /// [`MeshError::LengthMismatch`], [`MeshError::NonFiniteColor`].
     pub fn with_colors(&self, colors: Vec<[f32; 4]>) -> Result<Self> {
         let colors = checked_colors(colors, self.len())?;
         Ok(Self { colors: Some(Arc::new(colors)), ..self.clone() })
@@ -162,11 +162,11 @@ impl PointCloud {
     /// as they are: use [`PointCloud::transformed`] for a rigid motion, which turns them too.
     ///
     /// # Errors
-    /// [`MeshError::AttributeLength`] when the count differs, [`MeshError::NonFinitePosition`].
+    /// [`MeshError::LengthMismatch`] when the count differs, [`MeshError::NonFinitePosition`].
     pub fn with_positions(&self, positions: Vec<Point3<f64>>) -> Result<Self> {
         if positions.len() != self.len() {
-            return Err(MeshError::AttributeLength {
-                name: "positions",
+            return Err(MeshError::LengthMismatch {
+                what: "positions",
                 expected: self.len(),
                 got: positions.len(),
             });
@@ -259,11 +259,7 @@ const UNIT_TOLERANCE: f64 = 4.0 * f64::EPSILON;
 /// Checks the length and normalises every normal; zero or non-finite ones are errors.
 fn unit_normals(mut normals: Vec<Vector3<f64>>, n: usize) -> Result<Vec<Vector3<f64>>> {
     if normals.len() != n {
-        return Err(MeshError::AttributeLength {
-            name: "normals",
-            expected: n,
-            got: normals.len(),
-        });
+        return Err(MeshError::LengthMismatch { what: "normals", expected: n, got: normals.len() });
     }
     for (index, v) in normals.iter_mut().enumerate() {
         if !v.iter().all(|c| c.is_finite()) {
@@ -289,7 +285,7 @@ fn unit_normals(mut normals: Vec<Vector3<f64>>, n: usize) -> Result<Vec<Vector3<
 
 fn checked_colors(colors: Vec<[f32; 4]>, n: usize) -> Result<Vec<[f32; 4]>> {
     if colors.len() != n {
-        return Err(MeshError::AttributeLength { name: "colors", expected: n, got: colors.len() });
+        return Err(MeshError::LengthMismatch { what: "colors", expected: n, got: colors.len() });
     }
     match colors.iter().position(|c| !c.iter().all(|x| x.is_finite())) {
         Some(index) => Err(MeshError::NonFiniteColor { index }),
@@ -314,7 +310,7 @@ mod tests {
         let c = PointCloud::new(pts()).unwrap();
         assert!(matches!(
             c.with_normals(vec![Vector3::z(); 2]),
-            Err(MeshError::AttributeLength { name: "normals", expected: 3, got: 2 })
+            Err(MeshError::LengthMismatch { what: "normals", expected: 3, got: 2 })
         ));
         for bad in
             [Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 1.0), Vector3::x() * f64::INFINITY]
@@ -330,7 +326,7 @@ mod tests {
         ));
         assert!(matches!(
             c.with_colors(vec![[0.0; 4]]),
-            Err(MeshError::AttributeLength { name: "colors", .. })
+            Err(MeshError::LengthMismatch { what: "colors", .. })
         ));
         assert!(c.with_positions(pts()[..2].to_vec()).is_err());
     }

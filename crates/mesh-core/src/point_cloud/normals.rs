@@ -158,7 +158,7 @@ pub fn estimate_normals(cloud: &PointCloud, params: &NormalParams) -> Result<Vec
 ///
 /// # Errors
 /// [`MeshError::InvalidArgument`] from [`NormalParams::validate`];
-/// [`MeshError::AttributeLength`] when the tree does not hold `points.len()` points.
+/// [`MeshError::LengthMismatch`] when the tree does not hold `points.len()` points.
 pub fn estimate_normals_with_tree(
     points: &[Point3<f64>],
     tree: &KdTree,
@@ -166,8 +166,8 @@ pub fn estimate_normals_with_tree(
 ) -> Result<Vec<Vector3<f64>>> {
     params.validate()?;
     if tree.len() != points.len() {
-        return Err(MeshError::AttributeLength {
-            name: "kd-tree points",
+        return Err(MeshError::LengthMismatch {
+            what: "kd-tree points",
             expected: points.len(),
             got: tree.len(),
         });
@@ -374,7 +374,7 @@ mod tests {
         let other = KdTree::new(&c.positions()[..10]).unwrap();
         assert!(matches!(
             estimate_normals_with_tree(c.positions(), &other, &NormalParams::default()),
-            Err(MeshError::AttributeLength { .. })
+            Err(MeshError::LengthMismatch { .. })
         ));
     }
 

@@ -58,7 +58,7 @@ impl<T: Scalar> FixedSystem<T> {
     ///
     /// # Errors
     /// [`OperatorsError::InvalidIndex`] for an out-of-range or repeated known row,
-    /// [`OperatorsError::DimensionMismatch`] for a non-square matrix,
+    /// [`OperatorsError::LengthMismatch`] for a non-square matrix,
     /// [`OperatorsError::NonFinite`], [`OperatorsError::NotPositiveDefinite`] when `A_ff` is
     /// not positive definite, [`OperatorsError::Resource`].
     pub fn new(a: &SparseColMat<u32, T>, known: &[u32]) -> Result<Self> {
@@ -120,7 +120,7 @@ impl<T: Scalar> FixedSystem<T> {
     /// `known`. Returns the full `n × k` solution.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`], [`OperatorsError::NonFinite`],
+    /// [`OperatorsError::LengthMismatch`], [`OperatorsError::NonFinite`],
     /// [`OperatorsError::Singular`] for a non-finite solution.
     pub fn solve(&self, rhs: MatRef<'_, T>, y: MatRef<'_, T>) -> Result<Mat<T>> {
         let (n, k) = (self.block.n(), rhs.ncols());
@@ -191,7 +191,7 @@ pub(super) fn known_flags(n: usize, known: &[u32]) -> Result<Vec<bool>> {
 fn dimension(what: &'static str, expected: usize, got: usize) -> Result<()> {
     match expected == got {
         true => Ok(()),
-        false => Err(OperatorsError::DimensionMismatch { what, expected, got }),
+        false => Err(OperatorsError::LengthMismatch { what, expected, got }),
     }
 }
 
@@ -320,7 +320,7 @@ mod tests {
         let y = Mat::<f64>::zeros(2, 1);
         assert!(matches!(
             s.solve(b.as_ref(), y.as_ref()),
-            Err(OperatorsError::DimensionMismatch { .. })
+            Err(OperatorsError::LengthMismatch { .. })
         ));
         let b = Mat::<f64>::zeros(10, 1);
         let y = Mat::<f64>::from_fn(2, 1, |_, _| f64::NAN);

@@ -58,7 +58,7 @@ impl FreeBlock {
     /// the vertices not flagged in `is_fixed`.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`] when `is_fixed` has no flag per vertex,
+    /// [`OperatorsError::LengthMismatch`] when `is_fixed` has no flag per vertex,
     /// [`OperatorsError::TooLarge`] beyond `u32` indices.
     pub fn from_mesh(mesh: &TriMesh, is_fixed: &[bool]) -> Result<Self> {
         let n = mesh.n_vertices();
@@ -90,12 +90,12 @@ impl FreeBlock {
     /// matrix with this pattern.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`] for a non-square pattern or a wrong number of
+    /// [`OperatorsError::LengthMismatch`] for a non-square pattern or a wrong number of
     /// flags, [`OperatorsError::TooLarge`] beyond `u32` indices.
     pub fn from_pattern(a: SymbolicSparseColMatRef<'_, u32>, is_fixed: &[bool]) -> Result<Self> {
         let n = a.nrows();
         if a.ncols() != n {
-            return Err(OperatorsError::DimensionMismatch {
+            return Err(OperatorsError::LengthMismatch {
                 what: "square pattern columns",
                 expected: n,
                 got: a.ncols(),
@@ -217,7 +217,7 @@ impl FreeBlock {
 fn check_flags(n: usize, is_fixed: &[bool]) -> Result<()> {
     match is_fixed.len() == n {
         true => Ok(()),
-        false => Err(OperatorsError::DimensionMismatch {
+        false => Err(OperatorsError::LengthMismatch {
             what: "fixed-row flags",
             expected: n,
             got: is_fixed.len(),

@@ -41,7 +41,7 @@ impl LuSolver {
     ///
     /// # Errors
     /// [`OperatorsError::Singular`] for a structurally singular matrix,
-    /// [`OperatorsError::DimensionMismatch`], [`OperatorsError::NonFinite`],
+    /// [`OperatorsError::LengthMismatch`], [`OperatorsError::NonFinite`],
     /// [`OperatorsError::Resource`].
     pub fn new(a: &SparseMatrix) -> Result<Self> {
         check_square(a)?;
@@ -58,7 +58,7 @@ impl LuSolver {
     pub fn refactor(&mut self, a: &SparseMatrix) -> Result<()> {
         check_square(a)?;
         if a.nrows() != self.n {
-            return Err(OperatorsError::DimensionMismatch {
+            return Err(OperatorsError::LengthMismatch {
                 what: "matrix size",
                 expected: self.n,
                 got: a.nrows(),
@@ -84,11 +84,11 @@ impl LuSolver {
     /// Solves `A X = B` in place.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`], [`OperatorsError::NonFinite`],
+    /// [`OperatorsError::LengthMismatch`], [`OperatorsError::NonFinite`],
     /// [`OperatorsError::Singular`] when a zero pivot made the solution non-finite.
     pub fn solve_in_place(&self, mut rhs: MatMut<'_, f64>) -> Result<()> {
         if rhs.nrows() != self.n {
-            return Err(OperatorsError::DimensionMismatch {
+            return Err(OperatorsError::LengthMismatch {
                 what: "right-hand side rows",
                 expected: self.n,
                 got: rhs.nrows(),

@@ -101,7 +101,7 @@ pub(crate) fn check_solution<T: FactorScalar>(x: MatMut<'_, T>) -> Result<()> {
 
 pub(crate) fn check_square<T: FactorScalar>(a: &SparseColMat<u32, T>) -> Result<()> {
     if a.nrows() != a.ncols() {
-        return Err(OperatorsError::DimensionMismatch {
+        return Err(OperatorsError::LengthMismatch {
             what: "square matrix columns",
             expected: a.nrows(),
             got: a.ncols(),

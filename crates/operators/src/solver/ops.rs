@@ -17,10 +17,10 @@ use crate::pattern::SparseMatrix;
 /// ```
 ///
 /// # Errors
-/// [`OperatorsError::DimensionMismatch`] when the shapes differ.
+/// [`OperatorsError::LengthMismatch`] when the shapes differ.
 pub fn add_scaled(a: &SparseMatrix, b: &SparseMatrix, s: f64) -> Result<SparseMatrix> {
     if a.nrows() != b.nrows() || a.ncols() != b.ncols() {
-        return Err(OperatorsError::DimensionMismatch {
+        return Err(OperatorsError::LengthMismatch {
             what: "matrix sum shapes (rows·cols)",
             expected: a.nrows() * a.ncols(),
             got: b.nrows() * b.ncols(),

@@ -31,12 +31,12 @@ const PAR_MIN: usize = 20_000;
 /// `SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n))`.
 ///
 /// # Errors
-/// [`OperatorsError::DimensionMismatch`] for a non-square pattern,
+/// [`OperatorsError::LengthMismatch`] for a non-square pattern,
 /// [`OperatorsError::Resource`] when the minimum-degree scratch cannot be allocated.
 pub fn nested_dissection(a: SymbolicSparseColMatRef<'_, u32>) -> Result<(Vec<u32>, Vec<u32>)> {
     let n = a.nrows();
     if a.ncols() != n {
-        return Err(OperatorsError::DimensionMismatch {
+        return Err(OperatorsError::LengthMismatch {
             what: "square pattern columns",
             expected: n,
             got: a.ncols(),
@@ -63,7 +63,7 @@ pub fn nested_dissection(a: SymbolicSparseColMatRef<'_, u32>) -> Result<(Vec<u32
 /// (see [`super::SupernodalNumeric::trailing_schur`]).
 ///
 /// # Errors
-/// [`OperatorsError::DimensionMismatch`] for a non-square pattern or a `last` of another
+/// [`OperatorsError::LengthMismatch`] for a non-square pattern or a `last` of another
 /// length, [`OperatorsError::Resource`] when the minimum-degree scratch cannot be allocated.
 pub fn order_last(
     a: SymbolicSparseColMatRef<'_, u32>,
@@ -72,7 +72,7 @@ pub fn order_last(
     let n = a.nrows();
     for (what, got) in [("square pattern columns", a.ncols()), ("flags of unknowns", last.len())] {
         if got != n {
-            return Err(OperatorsError::DimensionMismatch { what, expected: n, got });
+            return Err(OperatorsError::LengthMismatch { what, expected: n, got });
         }
     }
     let mut local = vec![u32::MAX; n];

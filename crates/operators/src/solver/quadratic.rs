@@ -160,7 +160,7 @@ impl MinQuadWithFixed {
     ///
     /// # Errors
     /// [`OperatorsError::InvalidIndex`] for out-of-range or repeated known rows,
-    /// [`OperatorsError::DimensionMismatch`], [`OperatorsError::NotPositiveDefinite`] when `A_uu`
+    /// [`OperatorsError::LengthMismatch`], [`OperatorsError::NotPositiveDefinite`] when `A_uu`
     /// is not positive definite (no equalities), [`OperatorsError::Singular`] for a singular KKT
     /// system.
     pub fn new(a: &SparseMatrix, known: &[u32], aeq: Option<&SparseMatrix>) -> Result<Self> {
@@ -185,7 +185,7 @@ impl MinQuadWithFixed {
         let a_uu = submatrix(a, &umap, &umap, nu, nu);
         let a_uk = submatrix_cols_permuted(a, &umap, &kmap, nu, nk);
         if aeq.ncols() != n {
-            return Err(OperatorsError::DimensionMismatch {
+            return Err(OperatorsError::LengthMismatch {
                 what: "equality constraint columns",
                 expected: n,
                 got: aeq.ncols(),
@@ -223,7 +223,7 @@ impl MinQuadWithFixed {
     /// Returns the full `n × k` solution, equal to `y` on the known rows.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`], [`OperatorsError::NonFinite`],
+    /// [`OperatorsError::LengthMismatch`], [`OperatorsError::NonFinite`],
     /// [`OperatorsError::Singular`].
     pub fn solve(
         &self,
@@ -236,7 +236,7 @@ impl MinQuadWithFixed {
             if expected == got {
                 Ok(())
             } else {
-                Err(OperatorsError::DimensionMismatch { what, expected, got })
+                Err(OperatorsError::LengthMismatch { what, expected, got })
             }
         };
         dim("b rows", self.n, b.nrows())?;

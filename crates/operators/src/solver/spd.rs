@@ -62,7 +62,7 @@ impl SpdSymbolic {
     /// the lower triangle is read.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`] for a non-square matrix,
+    /// [`OperatorsError::LengthMismatch`] for a non-square matrix,
     /// [`OperatorsError::NonFinite`] for non-finite values, [`OperatorsError::Resource`] on
     /// allocation failure.
     pub fn new<T: Scalar>(a: &SparseColMat<u32, T>) -> Result<Self> {
@@ -89,7 +89,7 @@ impl SpdSymbolic {
     /// work), else the first factorisation does.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`] for a non-square pattern,
+    /// [`OperatorsError::LengthMismatch`] for a non-square pattern,
     /// [`OperatorsError::Resource`] on allocation failure.
     pub fn from_pattern(
         pattern: Arc<SymbolicSparseColMat<u32>>,
@@ -121,7 +121,7 @@ impl SpdSymbolic {
     /// complement ([`SpdSolver::trailing_schur`]).
     ///
     /// # Errors
-    /// As [`SpdSymbolic::from_pattern`], and [`OperatorsError::DimensionMismatch`] when `last`
+    /// As [`SpdSymbolic::from_pattern`], and [`OperatorsError::LengthMismatch`] when `last`
     /// has another length.
     pub fn with_trailing(pattern: Arc<SymbolicSparseColMat<u32>>, last: &[bool]) -> Result<Self> {
         check_square_pattern(&pattern)?;
@@ -247,7 +247,7 @@ impl SpdSymbolic {
 fn check_square_pattern(p: &SymbolicSparseColMat<u32>) -> Result<()> {
     match p.nrows() == p.ncols() {
         true => Ok(()),
-        false => Err(OperatorsError::DimensionMismatch {
+        false => Err(OperatorsError::LengthMismatch {
             what: "square pattern columns",
             expected: p.nrows(),
             got: p.ncols(),
@@ -298,7 +298,7 @@ impl<T: Scalar> SpdSolver<T> {
     ///
     /// # Errors
     /// [`OperatorsError::NotPositiveDefinite`] (indefinite, negative definite or singular),
-    /// [`OperatorsError::NonFinite`], [`OperatorsError::DimensionMismatch`],
+    /// [`OperatorsError::NonFinite`], [`OperatorsError::LengthMismatch`],
     /// [`OperatorsError::Resource`].
     pub fn new(a: &SparseColMat<u32, T>) -> Result<Self> {
         let symbolic = SpdSymbolic::new(a)?;
@@ -320,7 +320,7 @@ impl<T: Scalar> SpdSolver<T> {
     /// straight into its pattern needs no matrix of its own.
     ///
     /// # Errors
-    /// As [`SpdSolver::new`]; [`OperatorsError::DimensionMismatch`] when `values` does not
+    /// As [`SpdSolver::new`]; [`OperatorsError::LengthMismatch`] when `values` does not
     /// have one value per stored entry.
     pub fn with_values(symbolic: &SpdSymbolic, values: &[T]) -> Result<Self> {
         let mut solver = Self::unfactored(symbolic)?;
@@ -369,7 +369,7 @@ impl<T: Scalar> SpdSolver<T> {
     pub fn refactor_values(&mut self, values: &[T]) -> Result<()> {
         let nnz = self.symbolic.pattern.row_idx().len();
         if values.len() != nnz {
-            return Err(OperatorsError::DimensionMismatch {
+            return Err(OperatorsError::LengthMismatch {
                 what: "values on the analysed pattern",
                 expected: nnz,
                 got: values.len(),
@@ -455,11 +455,11 @@ impl<T: Scalar> SpdSolver<T> {
     /// their paths); otherwise faer's solve runs on the calling thread.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`], [`OperatorsError::NonFinite`] for a non-finite
+    /// [`OperatorsError::LengthMismatch`], [`OperatorsError::NonFinite`] for a non-finite
     /// right-hand side, [`OperatorsError::Singular`] if the solution is not finite.
     pub fn solve_in_place(&self, mut rhs: MatMut<'_, T>) -> Result<()> {
         if rhs.nrows() != self.n() {
-            return Err(OperatorsError::DimensionMismatch {
+            return Err(OperatorsError::LengthMismatch {
                 what: "right-hand side rows",
                 expected: self.n(),
                 got: rhs.nrows(),
@@ -531,7 +531,7 @@ impl SpdSolver<f64> {
     ///
     /// # Errors
     /// [`OperatorsError::InvalidArgument`] for a simplicial factor,
-    /// [`OperatorsError::DimensionMismatch`] for `t > n`.
+    /// [`OperatorsError::LengthMismatch`] for `t > n`.
     pub fn trailing_schur(&self, t: usize) -> Result<Mat<f64>> {
         self.schur_parts()?.trailing_schur(&self.symbolic.inner, &self.l_values, t)
     }
@@ -543,7 +543,7 @@ impl SpdSolver<f64> {
     /// [`SpdSolver::solve_in_place`]'s solution.
     ///
     /// # Errors
-    /// As [`SpdSolver::trailing_schur`], [`OperatorsError::DimensionMismatch`] for a
+    /// As [`SpdSolver::trailing_schur`], [`OperatorsError::LengthMismatch`] for a
     /// right-hand side of the wrong size, an error of `schur`, [`OperatorsError::Singular`]
     /// for a non-finite solution.
     pub fn solve_in_place_with_schur(

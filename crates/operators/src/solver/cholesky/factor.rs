@@ -37,7 +37,7 @@ impl SupernodalNumeric {
     ///
     /// # Errors
     /// [`OperatorsError::NotPositiveDefinite`] with the failing elimination step,
-    /// [`OperatorsError::DimensionMismatch`] for slices of the wrong length or another
+    /// [`OperatorsError::LengthMismatch`] for slices of the wrong length or another
     /// structure, [`OperatorsError::Resource`] when scratch cannot be allocated.
     #[cfg(test)]
     pub fn factor<T: FactorScalar>(

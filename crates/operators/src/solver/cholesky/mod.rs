@@ -53,6 +53,6 @@ fn check_length(what: &'static str, expected: usize, got: usize) -> Result<()> {
     if expected == got {
         Ok(())
     } else {
-        Err(OperatorsError::DimensionMismatch { what, expected, got })
+        Err(OperatorsError::LengthMismatch { what, expected, got })
     }
 }

@@ -14,7 +14,7 @@ impl SupernodalNumeric {
     /// replace `S` (a real factor with a complex or low-rank trailing correction).
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`] for a factor of the wrong size or `t > n`.
+    /// [`OperatorsError::LengthMismatch`] for a factor of the wrong size or `t > n`.
     pub fn trailing_schur(
         &self,
         symbolic: &SymbolicCholesky<u32>,
@@ -34,7 +34,7 @@ impl SupernodalNumeric {
     /// itself gives [`SupernodalNumeric::solve_in_place`]'s solution.
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`] for a factor or right-hand side of the wrong size
+    /// [`OperatorsError::LengthMismatch`] for a factor or right-hand side of the wrong size
     /// or `t > n`; an error of `schur`.
     pub fn solve_in_place_with_schur(
         &self,
@@ -76,7 +76,7 @@ impl SupernodalNumeric {
     ) -> Result<Mat<f64>> {
         let f = self.structure(symbolic, l, l.len())?;
         if t > self.n {
-            return Err(OperatorsError::DimensionMismatch {
+            return Err(OperatorsError::LengthMismatch {
                 what: "trailing block size",
                 expected: self.n,
                 got: t,

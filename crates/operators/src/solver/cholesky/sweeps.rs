@@ -15,7 +15,7 @@ impl SupernodalNumeric {
     /// supernodal solve pays two dense-kernel calls per supernode, most of a solve on meshes).
     ///
     /// # Errors
-    /// [`OperatorsError::DimensionMismatch`] for a factor or right-hand side of the wrong size.
+    /// [`OperatorsError::LengthMismatch`] for a factor or right-hand side of the wrong size.
     #[cfg(test)]
     pub fn solve_in_place<T: FactorScalar>(
         &self,

@@ -231,7 +231,7 @@ fn indefinite_and_mismatched_input_are_errors() {
     ));
     assert!(matches!(
         num.factor(&sym, &vals[1..], &mut l),
-        Err(OperatorsError::DimensionMismatch { .. })
+        Err(OperatorsError::LengthMismatch { .. })
     ));
     let small = SymbolicSparseColMat::<u32>::new_checked(2, 2, vec![0, 1, 2], None, vec![0, 1]);
     assert!(SupernodalNumeric::new(&sym, small.as_ref()).is_none());

@@ -1,4 +1,6 @@
-//! The deformation step of `meridian demo`: a built-in bar bent by two handles with every
+//! Test fixtures (behind the `testing` feature, not part of the library API): the handle rule of
+//! the validation and benchmark cases ([`end_handles`]) and the deformation step of
+//! `meridian demo`: a built-in bar bent by two handles with every
 //! method, each result measured by the same yardstick (the spokes-and-rims ARAP energy).
 //!
 //! The triharmonic result overshoots far past the handles (its ARAP energy is ~100× the
