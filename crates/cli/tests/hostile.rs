@@ -148,7 +148,7 @@ fn sizes_from_the_user_are_checked_before_allocating() {
         "--out",
         &out,
         "--max-memory",
-        "1M",
+        "100K",
     ]);
     refused(&o, &["exact geodesics", "windows", "--method heat"]);
     // Zero points: refused, not a file the readers then refuse.

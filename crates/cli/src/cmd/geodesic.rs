@@ -212,7 +212,7 @@ mod tests {
             source: vec![],
             source_point: points,
             method,
-            crease_angle: Some(30.0),
+            crease_angle: matches!(method, Method::Hybrid).then_some(30.0),
             out: out.clone(),
             colors: Default::default(),
             json: false,

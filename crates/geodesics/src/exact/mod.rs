@@ -109,7 +109,7 @@ impl ExactGeodesics {
                 SurfacePoint::Edge { .. } => unreachable!("normalise turns edge points into faces"),
             }
         }
-        prop.check_memory = true;
+        prop.memory_limit = Some(meridian_mesh_core::memory::limit());
         prop.run();
         if let Some(e) = prop.out_of_memory.take() {
             return Err(e.into());

@@ -24,15 +24,19 @@ pub(crate) struct Propagation<'a> {
     cutoff: f64,
     /// Free each edge's windows once the front has passed it (see `ExactParams::distances_only`).
     distances_only: bool,
-    /// Check the windows' memory against `mesh_core::memory`'s limit as they grow (whole-mesh
-    /// propagations; the hybrid method's narrow bands do not need it).
-    pub check_memory: bool,
+    /// The memory limit the windows are checked against as they grow (whole-mesh propagations;
+    /// the hybrid method's narrow bands do not need it), read once before the run.
+    pub memory_limit: Option<meridian_mesh_core::memory::Limit>,
     /// Set when the check stopped the run.
     pub out_of_memory: Option<meridian_mesh_core::MeshError>,
 }
 
-/// Pops between two memory checks: the windows grow by at most a few per pop.
-const MEMORY_CHECK_EVERY: usize = 1 << 16;
+/// Pops between two memory checks: the windows grow by at most a few per pop, and a check is
+/// one multiplication, so the overshoot past the limit stays a few kilobytes.
+const MEMORY_CHECK_EVERY: usize = 1 << 10;
+
+/// Bytes per live window: the window and its heap entry.
+const WINDOW_BYTES: usize = std::mem::size_of::<super::window::Window>() + 32;
 
 impl<'a> Propagation<'a> {
     pub fn new(surf: &'a Surface, n_vertices: usize, cutoff: f64, distances_only: bool) -> Self {
@@ -45,7 +49,7 @@ impl<'a> Propagation<'a> {
             heap: RadixHeap::new(),
             cutoff,
             distances_only,
-            check_memory: false,
+            memory_limit: None,
             out_of_memory: None,
         }
     }
@@ -53,14 +57,20 @@ impl<'a> Propagation<'a> {
     /// `Err` once the windows (with their heap entries) exceed the memory limit. Windows cannot
     /// be counted before the run (their number depends on the geometry, from `O(V)` to
     /// `O(V²)`), so the check follows their growth instead.
-    fn memory_check(&self) -> meridian_mesh_core::Result<()> {
+    fn memory_check(
+        &self,
+        limit: meridian_mesh_core::memory::Limit,
+    ) -> meridian_mesh_core::Result<()> {
         let n = self.pool.w.len();
+        if (n as u128) * (WINDOW_BYTES as u128) <= u128::from(limit.bytes) {
+            return Ok(());
+        }
         meridian_mesh_core::memory::MemoryNeed::new(
             format!("exact geodesics (at {n} windows and growing)"),
             "use --method heat or hybrid (or a coarser mesh)",
         )
-        .items(n as u128, std::mem::size_of::<super::window::Window>() + 32)
-        .check()
+        .items(n as u128, WINDOW_BYTES)
+        .check_against(limit)
     }
 
     /// A source (or pseudo-source) at vertex `v` at distance `d`, spreading whatever its type.
@@ -118,8 +128,8 @@ impl<'a> Propagation<'a> {
                 break;
             }
             pops += 1;
-            if self.check_memory && pops % MEMORY_CHECK_EVERY == 0 {
-                if let Err(e) = self.memory_check() {
+            if let Some(limit) = self.memory_limit.filter(|_| pops % MEMORY_CHECK_EVERY == 0) {
+                if let Err(e) = self.memory_check(limit) {
                     self.out_of_memory = Some(e);
                     return;
                 }
