@@ -37,7 +37,7 @@ pub struct Args {}
 /// What the architecture page says: layer of each crate directory, allowed sideways pairs.
 #[derive(Debug, Default, PartialEq)]
 pub struct Table {
-    /// Crate directory name → index into [`LAYERS`].
+    /// Crate directory name → index into `LAYERS`.
     pub layer: BTreeMap<String, usize>,
     /// `(from, to)` directory names allowed although `to` is not below `from`.
     pub sideways: Vec<(String, String)>,

@@ -61,7 +61,8 @@ fn failure(root: &Command, args: &[std::ffi::OsString], e: clap::Error) -> Failu
     }
 }
 
-/// `meridian: <clap's first paragraph, joined, without "error: "> (see `meridian <verb> --help`)`.
+/// `meridian: CLAP'S FIRST PARAGRAPH (see meridian VERB --help)`: clap's first paragraph joined
+/// on one line, without its `error: ` prefix.
 ///
 /// The first paragraph is the message proper (a list of missing arguments continues it on
 /// indented lines); clap's tips and usage block follow after a blank line and are dropped.

@@ -14,7 +14,7 @@
 //! rounding. Each node uses whichever of its cap or its triangles is shorter.
 //!
 //! **One `atan2` per query.** The half solid angles are arguments of complex numbers; a query
-//! multiplies them all together and counts whole turns ([`crate::turns`]), so the transcendental
+//! multiplies them all together and counts whole turns (the crate's `turns` module), so the transcendental
 //! call that dominated the sum happens once per query, and the factors of a leaf or a cap are
 //! computed eight at a time in vectorised code (AVX2 when the CPU has it, the same bits without).
 

@@ -2,7 +2,7 @@
 //!
 //! Surfaces from point clouds: consistent orientation of normals ([`orient_mst`],
 //! [`orient_towards`]), screened Poisson surface reconstruction (Kazhdan and Hoppe 2013) on an
-//! adaptive octree ([`reconstruct`]) and trimming of low-density regions ([`trim`]).
+//! adaptive octree ([`reconstruct`]) and trimming of low-density regions ([`trim()`]).
 //!
 //! Layer L2: uses mesh-core (kd-tree, sparse marching cubes, topology) and inside-outside (the
 //! point-cloud fast winding number that picks each part's global normal sign).
@@ -74,7 +74,7 @@ pub struct Reconstruction {
 ///
 /// # Errors
 /// [`ReconstructionError::MissingNormals`] when the cloud has none (estimate them with
-/// `mesh_core::point_cloud::estimate_normals` and orient them with [`orient_cloud`]); then as
+/// `mesh_core::point_cloud::estimate_normals` and orient them with [`orient::orient_cloud`]); then as
 /// [`reconstruct`].
 pub fn reconstruct_cloud(cloud: &PointCloud, params: &PoissonParams) -> Result<Reconstruction> {
     let normals = cloud.normals().ok_or(ReconstructionError::MissingNormals)?;

@@ -95,7 +95,7 @@ impl Target {
 
     /// Estimates normals of a cloud target that has none (PCA of the `k` nearest points, `k`
     /// raised to 3 if smaller, by mesh-core's
-    /// [`estimate_normals_with_tree`](meridian_mesh_core::point_cloud::estimate_normals_with_tree));
+    /// [`meridian_mesh_core::point_cloud::estimate_normals_with_tree`]);
     /// a point whose neighbourhood is degenerate gets a zero normal, which leaves it out of the
     /// point-to-plane sums. A mesh target or a cloud with normals is left unchanged.
     ///

@@ -81,7 +81,7 @@ pub struct BbwWeights {
 /// ```
 ///
 /// # Errors
-/// As [`FixedSet`]'s checks ([`DeformError::NoHandles`], [`DeformError::HandleOutOfRange`],
+/// As the fixed-value set's checks ([`DeformError::NoHandles`], [`DeformError::HandleOutOfRange`],
 /// [`DeformError::DuplicateHandle`], [`DeformError::UnhandledComponent`]),
 /// [`DeformError::LengthMismatch`] when `values` has not one row per vertex,
 /// [`DeformError::InvalidParameter`] for a value outside `[0, 1]` or no handle column,

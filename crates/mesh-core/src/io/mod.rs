@@ -1,6 +1,6 @@
 //! Reading and writing meshes, point sets and per-element values.
 //!
-//! [`read`] and [`write`] choose the format from the file extension ([`Format::from_path`]);
+//! [`read`] and [`write()`] choose the format from the file extension ([`Format::from_path`]);
 //! variants inside a format (PLY ascii/binary, STL ascii/binary) are told apart by content.
 //! Every reader returns a typed error for malformed input ([`MeshError::Parse`] names the file
 //! and the line, byte or element), never panics and never returns a silently wrong mesh. Text
@@ -242,7 +242,7 @@ pub struct MeshWriteOptions {
 /// ([`SeamedMesh::split`]); OFF keeps colours only and STL positions only.
 ///
 /// # Errors
-/// As [`write`].
+/// As [`write()`].
 pub fn write_seamed(path: impl AsRef<Path>, seamed: &SeamedMesh) -> Result<Vec<String>> {
     write_seamed_with(path, seamed, &MeshWriteOptions::default())
 }
@@ -250,7 +250,7 @@ pub fn write_seamed(path: impl AsRef<Path>, seamed: &SeamedMesh) -> Result<Vec<S
 /// [`write_seamed`] with options (a texture to reference).
 ///
 /// # Errors
-/// As [`write`].
+/// As [`write()`].
 pub fn write_seamed_with(
     path: impl AsRef<Path>,
     seamed: &SeamedMesh,

@@ -20,7 +20,7 @@ type Chunk = (Vec<[u32; 3]>, Vec<Point3<f64>>);
 /// Coordinates below this per axis keep a grid point's key in 21 bits.
 const MAX_COORD: u32 = 1 << 21;
 
-/// One cell of a [`SparseCells`] list: its lower corner on the virtual grid and the field's
+/// One cell of a sparse cell list: its lower corner on the virtual grid and the field's
 /// values at its eight corners (corner `c` at offset `(c & 1, (c >> 1) & 1, (c >> 2) & 1)`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SparseCell {

@@ -19,7 +19,7 @@
 //!
 //! Cost: memory linear in the candidates (about 240 bytes each, so ~1.2 KB per sample against
 //! the uniform sampler's 56 bytes), time `O(M log M)`: the conflict lists are one flat array
-//! built in parallel, and the elimination heap is updated lazily (see [`eliminate`]).
+//! built in parallel, and the elimination heap is updated lazily (see `eliminate`).
 
 use std::collections::BinaryHeap;
 

@@ -203,7 +203,7 @@ fn step_f32(y: f32, up: bool) -> f32 {
 }
 
 /// A BVH over the triangles of one mesh. It stores no geometry: queries take the mesh again
-/// (the owners in this module, e.g. [`crate::spatial::ClosestPoint`], keep both together).
+/// (the owners in this module, e.g. the closest-point queries, keep both together).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bvh {
     nodes: Vec<Node>,

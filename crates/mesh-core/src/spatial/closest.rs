@@ -2,7 +2,7 @@
 //!
 //! Depth-first traversal of the [`Bvh`](super::Bvh), nearer child first, pruning every box
 //! farther than the best triangle so far. The per-triangle test is
-//! [`closest_on_triangle`](super::closest_on_triangle), which answers degenerate triangles by
+//! [`super::closest_on_triangle`], which answers degenerate triangles by
 //! their edges, so a sliver or a collapsed triangle neither returns NaN nor hides a neighbour.
 //! Equal distances are broken towards the lower face index, so the answer does not depend on the
 //! traversal order. Batches run in parallel, one output per query in input order.

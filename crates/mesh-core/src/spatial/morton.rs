@@ -6,7 +6,7 @@
 //! winding numbers read a million queries in sequence, and gathering them through a sorted index
 //! array costs a cache (and TLB) miss per point, so there the points travel with their keys. Its
 //! first pass, in parallel over fixed chunks of the input, counts each chunk's points into the
-//! [`BUCKET_BITS`] leading bits of the key (coarse cells of the box) and copies them out grouped
+//! `BUCKET_BITS` leading bits of the key (coarse cells of the box) and copies them out grouped
 //! by cell; a second, in parallel over the cells, gathers each cell's pieces (one contiguous run
 //! per chunk) and sorts them, small enough to stay in cache. Its grid is coarser (2¹⁰ per axis,
 //! a `u32` key: the record stays 32 bytes), which is all a packet of a few dozen queries needs.

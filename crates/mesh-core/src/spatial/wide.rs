@@ -11,7 +11,7 @@
 //! Memory: about a tenth of a node (112 bytes) per triangle, ~12 bytes per triangle beside the
 //! binary tree's ~40; [`super::MeshBvh::memory_bytes`] reports both together.
 //!
-//! The boxes are the binary tree's outward-rounded `f32` boxes; the slab test ([`RaySlab`])
+//! The boxes are the binary tree's outward-rounded `f32` boxes; the slab test (`RaySlab`)
 //! bounds its own `f32` rounding so that it never culls a box the exact ray touches.
 
 use super::bvh::{Bvh, Node};
@@ -27,7 +27,7 @@ const COUNT_BITS: u32 = 4;
 /// One wide node: four child boxes, lane-wise, then what each lane is.
 ///
 /// `bounds[2 a]` and `bounds[2 a + 1]` are the lower and upper `f32` bounds along axis `a` of the
-/// four children. `meta[i]` is [`EMPTY`], an internal child's node index (`count[i] == 0`) or a
+/// four children. `meta[i]` is `EMPTY`, an internal child's node index (`count[i] == 0`) or a
 /// leaf's first permutation index (`count[i]` triangles).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(16))]

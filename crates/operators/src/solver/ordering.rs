@@ -60,7 +60,7 @@ pub fn nested_dissection(a: SymbolicSparseColMatRef<'_, u32>) -> Result<(Vec<u32
 /// increasing index order, and the others by faer's approximate minimum degree on the graph
 /// they induce (by [`nested_dissection`] from 200,000 of them). Eliminating the
 /// others first leaves the Schur complement of the flagged ones as the factor's trailing block
-/// (see [`super::SupernodalNumeric::trailing_schur`]).
+/// (see [`super::SpdSolver::trailing_schur`]).
 ///
 /// # Errors
 /// [`OperatorsError::LengthMismatch`] for a non-square pattern or a `last` of another
