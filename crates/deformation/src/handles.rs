@@ -1,6 +1,7 @@
 //! Handle vertices: checking them, reading them from a file, and what happens to the parts of a
 //! mesh no handle reaches.
 
+use meridian_mesh_core::io::escape;
 use std::collections::HashMap;
 
 use meridian_mesh_core::TriMesh;
@@ -183,7 +184,7 @@ pub fn parse_handles(text: &str) -> Result<Vec<(u32, Point3<f64>)>> {
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let bad = |reason: String| DeformError::HandleFile { line: i + 1, reason };
+        let bad = |reason: String| DeformError::HandleFile { line: i + 1, reason: escape(&reason) };
         let fields: Vec<&str> =
             line.split(|c: char| c.is_whitespace() || c == ',').filter(|f| !f.is_empty()).collect();
         if fields.len() != 4 {

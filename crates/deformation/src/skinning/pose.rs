@@ -6,6 +6,7 @@
 //! `0 0 0 1`) or 7 numbers (a unit quaternion `w x y z` and a translation `x y z`); numbers are
 //! separated by spaces, tabs or commas, empty lines and lines starting with `#` are skipped.
 
+use meridian_mesh_core::io::escape;
 use meridian_mesh_core::nalgebra::{
     Matrix3, Point3, Quaternion, Rotation3, Translation3, UnitDualQuaternion, UnitQuaternion,
     Vector3,
@@ -146,7 +147,7 @@ pub fn parse_pose(text: &str) -> Result<Vec<BoneTransform>> {
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let bad = |reason: String| DeformError::PoseFile { line: i + 1, reason };
+        let bad = |reason: String| DeformError::PoseFile { line: i + 1, reason: escape(&reason) };
         let values = line
             .split(|c: char| c.is_whitespace() || c == ',')
             .filter(|f| !f.is_empty())

@@ -16,6 +16,7 @@
 //! flagged 0 are skipped. The third section (faces) is ignored. [`Skeleton::to_tgf`] writes the
 //! bone flag, so libigl reads the bones back.
 
+use meridian_mesh_core::io::escape;
 use meridian_mesh_core::nalgebra::Point3;
 
 use crate::error::{DeformError, Result};
@@ -101,7 +102,8 @@ impl Skeleton {
         let mut section = 0;
         for (i, raw) in text.lines().enumerate() {
             let line = raw.trim();
-            let bad = |reason: String| DeformError::SkeletonFile { line: i + 1, reason };
+            let bad =
+                |reason: String| DeformError::SkeletonFile { line: i + 1, reason: escape(&reason) };
             if line.starts_with('#') {
                 section += 1;
                 continue;

@@ -17,9 +17,11 @@
 //! Distances are Euclidean in 3D, as libigl's. Ties in the heap go to the higher index, so the
 //! result is a function of the mesh, the target and the seed only.
 //!
-//! Cost: memory linear in the candidates (about 240 bytes each, so ~1.2 KB per sample against
-//! the uniform sampler's 56 bytes), time `O(M log M)`: the conflict lists are one flat array
-//! built in parallel, and the elimination heap is updated lazily (see `eliminate`).
+//! Cost: memory linear in the candidates (under 200 bytes each, so under 1 KB per sample; a
+//! million samples on the bunny peak at about 4.8 times the uniform sampler's memory, five
+//! candidates a sample being the method's own factor), time `O(M log M)`: the conflict lists
+//! are built in parallel and kept as built, and the elimination heap is updated lazily (see
+//! `eliminate`).
 
 use std::collections::BinaryHeap;
 
@@ -58,7 +60,7 @@ const ALPHA: i32 = 8;
 /// [`MeshError::ZeroArea`]; [`MeshError::InvalidArgument`] for a count of 0 or a radius that is
 /// not positive and finite; [`MeshError::InvalidParameter`] for a radius so small that the count
 /// is out of range; [`MeshError::OutOfMemory`] when the candidates would not fit in the memory
-/// limit ([`crate::memory`]; about 1.2 KB per sample asked).
+/// limit ([`crate::memory`]; about 1 KB per sample asked).
 pub fn sample_blue_noise(
     mesh: &TriMesh,
     target: BlueNoiseTarget,
@@ -123,10 +125,12 @@ pub fn sample_blue_noise(
     Ok(candidates.into_iter().zip(alive).filter_map(|(s, a)| a.then_some(s)).collect())
 }
 
-/// Peak bytes per candidate: the sample (56), the kd-tree (point, index, nodes: ~48), ~18
-/// neighbour indices of 4 bytes with slack for dense spots (96), the offset (8), the weight (8),
-/// the heap entry (16), the alive flag and neighbour count (5).
-const BYTES_PER_CANDIDATE: usize = 240;
+/// Peak bytes per candidate, while the lists are built: the sample (56), the kd-tree (point,
+/// index, nodes: ~48), ~18 neighbour indices of 4 bytes with slack for dense spots (80), the end
+/// offset (4) and the weight (8); the elimination then frees the tree and adds the weights'
+/// copy (8), the heap entry (16), the alive flag and neighbour count (5). Measured: 178 bytes
+/// a candidate at the peak of a million samples (the whole process).
+const BYTES_PER_CANDIDATE: usize = 200;
 
 /// Candidates per parallel task when the conflict lists are built.
 const CHUNK: usize = 4096;
@@ -140,8 +144,10 @@ const CHUNK: usize = 4096;
 /// recomputed from the two points when needed, with the same formula, so they are the same
 /// bits.
 struct Conflicts {
-    offsets: Vec<usize>,
-    neighbours: Vec<u32>,
+    /// Per chunk of `CHUNK` candidates, as the parallel tasks built them (concatenating them
+    /// would hold two copies of the largest array at once): the end of each candidate's list in
+    /// the chunk's `ids`, and the ids.
+    chunks: Vec<(Vec<u32>, Vec<u32>)>,
     weights: Vec<f64>,
 }
 
@@ -157,12 +163,11 @@ impl Conflicts {
             .enumerate()
             .map(|(c, chunk)| {
                 let mut found = Vec::new();
-                let (mut lens, mut ids, mut ws) =
+                let (mut ends, mut ids, mut ws) =
                     (Vec::with_capacity(chunk.len()), Vec::new(), Vec::with_capacity(chunk.len()));
                 for (k, s) in chunk.iter().enumerate() {
                     let i = c * CHUNK + k;
                     tree.in_radius_with(&s.point, radius, &mut found)?;
-                    let before = ids.len();
                     let mut w = 0.0;
                     for n in &found {
                         let j = n.index as usize;
@@ -172,32 +177,38 @@ impl Conflicts {
                             w += weight(d2);
                         }
                     }
-                    lens.push(ids.len() - before);
+                    // A chunk's lists are at most CHUNK × candidates long: u32 is plenty, but
+                    // say so rather than truncate.
+                    ends.push(u32::try_from(ids.len()).map_err(|_| {
+                        MeshError::InvalidParameter {
+                            name: "count",
+                            reason: "too many conflicts in one region: lower the sample count"
+                                .into(),
+                        }
+                    })?);
                     ws.push(w);
                 }
-                Ok((lens, ids, ws))
+                ids.shrink_to_fit();
+                Ok(((ends, ids), ws))
             })
             .collect::<Result<Vec<_>>>()?;
         drop(tree);
-        let total = parts.iter().map(|p| p.1.len()).sum();
-        let mut graph = Self {
-            offsets: Vec::with_capacity(candidates.len() + 1),
-            neighbours: Vec::with_capacity(total),
-            weights: Vec::with_capacity(candidates.len()),
-        };
-        graph.offsets.push(0);
-        for (lens, ids, ws) in parts {
-            for l in lens {
-                graph.offsets.push(graph.offsets[graph.offsets.len() - 1] + l);
-            }
-            graph.neighbours.extend_from_slice(&ids);
-            graph.weights.extend_from_slice(&ws);
-        }
-        Ok(graph)
+        let mut weights = Vec::with_capacity(candidates.len());
+        let chunks = parts
+            .into_iter()
+            .map(|(lists, ws)| {
+                weights.extend_from_slice(&ws);
+                lists
+            })
+            .collect();
+        Ok(Self { chunks, weights })
     }
 
     fn of(&self, i: usize) -> &[u32] {
-        &self.neighbours[self.offsets[i]..self.offsets[i + 1]]
+        let (ends, ids) = &self.chunks[i / CHUNK];
+        let k = i % CHUNK;
+        let start = if k == 0 { 0 } else { ends[k - 1] as usize };
+        &ids[start..ends[k] as usize]
     }
 }
 
@@ -226,20 +237,22 @@ fn eliminate(
     let m = candidates.len();
     let mut w = graph.weights.clone();
     // Non-negative floats order as their bits.
-    let mut heap: BinaryHeap<(u64, u32)> = (0..m).map(|i| (w[i].to_bits(), i as u32)).collect();
+    let mut heap: BinaryHeap<(u64, u32)> = BinaryHeap::with_capacity(m);
+    heap.extend((0..m).map(|i| (w[i].to_bits(), i as u32)));
     let mut alive_neighbours: Vec<u32> = (0..m).map(|i| graph.of(i).len() as u32).collect();
     let mut alive = vec![true; m];
     let mut remaining = m;
     loop {
         // Bring a current entry to the top.
         let top = loop {
-            let Some(&(bits, i)) = heap.peek() else { break None };
+            let Some(mut entry) = heap.peek_mut() else { break None };
+            let (bits, i) = *entry;
             let current = w[i as usize].to_bits();
             if bits == current {
                 break Some((f64::from_bits(bits), i as usize));
             }
-            heap.pop();
-            heap.push((current, i));
+            // Replacing the top sifts it down once (on drop), where a pop and a push sift twice.
+            *entry = (current, i);
         };
         let Some((max_weight, i)) = top else { break };
         let done = match keep {
