@@ -201,6 +201,19 @@ fn a_misoriented_closed_mesh_is_reoriented_before_signs_are_computed() {
         assert!((r[0][0] - 1.0).abs() < 0.01 && (r[1][0] - 1.0).abs() < 0.01, "{method} {r:?}");
         assert!(r[2][0].abs() < 0.01 && r[3][0].abs() < 0.01, "{method} {r:?}");
     }
+    // Mean curvature follows the faces: on the sphere it is positive everywhere once the
+    // flipped face is turned back (the vertices of that face had the wrong sign before).
+    let out = d.join("k.csv");
+    let o = run(&["curvature", s(&mesh), "--out", s(&out)]);
+    succeeded(&o);
+    assert!(stderr(&o).contains("re-oriented"), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let mean = header.iter().position(|h| h.trim() == "mean").unwrap();
+    for line in text.lines().skip(1) {
+        let v: f64 = line.split(',').nth(mean).unwrap().trim().parse().unwrap();
+        assert!(v > 0.0, "mean curvature {v} on a sphere");
+    }
     std::fs::remove_dir_all(&d).ok();
 }
 

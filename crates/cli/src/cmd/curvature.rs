@@ -39,6 +39,20 @@ pub struct Args {
 pub fn run(args: &Args) -> CliResult {
     let range = args.colors.range()?;
     let mesh = io::read(&args.mesh)?;
+    // The mean curvature's sign and the principal directions follow the faces' orientation:
+    // misoriented faces are turned back first (with a warning). A non-orientable mesh has no
+    // consistent sign; the Gaussian curvature does not need one, so it is computed, with a warning.
+    let purpose = "mean curvature signs and principal directions";
+    let mesh = match crate::orient::outward(mesh.clone(), &args.mesh, purpose) {
+        Ok(m) => m,
+        Err(_) => {
+            eprintln!(
+                "meridian: warning: {}: the mesh is not orientable, so the signs of the mean and                  principal curvatures are arbitrary per region; the Gaussian curvature is exact",
+                args.mesh.display()
+            );
+            mesh
+        }
+    };
     let named = |e: meridian_operators::OperatorsError| CliError::algorithm(&args.mesh)(e);
     let gaussian = curvature::gaussian_curvature(&mesh);
     let mean = curvature::mean_curvature(&mesh).map_err(named)?;
