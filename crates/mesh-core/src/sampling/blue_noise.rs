@@ -17,22 +17,22 @@
 //! Distances are Euclidean in 3D, as libigl's. Ties in the heap go to the higher index, so the
 //! result is a function of the mesh, the target and the seed only.
 //!
-//! Cost: memory linear in the candidates (under 200 bytes each, so under 1 KB per sample; a
-//! million samples on the bunny peak at about 4.8 times the uniform sampler's memory, five
-//! candidates a sample being the method's own factor), time `O(M log M)`: the conflict lists
-//! are built in parallel and kept as built, and the elimination heap is updated lazily (see
-//! `eliminate`).
-
-use std::collections::BinaryHeap;
+//! Cost: memory linear in the candidates (under 200 bytes each, so under 1 KB per sample: about
+//! five times the uniform sampler's, five candidates a sample being the method's own factor),
+//! time `O(M log M)`: the candidates are put in Morton order so that neighbours are near in
+//! memory, the conflict lists are built in parallel and kept as built, and the elimination
+//! heap is indexed, lowering a weight in place (see `eliminate`). Measured numbers are in
+//! `docs/sampling.md`.
 
 use nalgebra::Point3;
 use rayon::prelude::*;
 
+use super::max_heap::IndexedMaxHeap;
 use super::uniform::{AreaSampler, SurfaceSample};
 use crate::error::{MeshError, Result};
 use crate::memory::MemoryNeed;
 use crate::mesh::TriMesh;
-use crate::spatial::KdTree;
+use crate::spatial::{KdTree, MortonGrid, morton_order};
 
 /// What a blue-noise sample set should achieve.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -111,7 +111,7 @@ pub fn sample_blue_noise(
     )
     .items(m as u128, BYTES_PER_CANDIDATE)
     .check()?;
-    let candidates = sampler.sample(m, seed);
+    let candidates = candidates_in_space_order(&sampler, m, seed);
     if keep.is_some_and(|n| n >= m) {
         return Ok(candidates);
     }
@@ -123,6 +123,18 @@ pub fn sample_blue_noise(
     let graph = Conflicts::new(&candidates, radius, &weight)?;
     let alive = eliminate(&candidates, &graph, keep, &weight);
     Ok(candidates.into_iter().zip(alive).filter_map(|(s, a)| a.then_some(s)).collect())
+}
+
+/// `m` uniform candidates from `seed`, in Morton order: a candidate's neighbours are then near
+/// it in memory, so the radius queries, the weight updates and the heap's entries stay in
+/// cache (in the sampler's random order every neighbour was a miss). The order is a function
+/// of the candidates alone, so the result stays a function of the mesh, the target and the seed.
+fn candidates_in_space_order(sampler: &AreaSampler, m: usize, seed: u64) -> Vec<SurfaceSample> {
+    let drawn = sampler.sample(m, seed);
+    let points: Vec<Point3<f64>> = drawn.iter().map(|s| s.point).collect();
+    let order = morton_order(&points, MortonGrid::Cubic);
+    drop(points);
+    order.into_iter().map(|i| drawn[i as usize]).collect()
 }
 
 /// Peak bytes per candidate, while the lists are built: the sample (56), the kd-tree (point,
@@ -222,12 +234,10 @@ fn dist2(a: &Point3<f64>, b: &Point3<f64>) -> f64 {
 /// Removes the candidate of largest weight (ties: the higher index) until `keep` remain, or
 /// (without a count) until no conflict is left; returns the survivors' flags.
 ///
-/// The heap is lazy: a weight decrease only updates the weight array, and an entry popped with
-/// an outdated weight goes back with its current one. Weights only decrease, so a stored key is
-/// never below the current weight, and the first entry found current is the largest current
-/// (weight, index): the same choices as a heap updated in place, at a constant cost per
-/// decrease instead of a sift through a heap of millions (random memory accesses, which made
-/// a million samples take more than a minute).
+/// The heap is indexed: a neighbour's lowered weight sifts down from where its entry is, a few
+/// moves on average since most entries sit near the leaves, where a lazy heap (the previous
+/// version) sifted a lowered entry down the whole depth when it surfaced, a cache miss per
+/// level. The choices are the eager heap's (the oracle test).
 fn eliminate(
     candidates: &[SurfaceSample],
     graph: &Conflicts,
@@ -237,24 +247,13 @@ fn eliminate(
     let m = candidates.len();
     let mut w = graph.weights.clone();
     // Non-negative floats order as their bits.
-    let mut heap: BinaryHeap<(u64, u32)> = BinaryHeap::with_capacity(m);
-    heap.extend((0..m).map(|i| (w[i].to_bits(), i as u32)));
+    let mut heap = IndexedMaxHeap::new(w.iter().map(|x| x.to_bits()));
     let mut alive_neighbours: Vec<u32> = (0..m).map(|i| graph.of(i).len() as u32).collect();
     let mut alive = vec![true; m];
     let mut remaining = m;
     loop {
-        // Bring a current entry to the top.
-        let top = loop {
-            let Some(mut entry) = heap.peek_mut() else { break None };
-            let (bits, i) = *entry;
-            let current = w[i as usize].to_bits();
-            if bits == current {
-                break Some((f64::from_bits(bits), i as usize));
-            }
-            // Replacing the top sifts it down once (on drop), where a pop and a push sift twice.
-            *entry = (current, i);
-        };
-        let Some((max_weight, i)) = top else { break };
+        let Some((bits, i)) = heap.peek() else { break };
+        let (max_weight, i) = (f64::from_bits(bits), i as usize);
         let done = match keep {
             Some(n) => remaining <= n,
             None => max_weight <= 0.0,
@@ -276,6 +275,7 @@ fn eliminate(
                     (w[j] - weight(dist2(&candidates[i].point, &candidates[j].point)))
                         .max(f64::MIN_POSITIVE)
                 };
+                heap.decrease(j as u32, w[j].to_bits());
             }
         }
     }
@@ -333,7 +333,7 @@ mod tests {
             let d = d2.sqrt().max(d_min);
             if d >= radius { 0.0 } else { (1.0 - d / radius).powi(ALPHA).max(f64::MIN_POSITIVE) }
         };
-        let cands = sampler.sample(m, seed);
+        let cands = candidates_in_space_order(&sampler, m, seed);
         let g = Conflicts::new(&cands, radius, &weight)?;
         let mut w = g.weights.clone();
         let mut left: Vec<usize> = (0..m).map(|i| g.of(i).len()).collect();

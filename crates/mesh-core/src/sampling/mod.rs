@@ -12,6 +12,7 @@
 //! ```
 
 pub mod blue_noise;
+mod max_heap;
 pub mod uniform;
 
 pub use blue_noise::{BlueNoiseTarget, sample_blue_noise};
