@@ -251,8 +251,7 @@ fn eliminate(
     let mut alive_neighbours: Vec<u32> = (0..m).map(|i| graph.of(i).len() as u32).collect();
     let mut alive = vec![true; m];
     let mut remaining = m;
-    loop {
-        let Some((bits, i)) = heap.peek() else { break };
+    while let Some((bits, i)) = heap.peek() {
         let (max_weight, i) = (f64::from_bits(bits), i as usize);
         let done = match keep {
             Some(n) => remaining <= n,
