@@ -13,12 +13,10 @@ use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_operators::laplacian::cotan_laplacian;
 use meridian_operators::mass::{MassKind, vertex_areas};
-use meridian_operators::solver::MinQuadWithFixed;
+use meridian_operators::solver::{MinQuadWithFixed, negated, scale_rows, sparse_product};
 
 use crate::error::{DeformError, Result};
 use crate::handles::{FixedSet, Unhandled};
-use crate::sparse::{product, scale_rows};
-use meridian_operators::solver::negated;
 
 /// Largest supported order: each order widens the stencil by one ring and the factor grows fast.
 pub const MAX_K: u32 = 3;
@@ -109,9 +107,9 @@ pub fn k_harmonic_matrix(
     if k > 1 {
         let inv: Vec<f64> =
             vertex_areas(mesh, mass).iter().map(|&a| if a > 0.0 { 1.0 / a } else { 0.0 }).collect();
-        let step = scale_rows(&minus_l, &inv);
+        let step = scale_rows(&minus_l, &inv)?;
         for _ in 1..k {
-            q = product(&q, &step)?;
+            q = sparse_product(&q, &step)?;
         }
     }
     Ok(q)

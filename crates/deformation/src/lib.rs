@@ -48,7 +48,6 @@ pub mod error;
 pub mod handles;
 pub mod harmonic;
 pub mod skinning;
-mod sparse;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
 

@@ -59,7 +59,7 @@ pub use cholesky::Scalar;
 pub use fixed::FixedSystem;
 pub use free_block::FreeBlock;
 pub use lu::LuSolver;
-pub use ops::{add_scaled, negated, scaled, submatrix};
+pub use ops::{add_scaled, negated, scale_rows, scaled, sparse_product, submatrix};
 pub use ordering::{nested_dissection, order_last};
 pub use quadratic::MinQuadWithFixed;
 pub use spd::{FillOrdering, SpdSolver, SpdSymbolic};

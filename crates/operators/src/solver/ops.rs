@@ -117,3 +117,57 @@ pub fn submatrix(
     let symbolic = SymbolicSparseColMat::new_checked(nrows, ncols, col_ptr, None, rows);
     SparseColMat::new(symbolic, vals)
 }
+
+/// `D · a` for the diagonal `d` (one entry per row): the same pattern, rows scaled (e.g. the
+/// inverse mass times a Laplacian, `M⁻¹L`, as libigl's `harmonic` builds its operator).
+///
+/// ```
+/// use meridian_operators::{laplacian::cotan_laplacian, solver::scale_rows};
+/// let l = cotan_laplacian(&meridian_mesh_core::shapes::icosphere(1)?)?;
+/// let twice = scale_rows(&l, &vec![2.0; l.nrows()])?;
+/// assert_eq!(twice.compute_nnz(), l.compute_nnz());
+/// # Ok::<(), meridian_operators::OperatorsError>(())
+/// ```
+///
+/// # Errors
+/// [`OperatorsError::LengthMismatch`] when `d` has not one entry per row.
+pub fn scale_rows(a: &SparseMatrix, d: &[f64]) -> Result<SparseMatrix> {
+    if d.len() != a.nrows() {
+        return Err(OperatorsError::LengthMismatch {
+            what: "row scales (one per row)",
+            expected: a.nrows(),
+            got: d.len(),
+        });
+    }
+    let mut out = a.clone();
+    let (symbolic, vals) = out.parts_mut();
+    for j in 0..symbolic.ncols() {
+        let range = symbolic.col_range(j);
+        for (p, &i) in range.clone().zip(symbolic.row_idx()[range].iter()) {
+            vals[p] *= d[i as usize];
+        }
+    }
+    Ok(out)
+}
+
+/// The sparse product `a · b`, on one thread so that the sums run in one order (the same bits
+/// for any thread count).
+///
+/// # Errors
+/// [`OperatorsError::LengthMismatch`] when `a`'s columns are not `b`'s rows;
+/// [`OperatorsError::Resource`] when faer cannot allocate the product.
+pub fn sparse_product(a: &SparseMatrix, b: &SparseMatrix) -> Result<SparseMatrix> {
+    if a.ncols() != b.nrows() {
+        return Err(OperatorsError::LengthMismatch {
+            what: "rows of the right factor (the left factor's columns)",
+            expected: a.ncols(),
+            got: b.nrows(),
+        });
+    }
+    Ok(faer::sparse::linalg::matmul::sparse_sparse_matmul(
+        a.as_ref(),
+        b.as_ref(),
+        1.0,
+        faer::Par::Seq,
+    )?)
+}
