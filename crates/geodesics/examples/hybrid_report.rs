@@ -4,16 +4,21 @@
 //! [--rings K] [--iters N] [--radius R] [--chain C] [--sources S]`
 //!
 //! MESH is a path, a dev mesh name under `$MERIDIAN_DATA` (default `fandisk.off`), `cube:N`
-//! (the unit cube with 2^N squares per side) or `ico:N`. For each mesh and each of S sources
-//! (vertices spread by a fixed stride), prints the relative errors against the exact method
-//! (per vertex `|d − exact| / exact`, sources excluded; and `|d − exact| / max exact`) overall and
-//! on the vertices within 2 rings of a barrier vertex, and the timings.
+//! (the unit cube with 2^N squares per side), `ico:N`, `bevel:N:K` (the bevelled cube with N
+//! squares per side and bevels K squares wide) or `plate:N` (a plate with two holes of N sides,
+//! the double torus of thickness ¼). For each mesh and each of S sources (vertices spread by a
+//! fixed stride), prints the relative errors against the exact method (per vertex
+//! `|d − exact| / exact`, sources excluded; and `|d − exact| / max exact`) of heat, of the hybrid
+//! with the first crease rule (the angle alone, 60°, networks of 12) and of the hybrid with the
+//! given rule (default: [`CreaseRule::default`]; `--crease` and `--chain` set its angle and
+//! network size), overall and on the vertices within 2 rings of a crease (the given rule's cut
+//! vertices), and the timings.
 #![allow(clippy::print_stdout, clippy::unwrap_used, missing_docs)]
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use meridian_geodesics::hybrid::{HybridParams, HybridSolver};
+use meridian_geodesics::hybrid::{CreaseRule, HybridParams, HybridSolver};
 use meridian_geodesics::{ExactGeodesics, ExactParams, HeatParams, HeatSolver, SurfacePoint};
 use meridian_mesh_core::TriMesh;
 
@@ -21,6 +26,18 @@ fn load(name: &str) -> Option<TriMesh> {
     if let Some(n) = name.strip_prefix("cube:") {
         let c = meridian_mesh_core::shapes::cube().unwrap();
         return Some(meridian_mesh_core::subdivide::midpoint_n(&c, n.parse().unwrap()).unwrap());
+    }
+    if let Some(nk) = name.strip_prefix("bevel:") {
+        let (n, k) = nk.split_once(':').unwrap();
+        return Some(
+            meridian_mesh_core::shapes::bevelled_cube(n.parse().unwrap(), k.parse().unwrap())
+                .unwrap(),
+        );
+    }
+    if let Some(n) = name.strip_prefix("plate:") {
+        return Some(
+            meridian_mesh_core::shapes::double_torus(n.parse().unwrap(), 3, 0.25).unwrap(),
+        );
     }
     if let Some(n) = name.strip_prefix("ico:") {
         return Some(meridian_mesh_core::shapes::icosphere(n.parse().unwrap()).unwrap());
@@ -98,11 +115,11 @@ fn main() {
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
-            "--crease" => params.crease_angle = args[i + 1].parse().unwrap(),
+            "--crease" => params.crease.angle = args[i + 1].parse().unwrap(),
             "--rings" => params.band_rings = args[i + 1].parse().unwrap(),
             "--iters" => params.iterations = args[i + 1].parse().unwrap(),
             "--radius" => params.source_radius = args[i + 1].parse().unwrap(),
-            "--chain" => params.min_chain = args[i + 1].parse().unwrap(),
+            "--chain" => params.crease.min_network = args[i + 1].parse().unwrap(),
             "--sources" => n_sources = args[i + 1].parse().unwrap(),
             m => {
                 meshes.push(m.to_string());
@@ -116,9 +133,10 @@ fn main() {
         meshes.push("fandisk.off".into());
     }
     println!(
-        "crease angle {}°, band rings {}, iterations {}, source radius {}, {} sources per mesh",
-        params.crease_angle, params.band_rings, params.iterations, params.source_radius, n_sources
+        "crease rule {:?}, band rings {}, iterations {}, source radius {}, {} sources per mesh",
+        params.crease, params.band_rings, params.iterations, params.source_radius, n_sources
     );
+    let old = HybridParams { crease: CreaseRule::angle_only(60.0, 12), ..params.clone() };
     for name in &meshes {
         let Some(mesh) = load(name) else { continue };
         let t = Instant::now();
@@ -128,15 +146,19 @@ fn main() {
         let hybrid = HybridSolver::new(&mesh, &params);
         let t_hyb_pre = t.elapsed().as_secs_f64();
         let t = Instant::now();
+        let first = HybridSolver::new(&mesh, &old);
+        let t_old_pre = t.elapsed().as_secs_f64();
+        let t = Instant::now();
         let exact = ExactGeodesics::new(&mesh);
         let t_ex_pre = t.elapsed().as_secs_f64();
-        let (heat, hybrid, exact) = match (heat, hybrid, exact) {
-            (Ok(h), Ok(y), Ok(e)) => (h, y, e),
-            (h, y, e) => {
+        let (heat, hybrid, first, exact) = match (heat, hybrid, first, exact) {
+            (Ok(h), Ok(y), Ok(o), Ok(e)) => (h, y, o, e),
+            (h, y, o, e) => {
                 println!(
-                    "\n{name}: skipped: heat {:?}, hybrid {:?}, exact {:?}",
+                    "\n{name}: skipped: heat {:?}, hybrid {:?}, old hybrid {:?}, exact {:?}",
                     h.err(),
                     y.err(),
+                    o.err(),
                     e.err()
                 );
                 continue;
@@ -145,56 +167,67 @@ fn main() {
         let near = near_barrier(&mesh, &hybrid, 2);
         let n_near = near.iter().filter(|&&b| b).count();
         println!(
-            "\n{name}: {} vertices, {} faces, {} barrier edges, {} patches, band {:.1}% of faces, \
-             {} vertices within 2 rings of a barrier",
+            "\n{name}: {} vertices, {} faces; {n_near} vertices within 2 rings of a crease",
             mesh.n_vertices(),
             mesh.n_faces(),
-            hybrid.barriers().len(),
-            hybrid.patches().patches.len(),
-            100.0 * hybrid.band_fraction(),
-            n_near
         );
+        for (label, s) in [("rule", &hybrid), ("old rule (60°, 12)", &first)] {
+            println!(
+                "  {label}: {} barrier edges, {} patches, band {:.1}% of faces",
+                s.barriers().len(),
+                s.patches().patches.len(),
+                100.0 * s.band_fraction(),
+            );
+        }
         let nv = mesh.n_vertices() as u32;
         let stride = (nv / n_sources as u32).max(1);
-        let (mut h_all, mut h_near, mut y_all, mut y_near) =
-            (Acc::default(), Acc::default(), Acc::default(), Acc::default());
-        let (mut th, mut ty, mut te) = (0.0, 0.0, 0.0);
+        // Accumulators of heat, the old hybrid and the hybrid: [all, near].
+        let mut acc = [[Acc::default(); 2]; 3];
+        let mut time = [0.0f64; 4];
         for k in 0..n_sources as u32 {
             let src = [SurfacePoint::Vertex((k * stride + stride / 3) % nv)];
             let t = Instant::now();
             let e = exact.propagate(&src, &ExactParams::default()).unwrap().into_distances();
-            te += t.elapsed().as_secs_f64();
-            let t = Instant::now();
-            let h = heat.distance(&src).unwrap();
-            th += t.elapsed().as_secs_f64();
-            let t = Instant::now();
-            let y = hybrid.distance(&src).unwrap();
-            ty += t.elapsed().as_secs_f64();
+            time[3] += t.elapsed().as_secs_f64();
+            let mut run = |i: usize, f: &dyn Fn() -> Vec<f64>| {
+                let t = Instant::now();
+                let d = f();
+                time[i] += t.elapsed().as_secs_f64();
+                d
+            };
+            let fields = [
+                run(0, &|| heat.distance(&src).unwrap()),
+                run(1, &|| first.distance(&src).unwrap()),
+                run(2, &|| hybrid.distance(&src).unwrap()),
+            ];
             let scale = e.iter().cloned().filter(|x| x.is_finite()).fold(0.0, f64::max);
-            for v in 0..mesh.n_vertices() {
-                h_all.add(h[v], e[v], scale);
-                y_all.add(y[v], e[v], scale);
-                if near[v] {
-                    h_near.add(h[v], e[v], scale);
-                    y_near.add(y[v], e[v], scale);
+            for (a, d) in acc.iter_mut().zip(&fields) {
+                for v in 0..mesh.n_vertices() {
+                    a[0].add(d[v], e[v], scale);
+                    if near[v] {
+                        a[1].add(d[v], e[v], scale);
+                    }
                 }
             }
         }
         let ns = n_sources as f64;
         println!(
-            "{:<22} {:>10} {:>10} {:>10} {:>10}",
+            "{:<26} {:>10} {:>10} {:>10} {:>10}",
             "method / vertices", "mean rel", "max rel", "mean/diam", "max/diam"
         );
-        println!("{:<22} {}", "heat   all", h_all.row());
-        println!("{:<22} {}", "hybrid all", y_all.row());
-        println!("{:<22} {}", "heat   near barrier", h_near.row());
-        println!("{:<22} {}", "hybrid near barrier", y_near.row());
+        for (where_, w) in [("all", 0), ("near creases", 1)] {
+            for (label, a) in ["heat", "hybrid, old rule", "hybrid"].iter().zip(&acc) {
+                println!("{:<26} {}", format!("{label} {where_}"), a[w].row());
+            }
+        }
         println!(
-            "time (s): heat precompute {t_heat_pre:.4} per source {:.4} | hybrid precompute \
-             {t_hyb_pre:.4} per source {:.4} | exact precompute {t_ex_pre:.4} per source {:.4}",
-            th / ns,
-            ty / ns,
-            te / ns
+            "time (s): heat precompute {t_heat_pre:.4} per source {:.4} | old hybrid precompute \
+             {t_old_pre:.4} per source {:.4} | hybrid precompute {t_hyb_pre:.4} per source {:.4} \
+             | exact precompute {t_ex_pre:.4} per source {:.4}",
+            time[0] / ns,
+            time[1] / ns,
+            time[2] / ns,
+            time[3] / ns
         );
     }
 }

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use meridian_geodesics::hybrid::{Barriers, HybridParams, HybridSolver, barrier_edges};
+use meridian_geodesics::hybrid::{Barriers, CreaseRule, HybridParams, HybridSolver, barrier_edges};
 use meridian_geodesics::{
     ExactGeodesics, ExactParams, GeodesicsError, HeatParams, HeatSolver, LaplacianKind,
     SurfacePoint, exact_distance,
@@ -86,7 +86,7 @@ fn barriers_on_a_cube() {
     let b = Barriers::detect(&m, 30.0).unwrap();
     assert_eq!(b.clone().without_short_chains(&m, 24).len(), 24);
     assert!(b.without_short_chains(&m, 25).is_empty());
-    let none = HybridParams { min_chain: 25, ..HybridParams::default() };
+    let none = HybridParams { crease: CreaseRule::angle_only(30.0, 25), ..HybridParams::default() };
     assert_eq!(HybridSolver::new(&m, &none).unwrap().patches().patches.len(), 1);
     // Boundary edges are never barriers, however sharp the fold next to them.
     assert!(barrier_edges(&shapes::grid(4, 4).unwrap(), 0.0).unwrap().is_empty());
@@ -96,21 +96,9 @@ fn barriers_on_a_cube() {
 fn closer_to_exact_than_heat_near_the_creases_of_a_cube() {
     let mesh = cube(3);
     let hybrid = HybridSolver::new(&mesh, &HybridParams::default()).unwrap();
-    let heat = HeatSolver::new(&mesh, &HeatParams::default()).unwrap();
     let near = near_cuts(&mesh, &hybrid, 2);
-    let all = vec![true; mesh.n_vertices()];
-    let (mut h_near, mut y_near, mut h_all, mut y_all) = (0.0, 0.0, 0.0, 0.0);
-    let sources = [0u32, 77, 160, 300];
-    for &s in &sources {
-        let src = [SurfacePoint::Vertex(s)];
-        let e = exact_distance(&mesh, &[s]).unwrap();
-        let (h, y) = (heat.distance(&src).unwrap(), hybrid.distance(&src).unwrap());
-        assert_eq!(y[s as usize], 0.0);
-        h_near += mean_rel(&h, &e, &near) / 4.0;
-        y_near += mean_rel(&y, &e, &near) / 4.0;
-        h_all += mean_rel(&h, &e, &all) / 4.0;
-        y_all += mean_rel(&y, &e, &all) / 4.0;
-    }
+    let [h_near, y_near, h_all, y_all] =
+        errors_against_exact(&mesh, &hybrid, &[0, 77, 160, 300], &near);
     eprintln!(
         "near creases: heat {h_near:.4}, hybrid {y_near:.4}; all: heat {h_all:.4}, hybrid {y_all:.4}"
     );
@@ -210,8 +198,12 @@ fn bad_input_is_an_error() {
     let bad = |q: HybridParams| {
         matches!(HybridSolver::new(&mesh, &q), Err(GeodesicsError::InvalidParameter { .. }))
     };
-    assert!(bad(HybridParams { crease_angle: 180.0, ..p.clone() }));
-    assert!(bad(HybridParams { crease_angle: f64::NAN, ..p.clone() }));
+    let rule = |r: CreaseRule| HybridParams { crease: r, ..p.clone() };
+    let d = CreaseRule::default();
+    assert!(bad(rule(CreaseRule { angle: 180.0, ..d.clone() })));
+    assert!(bad(rule(CreaseRule { angle: f64::NAN, ..d.clone() })));
+    assert!(bad(rule(CreaseRule { flank_angle: -1.0, ..d.clone() })));
+    assert!(bad(rule(CreaseRule { strong_angle: f64::NAN, ..d })));
     assert!(bad(HybridParams { band_rings: 0, ..p.clone() }));
     assert!(bad(HybridParams { iterations: 0, ..p.clone() }));
     assert!(bad(HybridParams { source_radius: -1.0, ..p.clone() }));
@@ -250,4 +242,77 @@ fn beats_heat_near_the_creases_of_fandisk() {
     let y = mean_rel(&hybrid.distance(&src).unwrap(), &e, &near);
     eprintln!("fandisk near creases: heat {h:.5}, hybrid {y:.5}");
     assert!(y < 0.75 * h, "hybrid {y} vs heat {h}");
+}
+
+/// Mean relative errors of heat and of `hybrid` against exact distances from each of `sources`,
+/// near the creases (`near`) and over every vertex: `[heat near, hybrid near, heat all, hybrid
+/// all]`.
+fn errors_against_exact(
+    mesh: &TriMesh,
+    hybrid: &HybridSolver,
+    sources: &[u32],
+    near: &[bool],
+) -> [f64; 4] {
+    let heat = HeatSolver::new(mesh, &HeatParams::default()).unwrap();
+    let all = vec![true; mesh.n_vertices()];
+    let mut out = [0.0; 4];
+    for &s in sources {
+        let src = [SurfacePoint::Vertex(s)];
+        let e = exact_distance(mesh, &[s]).unwrap();
+        let (h, y) = (heat.distance(&src).unwrap(), hybrid.distance(&src).unwrap());
+        assert_eq!(y[s as usize], 0.0);
+        let n = sources.len() as f64;
+        out[0] += mean_rel(&h, &e, near) / n;
+        out[1] += mean_rel(&y, &e, near) / n;
+        out[2] += mean_rel(&h, &e, &all) / n;
+        out[3] += mean_rel(&y, &e, &all) / n;
+    }
+    out
+}
+
+/// The first rule: the angle alone (60°), networks of at least 12 edges.
+fn old_rule() -> HybridParams {
+    HybridParams { crease: CreaseRule::angle_only(60.0, 12), ..HybridParams::default() }
+}
+
+#[test]
+fn a_bevelled_cube_is_cut_along_its_bevels_and_corners() {
+    for (n, k) in [(8u32, 1u32), (12, 2), (16, 3)] {
+        let part = shapes::bevelled_cube(n, k).unwrap();
+        let solver = HybridSolver::new(&part, &HybridParams::default()).unwrap();
+        // 45° bevels around each face square, 60° corner creases: all of them, one network.
+        assert_eq!(solver.barriers().len(), 24 * (n - k) as usize, "n {n} bevel {k}");
+        assert_eq!(solver.patches().patches.len(), 18, "6 faces and 12 strips");
+        // The angle alone sees only the corners' 3·k-edge chains, and drops them.
+        assert!(HybridSolver::new(&part, &old_rule()).unwrap().barriers().is_empty());
+    }
+}
+
+#[test]
+fn the_holes_of_a_plate_keep_their_short_rims() {
+    // A plate with two drilled holes of 8 sides: rims of 8 edges at 90°, walls bent 45°.
+    let plate = shapes::double_torus(8, 3, 0.25).unwrap();
+    let new = HybridSolver::new(&plate, &HybridParams::default()).unwrap();
+    let old = HybridSolver::new(&plate, &old_rule()).unwrap();
+    // Both keep the outline (top, bottom, 4 corner edges); only the new rule keeps the 4 rims.
+    assert_eq!(old.barriers().len(), 2 * 12 + 4);
+    assert_eq!(new.barriers().len(), old.barriers().len() + 4 * 8);
+    // Top, bottom, 4 outer walls, 2 hole walls (their 45° edges have no flat flanks: not creases);
+    // the old rule leaves top, bottom and the hole walls one patch.
+    assert_eq!(new.patches().patches.len(), 8);
+    assert_eq!(old.patches().patches.len(), 5);
+}
+
+#[test]
+fn closer_to_exact_than_heat_near_the_bevels() {
+    let part = shapes::bevelled_cube(16, 2).unwrap();
+    let hybrid = HybridSolver::new(&part, &HybridParams::default()).unwrap();
+    let near = near_cuts(&part, &hybrid, 2);
+    let [h_near, y_near, h_all, y_all] =
+        errors_against_exact(&part, &hybrid, &[0, 500, 1100], &near);
+    eprintln!(
+        "bevelled cube near creases: heat {h_near:.4}, hybrid {y_near:.4}; all: heat {h_all:.4}, hybrid {y_all:.4}"
+    );
+    assert!(y_near < h_near / 2.0, "hybrid {y_near} vs heat {h_near}");
+    assert!(y_all < h_all, "hybrid {y_all} vs heat {h_all}");
 }

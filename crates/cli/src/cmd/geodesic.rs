@@ -42,8 +42,9 @@ pub struct Args {
     /// The method.
     #[arg(long, value_enum, default_value = "exact")]
     pub method: Method,
-    /// Hybrid only: dihedral angle in degrees above which an edge is a crease (a barrier;
-    /// default 60).
+    /// Hybrid only: dihedral angle in degrees above which an edge with flat flanks is a crease
+    /// (a barrier; default 20). Creases also need a network of 12 edges, or a chain of 3 edges
+    /// of 60° or more; the number found is printed, with a warning when there is none.
     #[arg(long)]
     pub crease_angle: Option<f64>,
     /// Output file: `.txt`, `.csv`, `.npy`, `.ply` or `.glb` (coloured by distance).
@@ -95,6 +96,7 @@ pub fn run(args: &Args) -> CliResult {
             reason: "points inside faces need --method heat, exact or hybrid".into(),
         }));
     }
+    let mut cuts = None;
     let d = match args.method {
         Method::Exact => ExactGeodesics::new(&mesh)
             .and_then(|ex| {
@@ -108,11 +110,28 @@ pub fn run(args: &Args) -> CliResult {
             .and_then(|s| s.distance(&sources))
             .map_err(in_file)?,
         Method::Hybrid => {
-            let params = HybridParams {
-                crease_angle: args.crease_angle.unwrap_or(HybridParams::default().crease_angle),
-                ..Default::default()
+            let mut params = HybridParams::default();
+            if let Some(angle) = args.crease_angle {
+                params.crease.angle = angle;
+            }
+            let solver = HybridSolver::new(&mesh, &params).map_err(in_file)?;
+            let c = Cuts {
+                barrier_edges: solver.barriers().len(),
+                patches: solver.patches().patches.len(),
+                band_fraction: solver.band_fraction(),
             };
-            HybridSolver::new(&mesh, &params).and_then(|s| s.distance(&sources)).map_err(in_file)?
+            if c.barrier_edges == 0 {
+                crate::output::warn(
+                    &args.mesh,
+                    &format!(
+                        "no crease found (dihedral above {}° with flat flanks): the hybrid is \
+                         the heat method here; lower --crease-angle, or use --method exact",
+                        params.crease.angle
+                    ),
+                );
+            }
+            cuts = Some(c);
+            solver.distance(&sources).map_err(in_file)?
         }
     };
     let baked = io::values::write_values_range(
@@ -129,6 +148,9 @@ pub fn run(args: &Args) -> CliResult {
             "out": args.out,
             "distance": crate::report::value_stats(&d),
             "colormap": colour.map(|c| c.1),
+            "barrier_edges": cuts.map(|c| c.barrier_edges),
+            "patches": cuts.map(|c| c.patches),
+            "band_fraction": cuts.map(|c| c.band_fraction),
         });
         println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
     } else {
@@ -141,11 +163,27 @@ pub fn run(args: &Args) -> CliResult {
             st["non_finite"],
             args.out.display()
         );
+        if let Some(c) = cuts {
+            println!(
+                "hybrid: {} barrier edges, {} patches, exact band over {:.1}% of the faces",
+                c.barrier_edges,
+                c.patches,
+                100.0 * c.band_fraction
+            );
+        }
         if let Some((line, _)) = colour {
             println!("{line}");
         }
     }
     Ok(())
+}
+
+/// What the hybrid cut along, for the summary.
+#[derive(Clone, Copy)]
+struct Cuts {
+    barrier_edges: usize,
+    patches: usize,
+    band_fraction: f64,
 }
 
 #[cfg(test)]

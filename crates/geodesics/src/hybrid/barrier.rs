@@ -76,29 +76,25 @@ impl Barriers {
             return self;
         }
         let edges = mesh.edges();
-        let mut uf: Vec<u32> = (0..mesh.n_vertices() as u32).collect();
-        for &e in &self.edges {
-            let [a, b] = edges.vertices()[e as usize];
-            let (ra, rb) = (find(&mut uf, a), find(&mut uf, b));
-            if ra != rb {
-                uf[ra.max(rb) as usize] = ra.min(rb);
-            }
-        }
-        let mut count = vec![0usize; mesh.n_vertices()];
-        for &e in &self.edges {
-            count[find(&mut uf, edges.vertices()[e as usize][0]) as usize] += 1;
-        }
-        let mut is_edge = vec![false; self.is_edge.len()];
-        let mut is_vertex = vec![false; self.is_vertex.len()];
-        let mut list = Vec::new();
-        for &e in &self.edges {
-            let [a, b] = edges.vertices()[e as usize];
-            if count[find(&mut uf, a) as usize] >= min_edges || edges.faces_of(e as usize).len() > 2
-            {
-                is_edge[e as usize] = true;
-                is_vertex[a as usize] = true;
-                is_vertex[b as usize] = true;
-                list.push(e);
+        let list: Vec<usize> = self.edges.iter().map(|&e| e as usize).collect();
+        let count = super::crease::edge_counts(mesh, &list, |_| true);
+        let kept = list
+            .into_iter()
+            .filter(|&e| count[e] >= min_edges || edges.faces_of(e).len() > 2)
+            .map(|e| e as u32)
+            .collect();
+        Self::from_edges(mesh, kept)
+    }
+
+    /// The barriers made of `list` (ascending edge indices of `mesh`).
+    pub(super) fn from_edges(mesh: &TriMesh, list: Vec<u32>) -> Self {
+        let edges = mesh.edges();
+        let mut is_edge = vec![false; edges.len()];
+        let mut is_vertex = vec![false; mesh.n_vertices()];
+        for &e in &list {
+            is_edge[e as usize] = true;
+            for v in edges.vertices()[e as usize] {
+                is_vertex[v as usize] = true;
             }
         }
         Self { edges: list, is_edge, is_vertex }
@@ -143,12 +139,4 @@ impl Barriers {
 /// As [`Barriers::detect`].
 pub fn barrier_edges(mesh: &TriMesh, crease_angle_deg: f64) -> Result<Vec<u32>> {
     Ok(Barriers::detect(mesh, crease_angle_deg)?.edges)
-}
-
-fn find(uf: &mut [u32], mut x: u32) -> u32 {
-    while uf[x as usize] != x {
-        uf[x as usize] = uf[uf[x as usize] as usize];
-        x = uf[x as usize];
-    }
-    x
 }

@@ -2,14 +2,15 @@
 //! band along the sharp creases between them.
 //!
 //! # What it does
-//! 1. **Barriers** ([`Barriers`]): edges whose dihedral angle exceeds
-//!    [`HybridParams::crease_angle`] (60° by default: see *Why this design*), minus the chains
-//!    of fewer than [`HybridParams::min_chain`] edges (12 by default).
+//! 1. **Barriers** ([`Barriers::creases`]): the creases by [`HybridParams::crease`], judged by
+//!    their angle and their neighbourhood: above 20°, with flat flanks, in a network of at least
+//!    12 creases or a chain of at least 3 strong (60°) ones ([`CreaseRule`]; see *Why this
+//!    design*).
 //! 2. **Patches** ([`Patches`]): the mesh cut along the barriers into connected components of
 //!    faces. Cut vertices are the ends of barrier edges (and vertices shared by several patches).
 //! 3. **Band**: the faces within [`HybridParams::band_rings`] rings (3 by default) of the cut
 //!    vertices. Only these faces, and a small disk around the sources, see the exact method
-//!    ([`HybridSolver::band_fraction`]; 51% of fandisk's faces, 4% of the beetle's).
+//!    ([`HybridSolver::band_fraction`]; 57% of fandisk's faces, 12% of the beetle's).
 //! 4. **Heat flow** once on the whole mesh (the factored [`crate::HeatSolver`]): the unit field
 //!    `X = −∇u/|∇u|`, its divergence, and the heat distance as the first guess.
 //! 5. **Source disk**: a cutoff exact propagation from the sources to
@@ -45,16 +46,17 @@
 //!   exact part costs about `rounds × band fraction` of a full exact solve: 2 rounds (fandisk,
 //!   mean relative error near creases at 30°: 0.60%, 0.48%, 0.41% after 1, 2, 3 rounds; heat
 //!   1.18%) keep that product below 1 on the CAD meshes.
-//! - *Crease angle 60°*: fandisk's creases are nearly all sharper than 60° (710 barrier edges at
-//!   30°, 695 at 45°, 688 at 60°), while on organic meshes the 30°–60° dihedral angles are
-//!   coarse tessellation, not creases: at 30° the cow has 1477 barrier edges, 157 patches and a
-//!   band over 97% of its faces (the hybrid was then a slower exact method), at 60° 302 edges and
-//!   11 patches; the spot cow drops from 284 barrier edges to 10.
-//! - *Short chains dropped* (fewer than 12 edges): on organic meshes the sharp edges left at 60°
-//!   are short isolated chains (a cow's hooves and ears), which cut no patch off but each adds a
-//!   band. Dropping them, the cow keeps 309 vertices within 2 rings of a barrier instead of 1635
-//!   and spot none (the hybrid is then the heat method there); fandisk, the teapot and the
-//!   beetle are unchanged, and a cube keeps its 12 · 2^k crease edges (one chain).
+//! - *Creases judged by their neighbourhood, not by the angle alone.* The first rule (dihedral
+//!   above 60°, chains of at least 12 edges, [`CreaseRule::angle_only`]) was chosen between
+//!   fandisk, whose creases are nearly all sharper than 60°, and organic meshes, whose 30°–60°
+//!   dihedral angles are coarse tessellation (at 30° the cow had 1477 barrier edges and a band
+//!   over 97% of its faces). It found nothing on machined parts whose edges are bevels (45°)
+//!   meeting at corners, or whose drilled holes have rims of 8 edges, and the hybrid was then
+//!   silently the heat method. A crease differs from a bend by its flanks: beside it the faces
+//!   are flat. Requiring flat flanks lets the angle go down to 20° (fandisk 863 creases, the
+//!   beetle 343, a bevelled cube all of them) while the cow keeps 12 and spot, the armadillo and
+//!   the noisy bust none; strong creases keep short chains, so hole rims stay. The counts and
+//!   the errors, old rule against new, are in `docs/geodesics.md`.
 //! - *Factor once*: every patch's `−L` is factored once with its cut vertices as the known rows
 //!   ([`MinQuadWithFixed`](meridian_operators::solver::MinQuadWithFixed)); the source disk's
 //!   constraints change with the sources, so they are Lagrange multipliers solved with the same
@@ -81,6 +83,7 @@
 
 mod band;
 mod barrier;
+mod crease;
 mod patches;
 mod poisson;
 
@@ -89,6 +92,7 @@ use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
 pub use barrier::{Barriers, barrier_edges};
+pub use crease::CreaseRule;
 pub use patches::{Patch, Patches};
 
 use crate::error::{GeodesicsError, Result};
@@ -102,11 +106,9 @@ use poisson::PatchPoisson;
 /// Settings of the crease-aware hybrid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HybridParams {
-    /// Dihedral angle, in degrees, above which an edge is a barrier. In `[0, 180)`.
-    pub crease_angle: f64,
-    /// Barrier chains (barrier edges connected through shared vertices) with fewer edges than
-    /// this are ignored (0 or 1 keeps every barrier edge).
-    pub min_chain: usize,
+    /// Which edges are creases, i.e. barriers: by their dihedral angle, the flatness of their
+    /// flanks and the network they belong to ([`CreaseRule`]).
+    pub crease: CreaseRule,
     /// Rings of faces around the cut vertices where the exact propagation runs (at least 1).
     pub band_rings: u32,
     /// Rounds of band propagation and patch solves (at least 1). Each round carries the exact
@@ -125,8 +127,7 @@ pub struct HybridParams {
 impl Default for HybridParams {
     fn default() -> Self {
         Self {
-            crease_angle: 60.0,
-            min_chain: 12,
+            crease: CreaseRule::default(),
             band_rings: 3,
             iterations: 2,
             source_radius: 1.5,
@@ -176,7 +177,7 @@ impl HybridSolver {
     /// patch's Poisson problem.
     ///
     /// # Errors
-    /// [`GeodesicsError::InvalidParameter`] for a crease angle outside `[0, 180)`, zero rings or
+    /// [`GeodesicsError::InvalidParameter`] for a crease rule angle outside its range, zero rings or
     /// iterations, or the intrinsic Delaunay Laplacian; otherwise as [`HeatSolver::new`]
     /// (degenerate faces, failed factorisations).
     pub fn new(mesh: &TriMesh, params: &HybridParams) -> Result<Self> {
@@ -206,8 +207,7 @@ impl HybridSolver {
                 reason: format!("must be non-negative and finite, got {}", params.source_radius),
             });
         }
-        let barriers = Barriers::detect(mesh, params.crease_angle)?
-            .without_short_chains(mesh, params.min_chain);
+        let barriers = Barriers::creases(mesh, &params.crease)?;
         let heat = HeatSolver::new(mesh, &params.heat)?;
         let patches = Patches::new(mesh, &barriers);
         let poisson = patches

@@ -12,9 +12,28 @@ fn closed_shapes_face_outward() {
         cube().unwrap(),
         torus(1.0, 0.3, 12, 6).unwrap(),
         double_torus(8, 1, 0.3).unwrap(),
+        bevelled_cube(6, 1).unwrap(),
     ] {
         assert!(signed_volume(&m) > 0.0);
         assert!(m.topology().is_closed());
+    }
+}
+
+#[test]
+fn bevelled_cube_volume_and_creases() {
+    for (n, k) in [(4u32, 1u32), (8, 1), (8, 3), (12, 2)] {
+        let m = bevelled_cube(n, k).unwrap();
+        assert_eq!(m.topology().euler_characteristic(), 2);
+        assert_eq!(m.n_faces(), 12 * (n * n) as usize);
+        let c = f64::from(k) / f64::from(n);
+        let v = 1.0 - 6.0 * c * c + 6.0 * c.powi(3);
+        assert!((signed_volume(&m) - v).abs() < 1e-12, "n {n} bevel {k}");
+        // 45° creases around each face square, 60° ones where three strips meet; the rest flat.
+        let d: Vec<f64> = crate::geometry::dihedral_angles(&m).into_iter().flatten().collect();
+        let near = |deg: f64| d.iter().filter(|t| (t.to_degrees() - deg).abs() < 1e-6).count();
+        assert_eq!(near(45.0), 24 * (n - 2 * k) as usize);
+        assert_eq!(near(60.0), 24 * k as usize);
+        assert_eq!(near(0.0), d.len() - 24 * (n - k) as usize);
     }
 }
 
@@ -46,6 +65,9 @@ fn bad_arguments_are_errors() {
     assert!(pants(12, 1, 0.0).is_err());
     assert!(pants(16, 1, f64::NAN).is_err());
     assert!(double_torus(16, 1, 0.0).is_err());
+    assert!(bevelled_cube(5, 1).is_err());
+    assert!(bevelled_cube(8, 0).is_err());
+    assert!(bevelled_cube(8, 4).is_err());
     let s = icosphere(0).unwrap();
     assert!(add_noise(&s, -1.0, NoiseDirection::Isotropic, 0).is_err());
     assert!(add_noise(&s, f64::INFINITY, NoiseDirection::Isotropic, 0).is_err());
