@@ -43,7 +43,7 @@ enum Command {
     Info(cmd::info::Args),
     /// Convert a mesh between formats (by extension).
     Convert(cmd::convert::Args),
-    /// Fair a mesh (energy descent, implicit fairing, Taubin or Laplacian smoothing).
+    /// Fair (denoise) a mesh (Taubin smoothing by default; energy descent, implicit fairing or Laplacian smoothing).
     Fair(cmd::fair::Args),
     /// Run the built-in demo on procedural shapes and write its results to a folder.
     Demo(cmd::demo::Args),

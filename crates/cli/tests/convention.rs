@@ -1,12 +1,14 @@
 //! End-to-end tests of the CLI conventions: `--out`, `--points`, `--json` summaries on stdout,
-//! method-specific flags refused with another method, attributes in `info`, grid metadata.
-#![allow(clippy::unwrap_used)]
+//! method-specific flags refused with another method, attributes in `info`, grid metadata; and of
+//! the safe defaults (issue 22, item 2): `fair` with no method keeps the volume and still removes
+//! noise, `geodesic --method hybrid` reports what it cut along and warns when it found no crease.
+#![allow(clippy::unwrap_used, clippy::print_stderr)]
 
 use std::ffi::OsStr;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use meridian_mesh_core::{io, shapes};
+use meridian_mesh_core::{TriMesh, io, shapes};
 
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("meridian-conv-{name}-{}", std::process::id()));
@@ -158,5 +160,122 @@ fn distance_takes_points_by_flag_or_position_and_curvature_has_json() {
     // Unit sphere: mean curvature 1 everywhere (up to discretisation).
     let mean = &c["curvatures"]["mean"];
     assert!((mean["mean"].as_f64().unwrap().abs() - 1.0).abs() < 0.02, "{c}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// Median absolute dihedral angle in degrees: the roughness that noise adds.
+fn median_dihedral(mesh: &TriMesh) -> f64 {
+    let mut d: Vec<f64> = meridian_mesh_core::geometry::dihedral_angles(mesh)
+        .into_iter()
+        .flatten()
+        .map(|t| t.abs().to_degrees())
+        .collect();
+    d.sort_by(f64::total_cmp);
+    d[d.len() / 2]
+}
+
+/// `meridian fair IN --out OUT --json` with the default method: the summary and the output.
+fn fair_default(input: &Path, out: &Path) -> (serde_json::Value, TriMesh) {
+    let o = meridian(&[
+        OsStr::new("fair"),
+        input.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--json"),
+    ]);
+    (json(&o), io::read(out).unwrap())
+}
+
+#[test]
+fn default_fairing_keeps_the_volume_of_a_noisy_sphere_and_removes_noise() {
+    let d = dir("sphere");
+    let input = d.join("noisy.obj");
+    let clean = shapes::icosphere(4).unwrap();
+    let h = meridian_mesh_core::geometry::mean_edge_length(&clean);
+    let noisy = shapes::add_noise(&clean, 0.1 * h, shapes::NoiseDirection::Isotropic, 3).unwrap();
+    io::write(&input, &noisy).unwrap();
+    let (j, out) = fair_default(&input, &d.join("faired.obj"));
+    let change = j["volume_change_percent"].as_f64().unwrap();
+    // Distance of the vertices to the unit sphere: the noise left.
+    let rms = |m: &TriMesh| {
+        let s: f64 = m.positions().iter().map(|p| (p.coords.norm() - 1.0).powi(2)).sum();
+        (s / m.n_vertices() as f64).sqrt()
+    };
+    eprintln!(
+        "sphere: method {}, volume {change:+.3}%, RMS to the sphere {:.5} -> {:.5}",
+        j["method"],
+        rms(&noisy),
+        rms(&out)
+    );
+    assert!(change.abs() < 2.0, "volume change {change}%");
+    assert!(rms(&out) < 0.6 * rms(&noisy), "{} vs {}", rms(&out), rms(&noisy));
+    // A flag of another method is refused with the default method too, naming its method.
+    let o = meridian(&[
+        OsStr::new("fair"),
+        input.as_os_str(),
+        d.join("x.obj").as_os_str(),
+        OsStr::new("--bending"),
+        OsStr::new("2"),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && stderr.contains("--bending belongs to --method energy"));
+    assert!(stderr.contains("with --method taubin"), "{stderr}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn default_fairing_keeps_the_volume_of_max_noisy() {
+    let root = std::env::var_os("MERIDIAN_DATA").map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"),
+        PathBuf::from,
+    );
+    let input = root.join("max-noisy.obj");
+    if !input.exists() {
+        eprintln!("skipped: {} not found (set MERIDIAN_DATA)", input.display());
+        return;
+    }
+    let d = dir("max");
+    let (j, out) = fair_default(&input, &d.join("faired.obj"));
+    let change = j["volume_change_percent"].as_f64().unwrap();
+    let (before, after) = (median_dihedral(&io::read(&input).unwrap()), median_dihedral(&out));
+    eprintln!(
+        "max-noisy: method {}, volume {change:+.3}%, median dihedral {before:.2}° -> {after:.2}°",
+        j["method"]
+    );
+    assert!(change.abs() < 2.0, "volume change {change}%");
+    assert!(after < 0.6 * before, "median dihedral {before}° -> {after}°");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// `meridian geodesic MESH --source 0 --method hybrid --json`: (summary, stderr).
+fn hybrid(d: &Path, name: &str, mesh: &TriMesh) -> (serde_json::Value, String) {
+    let path = d.join(name);
+    io::write(&path, mesh).unwrap();
+    let out = d.join(format!("{name}.txt"));
+    let o = meridian(&[
+        OsStr::new("geodesic"),
+        path.as_os_str(),
+        OsStr::new("--source"),
+        OsStr::new("0"),
+        OsStr::new("--method"),
+        OsStr::new("hybrid"),
+        OsStr::new("--out"),
+        out.as_os_str(),
+        OsStr::new("--json"),
+    ]);
+    (json(&o), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+#[test]
+fn hybrid_reports_its_barriers_and_warns_when_there_is_none() {
+    let d = dir("hybrid");
+    let (j, stderr) = hybrid(&d, "bevelled.off", &shapes::bevelled_cube(8, 1).unwrap());
+    assert_eq!(j["barrier_edges"], 24 * 7);
+    assert_eq!(j["patches"], 18);
+    assert!(stderr.is_empty(), "{stderr}");
+    let (j, stderr) = hybrid(&d, "sphere.off", &shapes::icosphere(2).unwrap());
+    assert_eq!(j["barrier_edges"], 0);
+    assert_eq!(j["patches"], 1);
+    assert!(stderr.contains("warning") && stderr.contains("no crease found"), "{stderr}");
     std::fs::remove_dir_all(&d).ok();
 }

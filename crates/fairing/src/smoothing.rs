@@ -68,7 +68,14 @@ impl Default for LaplacianSmoothingParams {
     }
 }
 
-/// Parameters of [`taubin_smoothing`]; the defaults are trimesh's.
+/// Parameters of [`taubin_smoothing`]; the defaults are trimesh's, λ = ν = 0.5 and 10 passes.
+///
+/// They are also the default of `meridian fair`: measured against implicit fairing, the
+/// three-term energy and other Taubin settings on the noisy Max Planck bust and on spot,
+/// fandisk, the bunny and a sphere with added noise (`docs/fairing.md`, the `default_choice`
+/// example), they keep the volume within 0.3%, come closest to the clean shapes on the real
+/// meshes, and take milliseconds; with ν = λ no frequency grows, so any number of passes is
+/// safe.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TaubinParams {
     /// Shrinking step, applied on even passes.

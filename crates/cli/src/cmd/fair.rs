@@ -1,5 +1,7 @@
-//! `meridian fair IN --out OUT` (or `fair IN OUT`): fairs a mesh by energy descent, implicit fairing, Taubin or Laplacian
-//! smoothing, and prints the quality measures before and after.
+//! `meridian fair IN --out OUT` (or `fair IN OUT`): fairs a mesh by Taubin smoothing (the
+//! default: it keeps the volume and the features of real scans, `docs/fairing.md`), energy
+//! descent, implicit fairing or Laplacian smoothing, and prints the quality measures before and
+//! after.
 
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -62,8 +64,9 @@ pub struct Args {
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
-    /// Method.
-    #[arg(long, value_enum, default_value = "energy")]
+    /// Method. The default, Taubin λ = ν = 0.5 with 10 passes, keeps the volume (within 0.3% on
+    /// the dev meshes) and the features; energy with membrane only shrinks a scan into a blob.
+    #[arg(long, value_enum, default_value = "taubin")]
     pub method: MethodArg,
     /// Membrane (spring) weight (energy method; default 1).
     #[arg(long)]
@@ -85,7 +88,7 @@ pub struct Args {
     /// Reassemble the implicit operator at every step (implicit).
     #[arg(long, conflicts_with = "frozen")]
     pub reassemble: bool,
-    /// Iterations (default: energy 100, implicit 1, taubin 10, laplacian 10).
+    /// Iterations (default: taubin 10 passes, energy 100, implicit 1, laplacian 10).
     #[arg(long)]
     pub iterations: Option<usize>,
     /// Fixed descent step (energy); without it, a backtracking line search.
@@ -316,13 +319,16 @@ fn method(args: &Args, mesh: &TriMesh) -> meridian_fairing::Result<Method> {
             boundary: boundary(Boundary::Fixed),
             ..Default::default()
         }),
-        MethodArg::Taubin => Method::Taubin(TaubinParams {
-            lambda: args.lambda.unwrap_or(0.5),
-            nu: args.nu.unwrap_or(0.5),
-            iterations: args.iterations.unwrap_or(10),
-            boundary: boundary(Boundary::Free),
-            allow_unstable: args.force,
-        }),
+        MethodArg::Taubin => {
+            let t = TaubinParams::default();
+            Method::Taubin(TaubinParams {
+                lambda: args.lambda.unwrap_or(t.lambda),
+                nu: args.nu.unwrap_or(t.nu),
+                iterations: args.iterations.unwrap_or(t.iterations),
+                boundary: boundary(t.boundary),
+                allow_unstable: args.force,
+            })
+        }
         MethodArg::Laplacian => Method::Laplacian(LaplacianSmoothingParams {
             lambda: args.lambda.unwrap_or(0.5),
             iterations: args.iterations.unwrap_or(10),
@@ -418,6 +424,8 @@ mod tests {
             "fair".as_ref(),
             input.as_os_str(),
             output.as_os_str(),
+            "--method".as_ref(),
+            "energy".as_ref(),
             "--iterations".as_ref(),
             "25".as_ref(),
             "--angle".as_ref(),
