@@ -164,10 +164,13 @@ pub fn run(args: &Args) -> CliResult {
             args.out.display()
         );
         if let Some(c) = cuts {
+            let plural = |n: usize, one: &str, many: &str| {
+                format!("{n} {}", if n == 1 { one } else { many })
+            };
             println!(
-                "hybrid: {} barrier edges, {} patches, exact band over {:.1}% of the faces",
-                c.barrier_edges,
-                c.patches,
+                "hybrid: {}, {}, exact band over {:.1}% of the faces",
+                plural(c.barrier_edges, "barrier edge", "barrier edges"),
+                plural(c.patches, "patch", "patches"),
                 100.0 * c.band_fraction
             );
         }

@@ -1,6 +1,8 @@
 //! Barrier edges: the sharp creases the hybrid cuts along.
 //!
-//! An interior edge with exactly two faces is a barrier when the angle between the two face
+//! The hybrid picks them with [`Barriers::creases`], which judges each edge by its angle and by
+//! its neighbourhood (see [`super::CreaseRule`]). [`Barriers::detect`] is the angle test alone:
+//! an interior edge with exactly two faces is a barrier when the angle between the two face
 //! normals exceeds the crease angle (0° for coplanar faces, 90° along a cube's edges). Boundary
 //! edges are never barriers. Edges shared by three or more faces are always barriers: cutting
 //! there keeps every patch edge-manifold. A face with zero area has no normal and makes no
