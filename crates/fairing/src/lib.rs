@@ -11,7 +11,9 @@
 //!   energy of each term recorded per iteration;
 //! - [`implicit`]: implicit fairing (Desbrun et al. 1999), backward-Euler steps of the
 //!   diffusion, optionally rescaled to keep the volume;
-//! - [`smoothing`]: the explicit baselines, Laplacian (umbrella) and Taubin λ|μ smoothing;
+//! - [`smoothing`]: the explicit methods, Laplacian (umbrella) and Taubin λ|μ smoothing (Taubin
+//!   with its defaults is `meridian fair`'s default: it keeps the volume and the features of
+//!   noisy scans best, `docs/fairing.md`);
 //! - [`bilaplacian`]: bi-Laplacian (thin-plate) fairing of a selected region with the rest held
 //!   fixed;
 //! - [`signal`]: smoothing of per-vertex signals with one factorisation reused for any number of
