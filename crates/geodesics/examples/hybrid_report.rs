@@ -5,8 +5,9 @@
 //!
 //! MESH is a path, a dev mesh name under `$MERIDIAN_DATA` (default `fandisk.off`), `cube:N`
 //! (the unit cube with 2^N squares per side), `ico:N`, `bevel:N:K` (the bevelled cube with N
-//! squares per side and bevels K squares wide) or `plate:N` (a plate with two holes of N sides,
-//! the double torus of thickness ¼). For each mesh and each of S sources (vertices spread by a
+//! squares per side and bevels K squares wide), `bracket:R` (the L-shaped bracket with two
+//! drilled holes, R rings around each) or `plate:N` (a plate with two holes of N sides, the
+//! double torus of thickness ¼). For each mesh and each of S sources (vertices spread by a
 //! fixed stride), prints the relative errors against the exact method (per vertex
 //! `|d − exact| / exact`, sources excluded; and `|d − exact| / max exact`) of heat, of the hybrid
 //! with the first crease rule (the angle alone, 60°, networks of 12) and of the hybrid with the
@@ -33,6 +34,9 @@ fn load(name: &str) -> Option<TriMesh> {
             meridian_mesh_core::shapes::bevelled_cube(n.parse().unwrap(), k.parse().unwrap())
                 .unwrap(),
         );
+    }
+    if let Some(r) = name.strip_prefix("bracket:") {
+        return Some(meridian_mesh_core::shapes::bracket(r.parse().unwrap()).unwrap());
     }
     if let Some(n) = name.strip_prefix("plate:") {
         return Some(

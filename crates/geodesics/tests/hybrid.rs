@@ -289,18 +289,21 @@ fn a_bevelled_cube_is_cut_along_its_bevels_and_corners() {
 }
 
 #[test]
-fn the_holes_of_a_plate_keep_their_short_rims() {
-    // A plate with two drilled holes of 8 sides: rims of 8 edges at 90°, walls bent 45°.
-    let plate = shapes::double_torus(8, 3, 0.25).unwrap();
-    let new = HybridSolver::new(&plate, &HybridParams::default()).unwrap();
-    let old = HybridSolver::new(&plate, &old_rule()).unwrap();
-    // Both keep the outline (top, bottom, 4 corner edges); only the new rule keeps the 4 rims.
-    assert_eq!(old.barriers().len(), 2 * 12 + 4);
+fn the_holes_of_a_bracket_keep_their_short_rims() {
+    // An L-bracket with two drilled holes of 8 sides: rims of 8 edges at 90°, walls bent 45°.
+    let part = shapes::bracket(2).unwrap();
+    let new = HybridSolver::new(&part, &HybridParams::default()).unwrap();
+    let old = HybridSolver::new(&part, &old_rule()).unwrap();
+    // Both keep the outline; only the new rule keeps the 4 rims (8 edges each, too short a
+    // chain for the old rule). The walls' 45° edges have no flat flanks: not creases.
     assert_eq!(new.barriers().len(), old.barriers().len() + 4 * 8);
-    // Top, bottom, 4 outer walls, 2 hole walls (their 45° edges have no flat flanks: not creases);
-    // the old rule leaves top, bottom and the hole walls one patch.
-    assert_eq!(new.patches().patches.len(), 8);
-    assert_eq!(old.patches().patches.len(), 5);
+    // The rims cut each hole's wall off its two faces.
+    assert_eq!(new.patches().patches.len(), old.patches().patches.len() + 2 * 2);
+    let near = near_cuts(&part, &new, 2);
+    let [h_near, y_near, ..] = errors_against_exact(&part, &new, &[0, 150], &near);
+    let [_, o_near, ..] = errors_against_exact(&part, &old, &[0, 150], &near);
+    eprintln!("bracket near creases: heat {h_near:.4}, old rule {o_near:.4}, new {y_near:.4}");
+    assert!(y_near < o_near && o_near < h_near, "new {y_near}, old {o_near}, heat {h_near}");
 }
 
 #[test]

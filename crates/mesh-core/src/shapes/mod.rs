@@ -7,12 +7,13 @@
 //! |---|---|---|---|
 //! | [`icosphere`], [`uv_sphere`], [`cube`], [`bevelled_cube`] | 2 | 0 | 0 |
 //! | [`torus`] | 0 | 0 | 1 |
-//! | [`double_torus`] | −2 | 0 | 2 |
+//! | [`double_torus`], [`bracket`] | −2 | 0 | 2 |
 //! | [`cylinder`] | 0 | 2 | 0 |
 //! | [`grid`], [`disk`] | 1 | 1 | 0 |
 //! | [`pants`] | −1 | 3 | 0 |
 
 mod bevelled_cube;
+mod bracket;
 mod cube;
 mod cylinder;
 mod double_torus;
@@ -24,6 +25,7 @@ mod torus;
 mod uv_sphere;
 
 pub use bevelled_cube::bevelled_cube;
+pub use bracket::bracket;
 pub use cube::cube;
 pub use cylinder::cylinder;
 pub use double_torus::double_torus;

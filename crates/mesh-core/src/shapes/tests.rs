@@ -13,6 +13,7 @@ fn closed_shapes_face_outward() {
         torus(1.0, 0.3, 12, 6).unwrap(),
         double_torus(8, 1, 0.3).unwrap(),
         bevelled_cube(6, 1).unwrap(),
+        bracket(1).unwrap(),
     ] {
         assert!(signed_volume(&m) > 0.0);
         assert!(m.topology().is_closed());
@@ -34,6 +35,24 @@ fn bevelled_cube_volume_and_creases() {
         assert_eq!(near(45.0), 24 * (n - 2 * k) as usize);
         assert_eq!(near(60.0), 24 * k as usize);
         assert_eq!(near(0.0), d.len() - 24 * (n - k) as usize);
+    }
+}
+
+#[test]
+fn bracket_volume_and_creases() {
+    for rings in [1, 2, 4] {
+        let b = bracket(rings).unwrap();
+        let t = b.topology();
+        assert!(t.is_closed() && t.is_edge_manifold());
+        assert_eq!(t.genus(), Some(2));
+        let v = 21.0 - 4.0 * 2f64.sqrt() * 0.09;
+        assert!((signed_volume(&b) - v).abs() < 1e-9, "rings {rings}");
+        // Every edge is flat, a 90° crease (convex, or concave inside the L) or a 45° bend of
+        // a hole wall (8 per hole).
+        let d: Vec<f64> = crate::geometry::dihedral_angles(&b).into_iter().flatten().collect();
+        let near = |deg: f64| d.iter().filter(|t| (t.to_degrees() - deg).abs() < 1e-6).count();
+        assert_eq!(near(-45.0), 16);
+        assert_eq!(near(0.0) + near(90.0) + near(-90.0) + near(-45.0), d.len());
     }
 }
 
@@ -68,6 +87,7 @@ fn bad_arguments_are_errors() {
     assert!(bevelled_cube(5, 1).is_err());
     assert!(bevelled_cube(8, 0).is_err());
     assert!(bevelled_cube(8, 4).is_err());
+    assert!(bracket(0).is_err());
     let s = icosphere(0).unwrap();
     assert!(add_noise(&s, -1.0, NoiseDirection::Isotropic, 0).is_err());
     assert!(add_noise(&s, f64::INFINITY, NoiseDirection::Isotropic, 0).is_err());
