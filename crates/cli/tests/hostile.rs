@@ -151,6 +151,21 @@ fn sizes_from_the_user_are_checked_before_allocating() {
         "100K",
     ]);
     refused(&o, &["exact geodesics", "windows", "--method heat"]);
+    // Every network size is bounded, but together they can ask for 17 GB of parameters (and
+    // ten times that to train them): refused before allocating, naming the flags.
+    let start = Instant::now();
+    let model = d.join("m.safetensors");
+    let train = |hidden: &str, layers: &str, limit: &str| {
+        let (m, o) = (s(&mesh), s(&model));
+        let args = ["sdf", "train", m, "--hidden", hidden, "--layers", layers, "--epochs", "1"];
+        run(&[&args[..], &["--out", o, "--max-memory", limit]].concat())
+    };
+    for limit in ["1G", "4G"] {
+        refused(&train("8192", "64", limit), &["parameters", "lower --hidden or --layers"]);
+    }
+    // Parameters that fit, but not their training state (a gradient per lane, Adam's moments).
+    refused(&train("2048", "16", "1G"), &["training a network", "lower --hidden or --layers"]);
+    assert!(start.elapsed() < Duration::from_secs(20), "{:?}", start.elapsed());
     // Zero points: refused, not a file the readers then refuse.
     let o = run(&["sample", s(&mesh), "0", "--out", &out]);
     refused(&o, &["at least 1"]);

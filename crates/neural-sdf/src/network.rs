@@ -108,6 +108,19 @@ impl Architecture {
         if !(0.0..1.0).contains(&self.dropout) {
             return bad(format!("dropout must be in [0, 1), got {}", self.dropout));
         }
+        // Each size is bounded, but together they can still ask for tens of gigabytes (8192
+        // wide, 64 deep: 4.3 billion parameters): checked before the parameters are allocated.
+        meridian_mesh_core::memory::MemoryNeed::new(
+            format!(
+                "a network of {} parameters ({} hidden layers of {})",
+                self.n_params(),
+                self.layers,
+                self.hidden
+            ),
+            "lower --hidden or --layers",
+        )
+        .array::<f32>(self.n_params() as u128)
+        .check()?;
         Ok(())
     }
 

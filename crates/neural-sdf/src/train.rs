@@ -173,6 +173,25 @@ pub enum Optimise {
     LatentsOnly,
 }
 
+/// The memory training adds to the model: per parameter (and per latent entry) a gradient in
+/// every lane and a summed one, Adam's two moments; per lane a workspace of a chunk's
+/// activations and their gradients through every layer.
+fn training_memory(
+    arch: &network::Architecture,
+    n_params: usize,
+    n_latent: usize,
+) -> meridian_mesh_core::memory::MemoryNeed {
+    let per_value = 4 * (LANES + 1 + 2);
+    let workspace = 4 * 4 * CHUNK as u128 * arch.hidden as u128 * (arch.layers as u128 + 1);
+    let values = (n_params + n_latent) as u128;
+    meridian_mesh_core::memory::MemoryNeed::new(
+        format!("training a network of {n_params} parameters"),
+        "lower --hidden or --layers",
+    )
+    .items(values, per_value)
+    .items(LANES as u128, usize::try_from(workspace).unwrap_or(usize::MAX))
+}
+
 /// A training run in progress: the model, its optimisers and the reusable buffers.
 pub struct Trainer<'a> {
     model: &'a mut Model,
@@ -196,6 +215,7 @@ impl<'a> Trainer<'a> {
         params.validate()?;
         let n_params = model.decoder.params().len();
         let n_latent = model.latents.len();
+        training_memory(model.decoder.architecture(), n_params, n_latent).check()?;
         let lanes = (0..LANES)
             .map(|_| {
                 let mut lane = Lane {
