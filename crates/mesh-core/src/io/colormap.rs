@@ -6,7 +6,14 @@
 //! percentile of the finite values, so one outlier does not paint everything else one colour
 //! (values beyond it get the end colours and are counted); the full min..max, or a fixed range.
 //! A constant field maps to the middle colour; NaN or infinite values get grey. This is the one
-//! colour code of the workspace: every GLB with baked values goes through [`bake_range`].
+//! colour code of the workspace: every GLB with baked values goes through [`bake_range`], and
+//! the renderer (`meridian-render`) maps its pixels through [`ColorMap`] and [`value_range`].
+//!
+//! Signed values (curvatures, differences) read better on a diverging map: [`ColorMap::Diverging`]
+//! is Moreland's "cool to warm" (2009; matplotlib's `coolwarm`), nine control colours computed by
+//! his Msh interpolation between sRGB (59, 76, 192) and (180, 4, 38) through the neutral
+//! (0.865, 0.865, 0.865), with its range made symmetric about zero ([`ColorMap::fit`]) so that
+//! zero is always the neutral middle. [`ColorMap::auto`] picks it when a range has both signs.
 
 /// Nine control colours (sRGB in `[0, 1]`), evenly spaced along the map.
 const TABLE: [[f32; 3]; 9] = [
@@ -21,17 +28,93 @@ const TABLE: [[f32; 3]; 9] = [
     [0.993, 0.906, 0.144],
 ];
 
+/// Nine control colours of the diverging map (see the module docs), evenly spaced.
+const DIVERGING: [[f32; 3]; 9] = [
+    [0.231, 0.298, 0.753],
+    [0.384, 0.509, 0.917],
+    [0.553, 0.689, 0.995],
+    [0.722, 0.814, 0.976],
+    [0.865, 0.865, 0.865],
+    [0.959, 0.770, 0.678],
+    [0.958, 0.603, 0.482],
+    [0.870, 0.379, 0.300],
+    [0.706, 0.016, 0.149],
+];
+
 /// Grey used for non-finite values.
 pub const NAN_COLOR: [f32; 4] = [0.5, 0.5, 0.5, 1.0];
 
+/// Green used for non-finite values on the diverging map, whose blue-grey-red has no green
+/// (its neutral middle is too close to grey).
+pub const DIVERGING_NAN_COLOR: [f32; 4] = [0.2, 0.75, 0.2, 1.0];
+
 /// The colour at `t` in `[0, 1]` (clamped), opaque RGBA.
 pub fn viridis(t: f64) -> [f32; 4] {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { return NAN_COLOR };
-    let x = t * (TABLE.len() - 1) as f64;
-    let i = (x.floor() as usize).min(TABLE.len() - 2);
+    table_color(&TABLE, t, NAN_COLOR)
+}
+
+/// Piecewise-linear interpolation of `table` at `t` (clamped); `nan` for non-finite `t`.
+fn table_color(table: &[[f32; 3]; 9], t: f64, nan: [f32; 4]) -> [f32; 4] {
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { return nan };
+    let x = t * (table.len() - 1) as f64;
+    let i = (x.floor() as usize).min(table.len() - 2);
     let w = (x - i as f64) as f32;
-    let (a, b) = (TABLE[i], TABLE[i + 1]);
+    let (a, b) = (table[i], table[i + 1]);
     [a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2]), 1.0]
+}
+
+/// A colour map of the workspace.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ColorMap {
+    /// Perceptually ordered, dark purple to yellow: for values of one sign (distances, areas).
+    #[default]
+    Viridis,
+    /// Cool to warm through a neutral middle at zero: for signed values (curvatures, errors).
+    Diverging,
+}
+
+impl ColorMap {
+    /// The map's name, for summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Viridis => MAP_NAME,
+            Self::Diverging => "coolwarm",
+        }
+    }
+
+    /// The colour at `t` in `[0, 1]` (clamped), opaque sRGB; [`Self::nan_color`] for
+    /// non-finite `t`.
+    pub fn color(self, t: f64) -> [f32; 4] {
+        match self {
+            Self::Viridis => viridis(t),
+            Self::Diverging => table_color(&DIVERGING, t, DIVERGING_NAN_COLOR),
+        }
+    }
+
+    /// The colour of non-finite values, one the map itself never shows.
+    pub fn nan_color(self) -> [f32; 4] {
+        match self {
+            Self::Viridis => NAN_COLOR,
+            Self::Diverging => DIVERGING_NAN_COLOR,
+        }
+    }
+
+    /// [`Self::Diverging`] when `lo < 0 < hi` (values of both signs), else [`Self::Viridis`].
+    pub fn auto(lo: f64, hi: f64) -> Self {
+        if lo < 0.0 && hi > 0.0 { Self::Diverging } else { Self::Viridis }
+    }
+
+    /// The range this map shows for values in `(lo, hi)`: as given for viridis; symmetric about
+    /// zero (`±max(|lo|, |hi|)`) for the diverging map, so zero is its neutral middle.
+    pub fn fit(self, lo: f64, hi: f64) -> (f64, f64) {
+        match self {
+            Self::Viridis => (lo, hi),
+            Self::Diverging => {
+                let m = lo.abs().max(hi.abs());
+                (-m, m)
+            }
+        }
+    }
 }
 
 /// The range used to normalise `values`: min and max of the finite entries (`None` if none).
@@ -96,32 +179,8 @@ pub fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
 /// [`MeshError::InvalidArgument`] for a clip percentage outside `[0, 50)` or a fixed range that
 /// is not finite with `lo < hi`.
 pub fn bake_range(values: &[f64], range: ColorRange) -> Result<Baked> {
-    let (lo, hi) = match range {
-        ColorRange::Full => match finite_range(values) {
-            Some(r) => r,
-            None => return Ok(unranged(values)),
-        },
-        ColorRange::Clip(p) => {
-            if !(0.0..50.0).contains(&p) {
-                return Err(MeshError::InvalidArgument(format!(
-                    "colour clip {p}%: give a percentage in [0, 50) cut from each end"
-                )));
-            }
-            let mut sorted: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-            sorted.sort_unstable_by(f64::total_cmp);
-            match (percentile(&sorted, p), percentile(&sorted, 100.0 - p)) {
-                (Some(lo), Some(hi)) => (lo, hi),
-                _ => return Ok(unranged(values)),
-            }
-        }
-        ColorRange::Fixed(lo, hi) => {
-            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                return Err(MeshError::InvalidArgument(format!(
-                    "colour range {lo},{hi}: give finite MIN,MAX with MIN < MAX"
-                )));
-            }
-            (lo, hi)
-        }
+    let Some((lo, hi)) = value_range(values, range)? else {
+        return Ok(unranged(values));
     };
     let colors = values
         .iter()
@@ -131,13 +190,44 @@ pub fn bake_range(values: &[f64], range: ColorRange) -> Result<Baked> {
             _ => viridis(0.5),
         })
         .collect();
-    let finite = || values.iter().filter(|v| v.is_finite());
-    Ok(Baked {
-        colors,
-        range: Some((lo, hi)),
-        below: finite().filter(|&&v| v < lo).count(),
-        above: finite().filter(|&&v| v > hi).count(),
+    let (below, above) = count_outside(values, lo, hi);
+    Ok(Baked { colors, range: Some((lo, hi)), below, above })
+}
+
+/// The values `range` chooses for the two ends of a map over `values` (see the module docs);
+/// `None` when no value is finite. `lo == hi` for a constant field.
+///
+/// # Errors
+/// [`MeshError::InvalidArgument`] for a clip percentage outside `[0, 50)` or a fixed range that
+/// is not finite with `lo < hi`.
+pub fn value_range(values: &[f64], range: ColorRange) -> Result<Option<(f64, f64)>> {
+    Ok(match range {
+        ColorRange::Full => finite_range(values),
+        ColorRange::Clip(p) => {
+            if !(0.0..50.0).contains(&p) {
+                return Err(MeshError::InvalidArgument(format!(
+                    "colour clip {p}%: give a percentage in [0, 50) cut from each end"
+                )));
+            }
+            let mut sorted: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+            sorted.sort_unstable_by(f64::total_cmp);
+            percentile(&sorted, p).zip(percentile(&sorted, 100.0 - p))
+        }
+        ColorRange::Fixed(lo, hi) => {
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(MeshError::InvalidArgument(format!(
+                    "colour range {lo},{hi}: give finite MIN,MAX with MIN < MAX"
+                )));
+            }
+            Some((lo, hi))
+        }
     })
+}
+
+/// The finite values below `lo` and above `hi` (drawn in the end colours).
+pub fn count_outside(values: &[f64], lo: f64, hi: f64) -> (usize, usize) {
+    let finite = || values.iter().filter(|v| v.is_finite());
+    (finite().filter(|&&v| v < lo).count(), finite().filter(|&&v| v > hi).count())
 }
 
 /// No finite value: everything grey.
@@ -193,5 +283,36 @@ mod tests {
         assert_eq!(bake(&[2.0, 2.0])[0], viridis(0.5));
         // Brightness (green channel) increases along the map.
         assert!((0..10).all(|k| viridis(k as f64 / 10.0)[1] < viridis((k + 1) as f64 / 10.0)[1]));
+    }
+
+    #[test]
+    fn diverging_map_is_neutral_at_zero_and_symmetric() {
+        let d = ColorMap::Diverging;
+        assert_eq!(ColorMap::auto(-1.0, 3.0), d);
+        assert_eq!(ColorMap::auto(0.0, 3.0), ColorMap::Viridis);
+        assert_eq!(d.fit(-1.0, 3.0), (-3.0, 3.0));
+        assert_eq!(ColorMap::Viridis.fit(-1.0, 3.0), (-1.0, 3.0));
+        // Zero maps to the neutral grey; the ends are blue and red.
+        let mid = d.color(0.5);
+        assert!((mid[0] - mid[1]).abs() < 1e-6 && (mid[1] - mid[2]).abs() < 1e-6);
+        assert!(d.color(0.0)[2] > d.color(0.0)[0] && d.color(1.0)[0] > d.color(1.0)[2]);
+        // Lightness falls from the middle towards both ends (Rec. 709 luma as a proxy).
+        let luma = |c: [f32; 4]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        assert!(
+            (0..4).all(|k| luma(d.color(k as f64 / 8.0)) < luma(d.color((k + 1) as f64 / 8.0)))
+        );
+        assert!(
+            (4..8).all(|k| luma(d.color(k as f64 / 8.0)) > luma(d.color((k + 1) as f64 / 8.0)))
+        );
+        // The NaN colour is none of the map's colours.
+        let far = |c: [f32; 4]| {
+            (0..=64).all(|k| {
+                let m = d.color(k as f64 / 64.0);
+                (0..3).map(|i| (m[i] - c[i]).abs()).sum::<f32>() > 0.3
+            })
+        };
+        assert!(far(d.nan_color()) && d.color(f64::NAN) == d.nan_color());
+        assert_eq!(value_range(&[f64::NAN], ColorRange::Full).unwrap(), None);
+        assert_eq!(count_outside(&[0.0, 5.0, f64::NAN, -2.0], -1.0, 1.0), (1, 1));
     }
 }

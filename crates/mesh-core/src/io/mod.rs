@@ -27,6 +27,7 @@ pub mod ply;
 pub mod points;
 mod source;
 mod stl;
+pub mod table;
 pub mod values;
 
 use std::fs::File;
