@@ -2,7 +2,7 @@
 //! the line (or JSON) that names the colour map and the value range used. The colours come
 //! from the one colour map of the workspace, `mesh_core::io::colormap`.
 
-use meridian_mesh_core::io::colormap::{Baked, ColorRange, MAP_NAME};
+use meridian_mesh_core::io::colormap::{Baked, ColorMap, ColorRange};
 
 use crate::error::{CliError, CliResult};
 
@@ -44,27 +44,43 @@ impl ColorArgs {
 /// What a GLB's colours mean, for summaries: the map, the column, the range and how it was
 /// chosen, and the values beyond it.
 pub fn describe(column: &str, range: ColorRange, baked: &Baked) -> (String, serde_json::Value) {
+    describe_map(ColorMap::Viridis, column, range, baked.range, (baked.below, baked.above))
+}
+
+/// [`describe`] for any map, from the range used (`None` without finite values) and the counts
+/// of values below and above it.
+pub fn describe_map(
+    map: ColorMap,
+    column: &str,
+    range: ColorRange,
+    used: Option<(f64, f64)>,
+    (below, above): (usize, usize),
+) -> (String, serde_json::Value) {
     let how = match range {
         ColorRange::Full => "full range".to_string(),
         ColorRange::Clip(p) => format!("percentiles {p} to {}", 100.0 - p),
         ColorRange::Fixed(..) => "--range".to_string(),
     };
-    let (lo, hi) = baked.range.map_or((None, None), |(a, b)| (Some(a), Some(b)));
-    let line = match baked.range {
+    let how = match map {
+        ColorMap::Diverging => format!("{how}, symmetric about 0"),
+        ColorMap::Viridis => how,
+    };
+    let name = map.name();
+    let (lo, hi) = used.map_or((None, None), |(a, b)| (Some(a), Some(b)));
+    let line = match used {
         Some((a, b)) => format!(
-            "colour map {MAP_NAME}: `{column}` from {a:.6e} to {b:.6e} ({how}); {} values below and {} above drawn in the end colours",
-            baked.below, baked.above
+            "colour map {name}: `{column}` from {a:.6e} to {b:.6e} ({how}); {below} values below and {above} above drawn in the end colours"
         ),
-        None => format!("colour map {MAP_NAME}: `{column}` has no finite value (all grey)"),
+        None => format!("colour map {name}: `{column}` has no finite value (all grey)"),
     };
     let json = serde_json::json!({
-        "name": MAP_NAME,
+        "name": name,
         "column": column,
         "min": lo,
         "max": hi,
         "chosen_by": how,
-        "below": baked.below,
-        "above": baked.above,
+        "below": below,
+        "above": above,
     });
     (line, json)
 }

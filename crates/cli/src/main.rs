@@ -73,6 +73,8 @@ enum Command {
     Skin(cmd::skin::Args),
     /// Apply a 4×4 matrix, or a scale, rotation and translation, to a mesh or a point cloud.
     Transform(cmd::transform::Args),
+    /// Draw a mesh to a PNG: plain, by values or curvature with isolines, or a UV checkerboard.
+    Render(cmd::render::Args),
 }
 
 fn main() {
@@ -99,6 +101,7 @@ fn main() {
         Command::Deform(args) => cmd::deform::run(&args),
         Command::Skin(args) => cmd::skin::run(&args),
         Command::Transform(args) => cmd::transform::run(&args),
+        Command::Render(args) => cmd::render::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

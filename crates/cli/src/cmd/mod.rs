@@ -13,6 +13,7 @@ pub mod normals;
 pub mod param;
 pub mod reconstruct;
 pub mod register;
+pub mod render;
 pub mod sample;
 pub mod sdf;
 pub mod skin;
