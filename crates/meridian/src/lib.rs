@@ -47,3 +47,7 @@ pub use meridian_neural_sdf as neural_sdf;
 /// trimming (feature `reconstruction`).
 #[cfg(feature = "reconstruction")]
 pub use meridian_reconstruction as reconstruction;
+/// Pictures without a GPU: the software renderer (scalars, isolines, edges, UV checkerboards to
+/// PNG) (feature `render`).
+#[cfg(feature = "render")]
+pub use meridian_render as render;

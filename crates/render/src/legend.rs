@@ -118,8 +118,11 @@ pub fn draw(img: &mut Image, x0: u32, legend: &Legend) {
     draw_text(img, x_text, bottom - glyph_h + 1, s, &label(lo), text);
     if legend.map == ColorMap::Diverging && lo < 0.0 && hi > 0.0 {
         let y0 = bottom - ((0.0 - lo) / (hi - lo) * span as f64).round() as i64;
-        for x in x_bar + bar_w..x_bar + bar_w + s {
-            img.set(x, y0, text);
+        // A dark line across the bar at zero.
+        for x in x_bar..x_bar + bar_w {
+            for dy in 0..s {
+                img.set(x, y0 + dy - s / 2, text);
+            }
         }
         draw_text(img, x_text, y0 - glyph_h / 2, s, "0", text);
     }
