@@ -67,14 +67,11 @@ pub fn mean_value_coordinates(
 ) -> Result<Mat<f64>> {
     let nc = cage.n_vertices();
     if points.len().saturating_mul(nc) > MAX_COORDINATES {
-        return Err(DeformError::InvalidParameter {
-            name: "points",
-            reason: format!(
-                "{} points × {nc} cage vertices exceed the dense coordinate limit of {MAX_COORDINATES} \
+        return Err(DeformError::InvalidParameter { name: "points", reason: format!(
+            "{} points × {nc} cage vertices exceed the dense coordinate limit of {MAX_COORDINATES} \
              entries: deform with cage_deform, which keeps no matrix",
-                points.len()
-            ),
-        });
+            points.len()
+        ) });
     }
     let rows = per_point(cage, points, outside, |l| l.to_vec())?;
     Ok(Mat::from_fn(points.len(), nc, |i, j| rows[i][j]))
@@ -101,10 +98,9 @@ pub fn cage_deform(
         });
     }
     if let Some(j) = deformed.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
-        return Err(DeformError::InvalidParameter {
-            name: "deformed_cage",
-            reason: format!("vertex {j} of the deformed cage is not finite"),
-        });
+        return Err(DeformError::InvalidParameter { name: "deformed_cage", reason: format!(
+            "vertex {j} of the deformed cage is not finite"
+        ) });
     }
     per_point(cage, points, outside, |l| {
         l.iter().zip(deformed).fold(Point3::origin(), |p, (w, c)| p + c.coords * *w)
@@ -119,10 +115,7 @@ fn per_point<T: Send>(
     map: impl Fn(&[f64]) -> T + Sync,
 ) -> Result<Vec<T>> {
     if let Some(i) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
-        return Err(DeformError::InvalidParameter {
-            name: "points",
-            reason: format!("point {i} is not finite"),
-        });
+        return Err(DeformError::InvalidParameter { name: "points", reason: format!("point {i} is not finite") });
     }
     let cp = cage.mesh().positions();
     let faces = cage.mesh().faces();

@@ -102,23 +102,17 @@ pub fn bounded_biharmonic_weights(
     }
     let m = values.ncols();
     if m == 0 {
-        return Err(DeformError::InvalidParameter {
-            name: "values",
-            reason: "no handle: the values have no column".into(),
-        });
+        return Err(DeformError::InvalidParameter { name: "values", reason: "no handle: the values have no column".into() });
     }
     for r in 0..values.nrows() {
         for h in 0..m {
             let x = values[(r, h)];
             if !(0.0..=1.0).contains(&x) {
-                return Err(DeformError::InvalidParameter {
-                    name: "values",
-                    reason: format!(
-                        "the value of handle {h} at vertex {} is {x}; bounded weights need values \
+                return Err(DeformError::InvalidParameter { name: "values", reason: format!(
+                    "the value of handle {h} at vertex {} is {x}; bounded weights need values \
                      in [0, 1]",
-                        vertices[r]
-                    ),
-                });
+                    vertices[r]
+                ) });
             }
         }
     }

@@ -154,13 +154,10 @@ fn check_weights(n: usize, weights: MatRef<'_, f64>, bones: usize) -> Result<()>
     for v in 0..n {
         let s = row_sum(weights, v);
         if !s.is_finite() || (s != 0.0 && (s - 1.0).abs() > PARTITION_TOLERANCE) {
-            return Err(DeformError::InvalidParameter {
-                name: "weights",
-                reason: format!(
-                    "the weights of vertex {v} sum to {s}, not 1: normalise each row \
+            return Err(DeformError::InvalidParameter { name: "weights", reason: format!(
+                "the weights of vertex {v} sum to {s}, not 1: normalise each row \
                  (skinning::normalize_rows)"
-                ),
-            });
+            ) });
         }
     }
     Ok(())

@@ -52,10 +52,9 @@ pub fn bone_conditions(
     tolerance: f64,
 ) -> Result<BoneConditions> {
     if !(tolerance >= 0.0 && tolerance.is_finite()) {
-        return Err(DeformError::InvalidParameter {
-            name: "tolerance",
-            reason: format!("the bone tolerance must be a non-negative distance, got {tolerance}"),
-        });
+        return Err(DeformError::InvalidParameter { name: "tolerance", reason: format!(
+            "the bone tolerance must be a non-negative distance, got {tolerance}"
+        ) });
     }
     let segments: Vec<[Point3<f64>; 2]> =
         (0..skeleton.n_bones()).map(|b| skeleton.bone_segment(b)).collect();
