@@ -1,5 +1,6 @@
-//! `--range MIN,MAX` and `--clip PERCENT` for every command that bakes values into a GLB, and
-//! the line (or JSON) that names the colour map and the value range used. The colours come
+//! `--range MIN,MAX` and `--clip PERCENT` for every command that bakes values into a GLB or
+//! draws them (`meridian render`), and the line (or JSON) that names the colour map and the
+//! value range used. The colours come
 //! from the one colour map of the workspace, `mesh_core::io::colormap`.
 
 use meridian_mesh_core::io::colormap::{Baked, ColorMap, ColorRange};
@@ -9,11 +10,11 @@ use crate::error::{CliError, CliResult};
 /// The colour-range flags (flattened into a command's arguments).
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct ColorArgs {
-    /// Values mapped to the two ends of the colour map in a `.glb` output: `MIN,MAX`.
+    /// Values mapped to the two ends of the colour map (a `.glb` output, a render): `MIN,MAX`.
     #[arg(long, value_name = "MIN,MAX", allow_hyphen_values = true, conflicts_with = "clip")]
     pub range: Option<String>,
-    /// Percent of the values cut from each end to choose the colour range of a `.glb` output
-    /// (default 1: the 1st to 99th percentile; 0 for the full min..max).
+    /// Percent of the values cut from each end to choose the colour range (a `.glb` output, a
+    /// render; default 1: the 1st to 99th percentile; 0 for the full min..max).
     #[arg(long, value_name = "PERCENT")]
     pub clip: Option<f64>,
 }

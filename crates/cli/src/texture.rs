@@ -24,7 +24,9 @@ pub fn checkerboard_png(size: u32, checks: u32) -> CliResult<Vec<u8>> {
             "--checks {checks}: give between 1 and {size} squares per side"
         )));
     }
-    let (light, dark) = ([230u8, 230, 230], [40u8, 60, 140]);
+    // The renderer's checkerboard colours, so a textured mesh and its render look alike.
+    let [light, dark] =
+        meridian_render::CHECKER.map(|c| [0, 1, 2].map(|k| (c[k] * 255.0).round() as u8));
     let mut pixels = Vec::with_capacity((size * size * 3) as usize);
     for y in 0..size {
         for x in 0..size {

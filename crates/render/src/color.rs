@@ -18,7 +18,8 @@ fn encode(c: f64) -> f64 {
 pub fn to_linear(c: f32) -> f32 {
     static TABLE: OnceLock<[f32; 256]> = OnceLock::new();
     let t = TABLE.get_or_init(|| std::array::from_fn(|i| decode(i as f64 / 255.0) as f32));
-    t[(c.clamp(0.0, 1.0) * 255.0).round() as usize]
+    // `+ 0.5` then truncation rounds the non-negative index (faster than `round`).
+    t[(c.clamp(0.0, 1.0) * 255.0 + 0.5) as usize]
 }
 
 /// The 8-bit sRGB value of a linear component (clamped to `[0, 1]`).
@@ -29,7 +30,7 @@ pub fn to_srgb8(c: f32) -> u8 {
             .map(|i| (encode(i as f64 / (TO_SRGB_STEPS - 1) as f64) * 255.0).round() as u8)
             .collect()
     });
-    t[(c.clamp(0.0, 1.0) * (TO_SRGB_STEPS - 1) as f32).round() as usize]
+    t[(c.clamp(0.0, 1.0) * (TO_SRGB_STEPS - 1) as f32 + 0.5) as usize]
 }
 
 /// [`to_linear`] of the first three components of an sRGB(A) colour.

@@ -35,8 +35,8 @@
 //!   around the triangle loop (the fitted camera, the shading, colour maps and bar, isolines
 //!   and edge overlays measured in screen distance, supersampling, tiling over rayon with a
 //!   face order that makes the result independent of the thread count); writing them through
-//!   its generic pipeline traits would be as much code as the ~150-line rasteriser it would
-//!   replace, in `f32`, with coverage rules we do not control.
+//!   its generic pipeline traits would be as much code as the ~120-line rasteriser (`raster`) it
+//!   would replace, in `f32`, with coverage rules we do not control.
 //! - `wgpu` offscreen (as `brepkit-render` and the headless modes of mesh viewers use it):
 //!   needs a GPU driver or a software Vulkan/GL (Mesa's lavapipe, llvmpipe), a system
 //!   library, and gives driver-dependent pixels; the issue asks for neither.
@@ -45,7 +45,7 @@
 //!   `termforge`'s raster module): young, sparsely documented, no anti-aliasing or scalar
 //!   colouring to reuse.
 //!
-//! So the rasteriser is ours (~1,000 lines with the font and the bar); PNG goes through the
+//! So the rasteriser is ours (about 1,500 lines with their docs, the font and the bar); PNG goes through the
 //! `png` crate the workspace already uses.
 //!
 //! The first program to write with this crate is `examples/getting_started.rs`

@@ -1,15 +1,24 @@
 //! The render: checks, camera, projection, binning of faces into bands of rows, then per band
 //! (one rayon task each) a z-buffer pass over its faces and a shading pass over its samples,
-//! averaged into pixels; last the colour bar.
+//! averaged into pixels; last the colour bar. Shading is multisampled: the samples a face
+//! covers in a pixel share one lit colour (at their centroid), while lines (isolines, edges)
+//! and the checkerboard's square edges are evaluated per sample, so edges and lines are anti-aliased at the cost of one lighting per
+//! face and pixel.
 //!
 //! Bands own disjoint rows of the image and draw their faces in increasing face order, so the
 //! picture is the same bytes for any thread count. The z-buffer keeps, per sample, the nearest
 //! face (largest inverse depth, interpolated linearly in screen space, which is exact under
 //! perspective); a tie keeps the earlier face. Shading runs once per visible sample ("deferred"),
 //! never for hidden ones.
+//!
+//! Back faces are culled when they cannot be seen: on a closed, manifold, consistently oriented
+//! mesh of one component, viewed from outside (the fitted eye is beyond every vertex along the
+//! view axis, so outside the surface), the nearest face along every ray faces the eye. A face's
+//! side is its winding on screen, so culling costs nothing per face; it halves the rasterisation
+//! of closed meshes. The topology it reads is computed once per mesh and cached.
 
 use meridian_mesh_core::TriMesh;
-use meridian_mesh_core::geometry::{NormalWeighting, bounding_box, vertex_normals};
+use meridian_mesh_core::geometry::{NormalWeighting, bounding_box, signed_volume, vertex_normals};
 use meridian_mesh_core::io::colormap::{ColorMap, count_outside, value_range};
 use meridian_mesh_core::memory::MemoryNeed;
 use meridian_mesh_core::nalgebra::Vector3;
@@ -22,7 +31,7 @@ use crate::image::{Image, check_size};
 use crate::legend::{self, Legend};
 use crate::params::{Edges, Paint, RenderParams, Shading};
 use crate::raster::{Triangle, to_fixed};
-use crate::shade::{Projected, Shader, Surface};
+use crate::shade::{FaceSetup, Projected, Shader, Surface};
 
 /// Pixel rows per band (one rayon task): small enough to balance two cores and keep a band's
 /// buffers in cache, large enough that few faces straddle two bands.
@@ -33,6 +42,9 @@ pub const MAX_SUPERSAMPLE: u32 = 4;
 
 /// Background colour (white).
 pub const BACKGROUND: [u8; 3] = [255, 255, 255];
+
+/// Face setups kept per band while shading (a few faces meet in a pixel).
+const SETUPS: usize = 4;
 
 /// No face at this sample.
 const NONE: u32 = u32::MAX;
@@ -179,7 +191,13 @@ pub fn render(mesh: &TriMesh, paint: Paint<'_>, params: &RenderParams) -> Result
     // Bin faces by band: CSR lists built by a counting sort in face order.
     let band_samples = i64::from(BAND_ROWS * ss);
     let n_bands = height.div_ceil(BAND_ROWS) as usize;
-    let triangle = |f: usize| Triangle::new(faces[f].map(|i| proj[i as usize].p));
+    // The screen winding of the faces to skip: counter-clockwise on a y-down screen is a face
+    // turned away from the eye when the normals point outwards.
+    let culled = cull_winding(mesh);
+    let triangle = |f: usize| {
+        Triangle::new(faces[f].map(|i| proj[i as usize].p))
+            .filter(|t| Some(t.order()[1] == 1) != culled)
+    };
     let spans: Vec<(u32, u32)> = (0..faces.len())
         .into_par_iter()
         .map(|f| match triangle(f) {
@@ -270,22 +288,77 @@ pub fn render(mesh: &TriMesh, paint: Paint<'_>, params: &RenderParams) -> Result
                 }
                 let ssu = ss as usize;
                 let norm = 1.0 / (ssu * ssu) as f32;
+                let lines = shader.has_lines();
+                let sharp = shader.sharp_paint();
+                // Neighbouring pixels mostly show one of a few faces: their setups are kept
+                // (a pixel's samples come from two or more rows, so one is not enough).
+                let mut cache: [Option<FaceSetup>; SETUPS] = Default::default();
+                let mut next = 0;
+                let mut pixel =
+                    [(NONE, 0.0f64, 0.0f64); (MAX_SUPERSAMPLE * MAX_SUPERSAMPLE) as usize];
                 for y in 0..rows_here as usize {
                     for x in 0..viewport as usize {
-                        let mut acc = [0.0f32; 3];
+                        // The pixel's samples: face, position.
+                        let mut n = 0;
                         for sy in 0..ssu {
                             let row = (y * ssu + sy) * ws as usize;
+                            let py = (j0 as usize + y * ssu + sy) as f64 + 0.5;
                             for sx in 0..ssu {
                                 let i = x * ssu + sx;
-                                let f = ids[row + i];
-                                let c = if f == NONE {
-                                    bg
-                                } else {
-                                    let py = (j0 as usize + y * ssu + sy) as f64 + 0.5;
-                                    shader.sample(f as usize, i as f64 + 0.5, py)
-                                };
+                                pixel[n] = (ids[row + i], i as f64 + 0.5, py);
+                                n += 1;
+                            }
+                        }
+                        let mut acc = [0.0f32; 3];
+                        let mut done = [false; (MAX_SUPERSAMPLE * MAX_SUPERSAMPLE) as usize];
+                        for a in 0..n {
+                            if done[a] {
+                                continue;
+                            }
+                            let f = pixel[a].0;
+                            // All samples of this face in the pixel, and their centroid.
+                            let (mut count, mut cx, mut cy) = (0.0f32, 0.0, 0.0);
+                            for b in a..n {
+                                if pixel[b].0 == f {
+                                    done[b] = true;
+                                    count += 1.0;
+                                    cx += pixel[b].1;
+                                    cy += pixel[b].2;
+                                }
+                            }
+                            if f == NONE {
                                 for k in 0..3 {
-                                    acc[k] += c[k];
+                                    acc[k] += count * bg[k];
+                                }
+                                continue;
+                            }
+                            let hit = cache
+                                .iter()
+                                .position(|s| s.as_ref().is_some_and(|s| s.face() == f as usize));
+                            let slot = hit.unwrap_or_else(|| {
+                                let k = next;
+                                cache[k] = Some(shader.setup(f as usize));
+                                next = (next + 1) % SETUPS;
+                                k
+                            });
+                            let Some(s) = &cache[slot] else { continue };
+                            let c = f64::from(count);
+                            let lit = shader.surface(s, cx / c, cy / c);
+                            if lines || sharp {
+                                for &(g, px, py) in &pixel[a..n] {
+                                    if g == f {
+                                        let lit =
+                                            if sharp { shader.surface(s, px, py) } else { lit };
+                                        let rgb =
+                                            if lines { shader.lines(s, px, py, lit) } else { lit };
+                                        for k in 0..3 {
+                                            acc[k] += rgb[k];
+                                        }
+                                    }
+                                }
+                            } else {
+                                for k in 0..3 {
+                                    acc[k] += count * lit[k];
                                 }
                             }
                         }
@@ -307,6 +380,19 @@ pub fn render(mesh: &TriMesh, paint: Paint<'_>, params: &RenderParams) -> Result
         }
     }
     Ok(Rendering { image, summary })
+}
+
+/// Which triangles to cull, by [`Triangle::order`]: `Some(true)` those kept in order (counter-
+/// clockwise on screen, facing away for outward normals), `Some(false)` the swapped ones
+/// (inward normals), `None` to keep all (see the module docs for when culling is exact).
+fn cull_winding(mesh: &TriMesh) -> Option<bool> {
+    let topo = mesh.topology();
+    let closed = topo.is_closed() && topo.is_manifold() && topo.is_consistently_oriented();
+    if !closed || topo.components().len() != 1 {
+        return None;
+    }
+    let volume = signed_volume(mesh);
+    (volume != 0.0).then_some(volume > 0.0)
 }
 
 fn check_paint(mesh: &TriMesh, paint: &Paint<'_>) -> Result<()> {

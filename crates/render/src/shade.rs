@@ -77,64 +77,122 @@ const ISOLINE: [f32; 3] = [0.0, 0.0, 0.0];
 /// Opacity of isolines (the colour under them stays readable).
 const ISOLINE_ALPHA: f32 = 0.8;
 
+/// What shading needs of one face, computed once for all its samples.
+pub(crate) struct FaceSetup {
+    f: usize,
+    /// Corners on screen, in samples.
+    xy: [[f64; 2]; 3],
+    /// Edge `k` (opposite corner `k`) runs from corner `k+1` to `k+2` with direction `dir[k]`.
+    dir: [[f64; 2]; 3],
+    inv_area2: f64,
+    inv_len: [f64; 3],
+    iz: [f64; 3],
+    p: [Vector3<f64>; 3],
+    /// Vertex normals (smooth) or the face normal three times (flat).
+    n: [Vector3<f64>; 3],
+    face_n: Vector3<f64>,
+    /// Scalar paint: the map positions of the corners and the screen gradient's length.
+    t: [f64; 3],
+    t_gradient: f64,
+    boundary: u8,
+}
+
+impl FaceSetup {
+    /// The face this setup is for.
+    pub fn face(&self) -> usize {
+        self.f
+    }
+}
+
 impl Shader<'_> {
-    /// Linear RGB of face `f` at sample position `(px, py)` (sample units).
-    pub fn sample(&self, f: usize, px: f64, py: f64) -> [f32; 3] {
+    /// The per-face part of shading face `f`.
+    pub fn setup(&self, f: usize) -> FaceSetup {
         let face = self.faces[f];
         let v = face.map(|i| self.proj[i as usize]);
         let xy = v.map(|q| [q.p[0] as f64 / SUBSAMPLE as f64, q.p[1] as f64 / SUBSAMPLE as f64]);
         let area2 = (xy[1][0] - xy[0][0]) * (xy[2][1] - xy[0][1])
             - (xy[1][1] - xy[0][1]) * (xy[2][0] - xy[0][0]);
-        // Edge k runs from corner k+1 to k+2; e[k] / area2 is the barycentric of corner k.
         let dir: [[f64; 2]; 3] = std::array::from_fn(|k| {
             let (a, c) = (xy[(k + 1) % 3], xy[(k + 2) % 3]);
             [c[0] - a[0], c[1] - a[1]]
         });
+        let p = face.map(|i| self.positions[i as usize].coords);
+        let face_n = (p[1] - p[0]).cross(&(p[2] - p[0])).normalize();
+        let n = match &self.normals {
+            Some(vn) => face.map(|i| vn[i as usize]),
+            None => [face_n; 3],
+        };
+        let (t, t_gradient) = match &self.surface {
+            Surface::Scalar { t, .. } => {
+                let tv = face.map(|i| t[i as usize]);
+                // Screen gradient of t: Σ t_k ∇λ_k, ∇λ_k = (−dir_k.y, dir_k.x) / area2.
+                let gx = (0..3).map(|k| -tv[k] * dir[k][1]).sum::<f64>() / area2;
+                let gy = (0..3).map(|k| tv[k] * dir[k][0]).sum::<f64>() / area2;
+                (tv, (gx * gx + gy * gy).sqrt())
+            }
+            _ => ([0.0; 3], 0.0),
+        };
+        FaceSetup {
+            f,
+            xy,
+            dir,
+            inv_area2: 1.0 / area2,
+            inv_len: dir.map(|d| 1.0 / (d[0] * d[0] + d[1] * d[1]).sqrt()),
+            iz: v.map(|q| q.iz),
+            p,
+            n,
+            face_n,
+            t,
+            t_gradient,
+            boundary: self.boundary.as_ref().map_or(0, |b| b[f]),
+        }
+    }
+
+    /// Edge functions (distance to edge `k` times its length) and screen barycentrics at `(px, py)`.
+    fn screen(s: &FaceSetup, px: f64, py: f64) -> ([f64; 3], [f64; 3]) {
         let e: [f64; 3] = std::array::from_fn(|k| {
-            let a = xy[(k + 1) % 3];
-            dir[k][0] * (py - a[1]) - dir[k][1] * (px - a[0])
+            let a = s.xy[(k + 1) % 3];
+            s.dir[k][0] * (py - a[1]) - s.dir[k][1] * (px - a[0])
         });
-        let lambda = e.map(|x| x / area2);
-        let w: [f64; 3] = std::array::from_fn(|k| lambda[k] * v[k].iz);
+        (e, e.map(|x| x * s.inv_area2))
+    }
+
+    /// Linear RGB of the face of `s` at `(px, py)` (sample units): paint and light, no lines.
+    /// A pixel's samples on one face share this (computed at their centroid), as multisampling
+    /// does: the light varies little inside a pixel, lines do (see [`Self::lines`]).
+    pub fn surface(&self, s: &FaceSetup, px: f64, py: f64) -> [f32; 3] {
+        let (_, lambda) = Self::screen(s, px, py);
+        let w: [f64; 3] = std::array::from_fn(|k| lambda[k] * s.iz[k]);
         let sw = w[0] + w[1] + w[2];
         let mu = w.map(|x| x / sw);
-        let p = face.map(|i| self.positions[i as usize].coords);
-        let point = Point3::from(mu[0] * p[0] + mu[1] * p[1] + mu[2] * p[2]);
+        let point = Point3::from(mu[0] * s.p[0] + mu[1] * s.p[1] + mu[2] * s.p[2]);
         let to_eye = (self.eye - point).normalize();
-        let face_n = (p[1] - p[0]).cross(&(p[2] - p[0])).normalize();
-        let front = face_n.dot(&to_eye) >= 0.0;
-        let mut n = match &self.normals {
-            Some(vn) => {
-                let s = face.iter().zip(mu).map(|(&i, m)| m * vn[i as usize]).sum::<Vector3<f64>>();
-                let len = s.norm();
-                if len > 1e-12 { s / len } else { face_n }
-            }
-            None => face_n,
-        };
+        let front = s.face_n.dot(&to_eye) >= 0.0;
+        let mut n = mu[0] * s.n[0] + mu[1] * s.n[1] + mu[2] * s.n[2];
+        let len = n.norm();
+        n = if len > 1e-12 { n / len } else { s.face_n };
         if !front {
             n = -n;
         }
         let (base, back_factor) = match &self.surface {
             Surface::Plain => (if front { FRONT_PLAIN } else { BACK_PLAIN }, 1.0),
-            Surface::Scalar { t, map, .. } => {
-                let tv = face.map(|i| t[i as usize]);
+            Surface::Scalar { map, .. } => {
+                let tv = s.t;
                 let c = if tv.iter().all(|x| x.is_finite()) {
                     map.color(mu[0] * tv[0] + mu[1] * tv[1] + mu[2] * tv[2])
                 } else {
                     // A non-finite value paints the part of each face nearest its vertex.
-                    let k = nearest(mu);
-                    map.color(tv[k])
+                    map.color(tv[nearest(mu)])
                 };
                 (c, if front { 1.0 } else { BACK })
             }
             Surface::Checker { uv, checks } => {
-                let q: [[f64; 2]; 3] = std::array::from_fn(|k| uv.at(f, k));
+                let q: [[f64; 2]; 3] = std::array::from_fn(|k| uv.at(s.f, k));
                 let u = mu[0] * q[0][0] + mu[1] * q[1][0] + mu[2] * q[2][0];
                 let w = mu[0] * q[0][1] + mu[1] * q[1][1] + mu[2] * q[2][1];
                 let c = if u.is_finite() && w.is_finite() {
-                    let parity = ((u * f64::from(*checks)).floor()
-                        + (w * f64::from(*checks)).floor())
-                    .rem_euclid(2.0);
+                    let k = f64::from(*checks);
+                    let parity = ((u * k).floor() + (w * k).floor()).rem_euclid(2.0);
                     CHECKER[usize::from(parity >= 1.0)]
                 } else {
                     ColorMap::Viridis.nan_color()
@@ -146,34 +204,45 @@ impl Shader<'_> {
         let half = (self.light + to_eye).normalize();
         let spec = n.dot(&half).max(0.0).powi(SHININESS) as f32;
         let lit = (AMBIENT + DIFFUSE * diffuse) * back_factor;
-        let mut rgb = linear_rgb(base).map(|c| c * lit + SPECULAR * spec);
-        if let Surface::Scalar { t, isolines, .. } = &self.surface {
-            if *isolines > 0 {
-                let tv = face.map(|i| t[i as usize]);
-                if tv.iter().all(|x| x.is_finite()) {
-                    // Screen gradient of t: Σ t_k ∇λ_k, ∇λ_k = (−dir_k.y, dir_k.x) / area2.
-                    let gx = (0..3).map(|k| -tv[k] * dir[k][1]).sum::<f64>() / area2;
-                    let gy = (0..3).map(|k| tv[k] * dir[k][0]).sum::<f64>() / area2;
-                    let g = gx.hypot(gy);
-                    let levels = f64::from(*isolines) + 1.0;
-                    let u = (lambda[0] * tv[0] + lambda[1] * tv[1] + lambda[2] * tv[2]) * levels;
-                    let level = u.round();
-                    if level >= 1.0 && level < levels && g > 0.0 {
-                        let dist = (u - level).abs() / levels / g;
-                        if dist < self.half_width[2] {
-                            rgb = mix(rgb, ISOLINE, ISOLINE_ALPHA);
-                        }
+        linear_rgb(base).map(|c| c * lit + SPECULAR * spec)
+    }
+
+    /// Whether the paint changes abruptly inside faces (the checkerboard), so the surface must be
+    /// evaluated per sample to be anti-aliased.
+    pub fn sharp_paint(&self) -> bool {
+        matches!(self.surface, Surface::Checker { .. })
+    }
+
+    /// Whether [`Self::lines`] can change a colour (isolines or edges are drawn).
+    pub fn has_lines(&self) -> bool {
+        self.wireframe
+            || self.boundary.is_some()
+            || matches!(self.surface, Surface::Scalar { isolines, .. } if isolines > 0)
+    }
+
+    /// `rgb` with the isolines and edges of face `s` drawn over it at sample `(px, py)`.
+    pub fn lines(&self, s: &FaceSetup, px: f64, py: f64, mut rgb: [f32; 3]) -> [f32; 3] {
+        let (e, lambda) = Self::screen(s, px, py);
+        if let Surface::Scalar { isolines, .. } = &self.surface {
+            let tv = s.t;
+            if *isolines > 0 && tv.iter().all(|x| x.is_finite()) && s.t_gradient > 0.0 {
+                let levels = f64::from(*isolines) + 1.0;
+                let u = (lambda[0] * tv[0] + lambda[1] * tv[1] + lambda[2] * tv[2]) * levels;
+                let level = u.round();
+                if level >= 1.0 && level < levels {
+                    let dist = (u - level).abs() / levels / s.t_gradient;
+                    if dist < self.half_width[2] {
+                        rgb = mix(rgb, ISOLINE, ISOLINE_ALPHA);
                     }
                 }
             }
         }
-        let dist: [f64; 3] = std::array::from_fn(|k| e[k].abs() / dir[k][0].hypot(dir[k][1]));
-        if self.wireframe && dist.iter().any(|&d| d < self.half_width[0]) {
-            rgb = WIRE;
-        }
-        if let Some(flags) = &self.boundary {
-            let b = flags[f];
-            if (0..3).any(|k| b & (1 << k) != 0 && dist[k] < self.half_width[1]) {
+        if self.wireframe || s.boundary != 0 {
+            let dist: [f64; 3] = std::array::from_fn(|k| e[k].abs() * s.inv_len[k]);
+            if self.wireframe && dist.iter().any(|&d| d < self.half_width[0]) {
+                rgb = WIRE;
+            }
+            if (0..3).any(|k| s.boundary & (1 << k) != 0 && dist[k] < self.half_width[1]) {
                 rgb = BOUNDARY;
             }
         }

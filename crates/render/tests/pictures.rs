@@ -112,6 +112,25 @@ fn the_nearest_face_wins_whatever_the_drawing_order() {
 }
 
 #[test]
+fn culling_back_faces_of_a_closed_mesh_changes_no_pixel() {
+    // A sphere is culled (closed, oriented, one component); with a hidden second sphere inside,
+    // the mesh has two components and nothing is culled: the same picture either way.
+    let outer = shapes::icosphere(3).unwrap();
+    let inner = shapes::icosphere(1).unwrap();
+    let n = outer.n_vertices() as u32;
+    let mut p = outer.positions().to_vec();
+    p.extend(inner.positions().iter().map(|q| Point3::from(0.5 * q.coords)));
+    let mut f = outer.faces().to_vec();
+    f.extend(inner.faces().iter().map(|t| t.map(|i| i + n)));
+    let both = TriMesh::new(p, f).unwrap();
+    let params = RenderParams { shading: Shading::Flat, ..small(160, 120) };
+    let a = render(&outer, Paint::Plain, &params).unwrap();
+    let b = render(&both, Paint::Plain, &params).unwrap();
+    assert_eq!(a.image, b.image);
+    assert_eq!(a.summary.covered_samples, b.summary.covered_samples);
+}
+
+#[test]
 fn renders_are_the_same_bytes_for_any_thread_count() {
     let t = shapes::torus(1.0, 0.3, 64, 32).unwrap();
     let v: Vec<f64> = t.positions().iter().map(|p| p.z).collect();
