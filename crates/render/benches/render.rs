@@ -1,6 +1,10 @@
 //! The renderer on a 1.3M-face sphere (icosphere level 8) at 1920×1080 with 2× supersampling,
 //! smooth shading and a scalar with isolines: the "under a second on two cores".
 //! `cargo bench -p meridian-render --bench render`.
+//!
+//! Measured 24 Dec 2026 on the 2-vCPU development machine, shared with two other builds (load
+//! average about 5): median 269 ms plain, 505 ms with the scalar and 12 isolines (per-sample
+//! line tests), topology and vertex-face lists cached on the mesh as after a first render.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use meridian_mesh_core::shapes;
