@@ -87,12 +87,23 @@ pub fn parameterize(
     }
 }
 
-/// The demo step: flattens a built-in disk-like shape (a 16 × 16 grid bent into a half
-/// cylinder) with `method` and returns the distortion summary.
+/// The demo step: flattens a built-in disk-like shape ([`demo_mesh`]) with `method` and
+/// returns the distortion summary.
 ///
 /// # Errors
 /// As [`parameterize`].
 pub fn demo(method: Method) -> Result<DistortionSummary> {
+    let mesh = demo_mesh()?;
+    let uv = parameterize(&mesh, method, None)?;
+    summarize(&mesh, &uv)
+}
+
+/// The demo's disk-like shape: a 16 × 16 grid bent into a half cylinder (also drawn, with its
+/// maps' checkerboards, in the demo's report).
+///
+/// # Errors
+/// Not for these fixed sizes (the grid constructor's errors otherwise).
+pub fn demo_mesh() -> Result<meridian_mesh_core::TriMesh> {
     let grid = meridian_mesh_core::shapes::grid(16, 16)?;
     let bent: Vec<_> = grid
         .positions()
@@ -102,7 +113,5 @@ pub fn demo(method: Method) -> Result<DistortionSummary> {
             nalgebra::Point3::new(a.cos(), p.y, a.sin())
         })
         .collect();
-    let mesh = grid.with_positions(bent)?;
-    let uv = parameterize(&mesh, method, None)?;
-    summarize(&mesh, &uv)
+    Ok(grid.with_positions(bent)?)
 }

@@ -43,6 +43,13 @@ pub fn run(args: &Args) -> CliResult {
     super::sdf::demo_step()?;
     reconstruction_step()?;
     deformation_step(&args.out)?;
+    let (md, html) = super::demo_report::write_report(&args.out)?;
+    println!(
+        "\n== report ==\nwrote {} and {} (pictures in {})",
+        md.display(),
+        html.display(),
+        args.out.join("pictures").display()
+    );
     Ok(())
 }
 

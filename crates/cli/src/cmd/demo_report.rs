@@ -1,0 +1,315 @@
+//! The pictures of `meridian demo`: `report.md` and `report.html` in the demo's folder, with the
+//! images beside them in `pictures/` (no server, no network: open the HTML file in a browser).
+//!
+//! Each section draws what a demo step computes, with the numbers under the pictures: the
+//! built-in shapes with their boundaries; noisy, faired (every method) and clean meshes; the
+//! geodesic distance of every method with isolines, on one colour range; each
+//! parameterization's checkerboard; the bar bent by every deformation method. Pictures are
+//! rendered by `meridian-render` (320 × 240, 2 × 2 samples per pixel).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use meridian_mesh_core::io::colormap::{ColorMap, ColorRange};
+use meridian_mesh_core::nalgebra::Vector3;
+use meridian_mesh_core::seamed::CornerAttribute;
+use meridian_mesh_core::{TriMesh, shapes};
+use meridian_render::{BACKGROUND, Edges, Image, Paint, RenderParams, Shading, render};
+
+use crate::error::{CliError, CliResult};
+use crate::report::MeshReport;
+
+/// One section: a title, pictures with captions, and preformatted numbers.
+struct Section {
+    title: String,
+    pictures: Vec<(String, String)>,
+    numbers: String,
+}
+
+/// The report being written.
+pub struct Report {
+    dir: PathBuf,
+    sections: Vec<Section>,
+}
+
+/// A cell of a picture grid.
+fn params(view: Vector3<f64>) -> RenderParams {
+    RenderParams { width: 320, height: 240, view, ..Default::default() }
+}
+
+impl Report {
+    fn new(dir: &Path) -> CliResult<Self> {
+        let pictures = dir.join("pictures");
+        std::fs::create_dir_all(&pictures).map_err(CliError::io(&pictures))?;
+        Ok(Self { dir: dir.to_path_buf(), sections: Vec::new() })
+    }
+
+    fn section(&mut self, title: &str) {
+        self.sections.push(Section {
+            title: title.into(),
+            pictures: Vec::new(),
+            numbers: String::new(),
+        });
+    }
+
+    fn current(&mut self) -> &mut Section {
+        if self.sections.is_empty() {
+            self.section("");
+        }
+        let last = self.sections.len() - 1;
+        &mut self.sections[last]
+    }
+
+    /// Writes `cells` side by side (`columns` per row) as `pictures/<name>.png`.
+    fn picture(&mut self, name: &str, caption: &str, cells: &[Image], columns: usize) -> CliResult {
+        let image = Image::grid(cells, columns, BACKGROUND).map_err(CliError::demo("report"))?;
+        let path = self.dir.join("pictures").join(format!("{name}.png"));
+        image.write_png(&path).map_err(CliError::demo("report"))?;
+        self.current().pictures.push((format!("pictures/{name}.png"), caption.into()));
+        Ok(())
+    }
+
+    fn numbers(&mut self, text: &str) {
+        self.current().numbers.push_str(text);
+    }
+
+    fn write(&self) -> CliResult<(PathBuf, PathBuf)> {
+        let mut md = String::from(
+            "# Meridian demo report\n\nWritten by `meridian demo`; every picture is drawn by `meridian-render` on the CPU.\n",
+        );
+        let mut html = String::from(
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Meridian demo report</title>\n<style>body{font-family:sans-serif;max-width:1400px;margin:2em auto;padding:0 1em}img{max-width:100%;border:1px solid #ddd}figcaption{color:#444;margin:.3em 0 1.5em}pre{background:#f6f6f6;padding:.8em;overflow-x:auto}</style></head><body>\n<h1>Meridian demo report</h1>\n<p>Written by <code>meridian demo</code>; every picture is drawn by <code>meridian-render</code> on the CPU.</p>\n",
+        );
+        for s in &self.sections {
+            let _ = write!(md, "\n## {}\n", s.title);
+            let _ = writeln!(html, "<h2>{}</h2>", escape_html(&s.title));
+            for (file, caption) in &s.pictures {
+                let _ = write!(md, "\n![{caption}]({file})\n\n{caption}\n");
+                let _ = writeln!(
+                    html,
+                    "<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
+                    escape_html(file),
+                    escape_html(caption),
+                    escape_html(caption)
+                );
+            }
+            if !s.numbers.is_empty() {
+                let _ = write!(md, "\n```text\n{}```\n", s.numbers);
+                let _ = writeln!(html, "<pre>{}</pre>", escape_html(&s.numbers));
+            }
+        }
+        html.push_str("</body></html>\n");
+        let (md_path, html_path) = (self.dir.join("report.md"), self.dir.join("report.html"));
+        std::fs::write(&md_path, md).map_err(CliError::io(&md_path))?;
+        std::fs::write(&html_path, html).map_err(CliError::io(&html_path))?;
+        Ok((md_path, html_path))
+    }
+}
+
+fn escape_html(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// Renders the demo's pictures and writes the report into `dir`; returns the two files.
+///
+/// # Errors
+/// A step's error (as [`CliError::Demo`]) or an I/O error writing the files.
+pub fn write_report(dir: &Path) -> CliResult<(PathBuf, PathBuf)> {
+    let mut r = Report::new(dir)?;
+    shapes_section(&mut r)?;
+    fairing_section(&mut r)?;
+    geodesics_section(&mut r)?;
+    parameterization_section(&mut r)?;
+    deformation_section(&mut r)?;
+    r.write()
+}
+
+fn draw(mesh: &TriMesh, paint: Paint<'_>, p: &RenderParams) -> CliResult<Image> {
+    Ok(render(mesh, paint, p).map_err(CliError::demo("report"))?.image)
+}
+
+fn shapes_section(r: &mut Report) -> CliResult {
+    r.section("Shapes");
+    let shapes = super::demo::demo_shapes()?;
+    let p = RenderParams { edges: Edges::Boundary, ..params(Vector3::new(0.5, 0.6, 1.0)) };
+    let mut cells = Vec::new();
+    let mut numbers = String::new();
+    for (name, mesh) in &shapes {
+        cells.push(draw(mesh, Paint::Plain, &p)?);
+        let m = MeshReport::new(mesh);
+        let genus = m.genus.map_or_else(|| "-".to_string(), |g| g.to_string());
+        let _ = writeln!(
+            numbers,
+            "{name:<14} V {:>6}  F {:>6}  χ {:>3}  genus {genus:>2}  boundary loops {}",
+            m.vertices, m.faces, m.euler_characteristic, m.boundary_loops
+        );
+    }
+    let names: Vec<&str> = shapes.iter().map(|(n, _)| *n).collect();
+    r.picture("shapes", &format!("{} (boundaries in red)", names.join(", ")), &cells, 3)?;
+    r.numbers(&numbers);
+    Ok(())
+}
+
+fn fairing_section(r: &mut Report) -> CliResult {
+    use meridian_fairing::method::fair;
+    use meridian_fairing::noise::gaussian_noise;
+    use meridian_fairing::quality::analytic_distances;
+    use meridian_fairing::testing::{demo_methods, demo_shapes};
+    r.section("Fairing (noise σ = 1% of the bounding-box diagonal, seed 7)");
+    let err = || CliError::demo("fairing");
+    // Flat shading shows the facets the noise tilts.
+    let p = RenderParams { shading: Shading::Flat, ..params(Vector3::new(0.4, 0.5, 1.0)) };
+    let mut numbers = String::new();
+    for (shape, clean, surface) in demo_shapes().map_err(err())? {
+        let noisy = gaussian_noise(&clean, 0.01, 7).map_err(err())?;
+        let mut cells = vec![draw(&noisy, Paint::Plain, &p)?];
+        let mut names = vec!["noisy".to_string()];
+        let _ = writeln!(
+            numbers,
+            "{shape}: rms distance to the exact surface, noisy {:.5}",
+            analytic_distances(&noisy, &surface).rms
+        );
+        for (method, m) in demo_methods() {
+            let out = fair(&noisy, &m).map_err(err())?;
+            let rms = analytic_distances(&out.mesh, &surface).rms;
+            let _ = writeln!(numbers, "  {method:<44} faired {rms:.5}");
+            cells.push(draw(&out.mesh, Paint::Plain, &p)?);
+            names.push(method.to_string());
+        }
+        cells.push(draw(&clean, Paint::Plain, &p)?);
+        names.push("clean".into());
+        r.picture(
+            &format!("fairing-{shape}"),
+            &format!("{shape}: {}", names.join(" | ")),
+            &cells,
+            4,
+        )?;
+    }
+    r.numbers(&numbers);
+    Ok(())
+}
+
+fn geodesics_section(r: &mut Report) -> CliResult {
+    use meridian_geodesics::{dijkstra_distance, exact_distance, fmm_distance, heat_distance};
+    r.section("Geodesic distance (icosphere(4), from vertex 0)");
+    let sphere = shapes::icosphere(4)?;
+    let err = || CliError::demo("geodesics");
+    let exact = exact_distance(&sphere, &[0]).map_err(err())?;
+    let max = exact.iter().copied().fold(0.0, f64::max);
+    // One range for all, the exact distance's: colours and isolines compare across methods.
+    let p = RenderParams {
+        range: ColorRange::Fixed(0.0, max),
+        colormap: Some(ColorMap::Viridis),
+        ..params(Vector3::new(0.3, 1.0, 0.6))
+    };
+    let mut cells = Vec::new();
+    let mut numbers = String::from("method          mean |d-exact|/max   max |d-exact|/max\n");
+    type DistanceFn = fn(&TriMesh, &[u32]) -> meridian_geodesics::Result<Vec<f64>>;
+    let methods: [(&str, DistanceFn); 4] = [
+        ("exact", exact_distance),
+        ("heat", heat_distance),
+        ("fast marching", fmm_distance),
+        ("dijkstra", dijkstra_distance),
+    ];
+    for (name, f) in methods {
+        let d = f(&sphere, &[0]).map_err(err())?;
+        let errs: Vec<f64> = d.iter().zip(&exact).map(|(a, b)| (a - b).abs() / max).collect();
+        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+        let worst = errs.iter().copied().fold(0.0, f64::max);
+        let _ = writeln!(numbers, "{name:<15} {mean:>18.3e} {worst:>19.3e}");
+        cells.push(draw(&sphere, Paint::Scalar { values: &d, isolines: 12 }, &p)?);
+    }
+    r.picture(
+        "geodesics",
+        "exact | heat | fast marching | dijkstra (12 isolines, one colour range)",
+        &cells,
+        4,
+    )?;
+    r.numbers(&numbers);
+    Ok(())
+}
+
+fn parameterization_section(r: &mut Report) -> CliResult {
+    use meridian_parameterization::{Method, demo_mesh, parameterize, summarize};
+    r.section("Parameterization (16×16 grid bent into a half cylinder)");
+    let err = || CliError::demo("parameterization");
+    let mesh = demo_mesh().map_err(err())?;
+    let p = RenderParams { edges: Edges::Boundary, ..params(Vector3::new(0.2, 0.5, 1.0)) };
+    let mut cells = Vec::new();
+    let mut numbers = String::from("method     flipped   angle mean    area mean\n");
+    let methods = [
+        ("tutte", Method::Tutte),
+        ("harmonic", Method::Harmonic),
+        ("mvc", Method::MeanValue),
+        ("lscm", Method::Lscm),
+        ("scp", Method::Spectral),
+    ];
+    for (name, m) in methods {
+        let mut uv = parameterize(&mesh, m, None).map_err(err())?;
+        let s = summarize(&mesh, &uv).map_err(err())?;
+        let _ = writeln!(
+            numbers,
+            "{name:<10} {:>7} {:>12.3e} {:>12.3e}",
+            s.flipped, s.angle_mean, s.area_mean
+        );
+        super::param::normalize_uvs(&mut uv);
+        let corners = CornerAttribute::per_vertex(&uv, mesh.faces());
+        cells.push(draw(&mesh, Paint::Checker { uv: &corners, checks: 12 }, &p)?);
+    }
+    let names: Vec<&str> = methods.iter().map(|(n, _)| *n).collect();
+    r.picture(
+        "parameterization",
+        &format!("{} (UVs scaled into the unit square, 12 × 12 squares)", names.join(" | ")),
+        &cells,
+        5,
+    )?;
+    r.numbers(&numbers);
+    Ok(())
+}
+
+fn deformation_section(r: &mut Report) -> CliResult {
+    r.section("Deformation (bar bent 90° by two end handles)");
+    let (bar, results) =
+        meridian_deformation::demo::bend_demo().map_err(CliError::demo("deformation"))?;
+    let p = params(Vector3::new(1.0, 0.35, 0.25));
+    let mut cells = vec![draw(&bar, Paint::Plain, &p)?];
+    let mut names = vec!["rest"];
+    let mut numbers = String::from("method           arap energy\n");
+    for res in &results {
+        let posed = bar.with_positions(res.positions.clone())?;
+        cells.push(draw(&posed, Paint::Plain, &p)?);
+        names.push(res.method);
+        let _ = writeln!(numbers, "{:<16} {:>12.6e}", res.method, res.arap_energy);
+    }
+    r.picture("deformation", &names.join(" | "), &cells, 3)?;
+    r.numbers(&numbers);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn the_report_links_every_picture_it_writes() {
+        let dir = std::env::temp_dir().join(format!("meridian-report-{}", std::process::id()));
+        let mut r = Report::new(&dir).unwrap();
+        shapes_section(&mut r).unwrap();
+        r.section("A <title> & more");
+        r.numbers("a < b\n");
+        let (md, html) = r.write().unwrap();
+        let (md, html) =
+            (std::fs::read_to_string(md).unwrap(), std::fs::read_to_string(html).unwrap());
+        assert!(md.contains("![") && md.contains("(pictures/shapes.png)") && md.contains("genus"));
+        assert!(
+            html.contains("<img src=\"pictures/shapes.png\"")
+                && html.contains("A &lt;title&gt; &amp; more")
+        );
+        assert!(html.contains("<pre>a &lt; b\n</pre>") && !html.contains("http"));
+        // Every linked image exists and decodes, at the grid's size (3 × 2 cells of 320 × 240).
+        let img =
+            Image::from_png(&std::fs::read(dir.join("pictures/shapes.png")).unwrap()).unwrap();
+        assert_eq!((img.width(), img.height()), (960, 480));
+    }
+}
