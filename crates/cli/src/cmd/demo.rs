@@ -41,9 +41,9 @@ pub fn run(args: &Args) -> CliResult {
     registration_step()?;
     inside_outside_step()?;
     super::sdf::demo_step()?;
-    reconstruction_step()?;
+    let reconstruction = reconstruction_step()?;
     deformation_step(&args.out)?;
-    let (md, html) = super::demo_report::write_report(&args.out)?;
+    let (md, html) = super::demo_report::write_report(&args.out, &reconstruction)?;
     println!(
         "\n== report ==\nwrote {} and {} (pictures in {})",
         md.display(),
@@ -215,8 +215,9 @@ fn inside_outside_step() -> CliResult {
 }
 
 /// Step: a torus sampled, its connectivity and normals dropped, normals estimated and oriented,
-/// the surface reconstructed by screened Poisson; distances to the original surface.
-fn reconstruction_step() -> CliResult {
+/// the surface reconstructed by screened Poisson; distances to the original surface. Returns the
+/// torus and its reconstruction (for the report's pictures).
+fn reconstruction_step() -> CliResult<(TriMesh, TriMesh)> {
     use meridian_mesh_core::sampling::sample_uniform;
     use meridian_mesh_core::spatial::MeshBvh;
     use meridian_reconstruction::{PoissonParams, reconstruct};
@@ -247,7 +248,7 @@ fn reconstruction_step() -> CliResult {
         topo.is_closed(),
         topo.genus().map_or("-".to_string(), |g| g.to_string()),
     );
-    Ok(())
+    Ok((torus, rec.mesh))
 }
 
 /// Step 7: the built-in bar bent by two handles (one end fixed, the other turned 90°) with every

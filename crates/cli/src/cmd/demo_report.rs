@@ -4,7 +4,9 @@
 //! Each section draws what a demo step computes, with the numbers under the pictures: the
 //! built-in shapes with their boundaries; noisy, faired (every method) and clean meshes; the
 //! geodesic distance of every method with isolines, on one colour range; each
-//! parameterization's checkerboard; the bar bent by every deformation method. Pictures are
+//! parameterization's checkerboard; the torus next to its Poisson reconstruction from 20,000
+//! points; the registration's source and target before and after ICP; the bar bent by every
+//! deformation method. Pictures are
 //! rendered by `meridian-render` (320 × 240, 2 × 2 samples per pixel).
 
 use std::fmt::Write as _;
@@ -110,16 +112,22 @@ fn escape_html(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-/// Renders the demo's pictures and writes the report into `dir`; returns the two files.
+/// Renders the demo's pictures and writes the report into `dir`; `reconstruction` is the
+/// reconstruction step's source surface and result. Returns the two files.
 ///
 /// # Errors
 /// A step's error (as [`CliError::Demo`]) or an I/O error writing the files.
-pub fn write_report(dir: &Path) -> CliResult<(PathBuf, PathBuf)> {
+pub fn write_report(
+    dir: &Path,
+    reconstruction: &(TriMesh, TriMesh),
+) -> CliResult<(PathBuf, PathBuf)> {
     let mut r = Report::new(dir)?;
     shapes_section(&mut r)?;
     fairing_section(&mut r)?;
     geodesics_section(&mut r)?;
     parameterization_section(&mut r)?;
+    registration_section(&mut r)?;
+    reconstruction_section(&mut r, reconstruction)?;
     deformation_section(&mut r)?;
     r.write()
 }
@@ -264,6 +272,70 @@ fn parameterization_section(r: &mut Report) -> CliResult {
         5,
     )?;
     r.numbers(&numbers);
+    Ok(())
+}
+
+fn registration_section(r: &mut Report) -> CliResult {
+    use meridian_mesh_core::geometry::transform_isometry;
+    use meridian_registration::Method;
+    use meridian_registration::testing::demo::{known_motion, known_motion_case};
+    r.section("Registration (ICP, point-to-plane, known motion of 25° and 10% of the diagonal)");
+    let err = || CliError::demo("registration");
+    let (target, g) = known_motion_case().map_err(err())?;
+    let moved = transform_isometry(&target, &g)?;
+    let d = known_motion(Method::PointToPlane, 7).map_err(err())?;
+    let back = transform_isometry(&moved, &d.registration.transform)?;
+    // Target in purple, source in yellow: one mesh of both, coloured by which it is.
+    let pair = |source: &TriMesh| -> CliResult<(TriMesh, Vec<f64>)> {
+        let n = target.n_vertices() as u32;
+        let mut p = target.positions().to_vec();
+        p.extend_from_slice(source.positions());
+        let mut f = target.faces().to_vec();
+        f.extend(source.faces().iter().map(|t| t.map(|i| i + n)));
+        let which = (0..p.len()).map(|i| if i < n as usize { 0.0 } else { 1.0 }).collect();
+        Ok((TriMesh::new(p, f)?, which))
+    };
+    let p = RenderParams {
+        range: ColorRange::Fixed(0.0, 1.0),
+        colormap: Some(ColorMap::Viridis),
+        color_bar: false,
+        ..params(Vector3::new(0.5, 0.4, 1.0))
+    };
+    let mut cells = Vec::new();
+    for source in [&moved, &back] {
+        let (mesh, which) = pair(source)?;
+        cells.push(draw(&mesh, Paint::Scalar { values: &which, isolines: 0 }, &p)?);
+    }
+    r.picture(
+        "registration",
+        "before | after: target purple, source yellow (after ICP they coincide and the target, drawn first, wins the depth ties)",
+        &cells,
+        2,
+    )?;
+    r.numbers(&format!(
+        "{} iterations, converged {}; rotation error {:.2e}°, translation error {:.2e} of the diagonal\n",
+        d.registration.iterations,
+        d.registration.converged,
+        d.rotation_error_degrees,
+        d.translation_error
+    ));
+    Ok(())
+}
+
+fn reconstruction_section(r: &mut Report, (source, rec): &(TriMesh, TriMesh)) -> CliResult {
+    r.section("Reconstruction (screened Poisson, depth 6, from 20,000 points without normals)");
+    let p = RenderParams { edges: Edges::Boundary, ..params(Vector3::new(0.3, 1.0, 0.8)) };
+    let cells = [draw(source, Paint::Plain, &p)?, draw(rec, Paint::Plain, &p)?];
+    let genus = |m: &TriMesh| m.topology().genus().map_or("-".to_string(), |g| g.to_string());
+    r.picture("reconstruction", "the sampled torus | its reconstruction", &cells, 2)?;
+    r.numbers(&format!(
+        "source: {} faces, genus {}; reconstruction: {} faces, genus {}, closed {}\n",
+        source.n_faces(),
+        genus(source),
+        rec.n_faces(),
+        genus(rec),
+        rec.topology().is_closed()
+    ));
     Ok(())
 }
 
