@@ -70,7 +70,7 @@
 //! ```
 
 pub mod camera;
-mod color;
+pub mod color;
 pub mod error;
 pub mod image;
 mod legend;

@@ -5,7 +5,8 @@
 //! built-in shapes with their boundaries; noisy, faired (every method) and clean meshes; the
 //! geodesic distance of every method with isolines, on one colour range; each
 //! parameterization's checkerboard; the torus next to its Poisson reconstruction from 20,000
-//! points; the registration's source and target before and after ICP; the bar bent by every
+//! points; slices of every inside-outside method's field through a torus with holes; the
+//! registration's source and target before and after ICP; the bar bent by every
 //! deformation method. Pictures are
 //! rendered by `meridian-render` (320 × 240, 2 × 2 samples per pixel).
 
@@ -126,6 +127,7 @@ pub fn write_report(
     fairing_section(&mut r)?;
     geodesics_section(&mut r)?;
     parameterization_section(&mut r)?;
+    inside_outside_section(&mut r)?;
     registration_section(&mut r)?;
     reconstruction_section(&mut r, reconstruction)?;
     deformation_section(&mut r)?;
@@ -268,6 +270,55 @@ fn parameterization_section(r: &mut Report) -> CliResult {
     r.picture(
         "parameterization",
         &format!("{} (UVs scaled into the unit square, 12 × 12 squares)", names.join(" | ")),
+        &cells,
+        5,
+    )?;
+    r.numbers(&numbers);
+    Ok(())
+}
+
+fn inside_outside_section(r: &mut Report) -> CliResult {
+    use meridian_inside_outside::testing::{methods, punch_holes};
+    use meridian_mesh_core::nalgebra::Point3;
+    const N: u32 = 160;
+    r.section("Inside-outside (the torus with 5% of its faces removed, seed 7; slice z = 0)");
+    let err = || CliError::demo("inside-outside");
+    let torus = shapes::torus(1.0, 0.3, 48, 24)?;
+    let holey = punch_holes(&torus, 0.05, 7).map_err(err())?;
+    // The plane through the ring, [-1.5, 1.5]², one query per pixel.
+    let queries: Vec<Point3<f64>> = (0..N * N)
+        .map(|k| {
+            let (i, j) = (f64::from(k % N), f64::from(k / N));
+            Point3::new(
+                3.0 * (i + 0.5) / f64::from(N) - 1.5,
+                1.5 - 3.0 * (j + 0.5) / f64::from(N),
+                0.0,
+            )
+        })
+        .collect();
+    let slice = |values: &[f64]| -> CliResult<Image> {
+        let rgb = values
+            .iter()
+            .flat_map(|&v| meridian_render::color::srgb8(ColorMap::Viridis.color(v)))
+            .collect();
+        Image::from_rgb(N, N, rgb).map_err(CliError::demo("report"))
+    };
+    let closed = methods(&torus).map_err(err())?;
+    let mut cells = vec![slice(&closed[2].1.values(&queries).map_err(err())?)?];
+    let mut names = vec!["closed torus (gwn)".to_string()];
+    let mut numbers = String::from("method   pixels labelled as the closed torus\n");
+    let reference: Vec<bool> =
+        closed[2].1.values(&queries).map_err(err())?.iter().map(|&v| v > 0.5).collect();
+    for (name, m) in methods(&holey).map_err(err())? {
+        let v = m.values(&queries).map_err(err())?;
+        let same = v.iter().zip(&reference).filter(|(a, b)| (**a > 0.5) == **b).count();
+        let _ = writeln!(numbers, "{name:<8} {:>8.4}", same as f64 / queries.len() as f64);
+        cells.push(slice(&v)?);
+        names.push(name.to_string());
+    }
+    r.picture(
+        "inside-outside",
+        &format!("{} (value 0 purple, 1 yellow)", names.join(" | ")),
         &cells,
         5,
     )?;
