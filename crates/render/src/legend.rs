@@ -1,7 +1,8 @@
 //! The colour bar beside a scalar render: the map from the low value (bottom) to the high one
 //! (top) with their labels, zero marked on the diverging map, and a swatch of the NaN colour
 //! with the NaN count when there are any. Labels use a built-in 5×7 pixel font of the
-//! characters numbers need (no font file, no text library), scaled by whole pixels.
+//! characters numbers need, and those of `genus`, `t =` and `NaN` (no font file, no text
+//! library), scaled by whole pixels; [`draw_text`] is public for captions under pictures.
 
 use meridian_mesh_core::io::colormap::ColorMap;
 
@@ -27,6 +28,12 @@ fn glyph(c: char) -> Option<[u8; 7]> {
         'e' => [0x00, 0x00, 0x0E, 0x11, 0x1F, 0x10, 0x0E],
         'N' => [0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11],
         'a' => [0x00, 0x00, 0x0E, 0x01, 0x0F, 0x11, 0x0F],
+        'g' => [0x00, 0x00, 0x0F, 0x11, 0x0F, 0x01, 0x0E],
+        'n' => [0x00, 0x00, 0x16, 0x19, 0x11, 0x11, 0x11],
+        's' => [0x00, 0x00, 0x0F, 0x10, 0x0E, 0x01, 0x1E],
+        'u' => [0x00, 0x00, 0x11, 0x11, 0x11, 0x13, 0x0D],
+        't' => [0x08, 0x08, 0x1C, 0x08, 0x08, 0x09, 0x06],
+        '=' => [0x00, 0x00, 0x1F, 0x00, 0x1F, 0x00, 0x00],
         ' ' => [0; 7],
         _ => return None,
     })

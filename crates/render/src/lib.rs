@@ -82,6 +82,7 @@ mod shade;
 pub use camera::Camera;
 pub use error::{RenderError, Result};
 pub use image::{Difference, Image, MAX_SIZE};
+pub use legend::draw_text;
 pub use params::{Edges, Paint, RenderParams, Shading};
 pub use render::{BACKGROUND, MAX_SUPERSAMPLE, Rendering, Summary, render};
 pub use shade::CHECKER;

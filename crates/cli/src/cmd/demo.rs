@@ -40,10 +40,10 @@ pub fn run(args: &Args) -> CliResult {
     parameterization_step()?;
     registration_step()?;
     inside_outside_step()?;
-    super::sdf::demo_step()?;
+    let interpolation = super::sdf::demo_step()?;
     let reconstruction = reconstruction_step()?;
     deformation_step(&args.out)?;
-    let (md, html) = super::demo_report::write_report(&args.out, &reconstruction)?;
+    let (md, html) = super::demo_report::write_report(&args.out, &reconstruction, &interpolation)?;
     println!(
         "\n== report ==\nwrote {} and {} (pictures in {})",
         md.display(),

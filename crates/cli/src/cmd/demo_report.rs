@@ -6,6 +6,7 @@
 //! geodesic distance of every method with isolines, on one colour range; each
 //! parameterization's checkerboard; the torus next to its Poisson reconstruction from 20,000
 //! points; slices of every inside-outside method's field through a torus with holes; the
+//! neural SDF's latent interpolation from torus to cup with the genus under each shape; the
 //! registration's source and target before and after ICP; the bar bent by every
 //! deformation method. Pictures are
 //! rendered by `meridian-render` (320 × 240, 2 × 2 samples per pixel).
@@ -114,13 +115,15 @@ fn escape_html(s: &str) -> String {
 }
 
 /// Renders the demo's pictures and writes the report into `dir`; `reconstruction` is the
-/// reconstruction step's source surface and result. Returns the two files.
+/// reconstruction step's source surface and result, `interpolation` the neural SDF step's
+/// straight latent interpolation. Returns the two files.
 ///
 /// # Errors
 /// A step's error (as [`CliError::Demo`]) or an I/O error writing the files.
 pub fn write_report(
     dir: &Path,
     reconstruction: &(TriMesh, TriMesh),
+    interpolation: &meridian_neural_sdf::interpolate::Interpolation,
 ) -> CliResult<(PathBuf, PathBuf)> {
     let mut r = Report::new(dir)?;
     shapes_section(&mut r)?;
@@ -130,6 +133,7 @@ pub fn write_report(
     inside_outside_section(&mut r)?;
     registration_section(&mut r)?;
     reconstruction_section(&mut r, reconstruction)?;
+    latent_section(&mut r, interpolation)?;
     deformation_section(&mut r)?;
     r.write()
 }
@@ -387,6 +391,41 @@ fn reconstruction_section(r: &mut Report, (source, rec): &(TriMesh, TriMesh)) ->
         genus(rec),
         rec.topology().is_closed()
     ));
+    Ok(())
+}
+
+fn latent_section(
+    r: &mut Report,
+    interpolation: &meridian_neural_sdf::interpolate::Interpolation,
+) -> CliResult {
+    r.section("Neural SDF (straight latent interpolation, torus to cup)");
+    let p = RenderParams { width: 200, height: 200, ..params(Vector3::new(0.3, 0.8, 1.0)) };
+    let mut cells = Vec::new();
+    let mut numbers = String::from("    t  genus  faces\n");
+    for (step, mesh) in interpolation.steps.iter().zip(&interpolation.meshes) {
+        let genus = step.topology.genus.map_or_else(|| "-".to_string(), |g| g.to_string());
+        let mut cell = match mesh {
+            Some(m) => draw(m, Paint::Plain, &p)?,
+            None => {
+                Image::filled(p.width, p.height, BACKGROUND).map_err(CliError::demo("report"))?
+            }
+        };
+        // The genus under each shape, in the picture itself.
+        let label = format!("genus {genus}");
+        let x = (i64::from(p.width) - 6 * label.len() as i64) / 2;
+        meridian_render::draw_text(&mut cell, x, i64::from(p.height) - 10, 1, &label, [40, 40, 40]);
+        cells.push(cell);
+        let faces = mesh.as_ref().map_or(0, TriMesh::n_faces);
+        let _ = writeln!(numbers, "{:>5.2}  {genus:>5}  {faces:>5}", step.t);
+    }
+    let columns = cells.len().clamp(1, 10);
+    r.picture(
+        "latent-interpolation",
+        "steps of t from 0 (torus) to 1 (cup), the genus under each",
+        &cells,
+        columns,
+    )?;
+    r.numbers(&numbers);
     Ok(())
 }
 

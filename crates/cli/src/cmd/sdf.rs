@@ -364,7 +364,7 @@ fn run_path(a: &PathArgs) -> CliResult {
 /// The `meridian demo` step: a short DeepSDF run on the built-in torus and a cup-like solid
 /// (both genus 1), printing each reconstruction's genus and Chamfer distance, the straight
 /// interpolation's genus table and the genus-keeping path.
-pub fn demo_step() -> CliResult {
+pub fn demo_step() -> CliResult<meridian_neural_sdf::interpolate::Interpolation> {
     use meridian_neural_sdf::testing::{DemoParams, run};
     let p = DemoParams::default();
     println!(
@@ -402,5 +402,5 @@ pub fn demo_step() -> CliResult {
         ),
         Err(e) => println!("no genus-keeping path searched: {e}"),
     }
-    Ok(())
+    Ok(r.interpolation)
 }
