@@ -122,6 +122,27 @@ fn renders_plain_scalar_curvature_and_grids_at_the_asked_size() {
         "--json",
     ]));
     assert_eq!((j["width"].as_u64(), j["height"].as_u64()), (Some(200), Some(160)));
+
+    // With --same-frame a sphere of half the radius covers about a quarter of what the big one
+    // does; without it, each fills its cell.
+    let half = d.join("half.ply");
+    let big = shapes::icosphere(3).unwrap();
+    let p = big
+        .positions()
+        .iter()
+        .map(|p| meridian_mesh_core::nalgebra::Point3::from(0.5 * p.coords))
+        .collect();
+    io::write(&half, &big.with_positions(p).unwrap()).unwrap();
+    let bigp = d.join("big.ply");
+    io::write(&bigp, &big).unwrap();
+    let coverage = |extra: &[&str]| {
+        let mut a = vec!["render", s(&bigp), s(&half), "--grid", "--out", s(&out), "--json"];
+        a.extend(extra);
+        let j = json(&meridian(&a));
+        j["meshes"][1]["coverage"].as_f64().unwrap() / j["meshes"][0]["coverage"].as_f64().unwrap()
+    };
+    assert!((coverage(&[]) - 1.0).abs() < 0.02);
+    assert!((coverage(&["--same-frame"]) - 0.25).abs() < 0.03);
 }
 
 #[test]

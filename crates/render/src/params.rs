@@ -1,5 +1,6 @@
 //! What to draw and how: [`RenderParams`] and the surface's [`Paint`].
 
+use meridian_mesh_core::geometry::BoundingBox;
 use meridian_mesh_core::io::colormap::{ColorMap, ColorRange};
 use meridian_mesh_core::nalgebra::Vector3;
 use meridian_mesh_core::seamed::CornerAttribute;
@@ -77,6 +78,10 @@ pub struct RenderParams {
     /// Draw a colour bar on the right ([`Paint::Scalar`]; skipped when the image is too narrow
     /// for it to leave half the width to the mesh).
     pub color_bar: bool,
+    /// Fit the camera to this box (joined with the mesh's own box) instead of the mesh's
+    /// vertices: give the box of all the meshes of a grid so that they share one scale and
+    /// position (noisy and faired, poses, steps of a morph).
+    pub frame: Option<BoundingBox>,
 }
 
 impl Default for RenderParams {
@@ -94,6 +99,7 @@ impl Default for RenderParams {
             range: ColorRange::default(),
             colormap: None,
             color_bar: true,
+            frame: None,
         }
     }
 }

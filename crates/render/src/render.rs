@@ -169,13 +169,13 @@ pub fn render(mesh: &TriMesh, paint: Paint<'_>, params: &RenderParams) -> Result
         })
         .check()?;
 
-    let camera = Camera::fit_points(
-        &bounding_box(mesh),
-        positions,
-        params.view,
-        f64::from(viewport) / f64::from(height),
-        params.fov_y_degrees,
-    )?;
+    let aspect = f64::from(viewport) / f64::from(height);
+    let own = bounding_box(mesh);
+    let camera = match &params.frame {
+        // Joined with the mesh's box, so the eye stays outside the mesh whatever the frame.
+        Some(f) => Camera::fit(&f.union(&own), params.view, aspect, params.fov_y_degrees)?,
+        None => Camera::fit_points(&own, positions, params.view, aspect, params.fov_y_degrees)?,
+    };
     let (ws, hs) = (i64::from(viewport * ss), i64::from(height * ss));
     let proj: Vec<Projected> = positions
         .par_iter()

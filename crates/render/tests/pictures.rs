@@ -131,6 +131,24 @@ fn culling_back_faces_of_a_closed_mesh_changes_no_pixel() {
 }
 
 #[test]
+fn a_shared_frame_keeps_relative_sizes() {
+    let big = shapes::icosphere(3).unwrap();
+    let half = big
+        .with_positions(big.positions().iter().map(|p| Point3::from(0.5 * p.coords)).collect())
+        .unwrap();
+    let covered = |m: &TriMesh, p: &RenderParams| {
+        render(m, Paint::Plain, p).unwrap().summary.covered_samples as f64
+    };
+    // Alone, each fills its frame; in the frame of both, half the radius covers a quarter.
+    let alone = small(160, 120);
+    assert!((covered(&half, &alone) / covered(&big, &alone) - 1.0).abs() < 0.02);
+    let frame = Some(meridian_mesh_core::geometry::bounding_box(&big));
+    let shared = RenderParams { frame, ..small(160, 120) };
+    let ratio = covered(&half, &shared) / covered(&big, &shared);
+    assert!((ratio - 0.25).abs() < 0.03, "{ratio}");
+}
+
+#[test]
 fn renders_are_the_same_bytes_for_any_thread_count() {
     let t = shapes::torus(1.0, 0.3, 64, 32).unwrap();
     let v: Vec<f64> = t.positions().iter().map(|p| p.z).collect();

@@ -14,6 +14,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use meridian_mesh_core::geometry::{BoundingBox, bounding_box};
 use meridian_mesh_core::io::colormap::{ColorMap, ColorRange};
 use meridian_mesh_core::nalgebra::Vector3;
 use meridian_mesh_core::seamed::CornerAttribute;
@@ -138,6 +139,11 @@ pub fn write_report(
     r.write()
 }
 
+/// The box around all `meshes`: one frame for the cells of a comparison.
+fn frame<'m>(meshes: impl IntoIterator<Item = &'m TriMesh>) -> Option<BoundingBox> {
+    meshes.into_iter().map(bounding_box).reduce(|a, b| a.union(&b))
+}
+
 fn draw(mesh: &TriMesh, paint: Paint<'_>, p: &RenderParams) -> CliResult<Image> {
     Ok(render(mesh, paint, p).map_err(CliError::demo("report"))?.image)
 }
@@ -176,22 +182,24 @@ fn fairing_section(r: &mut Report) -> CliResult {
     let mut numbers = String::new();
     for (shape, clean, surface) in demo_shapes().map_err(err())? {
         let noisy = gaussian_noise(&clean, 0.01, 7).map_err(err())?;
-        let mut cells = vec![draw(&noisy, Paint::Plain, &p)?];
-        let mut names = vec!["noisy".to_string()];
         let _ = writeln!(
             numbers,
             "{shape}: rms distance to the exact surface, noisy {:.5}",
             analytic_distances(&noisy, &surface).rms
         );
+        let mut meshes = vec![("noisy".to_string(), noisy.clone())];
         for (method, m) in demo_methods() {
             let out = fair(&noisy, &m).map_err(err())?;
             let rms = analytic_distances(&out.mesh, &surface).rms;
             let _ = writeln!(numbers, "  {method:<44} faired {rms:.5}");
-            cells.push(draw(&out.mesh, Paint::Plain, &p)?);
-            names.push(method.to_string());
+            meshes.push((method.to_string(), out.mesh));
         }
-        cells.push(draw(&clean, Paint::Plain, &p)?);
-        names.push("clean".into());
+        meshes.push(("clean".into(), clean));
+        // One frame for the row, so shrinkage shows.
+        let p = RenderParams { frame: frame(meshes.iter().map(|(_, m)| m)), ..p.clone() };
+        let cells =
+            meshes.iter().map(|(_, m)| draw(m, Paint::Plain, &p)).collect::<CliResult<Vec<_>>>()?;
+        let names: Vec<&str> = meshes.iter().map(|(n, _)| n.as_str()).collect();
         r.picture(
             &format!("fairing-{shape}"),
             &format!("{shape}: {}", names.join(" | ")),
@@ -356,10 +364,11 @@ fn registration_section(r: &mut Report) -> CliResult {
         color_bar: false,
         ..params(Vector3::new(0.5, 0.4, 1.0))
     };
+    let pairs = [pair(&moved)?, pair(&back)?];
+    let p = RenderParams { frame: frame(pairs.iter().map(|(m, _)| m)), ..p };
     let mut cells = Vec::new();
-    for source in [&moved, &back] {
-        let (mesh, which) = pair(source)?;
-        cells.push(draw(&mesh, Paint::Scalar { values: &which, isolines: 0 }, &p)?);
+    for (mesh, which) in &pairs {
+        cells.push(draw(mesh, Paint::Scalar { values: which, isolines: 0 }, &p)?);
     }
     r.picture(
         "registration",
@@ -379,7 +388,11 @@ fn registration_section(r: &mut Report) -> CliResult {
 
 fn reconstruction_section(r: &mut Report, (source, rec): &(TriMesh, TriMesh)) -> CliResult {
     r.section("Reconstruction (screened Poisson, depth 6, from 20,000 points without normals)");
-    let p = RenderParams { edges: Edges::Boundary, ..params(Vector3::new(0.3, 1.0, 0.8)) };
+    let p = RenderParams {
+        edges: Edges::Boundary,
+        frame: frame([source, rec]),
+        ..params(Vector3::new(0.3, 1.0, 0.8))
+    };
     let cells = [draw(source, Paint::Plain, &p)?, draw(rec, Paint::Plain, &p)?];
     let genus = |m: &TriMesh| m.topology().genus().map_or("-".to_string(), |g| g.to_string());
     r.picture("reconstruction", "the sampled torus | its reconstruction", &cells, 2)?;
@@ -399,7 +412,12 @@ fn latent_section(
     interpolation: &meridian_neural_sdf::interpolate::Interpolation,
 ) -> CliResult {
     r.section("Neural SDF (straight latent interpolation, torus to cup)");
-    let p = RenderParams { width: 200, height: 200, ..params(Vector3::new(0.3, 0.8, 1.0)) };
+    let p = RenderParams {
+        width: 200,
+        height: 200,
+        frame: frame(interpolation.meshes.iter().flatten()),
+        ..params(Vector3::new(0.3, 0.8, 1.0))
+    };
     let mut cells = Vec::new();
     let mut numbers = String::from("    t  genus  faces\n");
     for (step, mesh) in interpolation.steps.iter().zip(&interpolation.meshes) {
@@ -433,16 +451,17 @@ fn deformation_section(r: &mut Report) -> CliResult {
     r.section("Deformation (bar bent 90° by two end handles)");
     let (bar, results) =
         meridian_deformation::demo::bend_demo().map_err(CliError::demo("deformation"))?;
-    let p = params(Vector3::new(1.0, 0.35, 0.25));
-    let mut cells = vec![draw(&bar, Paint::Plain, &p)?];
+    let mut meshes = vec![bar.clone()];
     let mut names = vec!["rest"];
     let mut numbers = String::from("method           arap energy\n");
     for res in &results {
-        let posed = bar.with_positions(res.positions.clone())?;
-        cells.push(draw(&posed, Paint::Plain, &p)?);
+        meshes.push(bar.with_positions(res.positions.clone())?);
         names.push(res.method);
         let _ = writeln!(numbers, "{:<16} {:>12.6e}", res.method, res.arap_energy);
     }
+    // One frame for all poses: the bar keeps its size from cell to cell.
+    let p = RenderParams { frame: frame(&meshes), ..params(Vector3::new(1.0, 0.35, 0.25)) };
+    let cells = meshes.iter().map(|m| draw(m, Paint::Plain, &p)).collect::<CliResult<Vec<_>>>()?;
     r.picture("deformation", &names.join(" | "), &cells, 3)?;
     r.numbers(&numbers);
     Ok(())

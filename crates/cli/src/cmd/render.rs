@@ -9,11 +9,12 @@
 //! over the 1st to 99th percentile by default (`--range`, `--clip`), with a colour bar; NaN
 //! values are drawn in the map's NaN colour, counted and warned about. Several meshes go side by
 //! side with `--grid` (one row) or `--grid N` (N per row), sharing one colour range so their
-//! colours compare.
+//! colours compare, and with `--same-frame` one camera frame so their sizes compare.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use meridian_mesh_core::geometry::bounding_box;
 use meridian_mesh_core::io::colormap::{ColorMap, ColorRange, value_range};
 use meridian_mesh_core::io::table::Table;
 use meridian_mesh_core::nalgebra::Vector3;
@@ -102,6 +103,10 @@ pub struct Args {
     /// No colour bar.
     #[arg(long)]
     pub no_color_bar: bool,
+    /// With --grid: one camera frame for all meshes (the box around them all), so sizes and
+    /// positions compare (noisy and faired, poses, morphs); without it each mesh fills its cell.
+    #[arg(long, requires = "grid")]
+    pub same_frame: bool,
     /// Several meshes side by side: all in one row, or COLUMNS per row.
     #[arg(long, num_args = 0..=1, default_missing_value = "0", value_name = "COLUMNS")]
     pub grid: Option<usize>,
@@ -188,6 +193,10 @@ pub fn run(args: &Args) -> CliResult {
         range: cell_range,
         colormap: Some(map),
         color_bar: !args.no_color_bar,
+        frame: args
+            .same_frame
+            .then(|| meshes.iter().map(|(_, m, _)| bounding_box(m)).reduce(|a, b| a.union(&b)))
+            .flatten(),
         ..Default::default()
     };
 

@@ -28,6 +28,11 @@ impl BoundingBox {
     pub fn diagonal(&self) -> f64 {
         self.extent().norm()
     }
+
+    /// The smallest box containing both boxes.
+    pub fn union(&self, other: &BoundingBox) -> BoundingBox {
+        BoundingBox { min: self.min.inf(&other.min), max: self.max.sup(&other.max) }
+    }
 }
 
 /// Bounding box of all vertices (unreferenced ones included, as libigl and trimesh do).
