@@ -74,6 +74,44 @@ fn a_disk_checkerboard_with_wireframe_matches_its_picture() {
     check("disk-checker.png", &r.image);
 }
 
+#[test]
+fn the_tolerant_comparison_still_sees_a_turned_camera_and_a_new_colour() {
+    // What `check` accepts must not include a different picture of the same mesh.
+    let s = shapes::icosphere(2).unwrap();
+    let p = RenderParams { shading: Shading::Flat, ..small(128, 96) };
+    let base = render(&s, Paint::Plain, &p).unwrap().image;
+    let turned = RenderParams { view: Vector3::new(0.8, 0.4, 1.0), ..p.clone() };
+    let d = base.difference(&render(&s, Paint::Plain, &turned).unwrap().image).unwrap();
+    assert!(d.changed > 0.005 || d.mean > 1.5, "a turned camera passes: {d:?}");
+    let v: Vec<f64> = s.positions().iter().map(|q| q.y).collect();
+    let d = base
+        .difference(&render(&s, Paint::Scalar { values: &v, isolines: 0 }, &p).unwrap().image)
+        .unwrap();
+    assert!(d.changed > 0.05, "a coloured render passes: {d:?}");
+}
+
+#[test]
+fn boundary_edges_are_drawn_only_when_asked_and_only_on_open_meshes() {
+    let red = |img: &Image| {
+        (0..img.height())
+            .flat_map(|y| (0..img.width()).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let [r, g, b] = img.pixel(x, y);
+                r > 150 && g < 60 && b < 60
+            })
+            .count()
+    };
+    let disk = shapes::disk(1.0, 4, 16).unwrap();
+    let sphere = shapes::icosphere(2).unwrap();
+    let with = RenderParams { edges: Edges::Boundary, ..small(128, 96) };
+    let count = |m: &TriMesh, p: &RenderParams| red(&render(m, Paint::Plain, p).unwrap().image);
+    // The rim runs about 250 pixels; the line (0.9 px wide, inside the faces) is pure red in a
+    // good part of them, anti-aliased with the surface or the background elsewhere.
+    assert!(count(&disk, &with) > 40, "{}", count(&disk, &with));
+    assert_eq!(count(&disk, &small(128, 96)), 0);
+    assert_eq!(count(&sphere, &with), 0);
+}
+
 fn two_squares(near_first: bool) -> (TriMesh, Vec<f64>) {
     // Two unit squares facing +z, the one at z = 1 nearer to a camera on +z; scalar 1 on it.
     let mut p = Vec::new();
