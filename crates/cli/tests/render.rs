@@ -214,5 +214,17 @@ fn bad_input_is_refused_naming_the_file_and_the_problem() {
     assert!(e.contains("view"), "{e}");
     let e = fails(&meridian(&["render", s(&mesh), "--supersample", "9", "--out", s(&out)]));
     assert!(e.contains("supersample"), "{e}");
+    // A picture larger than the memory allowed is refused before it is allocated.
+    let e = fails(&meridian(&[
+        "render",
+        s(&mesh),
+        "--size",
+        "16000x16000",
+        "--max-memory",
+        "100M",
+        "--out",
+        s(&out),
+    ]));
+    assert!(e.contains("the render needs") && e.contains("--size"), "{e}");
     assert!(!out.exists(), "nothing is written when the input is refused");
 }
