@@ -122,7 +122,7 @@ fn geodesic_step(out: &Path) -> CliResult {
 
 /// Step 3: a bent grid (a disk-like half cylinder) flattened by every parameterization method.
 fn parameterization_step() -> CliResult {
-    use meridian_parameterization::{Method, demo};
+    use meridian_parameterization::{Method, testing::demo};
     println!("\n== parameterization (16x16 grid bent into a half cylinder) ==");
     println!(
         "{:<10} {:>8} {:>12} {:>12} {:>10}",

@@ -252,7 +252,7 @@ fn geodesics_section(r: &mut Report) -> CliResult {
 }
 
 fn parameterization_section(r: &mut Report) -> CliResult {
-    use meridian_parameterization::{Method, demo_mesh, parameterize, summarize};
+    use meridian_parameterization::{Method, parameterize, summarize, testing::demo_mesh};
     r.section("Parameterization (16×16 grid bent into a half cylinder)");
     let err = || CliError::demo("parameterization");
     let mesh = demo_mesh().map_err(err())?;
@@ -450,7 +450,7 @@ fn latent_section(
 fn deformation_section(r: &mut Report) -> CliResult {
     r.section("Deformation (bar bent 90° by two end handles)");
     let (bar, results) =
-        meridian_deformation::demo::bend_demo().map_err(CliError::demo("deformation"))?;
+        meridian_deformation::testing::bend_demo().map_err(CliError::demo("deformation"))?;
     let mut meshes = vec![bar.clone()];
     let mut names = vec!["rest"];
     let mut numbers = String::from("method           arap energy\n");
