@@ -72,6 +72,7 @@
 pub mod camera;
 pub mod color;
 pub mod error;
+mod font;
 pub mod image;
 mod legend;
 pub mod params;

@@ -37,6 +37,17 @@ pub struct Report {
     sections: Vec<Section>,
 }
 
+/// `text` centred under the picture in the cell itself, so that a picture read without its
+/// caption still names what each cell shows. The font draws ASCII only, so a label that is not
+/// ASCII or too wide for the cell loses its parenthesis (the settings stay in the caption).
+fn stamp(cell: &mut Image, text: &str) {
+    let fits = text.is_ascii() && 6 * text.len() + 4 <= cell.width() as usize;
+    let short = if fits { text } else { text.split(" (").next().unwrap_or(text).trim() };
+    let x = (i64::from(cell.width()) - 6 * short.chars().count() as i64) / 2;
+    let y = i64::from(cell.height()) - 10;
+    meridian_render::draw_text(cell, x.max(2), y, 1, short, [40, 40, 40]);
+}
+
 /// A cell of a picture grid.
 fn params(view: Vector3<f64>) -> RenderParams {
     RenderParams { width: 320, height: 240, view, ..Default::default() }
@@ -155,7 +166,9 @@ fn shapes_section(r: &mut Report) -> CliResult {
     let mut cells = Vec::new();
     let mut numbers = String::new();
     for (name, mesh) in &shapes {
-        cells.push(draw(mesh, Paint::Plain, &p)?);
+        let mut cell = draw(mesh, Paint::Plain, &p)?;
+        stamp(&mut cell, name);
+        cells.push(cell);
         let m = MeshReport::new(mesh);
         let genus = m.genus.map_or_else(|| "-".to_string(), |g| g.to_string());
         let _ = writeln!(
@@ -197,9 +210,10 @@ fn fairing_section(r: &mut Report) -> CliResult {
         meshes.push(("clean".into(), clean));
         // One frame for the row, so shrinkage shows.
         let p = RenderParams { frame: frame(meshes.iter().map(|(_, m)| m)), ..p.clone() };
-        let cells =
+        let mut cells =
             meshes.iter().map(|(_, m)| draw(m, Paint::Plain, &p)).collect::<CliResult<Vec<_>>>()?;
         let names: Vec<&str> = meshes.iter().map(|(n, _)| n.as_str()).collect();
+        cells.iter_mut().zip(&names).for_each(|(c, n)| stamp(c, n));
         r.picture(
             &format!("fairing-{shape}"),
             &format!("{shape}: {}", names.join(" | ")),
@@ -219,10 +233,14 @@ fn geodesics_section(r: &mut Report) -> CliResult {
     let exact = exact_distance(&sphere, &[0]).map_err(err())?;
     let max = exact.iter().copied().fold(0.0, f64::max);
     // One range for all, the exact distance's: colours and isolines compare across methods.
+    // Looking at the source from 35° off: the source's rings and the isolines' march to the far
+    // side both show.
+    let s = sphere.positions()[0].coords.normalize();
+    let side = s.cross(&Vector3::z()).try_normalize(1e-9).unwrap_or_else(Vector3::x);
     let p = RenderParams {
         range: ColorRange::Fixed(0.0, max),
         colormap: Some(ColorMap::Viridis),
-        ..params(Vector3::new(0.3, 1.0, 0.6))
+        ..params(s * 35f64.to_radians().cos() + side * 35f64.to_radians().sin())
     };
     let mut cells = Vec::new();
     let mut numbers = String::from("method          mean |d-exact|/max   max |d-exact|/max\n");
@@ -239,7 +257,9 @@ fn geodesics_section(r: &mut Report) -> CliResult {
         let mean = errs.iter().sum::<f64>() / errs.len() as f64;
         let worst = errs.iter().copied().fold(0.0, f64::max);
         let _ = writeln!(numbers, "{name:<15} {mean:>18.3e} {worst:>19.3e}");
-        cells.push(draw(&sphere, Paint::Scalar { values: &d, isolines: 12 }, &p)?);
+        let mut cell = draw(&sphere, Paint::Scalar { values: &d, isolines: 12 }, &p)?;
+        stamp(&mut cell, name);
+        cells.push(cell);
     }
     r.picture(
         "geodesics",
@@ -276,7 +296,9 @@ fn parameterization_section(r: &mut Report) -> CliResult {
         );
         super::param::normalize_uvs(&mut uv);
         let corners = CornerAttribute::per_vertex(&uv, mesh.faces());
-        cells.push(draw(&mesh, Paint::Checker { uv: &corners, checks: 12 }, &p)?);
+        let mut cell = draw(&mesh, Paint::Checker { uv: &corners, checks: 12 }, &p)?;
+        stamp(&mut cell, name);
+        cells.push(cell);
     }
     let names: Vec<&str> = methods.iter().map(|(n, _)| *n).collect();
     r.picture(
@@ -367,8 +389,10 @@ fn registration_section(r: &mut Report) -> CliResult {
     let pairs = [pair(&moved)?, pair(&back)?];
     let p = RenderParams { frame: frame(pairs.iter().map(|(m, _)| m)), ..p };
     let mut cells = Vec::new();
-    for (mesh, which) in &pairs {
-        cells.push(draw(mesh, Paint::Scalar { values: which, isolines: 0 }, &p)?);
+    for ((mesh, which), name) in pairs.iter().zip(["before", "after"]) {
+        let mut cell = draw(mesh, Paint::Scalar { values: which, isolines: 0 }, &p)?;
+        stamp(&mut cell, name);
+        cells.push(cell);
     }
     r.picture(
         "registration",
@@ -393,7 +417,9 @@ fn reconstruction_section(r: &mut Report, (source, rec): &(TriMesh, TriMesh)) ->
         frame: frame([source, rec]),
         ..params(Vector3::new(0.3, 1.0, 0.8))
     };
-    let cells = [draw(source, Paint::Plain, &p)?, draw(rec, Paint::Plain, &p)?];
+    let mut cells = [draw(source, Paint::Plain, &p)?, draw(rec, Paint::Plain, &p)?];
+    stamp(&mut cells[0], "sampled torus");
+    stamp(&mut cells[1], "reconstruction");
     let genus = |m: &TriMesh| m.topology().genus().map_or("-".to_string(), |g| g.to_string());
     r.picture("reconstruction", "the sampled torus | its reconstruction", &cells, 2)?;
     r.numbers(&format!(
@@ -428,10 +454,7 @@ fn latent_section(
                 Image::filled(p.width, p.height, BACKGROUND).map_err(CliError::demo("report"))?
             }
         };
-        // The genus under each shape, in the picture itself.
-        let label = format!("genus {genus}");
-        let x = (i64::from(p.width) - 6 * label.len() as i64) / 2;
-        meridian_render::draw_text(&mut cell, x, i64::from(p.height) - 10, 1, &label, [40, 40, 40]);
+        stamp(&mut cell, &format!("genus {genus}"));
         cells.push(cell);
         let faces = mesh.as_ref().map_or(0, TriMesh::n_faces);
         let _ = writeln!(numbers, "{:>5.2}  {genus:>5}  {faces:>5}", step.t);
@@ -461,7 +484,9 @@ fn deformation_section(r: &mut Report) -> CliResult {
     }
     // One frame for all poses: the bar keeps its size from cell to cell.
     let p = RenderParams { frame: frame(&meshes), ..params(Vector3::new(1.0, 0.35, 0.25)) };
-    let cells = meshes.iter().map(|m| draw(m, Paint::Plain, &p)).collect::<CliResult<Vec<_>>>()?;
+    let mut cells =
+        meshes.iter().map(|m| draw(m, Paint::Plain, &p)).collect::<CliResult<Vec<_>>>()?;
+    cells.iter_mut().zip(&names).for_each(|(c, n)| stamp(c, n));
     r.picture("deformation", &names.join(" | "), &cells, 3)?;
     r.numbers(&numbers);
     Ok(())
