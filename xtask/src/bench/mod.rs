@@ -13,6 +13,7 @@ pub mod fairing;
 pub mod geodesics;
 pub mod inside;
 pub mod param;
+mod plots;
 pub mod record;
 pub mod registration;
 mod report;
@@ -180,7 +181,15 @@ pub fn run(args: &Args) -> Result<()> {
             return Ok(());
         }
     }
-    let mut md = report::markdown(&record::load_all(&dir, CASES)?);
+    let records = record::load_all(&dir, CASES)?;
+    let mut md = report::markdown(&records);
+    std::fs::write(dir.join("ratios.svg"), plots::ratios_svg(&records))?;
+    std::fs::write(dir.join("scaling.svg"), plots::scaling_svg(&records))?;
+    md.push_str(
+        "\n## Plots\n\nPeer time / Meridian time per case (right of 1×: Meridian is faster):\n\n\
+         ![ratios](bench/ratios.svg)\n\nTime against mesh size for the operations measured at \
+         several sizes:\n\n![scaling](bench/scaling.svg)\n",
+    );
     if args.criterion {
         criterion::run_benches()?;
         md.push_str(&report::criterion_table(&criterion::medians(&root.join("target/criterion"))?));
