@@ -226,14 +226,18 @@ fn run_train(a: &TrainArgs) -> CliResult {
     })
     .map_err(sdf_err(first))?;
     bar.finish_and_clear();
-    let last = losses.last().copied().unwrap_or(f64::NAN);
+    let last = losses.last().copied();
     model.settings.losses = losses;
     model.save(&a.out).map_err(sdf_err(&a.out))?;
-    println!(
-        "trained {} epochs, final loss {last:.6}; model written to {}",
-        a.epochs,
-        a.out.display()
-    );
+    match last {
+        Some(loss) => println!(
+            "trained {} epochs, final loss {loss:.6}; model written to {}",
+            a.epochs,
+            a.out.display()
+        ),
+        // `--epochs 0` writes the initial weights (and `--data` the samples): no loss to show.
+        None => println!("no epoch run; the initial model written to {}", a.out.display()),
+    }
     Ok(())
 }
 
