@@ -198,14 +198,18 @@ impl TrainingData {
 /// Per-shape normalisations putting every mesh in `[−fit, fit]³` at a common volume.
 ///
 /// # Errors
-/// [`NeuralSdfError::InvalidArgument`] for no meshes or a bad `fit`; mesh-core's errors for a
+/// [`NeuralSdfError::InvalidArgument`] for no meshes, [`NeuralSdfError::InvalidParameter`] for a
+/// bad `fit`; mesh-core's errors for a
 /// degenerate mesh (all vertices coinciding).
 pub fn normalise(meshes: &[TriMesh], fit: f64) -> Result<Vec<Normalisation>> {
     if meshes.is_empty() {
         return Err(NeuralSdfError::InvalidArgument("no meshes to train on".into()));
     }
     if !(fit > 0.0 && fit <= 1.0) {
-        return Err(NeuralSdfError::InvalidArgument(format!("fit must be in (0, 1], got {fit}")));
+        return Err(NeuralSdfError::InvalidParameter {
+            name: "fit",
+            reason: format!("fit must be in (0, 1], got {fit}"),
+        });
     }
     let mut maps = Vec::with_capacity(meshes.len());
     let mut extent: f64 = 0.0;
@@ -264,7 +268,7 @@ pub fn signed_distances(mesh: &TriMesh, points: &[Point3<f64>]) -> Result<(Vec<f
 /// Samples every mesh (see the module documentation) and shuffles them together.
 ///
 /// # Errors
-/// [`NeuralSdfError::InvalidArgument`] for bad parameters or a sample count beyond
+/// [`NeuralSdfError::InvalidParameter`] for bad parameters or a sample count beyond
 /// `max_samples`; mesh-core errors for empty or zero-area meshes.
 pub fn build(
     meshes: &[TriMesh],
@@ -272,18 +276,24 @@ pub fn build(
     params: &DataParams,
     max_samples: usize,
 ) -> Result<TrainingData> {
-    let bad = |m: String| Err(NeuralSdfError::InvalidArgument(m));
+    let bad = |name, reason: String| Err(NeuralSdfError::InvalidParameter { name, reason });
     if !(params.radius > 0.0 && params.radius.is_finite()) {
-        return bad(format!("sample radius must be positive, got {}", params.radius));
+        return bad("radius", format!("sample radius must be positive, got {}", params.radius));
     }
     if !(params.sigma >= 0.0 && params.sigma.is_finite()) || params.copies > 1000 {
-        return bad(format!(
-            "jitter needs σ ≥ 0 and at most 1000 copies, got σ = {}, {} copies",
-            params.sigma, params.copies
-        ));
+        return bad(
+            "sigma",
+            format!(
+                "jitter needs σ ≥ 0 and at most 1000 copies, got σ = {}, {} copies",
+                params.sigma, params.copies
+            ),
+        );
     }
     if !(params.uniform_ratio >= 0.0 && params.uniform_ratio <= 100.0) {
-        return bad(format!("uniform ratio must be in [0, 100], got {}", params.uniform_ratio));
+        return bad(
+            "uniform_ratio",
+            format!("uniform ratio must be in [0, 100], got {}", params.uniform_ratio),
+        );
     }
     let maps = normalise(meshes, params.fit)?;
     let mut points = Vec::new();
@@ -297,15 +307,20 @@ pub fn build(
         let n_uniform = (surface.len() as f64 * params.uniform_ratio).round() as usize;
         let total = surface.len() * (1 + params.copies) + n_uniform;
         if points.len() + total > max_samples {
-            return bad(format!(
-                "{} samples exceed the limit of {max_samples}; raise the radius",
-                points.len() + total
-            ));
+            return bad(
+                "radius",
+                format!(
+                    "{} samples exceed the limit of {max_samples}; raise the radius",
+                    points.len() + total
+                ),
+            );
         }
         let mut rng = Pcg64::new(u128::from(seed), 0x5eed_da7a);
-        let jitter = Normal::new(0.0, params.sigma).map_err(|e| {
-            NeuralSdfError::InvalidArgument(format!("jitter σ {}: {e}", params.sigma))
-        })?;
+        let jitter =
+            Normal::new(0.0, params.sigma).map_err(|e| NeuralSdfError::InvalidParameter {
+                name: "sigma",
+                reason: format!("jitter σ {}: {e}", params.sigma),
+            })?;
         let mut pts: Vec<Point3<f64>> = Vec::with_capacity(total);
         pts.extend(surface.iter().map(|s| s.point));
         for _ in 0..params.copies {

@@ -15,9 +15,19 @@ pub enum NeuralSdfError {
     /// The winding number (the sign on open meshes) failed.
     #[error(transparent)]
     InsideOutside(#[from] InsideOutsideError),
-    /// A setting out of its range.
-    #[error("invalid setting: {0}")]
+    /// An input that cannot be used as given (no meshes, data and model that disagree,
+    /// endpoints of different topology, a value that cannot be serialised).
+    #[error("invalid argument: {0}")]
     InvalidArgument(String),
+    /// A named parameter is out of its valid range (the shape shared by every crate).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter (a field of the `…Params` or the architecture; the CLI's flag of the
+        /// same name).
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
     /// Training diverged.
     #[error(
         "training diverged at epoch {epoch}: the loss is {loss}; lower the learning rates or check the data"

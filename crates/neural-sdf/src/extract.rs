@@ -48,15 +48,16 @@ impl Extraction {
 /// The grid of `[−1, 1]³` with `n` points per axis.
 ///
 /// # Errors
-/// [`NeuralSdfError::InvalidArgument`] below 2 points; [`NeuralSdfError::TooLarge`] beyond
+/// [`NeuralSdfError::InvalidParameter`] below 2 points; [`NeuralSdfError::TooLarge`] beyond
 /// `max_bytes` (16 bytes per point); [`meridian_mesh_core::MeshError::OutOfMemory`] beyond the
 /// memory limit of [`meridian_mesh_core::memory`].
 pub fn grid(params: &Extraction) -> Result<Grid> {
     let n = params.resolution;
     if n < 2 {
-        return Err(NeuralSdfError::InvalidArgument(format!(
-            "the grid needs at least 2 points per axis, got {n}"
-        )));
+        return Err(NeuralSdfError::InvalidParameter {
+            name: "resolution",
+            reason: format!("the grid needs at least 2 points per axis, got {n}"),
+        });
     }
     let bytes = (n as u128).pow(3) * 16;
     if bytes > params.max_bytes {

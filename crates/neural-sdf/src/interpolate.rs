@@ -129,7 +129,8 @@ pub fn render_table(steps: &[Step], changes: &[usize]) -> String {
 /// measured, in order.
 ///
 /// # Errors
-/// [`NeuralSdfError::InvalidArgument`] for fewer than 2 steps or codes of unequal size; as
+/// [`NeuralSdfError::InvalidParameter`] for fewer than 2 steps,
+/// [`NeuralSdfError::InvalidArgument`] for codes of unequal size; as
 /// [`extract_and_measure`].
 pub fn interpolate(
     model: &Model,
@@ -139,9 +140,10 @@ pub fn interpolate(
     params: &Extraction,
 ) -> Result<Interpolation> {
     if !(2..=10_000).contains(&steps) {
-        return Err(NeuralSdfError::InvalidArgument(format!(
-            "interpolation needs 2..=10000 steps, got {steps}"
-        )));
+        return Err(NeuralSdfError::InvalidParameter {
+            name: "steps",
+            reason: format!("interpolation needs 2..=10000 steps, got {steps}"),
+        });
     }
     if za.len() != zb.len() {
         return Err(NeuralSdfError::InvalidArgument("the two codes differ in size".into()));

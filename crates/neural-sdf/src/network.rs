@@ -78,35 +78,48 @@ impl Architecture {
     /// Checks the sizes.
     ///
     /// # Errors
-    /// [`NeuralSdfError::InvalidArgument`] naming the bad size.
+    /// [`NeuralSdfError::InvalidParameter`] naming the bad size; mesh-core's
+    /// [`meridian_mesh_core::MeshError::OutOfMemory`] for parameters beyond the memory limit.
     pub fn validate(&self) -> Result<()> {
-        let bad = |m: String| Err(NeuralSdfError::InvalidArgument(m));
+        let bad = |name, reason: String| Err(NeuralSdfError::InvalidParameter { name, reason });
         if self.latent_dim == 0 || self.latent_dim > 4096 {
-            return bad(format!("latent size must be in 1..=4096, got {}", self.latent_dim));
+            return bad(
+                "latent",
+                format!("latent size must be in 1..=4096, got {}", self.latent_dim),
+            );
         }
         if self.hidden == 0 || self.hidden > 8192 {
-            return bad(format!("hidden width must be in 1..=8192, got {}", self.hidden));
+            return bad("hidden", format!("hidden width must be in 1..=8192, got {}", self.hidden));
         }
         if self.layers == 0 || self.layers > 64 {
-            return bad(format!("hidden layer count must be in 1..=64, got {}", self.layers));
+            return bad(
+                "layers",
+                format!("hidden layer count must be in 1..=64, got {}", self.layers),
+            );
         }
         if let Some(s) = self.skip {
             if s == 0 || s >= self.layers {
-                return bad(format!(
-                    "the skip layer must be in 1..{} (a hidden layer after the first), got {s}",
-                    self.layers
-                ));
+                return bad(
+                    "skip",
+                    format!(
+                        "the skip layer must be in 1..{} (a hidden layer after the first), got {s}",
+                        self.layers
+                    ),
+                );
             }
             if self.hidden <= self.input_dim() {
-                return bad(format!(
-                    "with a skip the hidden width ({}) must exceed the input width {}",
-                    self.hidden,
-                    self.input_dim()
-                ));
+                return bad(
+                    "hidden",
+                    format!(
+                        "with a skip the hidden width ({}) must exceed the input width {}",
+                        self.hidden,
+                        self.input_dim()
+                    ),
+                );
             }
         }
         if !(0.0..1.0).contains(&self.dropout) {
-            return bad(format!("dropout must be in [0, 1), got {}", self.dropout));
+            return bad("dropout", format!("dropout must be in [0, 1), got {}", self.dropout));
         }
         // Each size is bounded, but together they can still ask for tens of gigabytes (8192
         // wide, 64 deep: 4.3 billion parameters): checked before the parameters are allocated.

@@ -235,7 +235,10 @@ pub fn keep_genus_path(
         )));
     }
     if params.samples_per_segment == 0 {
-        return Err(NeuralSdfError::InvalidArgument("a segment needs at least one sample".into()));
+        return Err(NeuralSdfError::InvalidParameter {
+            name: "samples_per_segment",
+            reason: "a segment needs at least one sample".into(),
+        });
     }
     let ta = extract_and_measure(model, za, &params.extraction)?.1;
     let tb = extract_and_measure(model, zb, &params.extraction)?.1;

@@ -78,26 +78,27 @@ impl TrainParams {
     /// Checks the ranges.
     ///
     /// # Errors
-    /// [`NeuralSdfError::InvalidArgument`] naming the bad value.
+    /// [`NeuralSdfError::InvalidParameter`] naming the bad value.
     pub fn validate(&self) -> Result<()> {
         let ok = |v: f32| v.is_finite() && v >= 0.0;
         if !(self.delta > 0.0 && self.delta.is_finite()) {
-            return Err(NeuralSdfError::InvalidArgument(format!(
-                "the loss clamp δ must be positive, got {}",
-                self.delta
-            )));
+            return Err(NeuralSdfError::InvalidParameter {
+                name: "delta",
+                reason: format!("the loss clamp δ must be positive, got {}", self.delta),
+            });
         }
-        for (name, v) in [
-            ("latent regulariser", self.latent_reg),
-            ("network learning rate", self.lr_net),
-            ("latent learning rate", self.lr_latent),
-            ("schedule factor", self.schedule_factor),
-            ("latent σ", self.latent_sigma),
+        for (field, what, v) in [
+            ("latent_reg", "latent regulariser", self.latent_reg),
+            ("lr_net", "network learning rate", self.lr_net),
+            ("lr_latent", "latent learning rate", self.lr_latent),
+            ("schedule_factor", "schedule factor", self.schedule_factor),
+            ("latent_sigma", "latent σ", self.latent_sigma),
         ] {
             if !ok(v) {
-                return Err(NeuralSdfError::InvalidArgument(format!(
-                    "the {name} must be finite and non-negative, got {v}"
-                )));
+                return Err(NeuralSdfError::InvalidParameter {
+                    name: field,
+                    reason: format!("the {what} must be finite and non-negative, got {v}"),
+                });
             }
         }
         Ok(())
