@@ -16,6 +16,21 @@ fn meridian(args: &[&std::ffi::OsStr]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_meridian")).args(args).output().unwrap()
 }
 
+/// `meridian deform MESH --handles H --method M [extra…] --out OUT`.
+fn deform(mesh: &Path, handles: &Path, method: &str, extra: &[&str], out: &Path) -> Output {
+    let mut args: Vec<&std::ffi::OsStr> = vec![
+        "deform".as_ref(),
+        mesh.as_os_str(),
+        "--handles".as_ref(),
+        handles.as_os_str(),
+        "--method".as_ref(),
+        method.as_ref(),
+    ];
+    args.extend(extra.iter().map(|e| std::ffi::OsStr::new(*e)));
+    args.extend(["--out".as_ref(), out.as_os_str()]);
+    meridian(&args)
+}
+
 /// A bar (tube along z) and a handle file: the bottom ring fixed, the top ring shifted by 0.5 in x.
 fn setup(d: &Path) -> (PathBuf, PathBuf, Vec<(u32, [f64; 3])>) {
     let bar = shapes::cylinder(0.2, 2.0, 12, 16).unwrap();
@@ -39,18 +54,9 @@ fn setup(d: &Path) -> (PathBuf, PathBuf, Vec<(u32, [f64; 3])>) {
 fn every_method_moves_the_handles_onto_their_targets() {
     let d = dir("methods");
     let (mesh, handles, rows) = setup(&d);
-    for method in ["harmonic", "biharmonic", "triharmonic", "arap"] {
+    for method in ["harmonic", "biharmonic", "triharmonic", "biharmonic-coordinates", "arap"] {
         let out = d.join(format!("{method}.obj"));
-        let o = meridian(&[
-            "deform".as_ref(),
-            mesh.as_os_str(),
-            "--handles".as_ref(),
-            handles.as_os_str(),
-            "--method".as_ref(),
-            method.as_ref(),
-            "--out".as_ref(),
-            out.as_os_str(),
-        ]);
+        let o = deform(&mesh, &handles, method, &[], &out);
         assert!(o.status.success(), "{method}: {}", String::from_utf8_lossy(&o.stderr));
         let moved = io::read(&out).unwrap();
         for (v, t) in &rows {
@@ -64,6 +70,38 @@ fn every_method_moves_the_handles_onto_their_targets() {
         let mid = moved.positions().iter().position(|p| p.z.abs() < 0.07).unwrap();
         let dx = moved.positions()[mid].x - io::read(&mesh).unwrap().positions()[mid].x;
         assert!(dx > 0.05 && dx < 0.45, "{method}: {dx}");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// `--json` prints one JSON object (and nothing else) on stdout; a flat disk moved affinely by
+/// its handles moves affinely under biharmonic coordinates (linear precision).
+#[test]
+fn json_summary_and_biharmonic_coordinates_linear_precision() {
+    let d = dir("json");
+    let disk = shapes::disk(1.0, 5, 20).unwrap();
+    let mesh = d.join("disk.obj");
+    io::write(&mesh, &disk).unwrap();
+    let map = |p: &meridian_mesh_core::nalgebra::Point3<f64>| {
+        [1.1 * p.x - 0.3 * p.y + 0.2, 0.4 * p.x + 0.8 * p.y - 1.0, 0.5 * p.x + 0.1]
+    };
+    let mut text = String::new();
+    for v in [0usize, 30, 47, 64, 90] {
+        let t = map(&disk.positions()[v]);
+        text.push_str(&format!("{v} {:.17e} {:.17e} {:.17e}\n", t[0], t[1], t[2]));
+    }
+    let handles = d.join("h.txt");
+    std::fs::write(&handles, text).unwrap();
+    let out = d.join("out.obj");
+    let o = deform(&mesh, &handles, "biharmonic-coordinates", &["--json"], &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["method"], "biharmonic-coordinates");
+    assert_eq!(j["handles"], 5);
+    let moved = io::read(&out).unwrap();
+    for (p, q) in moved.positions().iter().zip(disk.positions()) {
+        let t = map(q);
+        assert!((p.x - t[0]).abs() + (p.y - t[1]).abs() + (p.z - t[2]).abs() < 1e-9);
     }
     std::fs::remove_dir_all(&d).unwrap();
 }

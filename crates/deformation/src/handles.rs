@@ -119,6 +119,22 @@ impl FixedSet {
     }
 }
 
+/// The rest positions plus the displacements `d` (`n × 3`), refused if any is non-finite.
+pub(crate) fn displaced(
+    rest: &[Point3<f64>],
+    d: faer::MatRef<'_, f64>,
+) -> Result<Vec<Point3<f64>>> {
+    let out: Vec<Point3<f64>> = rest
+        .iter()
+        .enumerate()
+        .map(|(v, p)| Point3::new(p.x + d[(v, 0)], p.y + d[(v, 1)], p.z + d[(v, 2)]))
+        .collect();
+    if !out.iter().all(|p| p.iter().all(|x| x.is_finite())) {
+        return Err(DeformError::NonFinite { what: "a deformed position", iteration: 0 });
+    }
+    Ok(out)
+}
+
 /// Splits `(vertex, target)` pairs into distinct vertices and their targets, in first-seen
 /// order. A vertex repeated with the same target is kept once; with another target it is an
 /// error, as is a non-finite target.

@@ -10,13 +10,13 @@
 
 use faer::{Mat, MatRef};
 use meridian_mesh_core::TriMesh;
-use meridian_mesh_core::nalgebra::{Point3, Vector3};
+use meridian_mesh_core::nalgebra::Point3;
 use meridian_operators::laplacian::cotan_laplacian;
 use meridian_operators::mass::{MassKind, vertex_areas};
 use meridian_operators::solver::{MinQuadWithFixed, negated, scale_rows, sparse_product};
 
 use crate::error::{DeformError, Result};
-use crate::handles::{FixedSet, Unhandled};
+use crate::handles::{FixedSet, Unhandled, displaced};
 
 /// Largest supported order: each order widens the stencil by one ring and the factor grows fast.
 pub const MAX_K: u32 = 3;
@@ -170,8 +170,8 @@ impl KHarmonic {
     /// The k-harmonic coordinates: `n × |handles|`, column `h` the k-harmonic interpolant of the
     /// indicator of handle `h` (each row sums to one on components with a handle). A pose is
     /// then `rest + W · (targets − rest_handles)`, a dense product for interactive use with few
-    /// handles. These are point-handle coordinates; libigl's `biharmonic_coordinates` (Wang et
-    /// al. 2015, region handles with linear precision) is not implemented.
+    /// handles. These are point-handle coordinates; for libigl's `biharmonic_coordinates` (Wang et
+    /// al. 2015, region handles with linear precision) see [`crate::BiharmonicCoordinates`].
     ///
     /// # Errors
     /// As [`KHarmonic::interpolate`].
@@ -190,22 +190,14 @@ impl KHarmonic {
         let y = self.fixed.values(&self.rest, targets, true)?;
         let b = Mat::<f64>::zeros(self.rest.len(), 3);
         let d = self.solver.solve(b.as_ref(), y.as_ref(), None)?;
-        let out: Vec<Point3<f64>> = self
-            .rest
-            .iter()
-            .enumerate()
-            .map(|(v, p)| p + Vector3::new(d[(v, 0)], d[(v, 1)], d[(v, 2)]))
-            .collect();
-        if !out.iter().all(|p| p.iter().all(|x| x.is_finite())) {
-            return Err(DeformError::NonFinite { what: "a deformed position", iteration: 0 });
-        }
-        Ok(out)
+        displaced(&self.rest, d.as_ref())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use meridian_mesh_core::nalgebra::Vector3;
     use meridian_mesh_core::shapes;
 
     /// `Q` is symmetric and annihilates constants for every k.

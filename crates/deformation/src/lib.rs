@@ -6,6 +6,8 @@
 //! - [`KHarmonic`]: the displacement minimising `∫‖Δᵏd‖²` (k = 1 harmonic, 2 biharmonic, 3
 //!   triharmonic; libigl's `harmonic`), factored once per handle set, one back-substitution per
 //!   pose; [`KHarmonic::coordinates`] gives the per-handle weights.
+//! - [`BiharmonicCoordinates`]: libigl's `biharmonic_coordinates` (Wang et al. 2015), weights of
+//!   point and region (affine) handles with linear precision on flat meshes.
 //! - [`ArapSolver`]: as-rigid-as-possible (spokes, spokes-and-rims, elements), local-global
 //!   iterations with Anderson acceleration and an energy safeguard, stopped on the relative
 //!   energy change; every iteration's energy is returned.
@@ -20,7 +22,7 @@
 //! bent bar) are in the `testing` module behind the `testing` feature; they are not part of the
 //! library API.
 //!
-//! Not built yet (issue 20): harmonic cage coordinates, libigl's `biharmonic_coordinates`.
+//! Not built yet (issue 20): harmonic cage coordinates.
 //!
 //! ```
 //! use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams};
@@ -43,6 +45,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod arap;
+pub mod biharmonic_coordinates;
 pub mod cage;
 pub mod error;
 pub mod handles;
@@ -52,6 +55,7 @@ pub mod skinning;
 pub mod testing;
 
 pub use arap::{Acceleration, ArapEnergy, ArapParams, ArapResult, ArapSolver};
+pub use biharmonic_coordinates::{BiharmonicCoordinates, HandleMotion};
 pub use error::{DeformError, Result};
 pub use handles::Unhandled;
 pub use harmonic::{KHarmonic, KHarmonicParams};

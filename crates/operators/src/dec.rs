@@ -21,7 +21,11 @@ use crate::laplacian::{Degenerate, edge_cotan_weights};
 use crate::mass::{MassKind, vertex_areas};
 use crate::pattern::SparseMatrix;
 
-fn from_triplets(nrows: usize, ncols: usize, t: &[Triplet<u32, u32, f64>]) -> Result<SparseMatrix> {
+pub(crate) fn from_triplets(
+    nrows: usize,
+    ncols: usize,
+    t: &[Triplet<u32, u32, f64>],
+) -> Result<SparseMatrix> {
     SparseColMat::try_new_from_triplets(nrows, ncols, t)
         .map_err(|e| OperatorsError::InvalidArgument(format!("sparse assembly failed: {e:?}")))
 }

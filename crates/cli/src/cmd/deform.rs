@@ -1,16 +1,17 @@
 //! `meridian deform MESH --handles FILE --method M --out OUT`: moves handle vertices to their
-//! targets and lets the rest follow (k-harmonic or as-rigid-as-possible);
+//! targets and lets the rest follow (k-harmonic, biharmonic coordinates or as-rigid-as-possible);
 //! `meridian deform MESH --cage CAGE --cage-to CAGE2 --out OUT`: moves the mesh with a cage
 //! (mean value coordinates).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use clap::ValueEnum as _;
 use meridian_deformation::cage::{Cage, Outside, cage_deform};
 use meridian_deformation::handles::{parse_handles, split_handles};
 use meridian_deformation::{
-    Acceleration, ArapEnergy, ArapParams, ArapSolver, DeformError, KHarmonic, KHarmonicParams,
-    Unhandled,
+    Acceleration, ArapEnergy, ArapParams, ArapSolver, BiharmonicCoordinates, DeformError,
+    KHarmonic, KHarmonicParams, Unhandled,
 };
 use meridian_mesh_core::io;
 
@@ -25,6 +26,10 @@ pub enum MethodArg {
     Biharmonic,
     /// Minimise the triharmonic energy of the displacement (k = 3).
     Triharmonic,
+    /// Biharmonic coordinates (libigl's `biharmonic_coordinates`, Wang et al. 2015): every
+    /// handle vertex a point handle, positions `rest + W · (targets − rest)`; linear
+    /// precision on flat meshes (an affine motion of the handles moves them affinely).
+    BiharmonicCoordinates,
     /// As-rigid-as-possible (local-global iterations).
     Arap,
 }
@@ -92,6 +97,9 @@ pub struct Args {
     /// Output mesh (format from the extension).
     #[arg(long)]
     pub out: PathBuf,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 fn named(path: &Path) -> impl Fn(DeformError) -> CliError + '_ {
@@ -121,13 +129,26 @@ pub fn run(args: &Args) -> CliResult {
         MethodArg::Harmonic => Some(1),
         MethodArg::Biharmonic => Some(2),
         MethodArg::Triharmonic => Some(3),
-        MethodArg::Arap => None,
+        MethodArg::BiharmonicCoordinates | MethodArg::Arap => None,
     };
-    let positions = if let Some(k) = k {
+    let say = |line: String| {
+        if !args.json {
+            println!("{line}");
+        }
+    };
+    let mut arap = serde_json::Value::Null;
+    let positions = if args.method == MethodArg::BiharmonicCoordinates {
+        let points: Vec<Vec<u32>> = handles.iter().map(|&h| vec![h]).collect();
+        let bc = BiharmonicCoordinates::new(&mesh, &points, 2, unhandled).map_err(&fail)?;
+        if args.history.is_some() {
+            say("no energy history: only ARAP iterates".into());
+        }
+        bc.deform_points(&targets).map_err(&fail)?
+    } else if let Some(k) = k {
         let params = KHarmonicParams { k, unhandled, ..KHarmonicParams::default() };
         let solver = KHarmonic::new(&mesh, &handles, &params).map_err(&fail)?;
         if args.history.is_some() {
-            println!("no energy history: only ARAP iterates");
+            say("no energy history: only ARAP iterates".into());
         }
         solver.deform(&targets).map_err(&fail)?
     } else {
@@ -150,15 +171,23 @@ pub fn run(args: &Args) -> CliResult {
         let r = ArapSolver::new(&mesh, &handles, &params)
             .and_then(|s| s.deform(&targets))
             .map_err(&fail)?;
-        println!(
+        say(format!(
             "arap: {} iterations, energy {:.6e}, {} ({} accelerated, {} safeguarded)",
             r.iterations(),
             r.energy(),
             if r.converged { "converged" } else { "iteration cap reached" },
             r.accelerated,
             r.rejected
-        );
+        ));
+        arap = serde_json::json!({
+            "iterations": r.iterations(),
+            "energy": r.energy(),
+            "converged": r.converged,
+            "accelerated": r.accelerated,
+            "safeguarded": r.rejected,
+        });
         match &args.history {
+            Some(None) if args.json => {}
             Some(None) => {
                 println!("{:>9} {:>16}", "iteration", "energy");
                 for (i, e) in r.energies.iter().enumerate() {
@@ -171,11 +200,11 @@ pub fn run(args: &Args) -> CliResult {
                     let _ = writeln!(csv, "{},{e:.17e}", i + 1);
                 }
                 std::fs::write(path, csv).map_err(CliError::io(path))?;
-                println!(
+                say(format!(
                     "energy history ({} rows) written to {}",
                     r.energies.len(),
                     path.display()
-                );
+                ));
             }
             None => {}
         }
@@ -183,13 +212,27 @@ pub fn run(args: &Args) -> CliResult {
     };
     let moved =
         positions.iter().zip(mesh.positions()).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
-    println!(
+    say(format!(
         "{} vertices, {} handles; largest displacement {moved:.6}",
         mesh.n_vertices(),
         handles.len()
-    );
+    ));
     crate::output::write_seamed(&args.out, &seamed.with_positions(positions)?)?;
-    println!("wrote {}", args.out.display());
+    if args.json {
+        let method = args.method.to_possible_value().map(|v| v.get_name().to_owned());
+        let json = serde_json::json!({
+            "input": args.input,
+            "output": args.out,
+            "method": method,
+            "vertices": mesh.n_vertices(),
+            "handles": handles.len(),
+            "largest_displacement": moved,
+            "arap": arap,
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+    } else {
+        println!("wrote {}", args.out.display());
+    }
     Ok(())
 }
 
@@ -221,6 +264,20 @@ fn run_cage(
         .map_err(named(&args.input))?;
     let shift =
         positions.iter().zip(mesh.positions()).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
+    crate::output::write_seamed(&args.out, &seamed.with_positions(positions)?)?;
+    if args.json {
+        let json = serde_json::json!({
+            "input": args.input,
+            "output": args.out,
+            "method": "cage",
+            "vertices": mesh.n_vertices(),
+            "cage_vertices": cage_rest.n_vertices(),
+            "cage_faces": cage_rest.mesh().n_faces(),
+            "largest_displacement": shift,
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+        return Ok(());
+    }
     println!(
         "cage: {} vertices, {} faces; {} mesh vertices moved by mean value coordinates, largest \
          displacement {shift:.6}",
@@ -228,7 +285,6 @@ fn run_cage(
         cage_rest.mesh().n_faces(),
         mesh.n_vertices()
     );
-    crate::output::write_seamed(&args.out, &seamed.with_positions(positions)?)?;
     println!("wrote {}", args.out.display());
     Ok(())
 }

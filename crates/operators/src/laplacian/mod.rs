@@ -9,6 +9,9 @@
 //!   (libigl `cotmatrix`). Defined on any triangle mesh, non-manifold edges included (their
 //!   weight sums every incident face, as libigl does).
 //! - [`uniform_laplacian`]: the graph Laplacian, `L_ij = 1` for every edge.
+//! - [`crouzeix_raviart_laplacian`] (with [`crouzeix_raviart_mass`], [`edge_midpoint_average`]):
+//!   the edge-midpoint Laplacian (libigl's `crouzeix_raviart_cotmatrix`, negated to this sign),
+//!   linear-precise at the interior edges of flat meshes.
 //! - [`intrinsic_delaunay_laplacian`]: the cotangent Laplacian of the intrinsic Delaunay
 //!   triangulation (Bobenko–Springborn 2007; Sharp–Crane 2020), whose weights are never
 //!   negative; it needs edge-manifold, consistently oriented input.
@@ -18,12 +21,16 @@
 //! thread count.
 
 mod cotan;
+mod crouzeix_raviart;
 mod intrinsic;
 mod uniform;
 
 pub use cotan::{
     CotanParams, Degenerate, corner_cotangents, cotan_laplacian, cotan_laplacian_with,
     edge_cotan_weights,
+};
+pub use crouzeix_raviart::{
+    crouzeix_raviart_laplacian, crouzeix_raviart_mass, edge_midpoint_average,
 };
 pub use intrinsic::{IntrinsicDelaunay, intrinsic_delaunay_laplacian};
 pub use uniform::uniform_laplacian;
