@@ -90,6 +90,76 @@ pub fn end_handles(mesh: &TriMesh, fraction: f64, angle: f64) -> (Vec<u32>, Vec<
     (low.into_iter().chain(high).collect(), targets)
 }
 
+/// The unseen meshes of the Anderson target (issue 20): a disk (disk-like, with boundary), a
+/// closed ellipsoid capsule and the bar, each bent by [`end_handles`]`(m, 0.05, 0.8)`.
+///
+/// # Errors
+/// Never for these constants; the type is that of the shape generators.
+pub fn anderson_cases() -> Result<Vec<(&'static str, TriMesh)>> {
+    let disk = shapes::disk(1.0, 16, 64)?;
+    let sphere = shapes::uv_sphere(32, 24)?;
+    let capsule = sphere.with_positions(
+        sphere.positions().iter().map(|p| Point3::new(0.35 * p.x, 0.3 * p.y, 1.5 * p.z)).collect(),
+    )?;
+    Ok(vec![("disk", disk), ("capsule", capsule), ("bar", bar()?)])
+}
+
+/// Plain against accelerated ARAP on one problem: the issue's target is
+/// `reached_at ≤ 10`, the accelerated run at the energy of 50 plain iterations within 10.
+#[derive(Clone, Debug)]
+pub struct AndersonTarget {
+    /// Energy after 10 plain iterations (libigl's default count).
+    pub plain_10: f64,
+    /// Energy after 50 plain iterations.
+    pub plain_50: f64,
+    /// Energy after each of up to 50 accelerated iterations (tolerance 0).
+    pub accelerated: Vec<f64>,
+    /// The first accelerated iteration (1-based) whose energy is at most `plain_50`.
+    pub reached_at: Option<usize>,
+    /// Accepted and rejected accelerated points over those iterations.
+    pub accepted: usize,
+    /// Iterations where the safeguard kept the plain image.
+    pub rejected: usize,
+}
+
+/// Runs 50 plain and 50 accelerated iterations (`acceleration`, the default start) of
+/// `energy` and compares them.
+///
+/// # Errors
+/// As [`ArapSolver::new`] and [`ArapSolver::deform`].
+pub fn anderson_target(
+    mesh: &TriMesh,
+    handles: &[u32],
+    targets: &[Point3<f64>],
+    energy: crate::ArapEnergy,
+    acceleration: Acceleration,
+) -> Result<AndersonTarget> {
+    let plain = ArapSolver::new(mesh, handles, &ArapParams { energy, ..ArapParams::plain(50) })?
+        .deform(targets)?;
+    let fast = ArapSolver::new(
+        mesh,
+        handles,
+        &ArapParams {
+            energy,
+            max_iterations: 50,
+            tolerance: 0.0,
+            acceleration,
+            ..ArapParams::default()
+        },
+    )?
+    .deform(targets)?;
+    let plain_50 = plain.energy();
+    let reached_at = fast.energies.iter().position(|&e| e <= plain_50).map(|i| i + 1);
+    Ok(AndersonTarget {
+        plain_10: plain.energies[9],
+        plain_50,
+        accelerated: fast.energies,
+        reached_at,
+        accepted: fast.accelerated,
+        rejected: fast.rejected,
+    })
+}
+
 /// One method's result on the bar.
 #[derive(Clone, Debug)]
 pub struct BendResult {

@@ -213,6 +213,69 @@ fn anderson_beats_plain_iterations() {
     }
 }
 
+/// The issue's Anderson target on unseen meshes (`testing::anderson_cases`: a disk, a closed
+/// ellipsoid capsule, the bar), every energy: the accelerated energy never rises (beyond
+/// rounding), ends below the
+/// plain one at 10 iterations and reaches the energy of 50 plain iterations. Where it reaches it
+/// is the regression bound: measured 15 (disk), 16 (capsule), 17 (bar) iterations with the
+/// default spokes-and-rims energy and 15-22 with the others (see [`issue_target_is_met`]:
+/// the issue asks for 10).
+#[test]
+fn anderson_reaches_50_plain_iterations() {
+    for (name, m) in crate::testing::anderson_cases().unwrap() {
+        let (handles, targets) = bend(&m);
+        for energy in ENERGIES {
+            let r = crate::testing::anderson_target(
+                &m,
+                &handles,
+                &targets,
+                energy,
+                Acceleration::default(),
+            )
+            .unwrap();
+            let a = &r.accelerated;
+            let rise = a.windows(2).map(|w| (w[1] - w[0]) / w[0]).fold(f64::MIN, f64::max);
+            // Rounding only: near convergence a plain image can sit 1e-15 above its start.
+            assert!(rise <= 1e-12, "{name} {energy:?}: the energy rose by {rise:e} (relative)");
+            assert!(a[9] < r.plain_10, "{name} {energy:?}");
+            let at = r.reached_at.unwrap_or(usize::MAX);
+            let bound = if energy == ArapEnergy::SpokesAndRims { 18 } else { 23 };
+            assert!(
+                at <= bound,
+                "{name} {energy:?}: plain 50 {:.6e} reached at {at} (bound {bound})",
+                r.plain_50
+            );
+        }
+    }
+}
+
+/// The issue's target as stated: the energy of 50 plain iterations within 10 accelerated ones.
+/// NOT met (hence ignored; run with `--ignored` to see the gap): with the default energy the
+/// accelerated run needs 15-17 iterations on these meshes, 15 on the camel head and 18 on the
+/// armadillo (`examples/anderson_target.rs`).
+#[test]
+#[ignore = "issue 20's target is not met yet: 15-22 iterations needed, see the doc comment"]
+fn issue_target_is_met() {
+    for (name, m) in crate::testing::anderson_cases().unwrap() {
+        let (handles, targets) = bend(&m);
+        let r = crate::testing::anderson_target(
+            &m,
+            &handles,
+            &targets,
+            ArapEnergy::SpokesAndRims,
+            Acceleration::default(),
+        )
+        .unwrap();
+        assert!(
+            r.reached_at.is_some_and(|i| i <= 10),
+            "{name}: plain 50 {:.6e}, accelerated 10 {:.6e}, reached at {:?}",
+            r.plain_50,
+            r.accelerated[9],
+            r.reached_at
+        );
+    }
+}
+
 #[test]
 fn bad_parameters_are_refused() {
     let m = shapes::icosphere(1).unwrap();

@@ -1,0 +1,82 @@
+//! Measures the Anderson target of issue 20 (the accelerated ARAP at the energy of 50 plain
+//! iterations within 10) on the procedural cases of the tests and on real meshes:
+//!
+//! `cargo run --release --example anderson_target --features meridian-deformation/testing [MESH...]`
+//!
+//! Without arguments the real meshes are `camelhead.off` and `armadillo.obj` from
+//! `$MERIDIAN_DATA` (or `../shared/meshes`). Handles: the validation rule
+//! (`testing::end_handles(m, 0.04, 0.5)`) on real meshes, the tests' (`0.05, 0.8`) on the
+//! procedural ones. Prints one Markdown row per mesh and energy.
+//!
+//! Measured (2026-12-24, 2 shared cores; iteration counts do not depend on the build): with the
+//! default window (6) and energy (spokes and rims) the accelerated run reaches the energy of 50
+//! plain iterations at iteration 15 (disk), 16 (capsule), 17 (bar), 15 (camel head, 10 of them
+//! close 76% of the gap between 10 and 50 plain iterations) and 18 (armadillo, 74%); the issue
+//! asks for 10. Tried without success: windows 3, 10, 20 (14-20 iterations); a start whose
+//! rotations are interpolated harmonically from the handles (better on the disk, 13, worse on
+//! the real meshes, 17 and 21); extrapolating along the accelerated step (no gain).
+
+// A measurement tool: its table is its output.
+#![allow(clippy::print_stdout)]
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use meridian_deformation::testing::{anderson_cases, anderson_target, end_handles};
+use meridian_deformation::{Acceleration, ArapEnergy};
+use meridian_mesh_core::TriMesh;
+
+fn row(name: &str, m: &TriMesh, fraction: f64, angle: f64, energy: ArapEnergy) {
+    let (handles, targets) = end_handles(m, fraction, angle);
+    let t0 = Instant::now();
+    // `ANDERSON_WINDOW` overrides the default window (for tuning).
+    let acceleration = std::env::var("ANDERSON_WINDOW")
+        .ok()
+        .and_then(|w| w.parse().ok())
+        .map_or_else(Acceleration::default, Acceleration::Anderson);
+    match anderson_target(m, &handles, &targets, energy, acceleration) {
+        Ok(r) => {
+            let a10 = r.accelerated.get(9).copied().unwrap_or(f64::NAN);
+            // How much of the gap from 10 to 50 plain iterations the 10 accelerated ones close.
+            let closed = 100.0 * (r.plain_10 - a10) / (r.plain_10 - r.plain_50);
+            println!(
+                "| {name} | {} | {energy:?} | {:.6e} | {:.6e} | {:.6e} | {closed:.0}% | {} | {}/{} | {:.1} s |",
+                m.n_vertices(),
+                r.plain_10,
+                r.plain_50,
+                a10,
+                r.reached_at.map_or_else(|| "> 50".to_string(), |i| i.to_string()),
+                r.accepted,
+                r.rejected,
+                t0.elapsed().as_secs_f64()
+            );
+        }
+        Err(e) => println!("| {name} | {} | {energy:?} | error: {e} |", m.n_vertices()),
+    }
+}
+
+fn main() {
+    println!(
+        "| mesh | vertices | energy | plain 10 | plain 50 | accelerated 10 | gap closed | accelerated reaches plain 50 at | accepted/rejected | time (both runs) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let energies = [ArapEnergy::SpokesAndRims, ArapEnergy::Spokes, ArapEnergy::Elements];
+    for (name, m) in anderson_cases().unwrap_or_default() {
+        for e in energies {
+            row(name, &m, 0.05, 0.8, e);
+        }
+    }
+    let mut paths: Vec<PathBuf> = std::env::args().skip(1).map(PathBuf::from).collect();
+    if paths.is_empty() {
+        let data = std::env::var_os("MERIDIAN_DATA")
+            .map_or_else(|| PathBuf::from("../shared/meshes"), PathBuf::from);
+        paths = vec![data.join("camelhead.off"), data.join("armadillo.obj")];
+    }
+    for p in paths {
+        let name = p.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        match meridian_mesh_core::io::read(&p) {
+            Ok(m) => row(&name, &m, 0.04, 0.5, ArapEnergy::SpokesAndRims),
+            Err(e) => println!("| {name} | not readable: {e} |"),
+        }
+    }
+}
