@@ -209,6 +209,16 @@ fn a_cage_moved_by_an_affine_map_moves_the_mesh_by_it() {
     for (p, q) in rest.positions().iter().zip(posed.positions()) {
         assert!((shear(p) - q).norm() < 1e-9);
     }
+    // Harmonic coordinates keep linear precision too.
+    let mut a = args(&cage_path);
+    a.extend(["--coordinates".into(), "harmonic".into(), "--resolution".into(), "24".into()]);
+    let o = meridian(&a.iter().map(|s| s.as_os_str()).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("harmonic coordinates"));
+    let posed = io::read(&out).unwrap();
+    for (p, q) in rest.positions().iter().zip(posed.positions()) {
+        assert!((shear(p) - q).norm() < 1e-9, "{}", (shear(p) - q).norm());
+    }
     // A cage that does not hold the bar is refused, naming a vertex outside it.
     let small = d.join("small.obj");
     io::write(&small, &box_of(0.2)).unwrap();

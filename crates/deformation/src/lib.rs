@@ -15,14 +15,15 @@
 //!   components without a handle ([`Unhandled`]: they stay in place, or are refused).
 //! - [`skinning`]: skeletons (libigl's `.tgf`), bounded biharmonic weights (libigl's `bbw`, an
 //!   active-set QP on the fixed-value solver), linear blend and dual quaternion skinning.
-//! - [`cage`]: mean value coordinates of a closed triangle cage (Ju et al. 2005) and the cage
-//!   deformation they give.
+//! - [`cage`]: mean value (Ju et al. 2005) and harmonic (Joshi et al. 2007, on a grid inside
+//!   the cage) coordinates of a closed triangle cage and the cage deformation they give.
 //!
 //! The fixtures of the tests, the benches and `meridian demo` (the validation's handle rule, the
 //! bent bar) are in the `testing` module behind the `testing` feature; they are not part of the
 //! library API.
 //!
-//! Not built yet (issue 20): harmonic cage coordinates.
+//! Issue 20's Anderson target (50 plain iterations' energy within 10) is not met yet (see
+//! `examples/anderson_target.rs`).
 //!
 //! ```
 //! use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams};

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::ValueEnum as _;
-use meridian_deformation::cage::{Cage, Outside, cage_deform};
+use meridian_deformation::cage::{Cage, HarmonicCage, Outside, cage_deform};
 use meridian_deformation::handles::{parse_handles, split_handles};
 use meridian_deformation::{
     Acceleration, ArapEnergy, ArapParams, ArapSolver, BiharmonicCoordinates, DeformError,
@@ -32,6 +32,16 @@ pub enum MethodArg {
     BiharmonicCoordinates,
     /// As-rigid-as-possible (local-global iterations).
     Arap,
+}
+
+/// Cage coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum CoordinatesArg {
+    /// Mean value coordinates (Ju et al. 2005): closed form, extend outside the cage.
+    MeanValue,
+    /// Harmonic coordinates (Joshi et al. 2007) on a grid inside the cage (--resolution):
+    /// nearly non-negative in non-convex cages, no reach across gaps.
+    Harmonic,
 }
 
 /// ARAP energy.
@@ -72,6 +82,12 @@ pub struct Args {
     /// With --cage: allow mesh vertices outside the cage (their coordinates extend there).
     #[arg(long)]
     pub allow_outside: bool,
+    /// With --cage: the cage coordinates.
+    #[arg(long, value_enum, default_value = "mean-value", requires = "cage")]
+    pub coordinates: CoordinatesArg,
+    /// With --coordinates harmonic: grid cells along the cage's longest side (4 to 256).
+    #[arg(long, default_value_t = 48, requires = "cage")]
+    pub resolution: usize,
     /// Method.
     #[arg(long, value_enum, default_value = "arap")]
     pub method: MethodArg,
@@ -260,8 +276,15 @@ fn run_cage(
     }
     let cage_rest = Cage::new(rest).map_err(named(cage))?;
     let outside = if args.allow_outside { Outside::Allow } else { Outside::Refuse };
-    let positions = cage_deform(&cage_rest, moved.positions(), mesh.positions(), outside)
-        .map_err(named(&args.input))?;
+    let positions = match args.coordinates {
+        CoordinatesArg::MeanValue => {
+            cage_deform(&cage_rest, moved.positions(), mesh.positions(), outside)
+        }
+        CoordinatesArg::Harmonic => HarmonicCage::new(&cage_rest, args.resolution)
+            .and_then(|h| h.deform(moved.positions(), mesh.positions(), outside)),
+    }
+    .map_err(named(&args.input))?;
+    let coordinates = args.coordinates.to_possible_value().map(|v| v.get_name().to_owned());
     let shift =
         positions.iter().zip(mesh.positions()).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
     crate::output::write_seamed(&args.out, &seamed.with_positions(positions)?)?;
@@ -270,6 +293,7 @@ fn run_cage(
             "input": args.input,
             "output": args.out,
             "method": "cage",
+            "coordinates": coordinates,
             "vertices": mesh.n_vertices(),
             "cage_vertices": cage_rest.n_vertices(),
             "cage_faces": cage_rest.mesh().n_faces(),
@@ -279,11 +303,12 @@ fn run_cage(
         return Ok(());
     }
     println!(
-        "cage: {} vertices, {} faces; {} mesh vertices moved by mean value coordinates, largest \
+        "cage: {} vertices, {} faces; {} mesh vertices moved by {} coordinates, largest \
          displacement {shift:.6}",
         cage_rest.n_vertices(),
         cage_rest.mesh().n_faces(),
-        mesh.n_vertices()
+        mesh.n_vertices(),
+        coordinates.as_deref().unwrap_or("cage")
     );
     println!("wrote {}", args.out.display());
     Ok(())

@@ -14,12 +14,15 @@
 //! [`Outside::Allow`] is asked for. Inside or outside is decided by the cage's winding number,
 //! computed in the same pass (the triangles' solid angles).
 //!
-//! Not built (issue 20): harmonic coordinates as the alternative to mean value coordinates.
+//! - [`HarmonicCage`]: harmonic coordinates (Joshi et al. 2007) on a grid inside the cage, the
+//!   alternative for non-convex cages (non-negative, no reach across gaps).
 
 mod check;
+mod harmonic;
 mod mvc;
 #[cfg(test)]
 mod tests;
 
 pub use check::Cage;
+pub use harmonic::{HarmonicCage, RESOLUTIONS};
 pub use mvc::{MAX_COORDINATES, Outside, cage_deform, mean_value_coordinates};

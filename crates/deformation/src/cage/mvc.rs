@@ -76,7 +76,7 @@ pub fn mean_value_coordinates(
             ),
         });
     }
-    let rows = per_point(cage, points, outside, |l| l.to_vec())?;
+    let rows = per_point(cage, points, outside, |l, _| l.to_vec())?;
     Ok(Mat::from_fn(points.len(), nc, |i, j| rows[i][j]))
 }
 
@@ -106,17 +106,18 @@ pub fn cage_deform(
             reason: format!("vertex {j} of the deformed cage is not finite"),
         });
     }
-    per_point(cage, points, outside, |l| {
+    per_point(cage, points, outside, |l, _| {
         l.iter().zip(deformed).fold(Point3::origin(), |p, (w, c)| p + c.coords * *w)
     })
 }
 
-/// Computes every point's coordinates (one rayon task per point, own scratch) and maps them.
-fn per_point<T: Send>(
+/// Computes every point's coordinates (one rayon task per point, own scratch) and maps them
+/// with the cage's winding number at the point.
+pub(super) fn per_point<T: Send>(
     cage: &Cage,
     points: &[Point3<f64>],
     outside: Outside,
-    map: impl Fn(&[f64]) -> T + Sync,
+    map: impl Fn(&[f64], f64) -> T + Sync,
 ) -> Result<Vec<T>> {
     if let Some(i) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
         return Err(DeformError::InvalidParameter {
@@ -139,7 +140,7 @@ fn per_point<T: Send>(
                 if outside == Outside::Refuse && winding < 0.5 {
                     return Err(DeformError::OutsideCage { point: i, winding });
                 }
-                Ok(map(l))
+                Ok(map(l, winding))
             },
         )
         .collect()
