@@ -85,8 +85,9 @@ pub struct Args {
     /// With --cage: the cage coordinates.
     #[arg(long, value_enum, default_value = "mean-value", requires = "cage")]
     pub coordinates: CoordinatesArg,
-    /// With --coordinates harmonic: grid cells along the cage's longest side (4 to 256).
-    #[arg(long, default_value_t = 48, requires = "cage")]
+    /// With --coordinates harmonic: grid cells along the cage's longest side (4 to 256; time
+    /// and memory grow fast: 0.3 s and 0.12 GB at 32, 6 s and 1.4 GB at 64 for a box cage).
+    #[arg(long, default_value_t = 32, requires = "cage")]
     pub resolution: usize,
     /// Method.
     #[arg(long, value_enum, default_value = "arap")]

@@ -97,9 +97,14 @@ impl HarmonicCage {
         let dims = [0, 1, 2].map(|k| (ext[k] / spacing).ceil() as usize + 3);
         let n_nodes = dims[0] * dims[1] * dims[2];
         let nc = cage.n_vertices();
-        MemoryNeed::new("the harmonic cage coordinates' grid", "a lower --resolution")
+        // The Cholesky factor of a 3D grid Laplacian grows like n^(4/3) under nested dissection:
+        // measured 1.4 GB peak for ~1.6e5 unknowns (spot in its box at resolution 64), ~20
+        // n^(4/3) values; the grid's node count bounds the unknowns.
+        let factor = 20.0 * (n_nodes as f64).powf(4.0 / 3.0);
+        MemoryNeed::new("the harmonic cage coordinates' grid and factor", "a lower --resolution")
             .array::<f64>(count(&[n_nodes, 4]))
             .array::<f64>(count(&[n_nodes, nc]).saturating_mul(3))
+            .array::<f64>(factor.min(u128::MAX as f64) as u128)
             .check()?;
         let node = |i: usize, j: usize, k: usize| i + dims[0] * (j + dims[1] * k);
         let at = |i: usize, j: usize, k: usize| {
