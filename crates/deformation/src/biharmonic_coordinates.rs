@@ -209,7 +209,8 @@ impl BiharmonicCoordinates {
     }
 
     /// The constant columns: a point handle's column and a region's fourth; every row's sum
-    /// over them is one (constants are in the energy's kernel).
+    /// over them is one (constants are in the energy's kernel), except on components without a
+    /// handle kept by [`Unhandled::Stay`], whose rows are zero (they stay at rest).
     pub fn constant_columns(&self) -> Vec<usize> {
         (0..self.handles.len()).map(|h| self.offsets[h + 1] - 1).collect()
     }
