@@ -14,7 +14,11 @@
 //! close 76% of the gap between 10 and 50 plain iterations) and 18 (armadillo, 74%); the issue
 //! asks for 10. Tried without success: windows 3, 10, 20 (14-20 iterations); a start whose
 //! rotations are interpolated harmonically from the handles (better on the disk, 13, worse on
-//! the real meshes, 17 and 21); extrapolating along the accelerated step (no gain).
+//! the real meshes, 17 and 21); extrapolating along the accelerated step (no gain). Starting
+//! the accelerated run without snapping the handles (`snap_handles: false`) is the closest:
+//! 13, 15, 16, 13, 15 with spokes and rims, 8 and 10 with elements on the disk and capsule, but
+//! the bar with elements then ends in a worse minimum (2.0e-2 against plain 1.6e-2), so the
+//! default start is kept.
 
 // A measurement tool: its table is its output.
 #![allow(clippy::print_stdout)]
