@@ -163,8 +163,7 @@ pub fn anderson_target(
 /// One method's result on the bar.
 #[derive(Clone, Debug)]
 pub struct BendResult {
-    /// Method name (`harmonic`, `biharmonic`, `triharmonic`, `biharmonic-coord`,
-    /// `arap (10 plain)`, `arap`).
+    /// Method name (`harmonic`, `biharmonic`, `triharmonic`, `arap (10 plain)`, `arap`).
     pub method: &'static str,
     /// Spokes-and-rims ARAP energy of the result (lower is more rigid).
     pub arap_energy: f64,
@@ -199,17 +198,6 @@ pub fn bend_demo() -> Result<(TriMesh, Vec<BendResult>)> {
             positions,
         });
     }
-    // Biharmonic coordinates with every handle vertex a point handle (displacement form).
-    let points: Vec<Vec<u32>> = handles.iter().map(|&h| vec![h]).collect();
-    let positions = crate::BiharmonicCoordinates::new(&mesh, &points, 2, crate::Unhandled::Stay)?
-        .deform_points(&targets)?;
-    out.push(BendResult {
-        method: "biharmonic-coord",
-        arap_energy: yardstick.energy(&positions)?,
-        iterations: 0,
-        handle_error: handle_error(&positions),
-        positions,
-    });
     for (method, params) in [
         ("arap (10 plain)", ArapParams::plain(10)),
         ("arap", ArapParams { acceleration: Acceleration::default(), ..ArapParams::default() }),
@@ -234,11 +222,11 @@ mod tests {
     #[test]
     fn arap_is_the_most_rigid() {
         let (_, r) = bend_demo().unwrap();
-        assert_eq!(r.len(), 6);
+        assert_eq!(r.len(), 5);
         assert!(r.iter().all(|x| x.handle_error < 1e-9));
-        let arap = r[5].arap_energy;
+        let arap = r[4].arap_energy;
         let e: Vec<_> = r.iter().map(|x| (x.method, x.arap_energy)).collect();
-        assert!(r[..5].iter().all(|x| x.arap_energy > arap), "{e:?}");
-        assert!(r[4].arap_energy > arap);
+        assert!(r[..4].iter().all(|x| x.arap_energy > arap), "{e:?}");
+        assert!(r[3].arap_energy > arap);
     }
 }
