@@ -6,6 +6,8 @@
 //! - [`KHarmonic`]: the displacement minimising `∫‖Δᵏd‖²` (k = 1 harmonic, 2 biharmonic, 3
 //!   triharmonic; libigl's `harmonic`), factored once per handle set, one back-substitution per
 //!   pose; [`KHarmonic::coordinates`] gives the per-handle weights.
+//! - [`BiharmonicCoordinates`]: libigl's `biharmonic_coordinates` (Wang et al. 2015), weights of
+//!   point and region (affine) handles with linear precision on flat meshes.
 //! - [`ArapSolver`]: as-rigid-as-possible (spokes, spokes-and-rims, elements), local-global
 //!   iterations with Anderson acceleration and an energy safeguard, stopped on the relative
 //!   energy change; every iteration's energy is returned.
@@ -13,14 +15,15 @@
 //!   components without a handle ([`Unhandled`]: they stay in place, or are refused).
 //! - [`skinning`]: skeletons (libigl's `.tgf`), bounded biharmonic weights (libigl's `bbw`, an
 //!   active-set QP on the fixed-value solver), linear blend and dual quaternion skinning.
-//! - [`cage`]: mean value coordinates of a closed triangle cage (Ju et al. 2005) and the cage
-//!   deformation they give.
+//! - [`cage`]: mean value (Ju et al. 2005) and harmonic (Joshi et al. 2007, on a grid inside
+//!   the cage) coordinates of a closed triangle cage and the cage deformation they give.
 //!
 //! The fixtures of the tests, the benches and `meridian demo` (the validation's handle rule, the
 //! bent bar) are in the `testing` module behind the `testing` feature; they are not part of the
 //! library API.
 //!
-//! Not built yet (issue 20): harmonic cage coordinates, libigl's `biharmonic_coordinates`.
+//! Issue 20's Anderson target (50 plain iterations' energy within 10) is not met yet (see
+//! `examples/anderson_target.rs`).
 //!
 //! ```
 //! use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams};
@@ -43,6 +46,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod arap;
+pub mod biharmonic_coordinates;
 pub mod cage;
 pub mod error;
 pub mod handles;
@@ -52,6 +56,7 @@ pub mod skinning;
 pub mod testing;
 
 pub use arap::{Acceleration, ArapEnergy, ArapParams, ArapResult, ArapSolver};
+pub use biharmonic_coordinates::{BiharmonicCoordinates, HandleMotion};
 pub use error::{DeformError, Result};
 pub use handles::Unhandled;
 pub use harmonic::{KHarmonic, KHarmonicParams};
