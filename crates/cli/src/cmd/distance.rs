@@ -64,7 +64,7 @@ pub fn run(args: &Args) -> CliResult {
     })?;
     let shape = read_shape(&args.mesh)?;
     let queries = read_points(points)?;
-    let in_points = |e: MeshError| MeshError::InvalidArgument(format!("{}: {e}", points.display()));
+    let in_points = |e: MeshError| CliError::algorithm(points)(e);
     let rows = match shape {
         Shape::Mesh(mesh) => {
             // Signs follow the faces: misoriented faces are turned back first (with a warning).

@@ -72,10 +72,10 @@ pub fn grid_sidecar(out: &Path) -> PathBuf {
 }
 
 /// One line naming the file for an error of the inside-outside layer.
-fn err(path: &Path, e: InsideOutsideError) -> MeshError {
+fn err(path: &Path, e: InsideOutsideError) -> CliError {
     match e {
-        InsideOutsideError::Mesh(m) => m,
-        e => MeshError::InvalidArgument(format!("{}: {e}", path.display())),
+        InsideOutsideError::Mesh(m) => CliError::Mesh(m),
+        e => CliError::algorithm(path)(e),
     }
 }
 

@@ -86,7 +86,7 @@ pub struct NormalsReport {
 pub fn named(
     path: &Path,
 ) -> impl Fn(meridian_reconstruction::ReconstructionError) -> CliError + '_ {
-    move |e| CliError::Mesh(MeshError::InvalidArgument(format!("{}: {e}", path.display())))
+    move |e| CliError::algorithm(path)(e)
 }
 
 /// PCA normals of the cloud's points over `k` neighbours (mesh-core), oriented as asked.
@@ -111,9 +111,7 @@ pub fn estimate(
         neighbourhood: Neighbourhood::Nearest(k),
         orientation: NormalOrientation::AwayFromCentroid,
     };
-    let pca = estimate_normals(cloud, &params).map_err(|e| {
-        CliError::Mesh(MeshError::InvalidArgument(format!("{}: {e}", path.display())))
-    })?;
+    let pca = estimate_normals(cloud, &params).map_err(CliError::algorithm(path))?;
     orient_normals(path, cloud.positions(), pca, k, orient, true)
 }
 

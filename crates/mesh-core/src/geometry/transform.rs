@@ -125,9 +125,10 @@ pub fn normalize_to_unit_box(mesh: &TriMesh) -> Result<TriMesh> {
 /// volume is not positive (open, inverted or flat: re-orient or close it first).
 pub fn normalize_to_volume(mesh: &TriMesh, target: f64) -> Result<TriMesh> {
     if !(target > 0.0 && target.is_finite()) {
-        return Err(MeshError::InvalidArgument(format!(
-            "target volume must be positive, got {target}"
-        )));
+        return Err(MeshError::InvalidParameter {
+            name: "target",
+            reason: format!("target volume must be positive, got {target}"),
+        });
     }
     let volume = signed_volume(mesh);
     if volume.is_nan() || volume <= 0.0 {

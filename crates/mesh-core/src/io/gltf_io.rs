@@ -276,7 +276,11 @@ pub fn write_glb_range(
     let n = mesh.n_vertices();
     let baked = match values {
         Some(v) if v.len() != n => {
-            return Err(MeshError::InvalidArgument(format!("{} values for {n} vertices", v.len())));
+            return Err(MeshError::LengthMismatch {
+                what: "values (one per vertex)",
+                expected: n,
+                got: v.len(),
+            });
         }
         Some(v) => Some(colormap::bake_range(v, range)?),
         None => None,

@@ -98,10 +98,11 @@ pub fn encode_values_range(
             MeshError::InvalidArgument(format!("{}: needs a mesh", path.display()))
         })?;
         if m.n_vertices() != n {
-            return Err(MeshError::InvalidArgument(format!(
-                "{n} values for {} vertices",
-                m.n_vertices()
-            )));
+            return Err(MeshError::LengthMismatch {
+                what: "values (one per vertex)",
+                expected: m.n_vertices(),
+                got: n,
+            });
         }
         Ok(m)
     };

@@ -102,14 +102,17 @@ pub(crate) fn crossing(p: &Point3<f64>, q: &Point3<f64>, a: f64, b: f64) -> Poin
 
 pub(crate) fn extract(grid: &Grid, values: &[f64], iso: f64, method: Method) -> Result<TriMesh> {
     if values.len() != grid.len() {
-        return Err(MeshError::InvalidArgument(format!(
-            "{} field values for a grid of {} points",
-            values.len(),
-            grid.len()
-        )));
+        return Err(MeshError::LengthMismatch {
+            what: "field values (one per grid point)",
+            expected: grid.len(),
+            got: values.len(),
+        });
     }
     if !iso.is_finite() {
-        return Err(MeshError::InvalidArgument(format!("iso-value {iso} is not finite")));
+        return Err(MeshError::InvalidParameter {
+            name: "iso",
+            reason: format!("iso-value {iso} is not finite"),
+        });
     }
     if let Some(index) = values.par_iter().position_first(|v| !v.is_finite()) {
         return Err(MeshError::NonFiniteValue { index });

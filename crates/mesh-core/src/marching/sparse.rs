@@ -115,7 +115,10 @@ pub fn marching_cubes_sparse(
     iso: f64,
 ) -> Result<TriMesh> {
     if !iso.is_finite() {
-        return Err(MeshError::InvalidArgument(format!("iso-value {iso} is not finite")));
+        return Err(MeshError::InvalidParameter {
+            name: "iso",
+            reason: format!("iso-value {iso} is not finite"),
+        });
     }
     if !spacing.iter().all(|s| *s > 0.0 && s.is_finite()) || !origin.iter().all(|o| o.is_finite()) {
         return Err(MeshError::InvalidArgument(format!(

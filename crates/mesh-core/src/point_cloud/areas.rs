@@ -45,9 +45,12 @@ pub const MAX_NEIGHBOURS: usize = 48;
 /// [`super::PointCloud::with_estimated_normals`]).
 pub fn point_areas(cloud: &PointCloud, k: usize) -> Result<Vec<f64>> {
     if !(3..=MAX_NEIGHBOURS).contains(&k) {
-        return Err(MeshError::InvalidArgument(format!(
-            "the point-area neighbour count must be in 3..={MAX_NEIGHBOURS}, got {k}"
-        )));
+        return Err(MeshError::InvalidParameter {
+            name: "k",
+            reason: format!(
+                "the point-area neighbour count must be in 3..={MAX_NEIGHBOURS}, got {k}"
+            ),
+        });
     }
     let normals = cloud.normals().ok_or(MeshError::MissingNormals)?;
     let positions = cloud.positions();
@@ -152,7 +155,10 @@ mod tests {
         assert!((total / (4.0 * std::f64::consts::PI) - 1.0).abs() < 0.01, "{total}");
         assert!(matches!(point_areas(&c.without_normals(), 12), Err(MeshError::MissingNormals)));
         for k in [2, MAX_NEIGHBOURS + 1] {
-            assert!(matches!(point_areas(&c, k), Err(MeshError::InvalidArgument(_))));
+            assert!(matches!(
+                point_areas(&c, k),
+                Err(MeshError::InvalidParameter { name: "k", .. })
+            ));
         }
     }
 

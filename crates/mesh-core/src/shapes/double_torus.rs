@@ -23,9 +23,10 @@ use crate::topology::boundary_loops;
 /// [`super::pants`] for the resolutions.
 pub fn double_torus(n_around: u32, n_rings: u32, thickness: f64) -> Result<TriMesh> {
     if !(thickness > 0.0 && thickness.is_finite()) {
-        return Err(MeshError::InvalidArgument(format!(
-            "double torus thickness must be positive, got {thickness}"
-        )));
+        return Err(MeshError::InvalidParameter {
+            name: "thickness",
+            reason: format!("double torus thickness must be positive, got {thickness}"),
+        });
     }
     let (flat, faces) = pants_parts(n_around, n_rings)?;
     let nv = flat.len() as u32;

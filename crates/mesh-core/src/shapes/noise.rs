@@ -42,8 +42,9 @@ pub fn add_noise(
     let normal = Normal::new(0.0, sigma)
         .ok()
         .filter(|_| sigma.is_finite() && sigma >= 0.0)
-        .ok_or_else(|| {
-            MeshError::InvalidArgument(format!("noise sigma must be finite and >= 0, got {sigma}"))
+        .ok_or_else(|| MeshError::InvalidParameter {
+            name: "sigma",
+            reason: format!("noise sigma must be finite and >= 0, got {sigma}"),
         })?;
     let mut rng = Pcg64::seed_from_u64(seed);
     let positions = match direction {

@@ -86,7 +86,10 @@ pub(super) fn pants_parts(n_around: u32, n_rings: u32) -> Result<Parts> {
 /// and `lift` is finite.
 pub fn pants(n_around: u32, n_rings: u32, lift: f64) -> Result<TriMesh> {
     if !lift.is_finite() {
-        return Err(MeshError::InvalidArgument(format!("pants lift must be finite, got {lift}")));
+        return Err(MeshError::InvalidParameter {
+            name: "lift",
+            reason: format!("pants lift must be finite, got {lift}"),
+        });
     }
     let (mut pos, faces) = pants_parts(n_around, n_rings)?;
     for p in &mut pos {

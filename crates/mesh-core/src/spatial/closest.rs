@@ -178,11 +178,11 @@ impl MeshBvh {
 }
 
 /// Checks a search radius or distance limit (`what` names it in the error): `>= 0`, not NaN.
-pub(crate) fn check_radius(what: &str, r: f64) -> Result<()> {
+pub(crate) fn check_radius(what: &'static str, r: f64) -> Result<()> {
     if r >= 0.0 {
         Ok(())
     } else {
-        Err(MeshError::InvalidArgument(format!("{what} must be >= 0, got {r}")))
+        Err(MeshError::InvalidParameter { name: what, reason: format!("must be >= 0, got {r}") })
     }
 }
 
@@ -191,7 +191,7 @@ pub(crate) fn squared_limit(max_distance: Option<f64>) -> Result<f64> {
     match max_distance {
         None => Ok(f64::INFINITY),
         Some(d) => {
-            check_radius("maximum distance", d)?;
+            check_radius("max_distance", d)?;
             Ok(d * d)
         }
     }

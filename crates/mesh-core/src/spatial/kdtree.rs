@@ -560,10 +560,10 @@ mod tests {
         let tree = KdTree::new(&[Point3::origin()]).unwrap_or_else(|e| panic!("{e}"));
         assert!(matches!(tree.nearest(&nan[0], None), Err(MeshError::NonFiniteQuery { index: 0 })));
         let o = Point3::origin();
-        assert!(matches!(tree.nearest(&o, Some(-1.0)), Err(MeshError::InvalidArgument(_))));
+        assert!(matches!(tree.nearest(&o, Some(-1.0)), Err(MeshError::InvalidParameter { .. })));
         assert!(matches!(
             tree.nearest_slot(&o, Some(f64::NAN)),
-            Err(MeshError::InvalidArgument(_))
+            Err(MeshError::InvalidParameter { .. })
         ));
     }
 }
