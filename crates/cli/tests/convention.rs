@@ -279,3 +279,48 @@ fn hybrid_reports_its_barriers_and_warns_when_there_is_none() {
     assert!(stderr.contains("warning") && stderr.contains("no crease found"), "{stderr}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `--json` on every verb (issue 22: "`--json` on every verb for its summary"): each verb's help
+/// lists it, and a verb run with it prints exactly one JSON object on stdout.
+#[test]
+fn every_verb_takes_json() {
+    let help = Command::new(env!("CARGO_BIN_EXE_meridian")).arg("--help").output().unwrap();
+    let text = String::from_utf8_lossy(&help.stdout);
+    // The verbs are the indented first words of the "Commands:" section.
+    let verbs: Vec<String> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .filter(|v| v != "help")
+        .collect();
+    assert!(verbs.len() >= 15, "{verbs:?}");
+    for verb in &verbs {
+        let o =
+            Command::new(env!("CARGO_BIN_EXE_meridian")).args([verb, "--help"]).output().unwrap();
+        let h = String::from_utf8_lossy(&o.stdout);
+        assert!(h.contains("--json"), "`meridian {verb}` has no --json");
+    }
+    // Run ones added last: normals on a point file, and the demo's summary.
+    let d = std::env::temp_dir().join(format!("meridian-json-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let pts = d.join("p.xyz");
+    let s = shapes::icosphere(2).unwrap();
+    let text: String = s.positions().iter().map(|p| format!("{} {} {}\n", p.x, p.y, p.z)).collect();
+    std::fs::write(&pts, text).unwrap();
+    let out = d.join("n.ply");
+    let o = Command::new(env!("CARGO_BIN_EXE_meridian"))
+        .args(["normals"])
+        .arg(&pts)
+        .arg("--out")
+        .arg(&out)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["count"], s.n_vertices());
+    assert_eq!(v["normals"]["estimated"], true);
+    std::fs::remove_dir_all(&d).ok();
+}

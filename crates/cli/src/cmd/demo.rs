@@ -4,11 +4,29 @@
 //! deterministic: the shapes are procedural and every random step has a fixed seed.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use meridian_mesh_core::{TriMesh, io, shapes};
 
 use crate::error::{CliError, CliResult};
 use crate::report::MeshReport;
+
+/// Set by `--json`: the steps' tables then go to stderr, so that stdout holds the one JSON
+/// summary.
+static TO_STDERR: AtomicBool = AtomicBool::new(false);
+
+/// Whether the steps print to stderr (`--json`).
+pub(crate) fn steps_to_stderr() -> bool {
+    TO_STDERR.load(Ordering::Relaxed)
+}
+
+/// `println!` for the demo's steps: stdout, or stderr under `--json`.
+macro_rules! say {
+    ($($t:tt)*) => {
+        if $crate::cmd::demo::steps_to_stderr() { eprintln!($($t)*) } else { println!($($t)*) }
+    };
+}
+pub(crate) use say;
 
 /// Arguments of `meridian demo`.
 #[derive(clap::Args)]
@@ -16,6 +34,10 @@ pub struct Args {
     /// Output folder (created if missing).
     #[arg(long, default_value = "out/demo")]
     pub out: PathBuf,
+    /// Print the summary (the report's files and pictures) as one JSON object; the steps'
+    /// tables go to stderr.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// The built-in shapes of the demo, with their names.
@@ -33,7 +55,8 @@ pub fn demo_shapes() -> CliResult<Vec<(&'static str, TriMesh)>> {
 /// Runs the demo.
 pub fn run(args: &Args) -> CliResult {
     std::fs::create_dir_all(&args.out).map_err(CliError::io(&args.out))?;
-    println!("meridian demo -> {}", args.out.display());
+    TO_STDERR.store(args.json, Ordering::Relaxed);
+    say!("meridian demo -> {}", args.out.display());
     topology_step(&args.out)?;
     fairing_step()?;
     geodesic_step(&args.out)?;
@@ -44,7 +67,23 @@ pub fn run(args: &Args) -> CliResult {
     let reconstruction = reconstruction_step()?;
     deformation_step(&args.out)?;
     let (md, html) = super::demo_report::write_report(&args.out, &reconstruction, &interpolation)?;
-    println!(
+    if args.json {
+        let pictures = args.out.join("pictures");
+        let mut names: Vec<String> = std::fs::read_dir(&pictures)
+            .map_err(CliError::io(&pictures))?
+            .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+            .collect();
+        names.sort();
+        let json = serde_json::json!({
+            "out": args.out,
+            "report_md": md,
+            "report_html": html,
+            "pictures": names,
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+        return Ok(());
+    }
+    say!(
         "\n== report ==\nwrote {} and {} (pictures in {})",
         md.display(),
         html.display(),
@@ -56,10 +95,17 @@ pub fn run(args: &Args) -> CliResult {
 /// Step 1: topology of each shape, and the shape written in every mesh format (then read back
 /// to check the round trip).
 fn topology_step(out: &Path) -> CliResult {
-    println!("\n== topology and file formats ==");
-    println!(
+    say!("\n== topology and file formats ==");
+    say!(
         "{:<14} {:>7} {:>7} {:>6} {:>5} {:>6} {:>8} {:>11}",
-        "shape", "V", "F", "chi", "genus", "loops", "closed", "round trip"
+        "shape",
+        "V",
+        "F",
+        "chi",
+        "genus",
+        "loops",
+        "closed",
+        "round trip"
     );
     for (name, mesh) in demo_shapes()? {
         let r = MeshReport::new(&mesh);
@@ -76,7 +122,7 @@ fn topology_step(out: &Path) -> CliResult {
             }
         }
         let genus = r.genus.map_or_else(|| "-".to_string(), |g| g.to_string());
-        println!(
+        say!(
             "{:<14} {:>7} {:>7} {:>6} {:>5} {:>6} {:>8} {:>8}/{}",
             name,
             r.vertices,
@@ -96,7 +142,7 @@ fn topology_step(out: &Path) -> CliResult {
 /// polyhedral distance; the heat distances are written as a coloured GLB.
 fn geodesic_step(out: &Path) -> CliResult {
     use meridian_geodesics::{dijkstra_distance, exact_distance, fmm_distance, heat_distance};
-    println!("\n== geodesics (icosphere(4), source vertex 0) ==");
+    say!("\n== geodesics (icosphere(4), source vertex 0) ==");
     let sphere = shapes::icosphere(4)?;
     let err = CliError::demo("geodesics");
     let exact = exact_distance(&sphere, &[0]).map_err(err)?;
@@ -104,13 +150,13 @@ fn geodesic_step(out: &Path) -> CliResult {
     let methods: [(&str, DistanceFn); 3] =
         [("heat", heat_distance), ("fast marching", fmm_distance), ("dijkstra", dijkstra_distance)];
     let max = exact.iter().copied().fold(0.0, f64::max);
-    println!("{:<14} {:>16} {:>16}", "method", "mean |d-exact|/max", "max |d-exact|/max");
+    say!("{:<14} {:>16} {:>16}", "method", "mean |d-exact|/max", "max |d-exact|/max");
     for (name, f) in methods {
         let d = f(&sphere, &[0]).map_err(CliError::demo("geodesics"))?;
         let errs: Vec<f64> = d.iter().zip(&exact).map(|(a, b)| (a - b).abs() / max).collect();
         let mean = errs.iter().sum::<f64>() / errs.len() as f64;
         let worst = errs.iter().copied().fold(0.0, f64::max);
-        println!("{name:<14} {mean:>16.3e} {worst:>16.3e}");
+        say!("{name:<14} {mean:>16.3e} {worst:>16.3e}");
         if name == "heat" {
             let path = out.join("geodesic-heat.glb");
             let bytes = io::write_glb(&sphere, Some(&d))?;
@@ -123,10 +169,14 @@ fn geodesic_step(out: &Path) -> CliResult {
 /// Step 3: a bent grid (a disk-like half cylinder) flattened by every parameterization method.
 fn parameterization_step() -> CliResult {
     use meridian_parameterization::{Method, testing::demo};
-    println!("\n== parameterization (16x16 grid bent into a half cylinder) ==");
-    println!(
+    say!("\n== parameterization (16x16 grid bent into a half cylinder) ==");
+    say!(
         "{:<10} {:>8} {:>12} {:>12} {:>10}",
-        "method", "flipped", "angle mean", "area mean", "stretch L2"
+        "method",
+        "flipped",
+        "angle mean",
+        "area mean",
+        "stretch L2"
     );
     for (name, m) in [
         ("tutte", Method::Tutte),
@@ -136,9 +186,12 @@ fn parameterization_step() -> CliResult {
         ("scp", Method::Spectral),
     ] {
         let s = demo(m).map_err(CliError::demo("parameterization"))?;
-        println!(
+        say!(
             "{name:<10} {:>8} {:>12.3e} {:>12.3e} {:>10.4}",
-            s.flipped, s.angle_mean, s.area_mean, s.stretch_l2
+            s.flipped,
+            s.angle_mean,
+            s.area_mean,
+            s.stretch_l2
         );
     }
     Ok(())
@@ -147,13 +200,18 @@ fn parameterization_step() -> CliResult {
 /// Step 2: built-in shapes noised along normals (σ = 1% of the bounding-box diagonal, seed 7),
 /// faired by every method, measured against the clean analytic surface.
 fn fairing_step() -> CliResult {
-    println!("\n== fairing (noise σ = 1% of the bbox diagonal, seed 7) ==");
-    println!(
+    say!("\n== fairing (noise σ = 1% of the bbox diagonal, seed 7) ==");
+    say!(
         "{:<9} {:<32} {:>10} {:>10} {:>12} {:>12}",
-        "shape", "method", "rms before", "rms after", "|θ-60°| bef", "|θ-60°| aft"
+        "shape",
+        "method",
+        "rms before",
+        "rms after",
+        "|θ-60°| bef",
+        "|θ-60°| aft"
     );
     for r in meridian_fairing::testing::fairing_demo(0.01, 7).map_err(CliError::demo("fairing"))? {
-        println!(
+        say!(
             "{:<9} {:<32} {:>10.5} {:>10.5} {:>12.2} {:>12.2}",
             r.shape,
             r.method,
@@ -170,18 +228,17 @@ fn fairing_step() -> CliResult {
 /// back by ICP; the error of the recovered motion.
 fn registration_step() -> CliResult {
     use meridian_registration::{Method, testing::demo::known_motion};
-    println!("\n== registration (known motion: 25 degrees, 10% of the diagonal) ==");
-    println!(
-        "{:<16} {:>10} {:>14} {:>16}",
-        "method", "iterations", "rotation err°", "translation err"
-    );
+    say!("\n== registration (known motion: 25 degrees, 10% of the diagonal) ==");
+    say!("{:<16} {:>10} {:>14} {:>16}", "method", "iterations", "rotation err°", "translation err");
     for (name, m) in
         [("point-to-point", Method::PointToPoint), ("point-to-plane", Method::PointToPlane)]
     {
         let r = known_motion(m, 7).map_err(CliError::demo("registration"))?;
-        println!(
+        say!(
             "{name:<16} {:>10} {:>14.2e} {:>16.2e}",
-            r.registration.iterations, r.rotation_error_degrees, r.translation_error
+            r.registration.iterations,
+            r.rotation_error_degrees,
+            r.translation_error
         );
     }
     Ok(())
@@ -192,24 +249,24 @@ fn registration_step() -> CliResult {
 fn inside_outside_step() -> CliResult {
     use meridian_inside_outside::testing::{METHODS, holes_experiment};
     const N: usize = 24;
-    println!(
+    say!(
         "\n== inside-outside (torus with holes, {N}³ grid, seed 7): labels as the closed torus =="
     );
-    print!("{:<8} {:>7}", "removed", "faces");
+    let mut header = format!("{:<8} {:>7}", "removed", "faces");
     for name in &METHODS {
-        print!(" {name:>8}");
+        header.push_str(&format!(" {name:>8}"));
     }
-    println!();
+    say!("{header}");
     let torus = shapes::torus(1.0, 0.3, 48, 24)?;
     for fraction in [0.01, 0.05, 0.10] {
         let r =
             holes_experiment(&torus, fraction, 7, N).map_err(CliError::demo("inside-outside"))?;
         let removed = format!("{:.0}%", fraction * 100.0);
-        print!("{removed:<8} {:>7}", r.removed);
+        let mut row = format!("{removed:<8} {:>7}", r.removed);
         for (_, a) in &r.agreement {
-            print!(" {a:>8.4}");
+            row.push_str(&format!(" {a:>8.4}"));
         }
-        println!();
+        say!("{row}");
     }
     Ok(())
 }
@@ -221,7 +278,7 @@ fn reconstruction_step() -> CliResult<(TriMesh, TriMesh)> {
     use meridian_mesh_core::sampling::sample_uniform;
     use meridian_mesh_core::spatial::MeshBvh;
     use meridian_reconstruction::{PoissonParams, reconstruct};
-    println!("\n== reconstruction (torus, 20,000 points without normals, depth 6) ==");
+    say!("\n== reconstruction (torus, 20,000 points without normals, depth 6) ==");
     let torus = shapes::torus(1.0, 0.3, 96, 48)?;
     let points: Vec<_> = sample_uniform(&torus, 20_000, 3)?.into_iter().map(|s| s.point).collect();
     let here = Path::new("torus samples");
@@ -240,8 +297,8 @@ fn reconstruction_step() -> CliResult<(TriMesh, TriMesh)> {
     let mean = d.iter().sum::<f64>() / d.len() as f64;
     let max = d.iter().copied().fold(0.0, f64::max);
     let topo = rec.mesh.topology();
-    println!("{}", super::normals::describe(&report));
-    println!(
+    say!("{}", super::normals::describe(&report));
+    say!(
         "{} vertices, {} faces, closed {}, genus {}; distance to the torus: mean {mean:.2e}, max {max:.2e} (tube radius 0.3)",
         rec.mesh.n_vertices(),
         rec.mesh.n_faces(),
@@ -254,14 +311,17 @@ fn reconstruction_step() -> CliResult<(TriMesh, TriMesh)> {
 /// Step 7: the built-in bar bent by two handles (one end fixed, the other turned 90°) with every
 /// deformation method; the spokes-and-rims ARAP energy of each result (lower is more rigid).
 fn deformation_step(out: &Path) -> CliResult {
-    println!("\n== deformation (bar bent 90 degrees by two end handles) ==");
+    say!("\n== deformation (bar bent 90 degrees by two end handles) ==");
     let (bar, results) =
         meridian_deformation::testing::bend_demo().map_err(CliError::demo("deformation"))?;
-    println!("{:<16} {:>14} {:>10} {:>12}", "method", "arap energy", "iterations", "handle err");
+    say!("{:<16} {:>14} {:>10} {:>12}", "method", "arap energy", "iterations", "handle err");
     for r in results {
-        println!(
+        say!(
             "{:<16} {:>14.6e} {:>10} {:>12.1e}",
-            r.method, r.arap_energy, r.iterations, r.handle_error
+            r.method,
+            r.arap_energy,
+            r.iterations,
+            r.handle_error
         );
         let name: String = r.method.chars().filter(|c| c.is_alphanumeric()).collect();
         let path = out.join(format!("bar-{name}.obj"));

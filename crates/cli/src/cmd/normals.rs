@@ -32,6 +32,9 @@ pub struct Args {
     /// `mst`, `viewpoint X,Y,Z` or `none`.
     #[arg(long, num_args = 1..=2, value_names = ["MODE", "X,Y,Z"], default_values = ["mst"])]
     pub orient: Vec<String>,
+    /// Print the summary (estimation, flips, per-part sign confidence) as one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// How normals are signed.
@@ -153,12 +156,36 @@ pub fn describe(r: &NormalsReport) -> String {
     s
 }
 
+/// [`NormalsReport`] as JSON, for the `--json` summaries of `normals` and `reconstruct`.
+pub fn report_json(r: &NormalsReport) -> serde_json::Value {
+    serde_json::json!({
+        "estimated": r.estimated,
+        "flipped": r.oriented.as_ref().map(|o| o.flipped),
+        "parts": r.oriented.as_ref().map(|o| o.components.iter().map(|c| serde_json::json!({
+            "points": c.points,
+            "sign_confidence": c.confidence,
+            "reversed": c.reversed,
+        })).collect::<Vec<_>>()),
+    })
+}
+
 /// Runs the command.
 pub fn run(args: &Args) -> CliResult {
     let orient = parse_orient(&args.orient)?;
     let cloud = read_points(&args.points)?;
     let (normals, report) = estimate(&args.points, &cloud, args.k, orient)?;
     write_points(&args.out, &cloud.with_normals(normals)?)?;
+    if args.json {
+        let json = serde_json::json!({
+            "points": args.points,
+            "count": cloud.len(),
+            "k": args.k,
+            "normals": report_json(&report),
+            "out": args.out,
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+        return Ok(());
+    }
     println!(
         "{}: {} points, {} -> {}",
         args.points.display(),

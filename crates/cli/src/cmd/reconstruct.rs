@@ -30,6 +30,9 @@ pub struct Args {
     pub points: PathBuf,
     /// The output mesh.
     pub out: PathBuf,
+    /// Print the summary (normals, depth, iso, memory, topology, time) as one JSON object.
+    #[arg(long)]
+    pub json: bool,
     /// Maximum octree depth (1..=16).
     #[arg(long, default_value_t = 8)]
     pub depth: u32,
@@ -131,6 +134,27 @@ pub fn run(args: &Args) -> CliResult {
     bar.inc(1);
     bar.finish_and_clear();
     let topo = mesh.topology();
+    if args.json {
+        let json = serde_json::json!({
+            "points": args.points,
+            "count": cloud.len(),
+            "normals": super::normals::report_json(&report),
+            "notes": rec.notes,
+            "depth": rec.depth,
+            "depth_asked": args.depth,
+            "iso": rec.iso,
+            "memory_estimate_bytes": rec.memory_estimate,
+            "vertices": mesh.n_vertices(),
+            "faces": mesh.n_faces(),
+            "closed": topo.is_closed(),
+            "edge_manifold": topo.is_edge_manifold(),
+            "genus": topo.genus(),
+            "out": args.out,
+            "seconds": t0.elapsed().as_secs_f64(),
+        });
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+        return Ok(());
+    }
     println!("{}: {} points, {}", args.points.display(), cloud.len(), describe(&report));
     for note in &rec.notes {
         println!("note: {note}");

@@ -24,6 +24,9 @@ use crate::error::{CliError, CliResult};
 pub struct Args {
     #[command(subcommand)]
     command: SdfCommand,
+    /// Print the summary of the subcommand as one JSON object.
+    #[arg(long, global = true)]
+    json: bool,
 }
 
 #[derive(clap::Subcommand)]
@@ -166,20 +169,29 @@ fn sdf_err(path: &Path) -> impl FnOnce(NeuralSdfError) -> CliError {
 /// Runs the command.
 pub fn run(args: &Args) -> CliResult {
     match &args.command {
-        SdfCommand::Train(a) => run_train(a),
-        SdfCommand::Mesh(a) => run_mesh(a),
-        SdfCommand::Interpolate(a) => run_interpolate(a),
-        SdfCommand::Path(a) => run_path(a),
+        SdfCommand::Train(a) => run_train(a, args.json),
+        SdfCommand::Mesh(a) => run_mesh(a, args.json),
+        SdfCommand::Interpolate(a) => run_interpolate(a, args.json),
+        SdfCommand::Path(a) => run_path(a, args.json),
     }
 }
 
-fn run_train(a: &TrainArgs) -> CliResult {
+/// Prints `value` as the command's one JSON summary.
+fn print_json(value: &serde_json::Value) -> CliResult {
+    println!("{}", serde_json::to_string_pretty(value).map_err(CliError::json)?);
+    Ok(())
+}
+
+fn run_train(a: &TrainArgs, json: bool) -> CliResult {
     let mut meshes = Vec::with_capacity(a.meshes.len());
     let mut names = Vec::with_capacity(a.meshes.len());
     for p in &a.meshes {
         let m = io::read(p)?;
         if !m.topology().is_closed() {
-            println!("{}: not closed; signs from the generalized winding number", p.display());
+            eprintln!(
+                "meridian: warning: {}: not closed; signs from the generalized winding number",
+                p.display()
+            );
         }
         meshes.push(m);
         names.push(
@@ -209,7 +221,7 @@ fn run_train(a: &TrainArgs) -> CliResult {
     arch.validate().map_err(sdf_err(first))?;
     tp.validate().map_err(sdf_err(first))?;
     let data = data::build(&meshes, &names, &dp, 100_000_000).map_err(sdf_err(first))?;
-    for s in &data.shapes {
+    for s in data.shapes.iter().filter(|_| !json) {
         println!(
             "{}: {} samples ({} on the surface), sign by {:?}",
             s.name, s.samples, s.surface_samples, s.sign
@@ -229,6 +241,15 @@ fn run_train(a: &TrainArgs) -> CliResult {
     let last = losses.last().copied();
     model.settings.losses = losses;
     model.save(&a.out).map_err(sdf_err(&a.out))?;
+    if json {
+        return print_json(&serde_json::json!({
+            "meshes": a.meshes,
+            "shapes": data.shapes,
+            "epochs": a.epochs,
+            "final_loss": last,
+            "out": a.out,
+        }));
+    }
     match last {
         Some(loss) => println!(
             "trained {} epochs, final loss {loss:.6}; model written to {}",
@@ -253,7 +274,7 @@ fn topology_line(t: &MeshTopology) -> String {
     )
 }
 
-fn run_mesh(a: &MeshArgs) -> CliResult {
+fn run_mesh(a: &MeshArgs, json: bool) -> CliResult {
     let model = load(&a.model)?;
     let z = model.latent(a.shape).map_err(sdf_err(&a.model))?;
     let ex = Extraction { resolution: a.res, ..Extraction::default() };
@@ -265,6 +286,16 @@ fn run_mesh(a: &MeshArgs) -> CliResult {
         mesh
     };
     crate::output::write_mesh(&a.out, &mesh)?;
+    if json {
+        return print_json(&serde_json::json!({
+            "model": a.model,
+            "shape": a.shape,
+            "name": model.shapes[a.shape].name,
+            "resolution": a.res,
+            "topology": topo,
+            "out": a.out,
+        }));
+    }
     println!(
         "shape {} ({}): {}; written to {}",
         a.shape,
@@ -283,7 +314,7 @@ fn write_text(path: PathBuf, text: &str) -> CliResult {
     std::fs::write(&path, text).map_err(CliError::io(path))
 }
 
-fn run_interpolate(a: &InterpolateArgs) -> CliResult {
+fn run_interpolate(a: &InterpolateArgs, json: bool) -> CliResult {
     let model = load(&a.model)?;
     let za = model.latent(a.from).map_err(sdf_err(&a.model))?;
     let zb = model.latent(a.to).map_err(sdf_err(&a.model))?;
@@ -297,11 +328,16 @@ fn run_interpolate(a: &InterpolateArgs) -> CliResult {
     }
     let table = it.table();
     write_text(a.out.join("genus.txt"), &table)?;
-    let json = serde_json::to_string_pretty(&serde_json::json!({
+    let summary = serde_json::json!({
         "from": a.from, "to": a.to, "steps": it.steps, "genus_changes": it.genus_changes(),
-    }))
-    .map_err(CliError::json)?;
-    write_text(a.out.join("genus.json"), &json)?;
+    });
+    write_text(
+        a.out.join("genus.json"),
+        &serde_json::to_string_pretty(&summary).map_err(CliError::json)?,
+    )?;
+    if json {
+        return print_json(&summary);
+    }
     println!(
         "{} -> {} in {} steps ({}³):\n{table}",
         model.shapes[a.from].name, model.shapes[a.to].name, a.steps, a.res
@@ -315,7 +351,7 @@ fn run_interpolate(a: &InterpolateArgs) -> CliResult {
     Ok(())
 }
 
-fn run_path(a: &PathArgs) -> CliResult {
+fn run_path(a: &PathArgs, json: bool) -> CliResult {
     if !a.keep_genus {
         return Err(CliError::Usage(
             "sdf path: only genus-keeping paths are searched: pass --keep-genus".into(),
@@ -345,6 +381,9 @@ fn run_path(a: &PathArgs) -> CliResult {
             crate::output::write_mesh(&a.out.join(format!("step-{i:02}.obj")), &m)?;
         }
     }
+    if json {
+        return print_json(&serde_json::to_value(&path).map_err(CliError::json)?);
+    }
     let genus = path.target.genus.map_or_else(|| "-".to_string(), |g| g.to_string());
     if path.found {
         println!(
@@ -371,14 +410,22 @@ fn run_path(a: &PathArgs) -> CliResult {
 pub fn demo_step() -> CliResult<meridian_neural_sdf::interpolate::Interpolation> {
     use meridian_neural_sdf::testing::{DemoParams, run};
     let p = DemoParams::default();
-    println!(
+    super::demo::say!(
         "\n== neural SDF (torus + cup, latent {}, {}x{} network, {} epochs) ==",
-        p.architecture.latent_dim, p.architecture.layers, p.architecture.hidden, p.train.epochs
+        p.architecture.latent_dim,
+        p.architecture.layers,
+        p.architecture.hidden,
+        p.train.epochs
     );
     let r = run(&p).map_err(CliError::demo("neural-sdf"))?;
-    println!("trained in {:.1} s, loss {:.4} -> {:.4}", r.train_seconds, r.loss.0, r.loss.1);
+    super::demo::say!(
+        "trained in {:.1} s, loss {:.4} -> {:.4}",
+        r.train_seconds,
+        r.loss.0,
+        r.loss.1
+    );
     for s in &r.shapes {
-        println!(
+        super::demo::say!(
             "{:<6} {} samples, Chamfer {:.2e}, {}",
             s.name,
             s.samples,
@@ -386,13 +433,13 @@ pub fn demo_step() -> CliResult<meridian_neural_sdf::interpolate::Interpolation>
             topology_line(&s.topology)
         );
     }
-    println!(
+    super::demo::say!(
         "straight interpolation torus -> cup ({}³):\n{}",
         p.resolution,
         r.interpolation.table()
     );
     match &r.path {
-        Ok(path) if path.found => println!(
+        Ok(path) if path.found => super::demo::say!(
             "genus-keeping path: {} waypoints, length {:.4} (straight {:.4}), every one of {} steps keeps genus {}",
             path.waypoints.len(),
             path.length,
@@ -400,11 +447,11 @@ pub fn demo_step() -> CliResult<meridian_neural_sdf::interpolate::Interpolation>
             path.steps.len(),
             path.target.genus.map_or_else(|| "-".to_string(), |g| g.to_string())
         ),
-        Ok(path) => println!(
+        Ok(path) => super::demo::say!(
             "no genus-keeping path found ({})",
             path.reason.as_deref().unwrap_or("unknown")
         ),
-        Err(e) => println!("no genus-keeping path searched: {e}"),
+        Err(e) => super::demo::say!("no genus-keeping path searched: {e}"),
     }
     Ok(r.interpolation)
 }

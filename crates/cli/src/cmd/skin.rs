@@ -61,6 +61,9 @@ pub struct Args {
     /// Output mesh (format from the extension).
     #[arg(long)]
     pub out: PathBuf,
+    /// Print the summary (weights, active set, displacement) as one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Reads the pose: `.json` (an array of rows) or text rows.
@@ -100,6 +103,9 @@ pub fn run(args: &Args) -> CliResult {
         )));
     }
     let fail = |e: DeformError| CliError::algorithm(&args.input)(e);
+    // The text lines and the JSON summary, printed at the end as `--json` chooses.
+    let mut lines: Vec<String> = Vec::new();
+    let mut summary = serde_json::Map::new();
     let c = bone_conditions(&mesh, &skeleton, args.bone_tolerance).map_err(fail)?;
     let mut weights: Mat<f64> = match args.weights {
         WeightsArg::Bbw => {
@@ -112,11 +118,19 @@ pub fn run(args: &Args) -> CliResult {
             .map_err(fail)?;
             let worst = r.status.iter().map(|s| s.iterations).max().unwrap_or(0);
             let unconverged = r.status.iter().filter(|s| !s.converged).count();
-            println!(
+            lines.push(format!(
                 "bbw: {} bones, active set: at most {worst} iterations, {unconverged} not \
                  converged, final clamp to [0, 1] {:.1e}",
                 skeleton.n_bones(),
                 r.clamped
+            ));
+            summary.insert(
+                "bbw".into(),
+                serde_json::json!({
+                    "active_set_iterations_max": worst,
+                    "not_converged": unconverged,
+                    "clamped": r.clamped,
+                }),
             );
             r.weights
         }
@@ -132,11 +146,11 @@ pub fn run(args: &Args) -> CliResult {
         .col_iter()
         .flat_map(|c| c.iter().copied().collect::<Vec<_>>())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)));
-    println!(
+    lines.push(format!(
         "{} vertices, {} held by the bones; weights in [{lo:.3e}, {hi:.6}]",
         mesh.n_vertices(),
         c.vertices.len()
-    );
+    ));
     if let Some(path) = &args.weights_out {
         let mut csv = String::new();
         for v in 0..weights.nrows() {
@@ -145,7 +159,7 @@ pub fn run(args: &Args) -> CliResult {
             let _ = writeln!(csv, "{}", row.join(","));
         }
         std::fs::write(path, csv).map_err(CliError::io(path))?;
-        println!("weights written to {}", path.display());
+        lines.push(format!("weights written to {}", path.display()));
     }
     let positions = match args.method {
         BlendArg::Lbs => linear_blend_skinning(mesh.positions(), weights.as_ref(), &pose),
@@ -154,8 +168,31 @@ pub fn run(args: &Args) -> CliResult {
     .map_err(|e| CliError::algorithm(&args.pose)(e))?;
     let moved =
         positions.iter().zip(mesh.positions()).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
-    println!("largest displacement {moved:.6}");
+    lines.push(format!("largest displacement {moved:.6}"));
     io::write(&args.out, &mesh.with_positions(positions)?)?;
-    println!("wrote {}", args.out.display());
+    lines.push(format!("wrote {}", args.out.display()));
+    if args.json {
+        let extra = serde_json::json!({
+            "mesh": args.input,
+            "vertices": mesh.n_vertices(),
+            "bones": skeleton.n_bones(),
+            "held_vertices": c.vertices.len(),
+            "weights": format!("{:?}", args.weights).to_lowercase(),
+            "weight_range": [lo, hi],
+            "weights_out": args.weights_out,
+            "method": format!("{:?}", args.method).to_lowercase(),
+            "largest_displacement": moved,
+            "out": args.out,
+        });
+        if let serde_json::Value::Object(m) = extra {
+            summary.extend(m);
+        }
+        let json = serde_json::Value::Object(summary);
+        println!("{}", serde_json::to_string_pretty(&json).map_err(CliError::json)?);
+    } else {
+        for line in &lines {
+            println!("{line}");
+        }
+    }
     Ok(())
 }
