@@ -26,8 +26,7 @@ pub(crate) fn from_triplets(
     ncols: usize,
     t: &[Triplet<u32, u32, f64>],
 ) -> Result<SparseMatrix> {
-    SparseColMat::try_new_from_triplets(nrows, ncols, t)
-        .map_err(|e| OperatorsError::InvalidArgument(format!("sparse assembly failed: {e:?}")))
+    Ok(SparseColMat::try_new_from_triplets(nrows, ncols, t)?)
 }
 
 /// The exterior derivative on 0-forms, `E × V`.

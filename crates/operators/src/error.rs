@@ -89,9 +89,37 @@ pub enum OperatorsError {
         /// Iterations performed.
         iterations: usize,
     },
-    /// An argument is out of its valid range.
+    /// Arguments that are wrong together (a request the object was not built for, an edge list
+    /// that is not sorted and unique); one bad setting is [`OperatorsError::InvalidParameter`].
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
+    /// A named parameter is out of its valid range (the shape every crate's parameter errors
+    /// share: the parameter's name and what is wrong with its value).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter.
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
+    /// A matrix given to a reusable object (a factorisation to refactor, a free block to gather
+    /// from) has another sparsity pattern than the one the object was built for.
+    #[error(
+        "the matrix does not have the sparsity pattern {what} was built for; build a new one for this pattern"
+    )]
+    PatternMismatch {
+        /// The object ("the solver", "the free block").
+        what: &'static str,
+    },
+    /// Sparse assembly met a triplet outside the matrix (an index past the vertex or element
+    /// count of the operator being built).
+    #[error("sparse assembly met an entry at row {row}, column {col}, outside the matrix")]
+    TripletOutOfBounds {
+        /// Row of the entry.
+        row: usize,
+        /// Column of the entry.
+        col: usize,
+    },
     /// The matrix has more non-zeros than `u32` indices can address.
     #[error("{nnz} non-zeros do not fit in u32 sparse indices")]
     TooLarge {
@@ -104,6 +132,18 @@ pub enum OperatorsError {
     /// A mesh-level error.
     #[error(transparent)]
     Mesh(#[from] MeshError),
+}
+
+impl From<faer::sparse::CreationError> for OperatorsError {
+    /// Sparse assembly from triplets: an index past the matrix size, or faer's resource error.
+    fn from(e: faer::sparse::CreationError) -> Self {
+        match e {
+            faer::sparse::CreationError::Generic(e) => Self::Resource(e),
+            faer::sparse::CreationError::OutOfBounds { row, col } => {
+                Self::TripletOutOfBounds { row, col }
+            }
+        }
+    }
 }
 
 impl From<faer::sparse::FaerError> for OperatorsError {

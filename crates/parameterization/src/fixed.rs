@@ -282,9 +282,8 @@ fn mean_value_solve(
         x[(v as usize, 1)] = q[1];
     }
     if m > 0 {
-        let a = SparseMatrix::try_new_from_triplets(m, m, &t).map_err(|e| {
-            meridian_operators::OperatorsError::InvalidArgument(format!("assembly failed: {e:?}"))
-        })?;
+        let a = SparseMatrix::try_new_from_triplets(m, m, &t)
+            .map_err(meridian_operators::OperatorsError::from)?;
         let lu = LuSolver::new(&a)?;
         let sol = lu.solve(rhs.as_ref())?;
         for (r, &v) in free.iter().enumerate() {

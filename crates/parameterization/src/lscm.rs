@@ -46,9 +46,8 @@ pub fn conformal_energy(mesh: &TriMesh) -> Result<SparseMatrix> {
         t.push(Triplet::new(v as u32, v as u32, d));
         t.push(Triplet::new((v + n) as u32, (v + n) as u32, d));
     }
-    SparseMatrix::try_new_from_triplets(2 * n, 2 * n, &t).map_err(|e| {
-        OperatorsError::InvalidArgument(format!("conformal energy assembly failed: {e:?}")).into()
-    })
+    SparseMatrix::try_new_from_triplets(2 * n, 2 * n, &t)
+        .map_err(|e| OperatorsError::from(e).into())
 }
 
 /// Two boundary vertices per component, far apart: the boundary vertex farthest from the loop's

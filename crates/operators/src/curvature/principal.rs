@@ -79,13 +79,16 @@ struct Fit {
 /// ```
 ///
 /// # Errors
-/// [`OperatorsError::InvalidArgument`] when `rings` is 0.
+/// [`OperatorsError::InvalidParameter`] when `rings` is 0.
 pub fn principal_curvatures(
     mesh: &TriMesh,
     params: &PrincipalParams,
 ) -> Result<PrincipalCurvatures> {
     if params.rings == 0 {
-        return Err(OperatorsError::InvalidArgument("principal curvatures need rings >= 1".into()));
+        return Err(OperatorsError::InvalidParameter {
+            name: "rings",
+            reason: "principal curvatures need rings >= 1".into(),
+        });
     }
     let nb = mesh.vertex_neighbours();
     let (off, adj) = (nb.offsets(), nb.neighbours());

@@ -83,7 +83,7 @@ pub fn crouzeix_raviart_mass(mesh: &TriMesh) -> Vec<f64> {
 /// facet–vertex incidence divided by the degrees); its transpose when `transposed`.
 ///
 /// # Errors
-/// [`crate::OperatorsError::InvalidArgument`] if assembly fails (it does not for a valid mesh).
+/// [`crate::OperatorsError::Resource`] if assembly runs out of memory.
 pub fn edge_midpoint_average(mesh: &TriMesh, transposed: bool) -> Result<SparseMatrix> {
     let ev = mesh.edges().vertices();
     let mut t = Vec::with_capacity(2 * ev.len());

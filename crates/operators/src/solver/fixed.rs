@@ -100,7 +100,7 @@ impl<T: Scalar> FixedSystem<T> {
     /// New values on the pattern `a` was analysed with: a numeric refactorisation only.
     ///
     /// # Errors
-    /// [`OperatorsError::InvalidArgument`] for another pattern, [`OperatorsError::NonFinite`],
+    /// [`OperatorsError::PatternMismatch`] for another pattern, [`OperatorsError::NonFinite`],
     /// [`OperatorsError::NotPositiveDefinite`]. After an error the system must be refactored
     /// before the next solve.
     pub fn refactor(&mut self, a: &SparseColMat<u32, T>) -> Result<()> {
@@ -333,7 +333,7 @@ mod tests {
             &(0..10u32).map(|i| Triplet::new(i, i, 1.0)).collect::<Vec<_>>(),
         )
         .unwrap();
-        assert!(matches!(s.refactor(&other), Err(OperatorsError::InvalidArgument(_))));
+        assert!(matches!(s.refactor(&other), Err(OperatorsError::PatternMismatch { .. })));
         // Every row fixed: the solution is the fixed values.
         let all = FixedSystem::new(&a, &(0..10).collect::<Vec<u32>>()).unwrap();
         let y = Mat::<f64>::from_fn(10, 1, |i, _| i as f64);

@@ -185,8 +185,8 @@ impl FreeBlock {
     /// [`FreeBlock::from_pattern`] and a matrix with that pattern.
     ///
     /// # Errors
-    /// [`OperatorsError::InvalidArgument`] for a block built from a mesh or a matrix with
-    /// another pattern.
+    /// [`OperatorsError::InvalidArgument`] for a block built from a mesh,
+    /// [`OperatorsError::PatternMismatch`] for a matrix with another pattern.
     pub fn gather<T: Copy>(&self, a: &SparseColMat<u32, T>) -> Result<Vec<T>> {
         let positions = self.source_of(a)?;
         let vals = a.val();
@@ -206,9 +206,7 @@ impl FreeBlock {
             || s.col_ptr() != original.col_ptr()
             || s.row_idx() != original.row_idx()
         {
-            return Err(OperatorsError::InvalidArgument(
-                "the matrix does not have the pattern the free block was built from".into(),
-            ));
+            return Err(OperatorsError::PatternMismatch { what: "the free block" });
         }
         Ok(positions)
     }

@@ -207,9 +207,7 @@ impl MinQuadWithFixed {
                     t.push(Triplet::new(r, c, *e.val));
                     t.push(Triplet::new(c, r, *e.val));
                 }
-                let kkt = SparseMatrix::try_new_from_triplets(nu + m, nu + m, &t).map_err(|e| {
-                    OperatorsError::InvalidArgument(format!("KKT assembly failed: {e:?}"))
-                })?;
+                let kkt = SparseMatrix::try_new_from_triplets(nu + m, nu + m, &t)?;
                 KktFactor::Lu(Box::new(LuSolver::new(&kkt)?))
             }
         };

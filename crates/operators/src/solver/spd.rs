@@ -308,7 +308,7 @@ impl<T: Scalar> SpdSolver<T> {
     /// Factors `a` with an existing analysis of its pattern.
     ///
     /// # Errors
-    /// As [`SpdSolver::new`], plus [`OperatorsError::InvalidArgument`] when the pattern differs.
+    /// As [`SpdSolver::new`], plus [`OperatorsError::PatternMismatch`] when the pattern differs.
     pub fn with_symbolic(symbolic: &SpdSymbolic, a: &SparseColMat<u32, T>) -> Result<Self> {
         let mut solver = Self::unfactored(symbolic)?;
         solver.refactor(a)?;
@@ -348,15 +348,13 @@ impl<T: Scalar> SpdSolver<T> {
     /// buffer (no symbolic work, no allocation).
     ///
     /// # Errors
-    /// [`OperatorsError::InvalidArgument`] when the pattern differs from the analysed one;
+    /// [`OperatorsError::PatternMismatch`] when the pattern differs from the analysed one;
     /// [`OperatorsError::NotPositiveDefinite`]; [`OperatorsError::NonFinite`]. After an error
     /// the solver must be refactored before the next solve.
     pub fn refactor(&mut self, a: &SparseColMat<u32, T>) -> Result<()> {
         check_square(a)?;
         if !self.symbolic.matches(a) {
-            return Err(OperatorsError::InvalidArgument(
-                "refactor needs the pattern the solver was analysed with".into(),
-            ));
+            return Err(OperatorsError::PatternMismatch { what: "the solver" });
         }
         self.factor_checked(a.val())
     }

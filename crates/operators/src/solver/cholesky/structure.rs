@@ -17,7 +17,9 @@ impl SupernodalNumeric {
         factor_len: usize,
     ) -> Result<Structure<'a, T>> {
         let SymbolicCholeskyRaw::Supernodal(sym) = symbolic.raw() else {
-            return Err(OperatorsError::InvalidArgument("simplicial analysis".into()));
+            return Err(OperatorsError::InvalidArgument(
+                "the numeric factor needs a supernodal analysis, not a simplicial one".into(),
+            ));
         };
         check_length("factor values", self.len_val, factor_len)?;
         check_length("factor size", self.n, sym.nrows())?;
