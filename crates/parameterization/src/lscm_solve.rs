@@ -8,11 +8,10 @@
 //! edges), so the fill-reducing analysis runs on the `n`-vertex graph, and the complex factor
 //! costs about half the flops of the interleaved real `2n` one.
 
-use faer::linalg::cholesky::llt::factor::LltError;
-use faer::linalg::solvers::Solve;
-use faer::{Mat, MatMut, Side, c64};
+use faer::{Mat, MatMut, c64};
 use meridian_mesh_core::TriMesh;
 use meridian_operators::OperatorsError;
+use meridian_operators::dense::DenseCholesky;
 use meridian_operators::laplacian::{Degenerate, edge_cotan_weights};
 use meridian_operators::solver::{FreeBlock, SpdSolver, SpdSymbolic};
 
@@ -213,10 +212,11 @@ impl Split<'_> {
                     sc[(i, inv[lw as usize] as usize - start)].im += imaginary(v, e as usize);
                 }
             }
-            let llt = sc.llt(Side::Lower).map_err(|e| match e {
-                LltError::NonPositivePivot { index } => {
-                    OperatorsError::NotPositiveDefinite { pivot: start + index }
+            let llt = DenseCholesky::new(sc.as_ref()).map_err(|e| match e {
+                OperatorsError::NotPositiveDefinite { pivot } => {
+                    OperatorsError::NotPositiveDefinite { pivot: start + pivot }
                 }
+                e => e,
             })?;
             Some(llt)
         } else {
@@ -228,7 +228,7 @@ impl Split<'_> {
         solver.solve_in_place_with_schur(x.as_mut(), t, |mut w| {
             if let Some(llt) = &schur {
                 let wc = Mat::<c64>::from_fn(t, 1, |i, _| c64::new(w[(i, 0)], w[(i, 1)]));
-                let y = llt.solve(&wc);
+                let y = llt.solve(wc.as_ref())?;
                 for i in 0..t {
                     w[(i, 0)] = y[(i, 0)].re;
                     w[(i, 1)] = y[(i, 0)].im;

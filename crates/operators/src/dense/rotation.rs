@@ -1,4 +1,4 @@
-//! Small dense linear algebra: the closest rotation to a 3 × 3 matrix (ARAP local steps, ICP).
+//! The closest rotation to a 3 × 3 matrix (ARAP local steps, ICP).
 
 use meridian_mesh_core::nalgebra::{Matrix3, Rotation3};
 
