@@ -1,0 +1,37 @@
+//! The one error type of `meridian-remeshing`.
+
+use meridian_mesh_core::MeshError;
+
+/// Everything that can go wrong while decimating, refining, remeshing or filling holes.
+///
+/// Messages are lowercase and say what to change, so that the CLI can print them as one line.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RemeshError {
+    /// Building, reading or validating a mesh failed.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// A named parameter is out of its valid range (the shape every crate's parameter errors
+    /// share: the parameter's name and what is wrong with its value).
+    #[error("invalid parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter (a field of a `…Params`, or a command-line option).
+        name: &'static str,
+        /// What is wrong and what would be accepted.
+        reason: String,
+    },
+    /// An array has the wrong length (every crate names this condition
+    /// `LengthMismatch { what, expected, got }`).
+    #[error("`{what}` has {got} entries, expected {expected}")]
+    LengthMismatch {
+        /// Which array.
+        what: &'static str,
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        got: usize,
+    },
+}
+
+/// `Result` with [`RemeshError`].
+pub type Result<T> = std::result::Result<T, RemeshError>;

@@ -1,0 +1,9 @@
+//! # meridian-remeshing
+//!
+//! Making a mesh smaller, its triangles better and its holes closed: quadric-error decimation
+//! (Garland & Heckbert 1997), progressive meshes (Hoppe 1996), isotropic remeshing (Botsch &
+//! Kobbelt 2004) and hole filling (Liepa 2003).
+
+pub mod error;
+
+pub use error::{RemeshError, Result};
