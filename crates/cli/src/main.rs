@@ -75,6 +75,10 @@ enum Command {
     Transform(cmd::transform::Args),
     /// Draw a mesh to a PNG: plain, by values or curvature with isolines, or a UV checkerboard.
     Render(cmd::render::Args),
+    /// Isotropic remeshing to a target edge length or face count, keeping creases and boundaries.
+    Remesh(cmd::remesh::Args),
+    /// Close the holes of a mesh (boundary loops up to --max-edges): triangulate, refine, fair.
+    FillHoles(cmd::fill_holes::Args),
 }
 
 fn main() {
@@ -102,6 +106,8 @@ fn main() {
         Command::Skin(args) => cmd::skin::run(&args),
         Command::Transform(args) => cmd::transform::run(&args),
         Command::Render(args) => cmd::render::run(&args),
+        Command::Remesh(args) => cmd::remesh::run(&args),
+        Command::FillHoles(args) => cmd::fill_holes::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

@@ -4,6 +4,13 @@
 //! (Garland & Heckbert 1997), progressive meshes (Hoppe 1996), isotropic remeshing (Botsch &
 //! Kobbelt 2004) and hole filling (Liepa 2003).
 
+pub(crate) mod editable;
 pub mod error;
+pub mod holes;
+pub mod isotropic;
+pub mod report;
 
 pub use error::{RemeshError, Result};
+pub use holes::{FillParams, Filled, fill_holes};
+pub use isotropic::{IsotropicParams, Remeshed, Target, isotropic_remesh};
+pub use report::QualityReport;
