@@ -75,6 +75,10 @@ enum Command {
     Transform(cmd::transform::Args),
     /// Draw a mesh to a PNG: plain, by values or curvature with isolines, or a UV checkerboard.
     Render(cmd::render::Args),
+    /// Decimate a mesh (quadric error, keeping boundaries and UV seams); optionally write a progressive mesh.
+    Simplify(cmd::simplify::Args),
+    /// Extract a level of a progressive mesh (from `simplify --progressive`) at a face count.
+    Refine(cmd::refine::Args),
 }
 
 fn main() {
@@ -102,6 +106,8 @@ fn main() {
         Command::Skin(args) => cmd::skin::run(&args),
         Command::Transform(args) => cmd::transform::run(&args),
         Command::Render(args) => cmd::render::run(&args),
+        Command::Simplify(args) => cmd::simplify::run(&args),
+        Command::Refine(args) => cmd::refine::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");

@@ -1,5 +1,6 @@
 //! The one error type of `meridian-remeshing`.
 
+use meridian_fairing::FairingError;
 use meridian_mesh_core::MeshError;
 
 /// Everything that can go wrong while decimating, refining, remeshing or filling holes.
@@ -31,6 +32,22 @@ pub enum RemeshError {
         /// Actual length.
         got: usize,
     },
+    /// The operation edits half-edge connectivity, which needs every vertex's faces to form one
+    /// fan; these vertices join several (pinched vertices).
+    #[error(
+        "the mesh has {count} non-manifold (pinched) vertex(es), the first is vertex {first}; \
+         duplicate each such vertex per fan of faces, or remove the \
+         faces meeting there, before remeshing"
+    )]
+    NonManifoldVertices {
+        /// Number of pinched vertices.
+        count: usize,
+        /// The lowest one.
+        first: u32,
+    },
+    /// Fairing a hole patch failed (the fairing crate's error).
+    #[error("fairing the hole patches failed: {0}")]
+    Fairing(#[from] FairingError),
 }
 
 /// `Result` with [`RemeshError`].

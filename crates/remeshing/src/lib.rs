@@ -4,6 +4,12 @@
 //! (Garland & Heckbert 1997), progressive meshes (Hoppe 1996), isotropic remeshing (Botsch &
 //! Kobbelt 2004) and hole filling (Liepa 2003).
 
+pub mod decimate;
 pub mod error;
+pub mod progressive;
+pub mod report;
 
+pub use decimate::{DecimateParams, Decimated, DecimationReport, decimate, decimate_seamed};
 pub use error::{RemeshError, Result};
+pub use progressive::ProgressiveMesh;
+pub use report::QualityReport;
