@@ -79,6 +79,10 @@ enum Command {
     Remesh(cmd::remesh::Args),
     /// Close the holes of a mesh (boundary loops up to --max-edges): triangulate, refine, fair.
     FillHoles(cmd::fill_holes::Args),
+    /// Decimate a mesh (quadric error, keeping boundaries and UV seams); optionally write a progressive mesh.
+    Simplify(cmd::simplify::Args),
+    /// Extract a level of a progressive mesh (from `simplify --progressive`) at a face count.
+    Refine(cmd::refine::Args),
 }
 
 fn main() {
@@ -108,6 +112,8 @@ fn main() {
         Command::Render(args) => cmd::render::run(&args),
         Command::Remesh(args) => cmd::remesh::run(&args),
         Command::FillHoles(args) => cmd::fill_holes::run(&args),
+        Command::Simplify(args) => cmd::simplify::run(&args),
+        Command::Refine(args) => cmd::refine::run(&args),
     };
     if let Err(e) = result {
         eprintln!("meridian: {e}");
