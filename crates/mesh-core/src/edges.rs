@@ -56,28 +56,36 @@ impl Edges {
 
         let mut vertices = Vec::with_capacity(keys.len() / 2 + 1);
         let mut offsets = Vec::with_capacity(keys.len() / 2 + 2);
-        let mut incident = Vec::with_capacity(keys.len());
-        let mut incident_corner = Vec::with_capacity(keys.len());
+        // Entry i of `incident` (and of `incident_corner`) is key i in the sorted order, so both
+        // are written in place through zipped slices (no capacity or bounds checks per corner).
+        let mut incident = vec![0u32; keys.len()];
+        let mut incident_corner = vec![0u8; keys.len()];
         let mut face_edges = vec![[0u32; 3]; faces.len()];
         for lo in 0..n {
-            let bucket = &mut keys[start[lo] as usize..start[lo + 1] as usize];
+            let (begin, end) = (start[lo] as usize, start[lo + 1] as usize);
+            let bucket = &mut keys[begin..end];
             // Placed in corner order, so a bucket is often sorted already.
             if !bucket.is_sorted() {
                 bucket.sort_unstable();
             }
             let mut last = u32::MAX;
-            for &key in bucket.iter() {
+            for (i, ((&key, f_out), k_out)) in bucket
+                .iter()
+                .zip(&mut incident[begin..end])
+                .zip(&mut incident_corner[begin..end])
+                .enumerate()
+            {
                 let (hi, corner) = ((key >> 32) as u32, key as u32 as usize);
                 if hi != last {
-                    offsets.push(incident.len() as u32);
+                    offsets.push((begin + i) as u32);
                     vertices.push([lo as u32, hi]);
                     last = hi;
                 }
                 let e = (vertices.len() - 1) as u32;
                 let (f, k) = (corner / 3, corner % 3);
                 face_edges[f][k] = e;
-                incident.push(f as u32);
-                incident_corner.push(k as u8);
+                *f_out = f as u32;
+                *k_out = k as u8;
             }
         }
         offsets.push(incident.len() as u32);

@@ -66,7 +66,9 @@ pub fn run(args: &Args) -> CliResult {
     let interpolation = super::sdf::demo_step()?;
     let reconstruction = reconstruction_step()?;
     deformation_step(&args.out)?;
-    let (md, html) = super::demo_report::write_report(&args.out, &reconstruction, &interpolation)?;
+    let remeshing = remeshing_step(&args.out)?;
+    let (md, html) =
+        super::demo_report::write_report(&args.out, &reconstruction, &interpolation, &remeshing)?;
     if args.json {
         let pictures = args.out.join("pictures");
         let mut names: Vec<String> = std::fs::read_dir(&pictures)
@@ -328,4 +330,37 @@ fn deformation_step(out: &Path) -> CliResult {
         io::write(&path, &bar.with_positions(r.positions)?)?;
     }
     Ok(())
+}
+
+/// Step 8: decimation, isotropic remeshing and hole filling of built-in shapes (see
+/// `demo_remeshing`); each output is written beside the report.
+fn remeshing_step(out: &Path) -> CliResult<Vec<super::demo_remeshing::Pair>> {
+    say!("\n== remeshing (torus to 10%, thin torus remeshed, sphere with two holes filled) ==");
+    say!(
+        "{:<20} {:>7} {:>7} {:>10} {:>10} {:>10}  {}",
+        "operation",
+        "faces",
+        "after",
+        "min angle",
+        "after",
+        "Hausdorff",
+        "note"
+    );
+    let pairs = super::demo_remeshing::remeshing_demo()?;
+    for p in &pairs {
+        let q = &p.quality;
+        say!(
+            "{:<20} {:>7} {:>7} {:>9.1}° {:>9.1}° {:>10.2e}  {}",
+            p.name,
+            q.faces_before,
+            q.faces_after,
+            q.min_angle_before,
+            q.min_angle,
+            q.hausdorff,
+            p.note
+        );
+        let name: String = p.name.chars().filter(|c| c.is_alphanumeric()).collect();
+        io::write(out.join(format!("remeshing-{name}.obj")), &p.after)?;
+    }
+    Ok(pairs)
 }

@@ -136,6 +136,7 @@ pub fn write_report(
     dir: &Path,
     reconstruction: &(TriMesh, TriMesh),
     interpolation: &meridian_neural_sdf::interpolate::Interpolation,
+    remeshing: &[super::demo_remeshing::Pair],
 ) -> CliResult<(PathBuf, PathBuf)> {
     let mut r = Report::new(dir)?;
     shapes_section(&mut r)?;
@@ -147,6 +148,7 @@ pub fn write_report(
     reconstruction_section(&mut r, reconstruction)?;
     latent_section(&mut r, interpolation)?;
     deformation_section(&mut r)?;
+    remeshing_section(&mut r, remeshing)?;
     r.write()
 }
 
@@ -488,6 +490,47 @@ fn deformation_section(r: &mut Report) -> CliResult {
         meshes.iter().map(|m| draw(m, Paint::Plain, &p)).collect::<CliResult<Vec<_>>>()?;
     cells.iter_mut().zip(&names).for_each(|(c, n)| stamp(c, n));
     r.picture("deformation", &names.join(" | "), &cells, 3)?;
+    r.numbers(&numbers);
+    Ok(())
+}
+
+fn remeshing_section(r: &mut Report, pairs: &[super::demo_remeshing::Pair]) -> CliResult {
+    r.section("Remeshing (decimation, isotropic remeshing, hole filling)");
+    let mut cells = Vec::new();
+    let mut numbers =
+        String::from("operation             faces  after  min angle  after  Hausdorff\n");
+    for pair in pairs {
+        // Each pair in its own frame, seen from where its change shows: the holes face +z, -x.
+        let view = if pair.name.contains("holes") {
+            Vector3::new(-0.8, 0.3, 0.6)
+        } else {
+            Vector3::new(0.3, 0.5, 1.0)
+        };
+        let p = RenderParams {
+            frame: frame([&pair.before, &pair.after]),
+            edges: Edges::All,
+            shading: Shading::Flat,
+            ..params(view)
+        };
+        for (mesh, when) in [(&pair.before, "before"), (&pair.after, "after")] {
+            let mut cell = draw(mesh, Paint::Plain, &p)?;
+            stamp(&mut cell, &format!("{} {when}: {} faces", pair.name, mesh.n_faces()));
+            cells.push(cell);
+        }
+        let q = &pair.quality;
+        let _ = writeln!(
+            numbers,
+            "{:<20} {:>6} {:>6} {:>9.1}° {:>5.1}° {:>10.2e}  {}",
+            pair.name,
+            q.faces_before,
+            q.faces_after,
+            q.min_angle_before,
+            q.min_angle,
+            q.hausdorff,
+            pair.note
+        );
+    }
+    r.picture("remeshing", "each operation's input and output, side by side", &cells, 2)?;
     r.numbers(&numbers);
     Ok(())
 }

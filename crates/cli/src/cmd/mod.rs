@@ -4,6 +4,7 @@ pub mod convert;
 pub mod curvature;
 pub mod deform;
 pub mod demo;
+pub mod demo_remeshing;
 pub mod demo_report;
 pub mod distance;
 pub mod fair;

@@ -114,7 +114,7 @@ pub(crate) fn extract(grid: &Grid, values: &[f64], iso: f64, method: Method) -> 
             reason: format!("iso-value {iso} is not finite"),
         });
     }
-    if let Some(index) = values.par_iter().position_first(|v| !v.is_finite()) {
+    if let Some(index) = first_non_finite(values) {
         return Err(MeshError::NonFiniteValue { index });
     }
     let [nx, ny, nz] = grid.dims();
@@ -178,6 +178,18 @@ pub(crate) fn extract(grid: &Grid, values: &[f64], iso: f64, method: Method) -> 
         return Err(MeshError::Empty { what: "the level set does not cross the grid" });
     }
     TriMesh::new(positions, faces)
+}
+
+/// Index of the first NaN or infinite value. Chunks are tested with a branch-free fold (it
+/// vectorises) and only a chunk that has one is searched: a per-element `position_first` over
+/// rayon was half of a 256³ extraction's time.
+fn first_non_finite(values: &[f64]) -> Option<usize> {
+    const CHUNK: usize = 1 << 14;
+    let chunk = values
+        .par_chunks(CHUNK)
+        .position_first(|c| c.iter().fold(false, |bad, v| bad | !v.is_finite()))?;
+    let start = chunk * CHUNK;
+    values[start..].iter().position(|v| !v.is_finite()).map(|i| start + i)
 }
 
 /// Row flag: the row's signs differ.

@@ -153,6 +153,15 @@ fn bad_input() -> Result<()> {
     assert!(matches!(marching_cubes(&g, &v, 0.0), Err(MeshError::NonFiniteValue { index: 5 })));
     assert!(matches!(marching_tetrahedra(&g, &[1.0; 64], 0.0), Err(MeshError::Empty { .. })));
     assert!(marching_cubes(&g, &[1.0; 64], f64::NAN).is_err());
+    // The first bad value is named across the check's chunks (of 2¹⁴ values).
+    let big = Grid::new(o, Vector3::repeat(1.0), [50, 50, 40])?;
+    let mut v = vec![1.0; big.len()];
+    v[90_000] = f64::NAN;
+    v[70_001] = f64::NEG_INFINITY;
+    assert!(matches!(
+        marching_cubes(&big, &v, 0.0),
+        Err(MeshError::NonFiniteValue { index: 70_001 })
+    ));
     Ok(())
 }
 

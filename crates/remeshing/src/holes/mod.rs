@@ -203,9 +203,9 @@ fn repeated(vertices: &[u32], seen: &mut [bool]) -> Option<u32> {
     found
 }
 
-/// Split–flip–relax rounds of a patch's refinement (each halves its longest edges, so 2¹⁶ is
-/// more than any hole of a few thousand edges needs).
-const PATCH_ROUNDS: usize = 16;
+/// Split–flip–relax rounds of a patch's refinement (each splits every long edge once, so 2³²
+/// is more than any hole of a few thousand edges needs).
+const PATCH_ROUNDS: usize = 32;
 
 /// Bytes per face of a patch being refined (the editable mesh and the relaxation buffers).
 const PATCH_BYTES_PER_FACE: usize = 192;

@@ -28,18 +28,26 @@ const SPLIT_SWEEPS: usize = 10;
 /// how thin they are, not with the area; on a hole patch of a 512-edge loop that ran out of
 /// memory. The cap bounds the work whatever the shapes; the flips between passes repair them.
 pub(crate) fn split_long_edges(mesh: &mut EditMesh, hi: f64, max_edges: usize) -> usize {
-    split_edges(mesh, hi, true, max_edges)
+    split_edges(mesh, hi, true, max_edges, SPLIT_SWEEPS)
 }
 
-/// [`split_long_edges`] for the edges that are not locked (a hole patch's interior).
+/// One sweep of [`split_long_edges`] over the edges that are not locked (a hole patch's
+/// interior): the patch's refinement flips and relaxes between sweeps, which keeps the splits
+/// from cutting slivers.
 pub(crate) fn split_unlocked_edges(mesh: &mut EditMesh, hi: f64, max_edges: usize) -> usize {
-    split_edges(mesh, hi, false, max_edges)
+    split_edges(mesh, hi, false, max_edges, 1)
 }
 
-fn split_edges(mesh: &mut EditMesh, hi: f64, locked_too: bool, max_edges: usize) -> usize {
+fn split_edges(
+    mesh: &mut EditMesh,
+    hi: f64,
+    locked_too: bool,
+    max_edges: usize,
+    sweeps: usize,
+) -> usize {
     let hi2 = hi * hi;
     let mut splits = 0;
-    for _ in 0..SPLIT_SWEEPS {
+    for _ in 0..sweeps {
         let before = splits;
         let n = mesh.n_edge_slots() as u32;
         for e in 0..n {
