@@ -24,7 +24,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Decimate, recording the collapses as vertex splits.
     let params = DecimateParams::to_faces(target);
     let (pm, out) = ProgressiveMesh::build_seamed(&mesh, &params)?;
-    let q = out.quality.expect("measured by default");
+    let q =
+        out.quality.ok_or("the decimation measured nothing (DecimateParams::measure is off)")?;
     println!("{n} faces -> {} ({} collapses)", q.faces_after, out.report.collapses);
     println!(
         "Hausdorff {:.2e}, mean distance {:.2e}, min angle {:.1}° (input {:.1}°)",
