@@ -26,6 +26,8 @@ pub const AREAS: &[&str] = &[
     "inside",
     "registration",
     "deformation",
+    "remeshing_dec",
+    "remeshing_fill",
 ];
 
 /// Options of `cargo xtask refs`.

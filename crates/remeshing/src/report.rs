@@ -1,10 +1,9 @@
 //! What a remeshing operation did: faces before and after, triangle angles, distances to the
 //! input.
 
-use meridian_fairing::quality::triangle_quality;
+use meridian_fairing::quality::{sampled_distances, triangle_quality};
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::geometry::corner_angles;
-use meridian_mesh_core::nalgebra::Point3;
 use meridian_mesh_core::spatial::MeshBvh;
 
 use crate::error::Result;
@@ -25,12 +24,13 @@ pub struct QualityReport {
     /// Share (0–1) of the input's triangles with an angle under 10°.
     pub share_below_10_before: f64,
     /// Symmetric Hausdorff distance between output and input, sampled both ways at every
-    /// vertex and face centroid through the BVH's closest points (a lower bound, tight for
-    /// meshes of similar density).
+    /// vertex and at `k²` points per face through the BVH's closest points (a lower bound,
+    /// tight for meshes of similar density).
     pub hausdorff: f64,
-    /// Symmetric mean distance: the average of the two one-sided means over those samples.
-    /// Vertices alone would not do: remeshing projects every output vertex onto the input, so
-    /// their distance is zero while the faces between them cut chords through the surface.
+    /// Symmetric mean distance: the average of the two one-sided, area-weighted means over
+    /// the faces' sample points ([`sampled_distances`]). Vertices alone would not do:
+    /// remeshing projects every output vertex onto the input, so their distance is zero while
+    /// the faces between them cut chords through the surface.
     pub mean_distance: f64,
     /// Symmetric RMS distance over the same samples.
     pub rms_distance: f64,
@@ -39,7 +39,8 @@ pub struct QualityReport {
 }
 
 impl QualityReport {
-    /// Measures `output` against `input`.
+    /// Measures `output` against `input`, sampling each face at its centroid
+    /// ([`QualityReport::measure_with`] with `k = 1`).
     ///
     /// ```
     /// let s = meridian_mesh_core::shapes::icosphere(2)?;
@@ -53,11 +54,18 @@ impl QualityReport {
     /// # Errors
     /// Those of the closest-point queries (none for valid meshes).
     pub fn measure(input: &TriMesh, output: &TriMesh) -> Result<Self> {
-        let (to_in, to_out) = (one_sided(output, input)?, one_sided(input, output)?);
-        let mean = |d: &[f64], f: fn(f64) -> f64| {
-            d.iter().map(|&x| f(x)).sum::<f64>() / d.len().max(1) as f64
-        };
-        let max = |d: &[f64]| d.iter().copied().fold(0.0, f64::max);
+        Self::measure_with(input, output, 1)
+    }
+
+    /// Measures `output` against `input` with `k²` distance samples per face (the centroids of
+    /// its regular `k`-subdivision; `k = 4` is what `cargo xtask validate` compares with the
+    /// peers).
+    ///
+    /// # Errors
+    /// Those of the closest-point queries (none for valid meshes).
+    pub fn measure_with(input: &TriMesh, output: &TriMesh, k: usize) -> Result<Self> {
+        let to_in = sampled_distances(output, &MeshBvh::new(input), k)?;
+        let to_out = sampled_distances(input, &MeshBvh::new(output), k)?;
         let q = triangle_quality(output);
         Ok(Self {
             faces_before: input.n_faces(),
@@ -66,9 +74,9 @@ impl QualityReport {
             share_below_10: share_below(output, 10.0),
             min_angle_before: triangle_quality(input).min_angle,
             share_below_10_before: share_below(input, 10.0),
-            hausdorff: max(&to_in).max(max(&to_out)),
-            mean_distance: 0.5 * (mean(&to_in, |x| x) + mean(&to_out, |x| x)),
-            rms_distance: (0.5 * (mean(&to_in, |x| x * x) + mean(&to_out, |x| x * x))).sqrt(),
+            hausdorff: to_in.max.max(to_out.max),
+            mean_distance: 0.5 * (to_in.mean + to_out.mean),
+            rms_distance: (0.5 * (to_in.rms.powi(2) + to_out.rms.powi(2))).sqrt(),
             degenerate: q.degenerate,
         })
     }
@@ -79,29 +87,4 @@ pub fn share_below(mesh: &TriMesh, degrees: f64) -> f64 {
     let t = degrees.to_radians();
     let bad = corner_angles(mesh).iter().filter(|a| a.iter().any(|&x| x < t)).count();
     bad as f64 / mesh.n_faces().max(1) as f64
-}
-
-/// Distances from the referenced vertices and the face centroids of `from` to the surface of
-/// `to`, in vertex-then-face order (so sums over them are deterministic).
-fn one_sided(from: &TriMesh, to: &TriMesh) -> Result<Vec<f64>> {
-    let p = from.positions();
-    let mut used = vec![false; p.len()];
-    for f in from.faces() {
-        for &v in f {
-            used[v as usize] = true;
-        }
-    }
-    let samples: Vec<Point3<f64>> = (0..p.len())
-        .filter(|&v| used[v])
-        .map(|v| p[v])
-        .chain(from.faces().iter().map(|&[a, b, c]| {
-            Point3::from((p[a as usize].coords + p[b as usize].coords + p[c as usize].coords) / 3.0)
-        }))
-        .collect();
-    Ok(MeshBvh::new(to)
-        .closest_points(&samples, None)?
-        .iter()
-        .flatten() // no limit: every query has a closest point
-        .map(|c| c.distance_squared.sqrt())
-        .collect())
 }

@@ -288,6 +288,25 @@ pub const CASES: &[Case] = &[
         ours: Some(super::inside::rays_vote_1m),
         peers: &[super::inside::TRIMESH_CONTAINS],
     },
+    Case {
+        name: "decimate_1m",
+        what: "quadric edge-collapse decimation to 10% of the faces (107,474), optimal placement, quality measurement off",
+        input: Input::Ply1M,
+        ours: Some(super::remeshing::decimate_1m),
+        peers: &[
+            super::remeshing::O3D_DECIMATE,
+            super::remeshing::IGL_QSLIM,
+            super::remeshing::IGL_DECIMATE,
+            super::remeshing::PML_DECIMATE,
+        ],
+    },
+    Case {
+        name: "remesh_armadillo",
+        what: "isotropic remeshing, target edge 1% of the bounding-box diagonal, 10 iterations, 30° features, quality measurement off",
+        input: Input::Dev("armadillo.obj"),
+        ours: Some(super::remeshing::remesh_armadillo),
+        peers: &[super::remeshing::PML_REMESH],
+    },
 ];
 
 const HEAT_SPSOLVE: Peer =

@@ -16,6 +16,7 @@ pub mod param;
 mod plots;
 pub mod record;
 pub mod registration;
+pub mod remeshing;
 mod report;
 pub mod spatial;
 
@@ -212,7 +213,7 @@ fn input_label(input: &Path, data: &data::BenchData) -> String {
 
 fn versions(py: &Path) -> String {
     let out = Command::new(py)
-        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian', 'open3d-cpu', 'potpourri3d', 'pygeodesic']))"])
+        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian', 'open3d-cpu', 'potpourri3d', 'pygeodesic', 'pymeshlab']))"])
         .output();
     out.map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned()).unwrap_or_default()
 }

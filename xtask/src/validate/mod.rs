@@ -20,6 +20,7 @@ mod operators;
 mod param;
 pub mod reference;
 mod registration;
+mod remeshing;
 pub mod report;
 pub mod spatial;
 
@@ -50,6 +51,7 @@ pub const AREAS: &[(&str, AreaFn)] = &[
     ("inside", inside::validate),
     ("registration", registration::validate),
     ("deformation", deformation::validate),
+    ("remeshing", remeshing::validate),
 ];
 
 /// One mesh under validation: Meridian's mesh and its references.
@@ -153,6 +155,17 @@ impl Ctx {
         match case.refs.quantities.get(name) {
             Some(Quantity::Array { values }) => Ok(values.clone()),
             other => anyhow::bail!("{name}: expected a small array, found {other:?}"),
+        }
+    }
+
+    /// A scalar or count of the dumps that an area reads to build a derived comparison (marked
+    /// as seen); `None` when absent or when the peer had no answer.
+    pub fn reference_value(&mut self, case: &MeshCase, name: &str) -> Option<f64> {
+        self.seen.insert((case.name.clone(), name.to_owned()));
+        match case.refs.quantities.get(name)? {
+            Quantity::Scalar { value } => Some(*value),
+            Quantity::Count { value } => value.map(|v| v as f64),
+            _ => None,
         }
     }
 

@@ -52,7 +52,7 @@ pub fn remeshing_demo() -> CliResult<Vec<Pair>> {
         name: "isotropic remeshing",
         before: thin,
         after: r.mesh,
-        quality: r.report,
+        quality: r.quality.ok_or_else(|| CliError::Usage("remeshing measured nothing".into()))?,
         note: format!("edge length {:.3}", r.edge_length),
     };
 

@@ -53,10 +53,11 @@ pub fn run(args: &Args) -> CliResult {
         }
     };
     let mesh = io::read(&args.input)?;
-    let params = IsotropicParams { target, iterations: args.iterations, feature_angle };
+    let params =
+        IsotropicParams { target, iterations: args.iterations, feature_angle, measure: true };
     let out = isotropic_remesh(&mesh, &params).map_err(CliError::algorithm(&args.input))?;
     io::write(&args.out, &out.mesh)?;
-    let r = &out.report;
+    let r = out.quality.as_ref().ok_or_else(|| CliError::Usage("no quality measured".into()))?;
     if args.json {
         let json = serde_json::json!({
             "input": args.input,

@@ -6,5 +6,7 @@ mod grid;
 mod triangles;
 
 pub use analytic::{AnalyticSurface, analytic_distances};
-pub use distance::{Distances, surface_distances, vertex_distances};
+pub use distance::{
+    Distances, SampledDistances, sampled_distances, surface_distances, vertex_distances,
+};
 pub use triangles::{TriangleQuality, triangle_quality, volume};

@@ -3,13 +3,13 @@
 //! applied collapses from which the output mesh and the progressive mesh are numbered.
 
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
 use super::DecimateParams;
+use super::heap::QuadHeap;
 use super::quadric::Quadric;
 use super::wedges::{Pairs, Wedges};
 
@@ -56,7 +56,7 @@ impl PartialOrd for Entry {
     }
 }
 impl Ord for Entry {
-    /// Reversed so that `BinaryHeap` pops the cheapest collapse; equal costs go to the lower
+    /// Reversed so that the max-heap pops the cheapest collapse; equal costs go to the lower
     /// (kept, removed) pair, so the order is total and the run deterministic.
     fn cmp(&self, o: &Self) -> Ordering {
         o.cost.total_cmp(&self.cost).then_with(|| o.u.cmp(&self.u)).then_with(|| o.v.cmp(&self.v))
@@ -77,7 +77,7 @@ pub(crate) struct Engine<'p> {
     pub wedges: Option<Wedges>,
     boundary: Vec<bool>,
     stamps: Vec<u32>,
-    heap: BinaryHeap<Entry>,
+    heap: QuadHeap<Entry>,
     pub n_faces: usize,
     /// Largest RMS plane distance `√(Q(p)/w)` of an applied collapse.
     pub max_error: f64,
@@ -90,10 +90,10 @@ pub(crate) struct Engine<'p> {
     pub moved: Vec<u32>,
     record: bool,
     // Scratch buffers, reused by every candidate so that the loop does not allocate.
-    scratch_u: Vec<u32>,
-    scratch_v: Vec<u32>,
-    scratch_a: Vec<u32>,
     scratch_moved: Vec<u32>,
+    /// Per vertex: the stamp of the last link-condition check that marked it.
+    marks: Vec<u32>,
+    mark_stamp: u32,
 }
 
 /// A collapse that passed the attribute pairing, with its cost and new position.
@@ -191,17 +191,16 @@ impl<'p> Engine<'p> {
             wedges,
             boundary,
             stamps: vec![0; mesh.n_vertices()],
-            heap: BinaryHeap::new(),
+            heap: QuadHeap::default(),
             n_faces,
             max_error: 0.0,
             collapses: Vec::new(),
             moved: Vec::new(),
             merges: Vec::new(),
             record,
-            scratch_u: Vec::new(),
-            scratch_v: Vec::new(),
-            scratch_a: Vec::new(),
             scratch_moved: Vec::new(),
+            marks: vec![u32::MAX; mesh.n_vertices()],
+            mark_stamp: 0,
         };
         let entries: Vec<Entry> = edges
             .vertices()
@@ -209,7 +208,7 @@ impl<'p> Engine<'p> {
             .map_init(Vec::new, |scratch, &[a, b]| engine.entry(a, b, scratch))
             .flatten_iter()
             .collect();
-        engine.heap = BinaryHeap::from(entries);
+        engine.heap = QuadHeap::from_vec(entries);
         engine
     }
 
@@ -366,16 +365,6 @@ impl<'p> Engine<'p> {
         }
     }
 
-    /// Sorted distinct neighbours of `v` into `out`.
-    fn neighbours(faces: &[[u32; 3]], vertex_faces: &[Vec<u32>], v: u32, out: &mut Vec<u32>) {
-        out.clear();
-        for &f in &vertex_faces[v as usize] {
-            out.extend(faces[f as usize].iter().copied().filter(|&w| w != v));
-        }
-        out.sort_unstable();
-        out.dedup();
-    }
-
     /// The faces on edge `uv` when collapsing it to `p` keeps the mesh manifold, unflipped and
     /// free of slivers; `None` otherwise.
     fn check(&mut self, u: u32, v: u32, p: &Point3<f64>) -> Option<[u32; 2]> {
@@ -402,28 +391,40 @@ impl<'p> Engine<'p> {
             return None;
         }
         // Link condition (Dey et al.): the common neighbours of u and v are exactly the
-        // vertices opposite the edge.
-        let mut nu = std::mem::take(&mut self.scratch_u);
-        let mut nv = std::mem::take(&mut self.scratch_v);
-        let mut na = std::mem::take(&mut self.scratch_a);
-        Self::neighbours(&self.faces, &self.vertex_faces, u, &mut nu);
-        Self::neighbours(&self.faces, &self.vertex_faces, v, &mut nv);
-        let common = count_common(&nu, &nv);
-        let mut ok = common == n_shared;
-        // Each opposite vertex loses a neighbour: it must keep a proper fan (three neighbours
-        // inside, two on the boundary), which also refuses collapsing a tetrahedron flat.
-        for &a in &opposite[..n_shared] {
-            if ok {
-                Self::neighbours(&self.faces, &self.vertex_faces, a, &mut na);
-                let min = if self.boundary[a as usize] { 3 } else { 4 };
-                ok = na.len() >= min;
+        // vertices opposite the edge. Marks instead of sorted neighbour lists: u's neighbours
+        // get `s`, and each common one found around v is counted once by moving it to `s + 1`.
+        let s = self.mark_stamp;
+        self.mark_stamp = self.mark_stamp.wrapping_add(2);
+        if self.mark_stamp < s {
+            self.marks.fill(u32::MAX);
+            return self.check(u, v, p);
+        }
+        for &f in &self.vertex_faces[u as usize] {
+            for w in self.faces[f as usize] {
+                self.marks[w as usize] = s;
             }
         }
-        self.scratch_u = nu;
-        self.scratch_v = nv;
-        self.scratch_a = na;
-        if !ok {
+        let mut common = 0;
+        for &f in &self.vertex_faces[v as usize] {
+            for w in self.faces[f as usize] {
+                if w != u && w != v && self.marks[w as usize] == s {
+                    self.marks[w as usize] = s + 1;
+                    common += 1;
+                }
+            }
+        }
+        if common != n_shared {
             return None;
+        }
+        // Each opposite vertex loses a neighbour: it must keep a proper fan (three neighbours
+        // inside, two on the boundary), which also refuses collapsing a tetrahedron flat. Around
+        // a manifold vertex the neighbours are its faces, one more on the boundary.
+        for &a in &opposite[..n_shared] {
+            let boundary = self.boundary[a as usize];
+            let neighbours = self.vertex_faces[a as usize].len() + usize::from(boundary);
+            if neighbours < if boundary { 3 } else { 4 } {
+                return None;
+            }
         }
         // Geometry of the faces that stay: no flip, no new sliver.
         let min_q = self.params.min_quality;
@@ -494,21 +495,4 @@ impl<'p> Engine<'p> {
         self.vertex_alive[v as usize] = false;
         self.stamps[u as usize] = self.stamps[u as usize].wrapping_add(1);
     }
-}
-
-/// Number of values two sorted slices share.
-fn count_common(a: &[u32], b: &[u32]) -> usize {
-    let (mut i, mut j, mut n) = (0, 0, 0);
-    while i < a.len() && j < b.len() {
-        match a[i].cmp(&b[j]) {
-            Ordering::Less => i += 1,
-            Ordering::Greater => j += 1,
-            Ordering::Equal => {
-                n += 1;
-                i += 1;
-                j += 1;
-            }
-        }
-    }
-    n
 }

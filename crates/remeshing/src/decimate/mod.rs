@@ -22,6 +22,7 @@
 //! interpolated along every collapsed edge.
 
 mod engine;
+mod heap;
 mod quadric;
 mod wedges;
 
@@ -57,7 +58,7 @@ pub struct DecimateParams {
     /// triangle) drop below this and below its value before (default 0.05; 0 disables).
     pub min_quality: f64,
     /// Measure the output against the input ([`Decimated::quality`]; default on): two BVHs
-    /// and a closest-point query per vertex.
+    /// and a closest-point query per vertex and face centroid, both ways.
     pub measure: bool,
 }
 

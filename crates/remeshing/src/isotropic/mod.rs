@@ -17,7 +17,8 @@
 //! let sphere = meridian_mesh_core::shapes::icosphere(3)?;
 //! let out = isotropic_remesh(&sphere, &IsotropicParams::new(Target::EdgeLength(0.2)))?;
 //! assert!(out.mesh.topology().is_closed() && out.mesh.topology().is_manifold());
-//! assert!(out.report.min_angle > 20.0 && out.report.faces_after < out.report.faces_before);
+//! let q = out.quality.expect("measured by default");
+//! assert!(q.min_angle > 20.0 && q.faces_after < q.faces_before);
 //! # Ok::<(), meridian_remeshing::RemeshError>(())
 //! ```
 
@@ -53,12 +54,15 @@ pub struct IsotropicParams {
     /// Edges whose faces' normals differ by more than this many degrees are kept as features
     /// (PyMeshLab's `featuredeg` default, 30°); `None` locks only the boundary.
     pub feature_angle: Option<f64>,
+    /// Measure the output against the input ([`Remeshed::quality`]; default on): two BVHs and
+    /// a closest-point query per vertex and face centroid, both ways.
+    pub measure: bool,
 }
 
 impl IsotropicParams {
-    /// 10 iterations, 30° features.
+    /// 10 iterations, 30° features, measured.
     pub fn new(target: Target) -> Self {
-        Self { target, iterations: 10, feature_angle: Some(30.0) }
+        Self { target, iterations: 10, feature_angle: Some(30.0), measure: true }
     }
 }
 
@@ -71,8 +75,8 @@ pub struct Remeshed {
     pub edge_length: f64,
     /// Locked (feature and boundary) edges of the input.
     pub feature_edges: usize,
-    /// Faces, angles and distances to the input.
-    pub report: QualityReport,
+    /// Faces, angles and distances to the input (with [`IsotropicParams::measure`]).
+    pub quality: Option<QualityReport>,
 }
 
 /// Bytes per face of the editable mesh and its passes (three half-edges of five `u32`s, a lock
@@ -139,8 +143,8 @@ pub fn isotropic_remesh(mesh: &TriMesh, params: &IsotropicParams) -> Result<Reme
         passes::project(&mut edit, &reference, &mut work)?;
     }
     let out = edit.to_trimesh(false)?;
-    let report = QualityReport::measure(mesh, &out)?;
-    Ok(Remeshed { mesh: out, edge_length: length, feature_edges, report })
+    let quality = if params.measure { Some(QualityReport::measure(mesh, &out)?) } else { None };
+    Ok(Remeshed { mesh: out, edge_length: length, feature_edges, quality })
 }
 
 /// The edge length of `target` on a surface of `area`.

@@ -72,11 +72,22 @@ fn split_edges(
 }
 
 /// May vertex `v` move along `h` (one of its edges)? Free vertices (no locked edge) may; a
-/// vertex on a feature line (exactly two locked edges) only along that line; corners and the
-/// ends of creases never.
+/// vertex on a feature line (exactly two locked edges) only along that line; the ends of a
+/// lone locked edge along it; corners and the ends of longer creases never.
+///
+/// Why lone edges: on a scanned surface the dihedral threshold also marks noise, single edges
+/// at the input's resolution with both ends "corners". Pinned, they kept input-sized edges
+/// inside a mesh of the target size and made slivers (armadillo at 1% of the diagonal: 4,406
+/// locked edges, 3% of the output triangles under 10°). A lone locked edge shorter than the
+/// target cannot be a feature at that size; collapsing it to its midpoint frees its vertex.
+/// Longer fragments shrink to lone edges as their interior vertices collapse along them.
 fn movable_along(mesh: &EditMesh, v: u32, h: u32) -> bool {
     match mesh.locked_valence(v) {
         0 => true,
+        1 => {
+            let other = if mesh.from(h) == v { mesh.to(h) } else { mesh.from(h) };
+            mesh.is_locked(h >> 1) && mesh.locked_valence(other) == 1
+        }
         2 => mesh.is_locked(h >> 1),
         _ => false,
     }
@@ -278,4 +289,42 @@ pub(crate) fn project(mesh: &mut EditMesh, reference: &MeshBvh, work: &mut Work)
 fn live_vertices(mesh: &EditMesh, out: &mut Vec<u32>) {
     out.clear();
     out.extend((0..mesh.n_vertex_slots() as u32).filter(|&v| mesh.vertex_alive(v)));
+}
+
+#[cfg(test)]
+mod tests {
+    use meridian_mesh_core::shapes;
+
+    use super::*;
+
+    fn locked_edges(m: &EditMesh) -> usize {
+        (0..m.n_edge_slots() as u32).filter(|&e| m.edge_alive(e) && m.is_locked(e)).count()
+    }
+
+    #[test]
+    fn a_lone_locked_edge_collapses_and_a_two_edge_crease_keeps_its_ends() {
+        let s = shapes::icosphere(3).unwrap();
+        // Every edge is shorter than 0.2: a collapse pass at lo = 1 tries them all.
+        let (lo, hi) = (1.0, 10.0);
+        let mut lone = EditMesh::new(&s, |e| e == 0).unwrap();
+        assert_eq!(locked_edges(&lone), 1);
+        collapse_short_edges(&mut lone, lo, hi);
+        assert_eq!(locked_edges(&lone), 0, "the lone locked edge stayed");
+
+        let ends = s.edges().vertices();
+        let [a, b] = ends[0];
+        let e1 = (1..ends.len())
+            .find(|&e| ends[e].contains(&b) && !ends[e].contains(&a))
+            .expect("b has other edges");
+        let c = if ends[e1][0] == b { ends[e1][1] } else { ends[e1][0] };
+        // Shorter than lo: each of its edges (about 0.17), not the two together.
+        let crease_lo = 0.2;
+        let mut crease = EditMesh::new(&s, |e| e == 0 || e == e1).unwrap();
+        let (pa, pc) = (crease.pos[a as usize], crease.pos[c as usize]);
+        collapse_short_edges(&mut crease, crease_lo, hi);
+        assert!(crease.vertex_alive(a) && crease.vertex_alive(c), "a crease end was removed");
+        assert_eq!((crease.pos[a as usize], crease.pos[c as usize]), (pa, pc), "an end moved");
+        // The interior vertex went into an end: one locked edge from a to c is left.
+        assert_eq!(locked_edges(&crease), 1);
+    }
 }

@@ -30,7 +30,7 @@ fn a_sphere_gets_the_target_edge_length_and_good_angles() {
     for p in out.mesh.positions() {
         assert!((p.coords.norm() - 1.0).abs() < 2e-3);
     }
-    let r = out.report;
+    let r = out.quality.expect("measured");
     assert!(r.min_angle > 20.0, "min angle {}", r.min_angle);
     assert_eq!(r.share_below_10, 0.0);
     // The vertices sit on the input, the faces between them cut chords: the face-centroid
@@ -86,7 +86,8 @@ fn cube_creases_and_corners_are_kept() {
     };
     let (before, after) = (crease_length(&c), crease_length(&out.mesh));
     assert!((before - after).abs() < 1e-9 * before, "crease length {before} → {after}");
-    assert!(out.report.hausdorff < 0.01, "{:?}", out.report);
+    let q = out.quality.expect("measured");
+    assert!(q.hausdorff < 0.01, "{q:?}");
 }
 
 #[test]
