@@ -49,6 +49,9 @@ import refs_common as rc
 
 DEFORMATION_MESHES = {"camelhead", "armadillo", "cylinder_32x8"}
 BBW_MESHES = {"camelhead", "cylinder_32x8"}
+# Biharmonic coordinates: libigl's biharmonic_coordinates takes triangles only in 2D (tetrahedra
+# in 3D), so they are compared on a flat disk, through its xy coordinates.
+BIHCOORD_MESHES = {"disk_8x32"}
 ARAP_ITERATIONS = 10
 END_FRACTION = 0.04
 BEND_ANGLE = 0.5
@@ -196,9 +199,28 @@ def skinning(d, V, F):
     d.per_element("lbs_positions", U, peer="igl.lbs_matrix(V, W) @ T, W a smoothstep along the longest axis")
 
 
+def biharmonic_coordinates(d, V, F):
+    """igl.biharmonic_coordinates (k = 2) of a flat mesh in its xy plane: one region handle (the
+    seven vertices nearest the centroid) and four point handles (the vertices extreme along -x,
+    +x, -y, +y), in that order; columns: the region's x, y, 1, then one per point."""
+    c = V.mean(axis=0)
+    region = np.argsort(np.linalg.norm(V - c, axis=1), kind="stable")[:7]
+    points = np.array([V[:, 0].argmin(), V[:, 0].argmax(), V[:, 1].argmin(), V[:, 1].argmax()])
+    d.small_array("bihcoord_region", region, peer="numpy: the 7 vertices nearest the centroid")
+    d.small_array("bihcoord_points", points, peer="numpy: the vertices extreme along -x, +x, -y, +y")
+    S = [[int(v) for v in region]] + [[int(v)] for v in points]
+    W = igl.biharmonic_coordinates(np.ascontiguousarray(V[:, :2]), F, S, 2)
+    d.per_element("bihcoord_weights_k2", W, peer="igl.biharmonic_coordinates(V[:, :2], F, S, 2)")
+
+
 def deformation(mesh, out):
     V, F = np.asarray(mesh.V, dtype=np.float64), mesh.F.astype(np.int64)
     d = rc.Dump("deformation", mesh, out)
+    if mesh.name in BIHCOORD_MESHES:
+        biharmonic_coordinates(d, V, F)
+    if mesh.name not in DEFORMATION_MESHES:
+        d.close()
+        return
     b, targets = handles_and_targets(V)
     d.small_array("deform_handles", b, peer="numpy: lowest and highest 4% along the longest axis")
     d.small_array("deform_targets", targets, peer="numpy: the high end rotated 0.5 rad and shifted")
@@ -232,7 +254,8 @@ def deformation(mesh, out):
 
 
 def main():
-    rc.run("deformation", deformation, ["libigl", "numpy", "scipy"], only=DEFORMATION_MESHES)
+    rc.run("deformation", deformation, ["libigl", "numpy", "scipy"],
+           only=DEFORMATION_MESHES | BIHCOORD_MESHES)
 
 
 if __name__ == "__main__":

@@ -4,15 +4,17 @@
 //! handles and their targets come from the dump, so both sides solve the same problem.
 //! Skinning (on the meshes whose dump has `bbw_handles`): bounded biharmonic weights against
 //! `igl.bbw`, their bounds and partition of unity, and linear blend skinning against
-//! `igl.lbs_matrix`.
+//! `igl.lbs_matrix`. Biharmonic coordinates (on the meshes whose dump has `bihcoord_region`:
+//! a flat disk, as libigl takes triangles only in 2D) against `igl.biharmonic_coordinates`.
 
 use anyhow::{Result, bail};
 use faer::Mat;
+use meridian_deformation::biharmonic_coordinates::BiharmonicCoordinates;
 use meridian_deformation::harmonic::k_harmonic_matrix;
 use meridian_deformation::skinning::{
     BbwParams, BoneTransform, bounded_biharmonic_weights, linear_blend_skinning, normalize_rows,
 };
-use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams};
+use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams, Unhandled};
 use meridian_mesh_core::nalgebra::Matrix3;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_operators::mass::MassKind;
@@ -54,8 +56,15 @@ const BBW_BOUNDS: Tol = Tol::abs(1e-12);
 /// Linear blend skinning is a weighted sum of affine maps: rounding only (the 1e-10).
 const LBS: Tol = Tol::rel(1e-10);
 
+/// Biharmonic coordinates against `igl.biharmonic_coordinates`: the same sparse energy and
+/// one dense solve per side (the module docs of `biharmonic_coordinates` measured 9.3e-14).
+const BIHCOORD: Tol = Tol::abs(1e-10);
+
 /// Compares the deformation quantities on one mesh.
 pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
+    if case.refs.quantities.contains_key("bihcoord_region") {
+        biharmonic_coordinates(ctx, case)?;
+    }
     if !case.refs.quantities.contains_key("deform_handles") {
         return Ok(());
     }
@@ -99,6 +108,27 @@ pub fn validate(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
     if case.refs.quantities.contains_key("bbw_handles") {
         skinning(ctx, case)?;
     }
+    Ok(())
+}
+
+/// The region's x, y, 1 columns and the point columns, in libigl's order (its 2D region
+/// handles have three columns; ours have four, x, y, z, 1, and z is zero on a flat mesh).
+fn biharmonic_coordinates(ctx: &mut Ctx, case: &MeshCase) -> Result<()> {
+    let index = |x: &f64| *x as u32;
+    let region: Vec<u32> = ctx.small_array(case, "bihcoord_region")?.iter().map(index).collect();
+    let points: Vec<u32> = ctx.small_array(case, "bihcoord_points")?.iter().map(index).collect();
+    let handles: Vec<Vec<u32>> =
+        std::iter::once(region).chain(points.iter().map(|&p| vec![p])).collect();
+    let bc = BiharmonicCoordinates::new(&case.mesh, &handles, 2, Unhandled::Error)?;
+    let w = bc.weights();
+    let r = bc.columns(0);
+    let columns: Vec<usize> = [r.start, r.start + 1, r.end - 1]
+        .into_iter()
+        .chain((1..handles.len()).map(|h| bc.columns(h).start))
+        .collect();
+    let flat: Vec<f64> =
+        (0..w.nrows()).flat_map(|v| columns.iter().map(move |&c| w[(v, c)])).collect();
+    ctx.compare_per_element("bihcoord_weights_k2", case, &Rows(&flat, columns.len()), BIHCOORD);
     Ok(())
 }
 
