@@ -3,6 +3,9 @@
 //! Making a mesh smaller, its triangles better and its holes closed: quadric-error decimation
 //! (Garland & Heckbert 1997), progressive meshes (Hoppe 1996), isotropic remeshing (Botsch &
 //! Kobbelt 2004) and hole filling (Liepa 2003).
+//!
+//! Fixtures (holes punched into a mesh) are in the `testing` module behind the `testing`
+//! feature; they are not part of the library API.
 
 pub mod decimate;
 pub(crate) mod editable;
@@ -11,6 +14,8 @@ pub mod holes;
 pub mod isotropic;
 pub mod progressive;
 pub mod report;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 
 pub use decimate::{DecimateParams, Decimated, DecimationReport, decimate, decimate_seamed};
 pub use error::{RemeshError, Result};

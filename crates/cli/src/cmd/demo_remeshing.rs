@@ -4,6 +4,7 @@
 
 use meridian_mesh_core::nalgebra::Vector3;
 use meridian_mesh_core::{TriMesh, shapes};
+use meridian_remeshing::testing::punch;
 use meridian_remeshing::{
     DecimateParams, FillParams, IsotropicParams, QualityReport, Target, decimate, fill_holes,
     isotropic_remesh,
@@ -72,18 +73,4 @@ pub fn remeshing_demo() -> CliResult<Vec<Pair>> {
         quality: f.report,
     };
     Ok(vec![decimated, remeshed, filled])
-}
-
-/// `mesh` without the faces whose vertices all lie within `radius` of the unit vector `at`.
-fn punch(mesh: &TriMesh, holes: &[(Vector3<f64>, f64)]) -> CliResult<TriMesh> {
-    let p = mesh.positions();
-    let faces = mesh
-        .faces()
-        .iter()
-        .copied()
-        .filter(|f| {
-            !holes.iter().any(|(at, r)| f.iter().all(|&v| (p[v as usize].coords - at).norm() < *r))
-        })
-        .collect();
-    Ok(TriMesh::new(p.to_vec(), faces)?)
 }

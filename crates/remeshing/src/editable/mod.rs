@@ -19,6 +19,11 @@ use crate::error::{RemeshError, Result};
 /// Marks a missing element (a boundary half-edge's face, a deleted vertex's half-edge).
 pub(crate) const NONE: u32 = u32::MAX;
 
+/// Bytes per face of an editable mesh and the passes that refine it (three half-edges of five
+/// `u32`s, a lock flag per edge, a position, a stamp, the smoothing buffers), generously rounded
+/// up: the memory check of isotropic remeshing and of a hole patch's refinement.
+pub(crate) const BYTES_PER_FACE: usize = 192;
+
 /// The mutable half-edge mesh (see the module docs).
 #[derive(Clone, Debug)]
 pub(crate) struct EditMesh {

@@ -32,7 +32,7 @@ use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::memory::MemoryNeed;
 use meridian_mesh_core::nalgebra::Point3;
 
-use crate::editable::EditMesh;
+use crate::editable::{BYTES_PER_FACE, EditMesh};
 use crate::error::{RemeshError, Result};
 use crate::isotropic::passes;
 use crate::report::QualityReport;
@@ -207,9 +207,6 @@ fn repeated(vertices: &[u32], seen: &mut [bool]) -> Option<u32> {
 /// is more than any hole of a few thousand edges needs).
 const PATCH_ROUNDS: usize = 32;
 
-/// Bytes per face of a patch being refined (the editable mesh and the relaxation buffers).
-const PATCH_BYTES_PER_FACE: usize = 192;
-
 /// Refines one patch to the mean edge length at its loop: the patch alone becomes an editable
 /// disk (loop vertices first), its interior edges are split, flipped and relaxed, and its faces
 /// come back in mesh indices with the new vertices appended to `positions`.
@@ -219,13 +216,18 @@ fn refine_patch(
     patch: &[[u32; 3]],
     positions: &mut Vec<Point3<f64>>,
 ) -> Result<(Vec<[u32; 3]>, Vec<u32>)> {
-    let length = surrounding_edge_length(mesh, loop_vertices);
     let n = loop_vertices.len();
-    let mut local = vec![u32::MAX; mesh.n_vertices()];
-    for (i, &v) in loop_vertices.iter().enumerate() {
-        local[v as usize] = i as u32;
-    }
-    let local_faces: Vec<[u32; 3]> = patch.iter().map(|f| f.map(|v| local[v as usize])).collect();
+    // The loop's vertices by mesh index, with their place in the loop (a lookup sized by the
+    // loop, not by the mesh: the patch's faces use loop vertices only).
+    let mut local: Vec<(u32, u32)> =
+        loop_vertices.iter().enumerate().map(|(i, &v)| (v, i as u32)).collect();
+    local.sort_unstable();
+    let sorted: Vec<u32> = local.iter().map(|&(v, _)| v).collect();
+    let length = surrounding_edge_length(mesh, loop_vertices, &sorted);
+    // A vertex off the loop (never made by the triangulation) maps out of range, which
+    // `TriMesh::new` below refuses with a typed error.
+    let place = |v: u32| sorted.binary_search(&v).map_or(u32::MAX, |i| local[i].1);
+    let local_faces: Vec<[u32; 3]> = patch.iter().map(|f| f.map(place)).collect();
     let local_positions: Vec<Point3<f64>> =
         loop_vertices.iter().map(|&v| mesh.positions()[v as usize]).collect();
     let disk = TriMesh::new(local_positions, local_faces)?;
@@ -238,7 +240,7 @@ fn refine_patch(
         format!("refining the patch of a hole of {n} edges"),
         "lower max_edges or fill without refinement",
     )
-    .items(budget as u128, PATCH_BYTES_PER_FACE)
+    .items(budget as u128, BYTES_PER_FACE)
     .check()?;
     let max_edges = (budget * 1.5) as usize;
     let mut edit = EditMesh::new(&disk, |_| false)?;
@@ -270,17 +272,19 @@ fn refine_patch(
     Ok((faces, added))
 }
 
-/// Mean length of the mesh edges at the loop's vertices (the density the patch should match).
-fn surrounding_edge_length(mesh: &TriMesh, loop_vertices: &[u32]) -> f64 {
-    let mut on = vec![false; mesh.n_vertices()];
-    for &v in loop_vertices {
-        on[v as usize] = true;
-    }
+/// Mean length of the mesh edges at the loop's vertices (the density the patch should match),
+/// each edge once. `sorted` is the loop's vertices in increasing order: the work is that of
+/// the loop's neighbourhood, not of the mesh (a scan with thousands of small holes).
+fn surrounding_edge_length(mesh: &TriMesh, loop_vertices: &[u32], sorted: &[u32]) -> f64 {
+    let on_loop = |w: u32| sorted.binary_search(&w).is_ok();
+    let p = mesh.positions();
     let (mut sum, mut count) = (0.0, 0usize);
-    for &[a, b] in mesh.edges().vertices() {
-        if on[a as usize] || on[b as usize] {
-            sum += (mesh.positions()[a as usize] - mesh.positions()[b as usize]).norm();
-            count += 1;
+    for &v in loop_vertices {
+        for &w in mesh.vertex_neighbours().of(v as usize) {
+            if !on_loop(w) || v < w {
+                sum += (p[v as usize] - p[w as usize]).norm();
+                count += 1;
+            }
         }
     }
     sum / count.max(1) as f64

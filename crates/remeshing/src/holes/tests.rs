@@ -3,19 +3,8 @@ use meridian_mesh_core::{MeshError, TriMesh, shapes};
 
 use super::*;
 
-/// `mesh` without the faces whose vertices all lie within `radius` of the unit vector `at`.
 fn punch(mesh: &TriMesh, holes: &[(Vector3<f64>, f64)]) -> TriMesh {
-    let faces = mesh
-        .faces()
-        .iter()
-        .copied()
-        .filter(|f| {
-            !holes.iter().any(|(at, r)| {
-                f.iter().all(|&v| (mesh.positions()[v as usize].coords - at).norm() < *r)
-            })
-        })
-        .collect();
-    TriMesh::new(mesh.positions().to_vec(), faces).unwrap()
+    crate::testing::punch(mesh, holes).unwrap()
 }
 
 fn assert_closed(out: &TriMesh) {

@@ -31,7 +31,7 @@ use meridian_mesh_core::memory::MemoryNeed;
 use meridian_mesh_core::spatial::MeshBvh;
 use meridian_mesh_core::{MeshError, TriMesh};
 
-use crate::editable::EditMesh;
+use crate::editable::{BYTES_PER_FACE, EditMesh};
 use crate::error::{RemeshError, Result};
 use crate::report::QualityReport;
 
@@ -78,10 +78,6 @@ pub struct Remeshed {
     /// Faces, angles and distances to the input (with [`IsotropicParams::measure`]).
     pub quality: Option<QualityReport>,
 }
-
-/// Bytes per face of the editable mesh and its passes (three half-edges of five `u32`s, a lock
-/// flag per edge, a position, a stamp, the smoothing buffers), generously rounded up.
-const BYTES_PER_FACE: usize = 192;
 
 /// Remeshes `mesh` towards equilateral triangles of the target size (see the module docs).
 ///
