@@ -19,8 +19,8 @@ mod terms;
 use faer::Mat;
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{Matrix3, Point3};
-use meridian_operators::laplacian::{Degenerate, corner_cotangents, cotan_laplacian};
-use meridian_operators::solver::MinQuadWithFixed;
+use meridian_operators::laplacian::{Degenerate, corner_cotangents, cotan_laplacian_from_corners};
+use meridian_operators::solver::FixedSystem;
 
 use crate::error::{DeformError, Result};
 use crate::handles::{FixedSet, Unhandled};
@@ -163,7 +163,7 @@ pub struct ArapSolver {
     rest: Vec<Point3<f64>>,
     fixed: FixedSet,
     terms: Terms,
-    solver: MinQuadWithFixed,
+    solver: FixedSystem,
 }
 
 impl std::fmt::Debug for ArapSolver {
@@ -202,8 +202,15 @@ impl ArapSolver {
         }
         let fixed = FixedSet::new(mesh, handles, params.unhandled)?;
         let cot = corner_cotangents(mesh, Degenerate::Error)?;
-        let terms = Terms::new(mesh, params.energy, &cot);
-        let solver = MinQuadWithFixed::new(&negated(&cotan_laplacian(mesh)?), &fixed.known, None)?;
+        // The terms do not need the factorisation: build them while it runs.
+        let (terms, solver) = rayon::join(
+            || Terms::new(mesh, params.energy, &cot),
+            || -> Result<FixedSystem> {
+                let l = negated(&cotan_laplacian_from_corners(mesh, &cot)?);
+                Ok(FixedSystem::new(&l, &fixed.known)?)
+            },
+        );
+        let solver = solver?;
         Ok(Self { params: *params, rest: mesh.positions().to_vec(), fixed, terms, solver })
     }
 
@@ -287,9 +294,8 @@ impl ArapSolver {
         iteration: usize,
     ) -> Result<Vec<Point3<f64>>> {
         let rhs = self.terms.rhs(rot);
-        // MinQuadWithFixed minimises ½ xᵀAx + xᵀb: b = −rhs.
-        let b = Mat::from_fn(rhs.len(), 3, |i, j| -rhs[i][j]);
-        let x = self.solver.solve(b.as_ref(), y.as_ref(), None)?;
+        let b = Mat::from_fn(rhs.len(), 3, |i, j| rhs[i][j]);
+        let x = self.solver.solve(b.as_ref(), y.as_ref())?;
         let out: Vec<Point3<f64>> =
             (0..x.nrows()).map(|i| Point3::new(x[(i, 0)], x[(i, 1)], x[(i, 2)])).collect();
         if !out.iter().all(|p| p.iter().all(|v| v.is_finite())) {

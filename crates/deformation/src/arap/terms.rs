@@ -16,6 +16,8 @@
 //! global step solves `(−L) u = (1/mult) Σ c R_r ε` scattered to `a` (plus) and `b` (minus) —
 //! the system libigl's `arap_rhs` and `arap_precomputation` build.
 
+use std::sync::Mutex;
+
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{Matrix3, Point3, Vector3};
 use meridian_mesh_core::topology::VertexFaces;
@@ -35,6 +37,16 @@ pub(crate) struct Terms {
     pub rest: Vec<[Vector3<f64>; 3]>,
     pub vf: VertexFaces,
     pub n_vertices: usize,
+    /// Buffers of the per-face passes, kept between iterations: on real meshes they are
+    /// megabytes, which a fresh allocation per iteration pays for in page faults.
+    scratch: Mutex<Scratch>,
+}
+
+/// See [`Terms::scratch`].
+#[derive(Default)]
+struct Scratch {
+    blocks: Vec<Block>,
+    rotated: Vec<[Vector3<f64>; 3]>,
 }
 
 /// Corner `k`'s two edges in its face, each with the sign of the vertex in it: the edge opposite
@@ -63,6 +75,7 @@ impl Terms {
             rest,
             vf: mesh.vertex_faces().clone(),
             n_vertices: mesh.n_vertices(),
+            scratch: Mutex::default(),
         }
     }
 
@@ -83,7 +96,9 @@ impl Terms {
         }
     }
 
-    /// Calls `term(f, e)` for every face edge owned by rotation `r`, in a fixed order.
+    /// Calls `term(f, e)` for every face edge owned by rotation `r`, in a fixed order (the
+    /// tests' term-by-term energy).
+    #[cfg(test)]
     fn for_owned(&self, r: usize, mut term: impl FnMut(usize, usize)) {
         match self.energy {
             ArapEnergy::Elements => (0..3).for_each(|e| term(r, e)),
@@ -101,32 +116,69 @@ impl Terms {
         }
     }
 
-    fn deformed(&self, u: &[Point3<f64>], f: usize, e: usize) -> Vector3<f64> {
-        let t = self.faces[f];
-        u[t[(e + 1) % 3] as usize] - u[t[(e + 2) % 3] as usize]
-    }
-
     /// The local step at positions `u`: the best rotation of every owner (closest rotation to
     /// its covariance `Σ c ε' εᵀ`, reflections removed) and the energy with those rotations.
+    ///
+    /// A first pass over the faces sums each block's terms (three position reads per face
+    /// instead of per owned term); the owners then add up their blocks, find the rotation and
+    /// take the energy from the same sums:
+    /// `Σ c ‖ε' − Rε‖² = Σ c (‖ε'‖² + ‖ε‖²) − 2 tr(Rᵀ Σ c ε' εᵀ)`, without a second pass over
+    /// the terms. That difference cancels to about `ε · Σ c (‖ε'‖² + ‖ε‖²)`: an energy below
+    /// [`ROUNDING`] times that sum cannot be told from zero and is reported as 0 (a rigid
+    /// pose), so that a tolerance still stops the iteration there.
     pub fn local(&self, u: &[Point3<f64>]) -> Result<(Vec<Matrix3<f64>>, f64)> {
-        let per: Vec<(Matrix3<f64>, f64)> = (0..self.n_rotations())
+        let per_face = match self.energy {
+            ArapEnergy::Spokes => 3,
+            _ => 1,
+        };
+        // Another thread in `local` (a shared solver): it gets buffers of its own.
+        let mut own = Scratch::default();
+        let mut guard = self.scratch.try_lock().ok();
+        let blocks = &mut guard.as_deref_mut().unwrap_or(&mut own).blocks;
+        blocks.clear();
+        blocks.resize(per_face * self.faces.len(), Block::default());
+        blocks.par_chunks_mut(per_face).enumerate().for_each(|(f, out)| {
+            let (t, w, rest) = (self.faces[f], self.weight[f], &self.rest[f]);
+            let p = |k: usize| u[t[k] as usize];
+            let d = [p(1) - p(2), p(2) - p(0), p(0) - p(1)];
+            let term = |e: usize| Block {
+                cov: d[e] * (w[e] * rest[e]).transpose(),
+                sq: w[e] * (d[e].norm_squared() + rest[e].norm_squared()),
+            };
+            let [a, b, c] = [term(0), term(1), term(2)];
+            match out {
+                // Corner k's block: its two edges, those opposite the other corners.
+                [o0, o1, o2] => (*o0, *o1, *o2) = (b.add(&c), c.add(&a), a.add(&b)),
+                [o] => *o = a.add(&b).add(&c),
+                _ => unreachable!("one or three blocks per face"),
+            }
+        });
+        let per: Vec<(Matrix3<f64>, f64, f64)> = (0..self.n_rotations())
             .into_par_iter()
             .map(|r| {
-                let mut s = Matrix3::zeros();
-                self.for_owned(r, |f, e| {
-                    s += self.deformed(u, f, e) * (self.weight[f][e] * self.rest[f][e]).transpose();
-                });
-                let rot = *closest_rotation(&s)?.matrix();
-                let mut en = 0.0;
-                self.for_owned(r, |f, e| {
-                    en += self.weight[f][e]
-                        * (self.deformed(u, f, e) - rot * self.rest[f][e]).norm_squared();
-                });
-                Ok((rot, en))
+                let sum = match self.energy {
+                    ArapEnergy::Elements => blocks[r],
+                    ArapEnergy::SpokesAndRims => self
+                        .vf
+                        .corners_of(r)
+                        .iter()
+                        .fold(Block::default(), |s, &c| s.add(&blocks[c as usize / 3])),
+                    ArapEnergy::Spokes => self
+                        .vf
+                        .corners_of(r)
+                        .iter()
+                        .fold(Block::default(), |s, &c| s.add(&blocks[c as usize])),
+                };
+                let rot = *closest_rotation(&sum.cov)?.matrix();
+                let en = (sum.sq - 2.0 * rot.component_mul(&sum.cov).sum()).max(0.0);
+                Ok((rot, en, sum.sq))
             })
             .collect::<Result<_>>()?;
         let energies: Vec<f64> = per.iter().map(|p| p.1).collect();
+        let scale: Vec<f64> = per.iter().map(|p| p.2).collect();
         let energy = meridian_mesh_core::par::sum_in_order(&energies);
+        let floor = ROUNDING * meridian_mesh_core::par::sum_in_order(&scale);
+        let energy = if energy <= floor { 0.0 } else { energy };
         Ok((per.into_iter().map(|p| p.0).collect(), energy))
     }
 
@@ -141,8 +193,9 @@ impl Terms {
         let mut en = 0.0;
         for (r, rr) in rot.iter().enumerate() {
             self.for_owned(r, |f, e| {
-                en += self.weight[f][e]
-                    * (self.deformed(u, f, e) - rr * self.rest[f][e]).norm_squared();
+                let t = self.faces[f];
+                let d = u[t[(e + 1) % 3] as usize] - u[t[(e + 2) % 3] as usize];
+                en += self.weight[f][e] * (d - rr * self.rest[f][e]).norm_squared();
             });
         }
         en
@@ -163,6 +216,19 @@ impl Terms {
                 ArapEnergy::Spokes => rot[t[(e + 1) % 3] as usize] + rot[t[(e + 2) % 3] as usize],
             }
         };
+        // Each face edge's rotated, weighted rest vector once, then gathered by the vertices
+        // (the rotations are read per face, not per vertex corner edge).
+        let mut own = Scratch::default();
+        let mut guard = self.scratch.try_lock().ok();
+        let per_face = &mut guard.as_deref_mut().unwrap_or(&mut own).rotated;
+        per_face.clear();
+        per_face.resize(self.faces.len(), [Vector3::zeros(); 3]);
+        per_face.par_iter_mut().enumerate().for_each(|(f, out)| {
+            *out = std::array::from_fn(|e| {
+                summed(f, e) * self.rest[f][e] * (scale * self.weight[f][e])
+            })
+        });
+        let per_face = &per_face[..];
         (0..self.n_vertices)
             .into_par_iter()
             .map(|v| {
@@ -170,11 +236,30 @@ impl Terms {
                 for &c in self.vf.corners_of(v) {
                     let (f, k) = ((c / 3) as usize, (c % 3) as usize);
                     for (e, sign) in corner_edges(k) {
-                        b += summed(f, e) * self.rest[f][e] * (sign * scale * self.weight[f][e]);
+                        b += per_face[f][e] * sign;
                     }
                 }
                 b
             })
             .collect()
+    }
+}
+
+/// Energies below this fraction of their terms' `Σ c (‖ε'‖² + ‖ε‖²)` are rounding (see
+/// [`Terms::local`]).
+const ROUNDING: f64 = 1e-14;
+
+/// The sums of some face edges' terms at the current positions: the covariance `Σ c ε' εᵀ` and
+/// `Σ c (‖ε'‖² + ‖ε‖²)`. A face has one block (spokes and rims, elements) or one per corner
+/// (spokes: the corner's two edges).
+#[derive(Clone, Copy, Default)]
+struct Block {
+    cov: Matrix3<f64>,
+    sq: f64,
+}
+
+impl Block {
+    fn add(&self, o: &Block) -> Block {
+        Block { cov: self.cov + o.cov, sq: self.sq + o.sq }
     }
 }

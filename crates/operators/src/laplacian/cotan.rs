@@ -129,7 +129,24 @@ pub fn cotan_laplacian(mesh: &TriMesh) -> Result<SparseMatrix> {
 /// As [`cotan_laplacian`] under [`Degenerate::Error`]; [`OperatorsError::TooLarge`] beyond `u32`
 /// indices.
 pub fn cotan_laplacian_with(mesh: &TriMesh, params: &CotanParams) -> Result<SparseMatrix> {
-    let w = edge_cotan_weights(mesh, params.degenerate)?;
+    cotan_laplacian_from_corners(mesh, &corner_cotangents(mesh, params.degenerate)?)
+}
+
+/// [`cotan_laplacian`] from corner cotangents already computed ([`corner_cotangents`], one
+/// `[f64; 3]` per face), for callers that need both (ARAP's weights and its system).
+///
+/// # Errors
+/// [`OperatorsError::LengthMismatch`] unless there is one entry per face;
+/// [`OperatorsError::TooLarge`] beyond `u32` indices.
+pub fn cotan_laplacian_from_corners(mesh: &TriMesh, cots: &[[f64; 3]]) -> Result<SparseMatrix> {
+    if cots.len() != mesh.n_faces() {
+        return Err(OperatorsError::LengthMismatch {
+            what: "corner cotangents",
+            expected: mesh.n_faces(),
+            got: cots.len(),
+        });
+    }
+    let w = edge_weights_from_corners(mesh, cots);
     let pattern = VertexPattern::new(mesh.n_vertices(), mesh.edges().vertices())?;
     Ok(pattern.assemble_zero_row_sums(&w))
 }

@@ -26,8 +26,8 @@ mod intrinsic;
 mod uniform;
 
 pub use cotan::{
-    CotanParams, Degenerate, corner_cotangents, cotan_laplacian, cotan_laplacian_with,
-    edge_cotan_weights,
+    CotanParams, Degenerate, corner_cotangents, cotan_laplacian, cotan_laplacian_from_corners,
+    cotan_laplacian_with, edge_cotan_weights,
 };
 pub use crouzeix_raviart::{
     crouzeix_raviart_laplacian, crouzeix_raviart_mass, edge_midpoint_average,

@@ -40,8 +40,11 @@ pub(crate) fn solve(
     plan: &SweepPlan,
     rhs: MatMut<'_, f64>,
 ) {
+    // Three columns (positions) sweep as four, the fourth zero: each factor entry then updates
+    // one 4-wide vector (see `Factor::forward`), the same arithmetic per column.
+    let stride = if rhs.ncols() == 3 { 4 } else { rhs.ncols() };
     let done: Result<(), std::convert::Infallible> =
-        solve_with(&Factor { symbolic, values }, perm, plan, rhs, |_, _| Ok(()));
+        solve_strided(&Factor { symbolic, values }, perm, plan, rhs, stride, |_, _| Ok(()));
     let Ok(()) = done;
 }
 
@@ -52,19 +55,34 @@ pub(crate) fn solve_with<S: Sweeps, E>(
     f: &S,
     perm: Option<(&[u32], &[u32])>,
     plan: &SweepPlan,
-    mut rhs: MatMut<'_, S::T>,
+    rhs: MatMut<'_, S::T>,
     between: impl FnOnce(&mut [S::T], usize) -> Result<(), E>,
 ) -> Result<(), E> {
-    let (n, k) = (rhs.nrows(), rhs.ncols());
-    if n == 0 || k == 0 {
+    let k = rhs.ncols();
+    solve_strided(f, perm, plan, rhs, k, between)
+}
+
+/// [`solve_with`] on work of `stride ≥ k` values per row (the ones past `k` zero, and
+/// `between` given the stride).
+fn solve_strided<S: Sweeps, E>(
+    f: &S,
+    perm: Option<(&[u32], &[u32])>,
+    plan: &SweepPlan,
+    mut rhs: MatMut<'_, S::T>,
+    stride: usize,
+    between: impl FnOnce(&mut [S::T], usize) -> Result<(), E>,
+) -> Result<(), E> {
+    let (n, cols) = (rhs.nrows(), rhs.ncols());
+    if n == 0 || cols == 0 {
         return Ok(());
     }
+    let k = stride.max(cols);
     let mut x = vec![S::T::ZERO; n * k];
     let mut nonzero = Vec::new();
     for i in 0..n {
         let src = perm.map_or(i, |(fwd, _)| fwd[i] as usize);
         let mut any = false;
-        for j in 0..k {
+        for j in 0..cols {
             let v = rhs[(src, j)];
             x[i * k + j] = v;
             any |= v.abs2() != 0.0;
@@ -82,7 +100,7 @@ pub(crate) fn solve_with<S: Sweeps, E>(
     }
     between(&mut x, k)?;
     backward_scheduled(f, &mut x, k, plan);
-    for j in 0..k {
+    for j in 0..cols {
         for i in 0..n {
             let src = perm.map_or(i, |(_, inv)| inv[i] as usize);
             rhs[(i, j)] = x[src * k + j];
@@ -410,6 +428,47 @@ impl<'a> Factor<'a> {
     }
 }
 
+/// Whether the CPU has AVX2 (the four-column sweeps).
+#[cfg(target_arch = "x86_64")]
+fn avx2() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
+impl Factor<'_> {
+    /// [`Factor::forward_k`] for four columns compiled for AVX2: each factor entry updates one
+    /// 256-bit vector. No fused multiply-adds (the compiler does not contract), so the result is
+    /// the scalar loop's to the bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn forward4_avx2(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [f64],
+        c0: usize,
+        c1: usize,
+        tail: &mut [f64],
+        rest_index: &[u32],
+    ) {
+        self.forward_k(order, own, c0, c1, tail, rest_index, 4)
+    }
+
+    /// [`Factor::backward_k`] for four columns compiled for AVX2 (see
+    /// [`Factor::forward4_avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn backward4_avx2(
+        &self,
+        order: impl Iterator<Item = usize>,
+        own: &mut [f64],
+        c0: usize,
+        c1: usize,
+        tail: &[f64],
+        rest_index: &[u32],
+    ) {
+        self.backward_k(order, own, c0, c1, tail, rest_index, 4)
+    }
+}
+
 impl Sweeps for Factor<'_> {
     type T = f64;
 
@@ -421,7 +480,9 @@ impl Sweeps for Factor<'_> {
         self.values.len()
     }
 
-    /// [`Factor::forward_k`] with its loops specialised for one and for two columns.
+    /// [`Factor::forward_k`] with its loops specialised for one to four columns (four: the
+    /// padded three coordinates of ARAP's and the other position solves, with AVX2 where the
+    /// CPU has it).
     #[allow(clippy::too_many_arguments)]
     fn forward(
         &self,
@@ -436,11 +497,17 @@ impl Sweeps for Factor<'_> {
         match k {
             1 => self.forward_k(order, own, c0, c1, tail, rest_index, 1),
             2 => self.forward_k(order, own, c0, c1, tail, rest_index, 2),
+            3 => self.forward_k(order, own, c0, c1, tail, rest_index, 3),
+            // SAFETY: the guard checked that the CPU has AVX2.
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            4 if avx2() => unsafe { self.forward4_avx2(order, own, c0, c1, tail, rest_index) },
+            4 => self.forward_k(order, own, c0, c1, tail, rest_index, 4),
             _ => self.forward_k(order, own, c0, c1, tail, rest_index, k),
         }
     }
 
-    /// [`Factor::backward_k`] with its loops specialised for one and for two columns.
+    /// [`Factor::backward_k`] with its loops specialised for one to four columns.
     #[allow(clippy::too_many_arguments)]
     fn backward(
         &self,
@@ -455,6 +522,12 @@ impl Sweeps for Factor<'_> {
         match k {
             1 => self.backward_k(order, own, c0, c1, tail, rest_index, 1),
             2 => self.backward_k(order, own, c0, c1, tail, rest_index, 2),
+            3 => self.backward_k(order, own, c0, c1, tail, rest_index, 3),
+            // SAFETY: the guard checked that the CPU has AVX2.
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            4 if avx2() => unsafe { self.backward4_avx2(order, own, c0, c1, tail, rest_index) },
+            4 => self.backward_k(order, own, c0, c1, tail, rest_index, 4),
             _ => self.backward_k(order, own, c0, c1, tail, rest_index, k),
         }
     }
@@ -622,6 +695,28 @@ mod tests {
                         assert_eq!(ours[(i, j)].to_bits(), want.to_bits(), "{ordering:?}: row {i}");
                     }
                 }
+            }
+        }
+    }
+
+    /// Three columns are swept as four (the fourth zero, AVX2 where the CPU has it): the
+    /// result is the unpadded three-column sweep's, bit for bit.
+    #[test]
+    fn padded_three_column_solve_is_the_plain_sweep() {
+        let a = torus_system();
+        let n = a.nrows();
+        let solver = SpdSolver::new(&a).unwrap();
+        let (structure, perm, values, plan) = solver.supernodal_parts().unwrap();
+        let b = Mat::<f64>::from_fn(n, 3, |i, j| (((i * 7 + j * 13) % 11) as f64 - 5.0) * 0.37);
+        let ours = solver.solve(b.as_ref()).unwrap();
+        let mut plain = b.clone();
+        let f = super::Factor { symbolic: structure, values };
+        let done: Result<(), ()> =
+            super::solve_strided(&f, perm, plan, plain.as_mut(), 3, |_, _| Ok(()));
+        done.unwrap();
+        for i in 0..n {
+            for j in 0..3 {
+                assert_eq!(ours[(i, j)].to_bits(), plain[(i, j)].to_bits(), "row {i}");
             }
         }
     }
