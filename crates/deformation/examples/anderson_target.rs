@@ -6,7 +6,9 @@
 //! Without arguments the real meshes are `camelhead.off` and `armadillo.obj` from
 //! `$MERIDIAN_DATA` (or `../shared/meshes`). Handles: the validation rule
 //! (`testing::end_handles(m, 0.04, 0.5)`) on real meshes, the tests' (`0.05, 0.8`) on the
-//! procedural ones. Prints one Markdown row per mesh and energy.
+//! procedural ones. Prints one Markdown row per mesh and energy; with `ANDERSON_TRACE` set, also
+//! the relative gap `(E − E_plain50) / E_plain50` of the first 20 accelerated and plain
+//! iterations.
 //!
 //! Measured (2026-12-24, 2 shared cores; iteration counts do not depend on the build): with the
 //! default window (6) and energy (spokes and rims) the accelerated run reaches the energy of 50
@@ -19,6 +21,28 @@
 //! 13, 15, 16, 13, 15 with spokes and rims, 8 and 10 with elements on the disk and capsule, but
 //! the bar with elements then ends in a worse minimum (2.0e-2 against plain 1.6e-2), so the
 //! default start is kept.
+//!
+//! Measured 2026-12-25 with mixing `β = 2` (the accelerated point `x̄ + 2 f̄`, now the default):
+//! 13 (disk), 15 (capsule), 16 (bar), 14 (camel head, 10 close 79% of the gap) and 15
+//! (armadillo, 64%: the over-relaxed run is slower in its first 10 iterations there and faster
+//! after) with spokes and rims; 13, 15, 16 with spokes; 14, 19, 17 with elements. Still not the
+//! issue's 10. Tried on top, without
+//! reaching it (spokes and rims on disk, capsule, bar): starting the history at iteration 1
+//! (15, 16, 18 at `β = 1`, 13, 16, 17 at `β = 2`); accepting the accelerated point only below
+//! the plain image's energy (one more local step: 15, 16, 18); a nonmonotone acceptance against
+//! the highest of the last 3 or 6 energies (recording the best so far: 15, 16, 17); clearing the
+//! history on a rejection (15, 16, 17); Tikhonov regularisation `λ = 10⁻⁶…10⁻² · mean ‖Δf‖²`
+//! (15-19); the least squares by SVD of the column-scaled `Δf` instead of the normal equations
+//! (identical counts: conditioning is not the limit); residuals measured in the energy's metric
+//! (`‖f‖²_{−L}` 16, 16, 18; `diag(−L)` 15, 16, 17) or on the rotations (`R(x) − z`, plain or
+//! weighted by `Σ c ‖ε‖²`: 16-17, 17, 20); type-I Anderson (16, 15, 17; 14, 14, 16 at
+//! `β = 1.5`); windows 8 and 10 at `β = 2` (13-16), 4 at `β = 1` (15-18); extrapolating the
+//! rotations fed to the solve along their last change (breaks the history: 16-28). An upper
+//! bound for every method that
+//! combines the images already solved for: minimising the true energy over the affine span of the
+//! last 11 images by 10 reduced local-global steps per iteration (far over the budget) still needs
+//! 12 (disk), 13 (capsule), 13 (bar); without snapping 11, 12, 12. The target therefore needs
+//! better images (better rotations fed into the solves), not better combinations of them.
 
 // A measurement tool: its table is its output.
 #![allow(clippy::print_stdout)]
@@ -40,6 +64,22 @@ fn row(name: &str, m: &TriMesh, fraction: f64, angle: f64, energy: ArapEnergy) {
         .map_or_else(Acceleration::default, Acceleration::Anderson);
     match anderson_target(m, &handles, &targets, energy, acceleration) {
         Ok(r) => {
+            if std::env::var("ANDERSON_TRACE").is_ok() {
+                // Relative gaps to the energy of 50 plain iterations: where the iterations go.
+                let gaps = |es: &[f64]| -> String {
+                    let g: Vec<String> = es
+                        .iter()
+                        .take(20)
+                        .map(|e| format!("{:.1e}", (e - r.plain_50) / r.plain_50))
+                        .collect();
+                    g.join(" ")
+                };
+                println!("TRACE {name} {energy:?} accelerated {}", gaps(&r.accelerated));
+                // With acceleration off, `accelerated` holds the plain energies.
+                if let Ok(p) = anderson_target(m, &handles, &targets, energy, Acceleration::None) {
+                    println!("TRACE {name} {energy:?} plain {}", gaps(&p.accelerated));
+                }
+            }
             let a10 = r.accelerated.get(9).copied().unwrap_or(f64::NAN);
             // How much of the gap from 10 to 50 plain iterations the 10 accelerated ones close.
             let closed = 100.0 * (r.plain_10 - a10) / (r.plain_10 - r.plain_50);

@@ -10,8 +10,9 @@
 //! Plain iterations match libigl's `arap_solve` step for step (same energies, same start: the
 //! initial guess with the handles on their targets, [`ArapParams::snap_handles`]). Anderson acceleration treats
 //! one local-global iteration as a fixed-point map `G` on the positions and extrapolates from
-//! the last [`Acceleration::Anderson`] window of iterates; the safeguard keeps the plain image
-//! whenever the extrapolated point would not lower the energy, so the energy never rises.
+//! the last [`Acceleration::Anderson`] window of iterates, over-relaxed (mixing 2, see
+//! `MIXING`); the safeguard keeps the plain image whenever the extrapolated point would not lower
+//! the energy, so the energy never rises.
 
 mod anderson;
 mod terms;
@@ -58,6 +59,17 @@ impl Default for Acceleration {
 
 /// The default Anderson window.
 pub const DEFAULT_WINDOW: usize = 6;
+
+/// The Anderson mixing `β` of the accelerated point `x̄ + β f̄` (see `anderson.rs`).
+///
+/// Over-relaxed because the local-global step is short: its global system `mult · (−L)` majorises
+/// the energy's Hessian (the rotations' response to a displacement, which the step ignores, only
+/// lowers the curvature), most of all along the soft bending modes that ARAP is slow on. On the
+/// Anderson cases (`testing::anderson_cases`) `β = 2` reaches the energy of 50 plain iterations
+/// 1-3 iterations sooner than `β = 1` (camel head 15 → 14, armadillo 18 → 15); 1.3, 1.6, 1.8,
+/// 2.2 and 2.5 were measured too, and 2 is the best or tied on all but one case. The safeguard
+/// catches the steps that overshoot.
+pub(crate) const MIXING: f64 = 2.0;
 
 /// Options of [`ArapSolver`].
 #[derive(Clone, Copy, Debug)]
@@ -355,7 +367,7 @@ impl Run<'_> {
         let mut u = initial.to_vec();
         let (mut rot, _) = terms.local(&u)?;
         let mut energy = f64::INFINITY;
-        let mut aa = Anderson::new(window);
+        let mut aa = Anderson::new(window, MIXING);
         for it in 1..=self.params().max_iterations {
             let g = self.solver.global(&rot, &self.y, it)?;
             // The first image moves the handles onto their targets: the history starts after

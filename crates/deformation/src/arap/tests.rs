@@ -217,9 +217,9 @@ fn anderson_beats_plain_iterations() {
 /// ellipsoid capsule, the bar), every energy: the accelerated energy never rises (beyond
 /// rounding), ends below the
 /// plain one at 10 iterations and reaches the energy of 50 plain iterations. Where it reaches it
-/// is the regression bound: measured 15 (disk), 16 (capsule), 17 (bar) iterations with the
-/// default spokes-and-rims energy and 15-22 with the others (see [`issue_target_is_met`]:
-/// the issue asks for 10).
+/// is the regression bound: measured 13 (disk), 15 (capsule), 16 (bar) iterations with the
+/// default spokes-and-rims energy, 13, 15, 16 with spokes and 14, 19, 17 with elements (mixing
+/// 2; 15-22 before it, see [`issue_target_is_met`]: the issue asks for 10).
 #[test]
 fn anderson_reaches_50_plain_iterations() {
     for (name, m) in crate::testing::anderson_cases().unwrap() {
@@ -239,7 +239,7 @@ fn anderson_reaches_50_plain_iterations() {
             assert!(rise <= 1e-12, "{name} {energy:?}: the energy rose by {rise:e} (relative)");
             assert!(a[9] < r.plain_10, "{name} {energy:?}");
             let at = r.reached_at.unwrap_or(usize::MAX);
-            let bound = if energy == ArapEnergy::SpokesAndRims { 18 } else { 23 };
+            let bound = if energy == ArapEnergy::Elements { 19 } else { 16 };
             assert!(
                 at <= bound,
                 "{name} {energy:?}: plain 50 {:.6e} reached at {at} (bound {bound})",
@@ -251,10 +251,10 @@ fn anderson_reaches_50_plain_iterations() {
 
 /// The issue's target as stated: the energy of 50 plain iterations within 10 accelerated ones.
 /// NOT met (hence ignored; run with `--ignored` to see the gap): with the default energy the
-/// accelerated run needs 15-17 iterations on these meshes, 15 on the camel head and 18 on the
+/// accelerated run needs 13-16 iterations on these meshes, 14 on the camel head and 15 on the
 /// armadillo (`examples/anderson_target.rs`).
 #[test]
-#[ignore = "issue 20's target is not met yet: 15-22 iterations needed, see the doc comment"]
+#[ignore = "issue 20's target is not met yet: 13-19 iterations needed, see the doc comment"]
 fn issue_target_is_met() {
     for (name, m) in crate::testing::anderson_cases().unwrap() {
         let (handles, targets) = bend(&m);
