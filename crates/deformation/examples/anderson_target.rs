@@ -43,6 +43,17 @@
 //! last 11 images by 10 reduced local-global steps per iteration (far over the budget) still needs
 //! 12 (disk), 13 (capsule), 13 (bar); without snapping 11, 12, 12. The target therefore needs
 //! better images (better rotations fed into the solves), not better combinations of them.
+//!
+//! Within budget, the one such refinement measured: after the Anderson point, one reduced global
+//! step (the energy for the Anderson point's rotations minimised over the affine span of the
+//! last 7 images, an `m × m` system from `(−L)` edge products) and a second local step to take
+//! the lower point: 12, 14, 15, 12 (camel head), 14 (armadillo) with spokes and rims; 12, 14, 14
+//! with spokes; 11, 19, 16 with elements. Not adopted: the local step is not cheaper than a
+//! solve here (armadillo, spokes and rims: local step 0.085 s, back-substitution 0.04-0.07 s on
+//! the 2 shared cores), so the extra local step makes an iteration ~1.5× dearer and the energy of
+//! 50 plain iterations arrives later in wall time (14 × 1.5 > 15). Also no gain from the mixing
+//! (all nine procedural rows): `β = 2` then 1 or 1.5 after 4 or 6 Anderson steps (13-22), then 3
+//! (13-19), `β = 3` throughout (12-20; `β = 2`: 13-19).
 
 // A measurement tool: its table is its output.
 #![allow(clippy::print_stdout)]
