@@ -37,12 +37,12 @@
 //! (`‖f‖²_{−L}` 16, 16, 18; `diag(−L)` 15, 16, 17) or on the rotations (`R(x) − z`, plain or
 //! weighted by `Σ c ‖ε‖²`: 16-17, 17, 20); type-I Anderson (16, 15, 17; 14, 14, 16 at
 //! `β = 1.5`); windows 8 and 10 at `β = 2` (13-16), 4 at `β = 1` (15-18); extrapolating the
-//! rotations fed to the solve along their last change (breaks the history: 16-28). An upper
-//! bound for every method that
-//! combines the images already solved for: minimising the true energy over the affine span of the
-//! last 11 images by 10 reduced local-global steps per iteration (far over the budget) still needs
-//! 12 (disk), 13 (capsule), 13 (bar); without snapping 11, 12, 12. The target therefore needs
-//! better images (better rotations fed into the solves), not better combinations of them.
+//! rotations fed to the solve along their last change (breaks the history: 16-28). What
+//! recombining the images already solved for can reach at best, measured (an experiment, not a
+//! proof): minimising the true energy over the affine span of the last 11 images by 10 reduced
+//! local-global steps per iteration (far over the budget, no Anderson step) still needs 12
+//! (disk), 13 (capsule), 13 (bar); without snapping 11, 12, 12. The target seems to need better
+//! images (better rotations fed into the solves), not better combinations of them.
 //!
 //! Within budget, the one such refinement measured: after the Anderson point, one reduced global
 //! step (the energy for the Anderson point's rotations minimised over the affine span of the
