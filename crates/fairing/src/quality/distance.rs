@@ -1,6 +1,7 @@
 //! Distances between a mesh and a reference surface.
 
 use meridian_mesh_core::TriMesh;
+use meridian_mesh_core::memory::{MemoryNeed, count};
 use meridian_mesh_core::spatial::MeshBvh;
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
@@ -66,18 +67,9 @@ pub fn vertex_distances(mesh: &TriMesh, reference: &TriMesh) -> Result<Distances
 pub fn surface_distances(mesh: &TriMesh, reference: &TriMesh) -> Result<Distances> {
     let to_points =
         |m: &TriMesh| -> Vec<Point3<f64>> { referenced(m).into_iter().map(Point3::from).collect() };
-    let d_ab: Vec<f64> = MeshBvh::new(reference)
-        .closest_points(&to_points(mesh), None)?
-        .iter()
-        .flatten() // no limit: every query has a closest point
-        .map(|c| c.distance_squared.sqrt())
-        .collect();
-    let back = MeshBvh::new(mesh)
-        .closest_points(&to_points(reference), None)?
-        .iter()
-        .flatten()
-        .map(|c| c.distance_squared.sqrt())
-        .fold(0.0, f64::max);
+    let d_ab = distances_to(&MeshBvh::new(reference), &to_points(mesh))?;
+    let back =
+        distances_to(&MeshBvh::new(mesh), &to_points(reference))?.into_iter().fold(0.0, f64::max);
     Ok(summarise(&d_ab, back))
 }
 
@@ -125,6 +117,10 @@ pub fn sampled_distances(
     k: usize,
 ) -> Result<SampledDistances> {
     let k = k.max(1);
+    MemoryNeed::new(format!("{k}² surface samples per face"), "a smaller sampling density k")
+        .array::<Point3<f64>>(count(&[mesh.n_faces(), k, k]))
+        .array::<f64>(count(&[mesh.n_faces(), k, k]))
+        .check()?;
     let lattice = centroid_lattice(k);
     let p = mesh.positions();
     let points: Vec<Point3<f64>> = mesh
@@ -138,14 +134,8 @@ pub fn sampled_distances(
         })
         .chain(referenced(mesh).into_iter().map(Point3::from))
         .collect();
-    let d: Vec<f64> = reference
-        .closest_points(&points, None)?
-        .iter()
-        .flatten() // no limit: every query has a closest point
-        .map(|c| c.distance_squared.sqrt())
-        .collect();
+    let d = distances_to(reference, &points)?;
     let per_face = lattice.len();
-    let n_quad = mesh.n_faces() * per_face;
     // Weights area/k² per point, summed face by face in order (deterministic).
     let (mut total, mut sum, mut sum2) = (0.0, 0.0, 0.0);
     for (f, &[a, b, c]) in mesh.faces().iter().enumerate() {
@@ -160,8 +150,18 @@ pub fn sampled_distances(
     }
     let (mean, rms) = if total > 0.0 { (sum / total, (sum2 / total).sqrt()) } else { (0.0, 0.0) };
     let max = d.iter().copied().fold(0.0, f64::max);
-    debug_assert!(d.len() >= n_quad);
     Ok(SampledDistances { mean, rms, max, samples: d.len() })
+}
+
+/// The distance from each of `points` to the surface of `bvh`, one per point in order (no
+/// distance limit, so every query has a closest point; a surface without faces would give
+/// infinity).
+fn distances_to(bvh: &MeshBvh, points: &[Point3<f64>]) -> Result<Vec<f64>> {
+    Ok(bvh
+        .closest_points(points, None)?
+        .iter()
+        .map(|c| c.as_ref().map_or(f64::INFINITY, |c| c.distance_squared.sqrt()))
+        .collect())
 }
 
 /// Barycentric weights `[w_a, w_b]` (`w_c = 1 − w_a − w_b`) of the centroids of the `k²`
@@ -249,6 +249,9 @@ mod tests {
             assert!((d.mean - want).abs() < 1e-12, "k {k}: {} vs {want}", d.mean);
             assert!((d.max - x1.max(-x0)).abs() < 1e-12);
         }
+        // A density whose k² points per face do not fit is refused before allocating.
+        let err = sampled_distances(&tilted, &bvh, 1 << 24).unwrap_err();
+        assert!(err.to_string().contains("smaller sampling density"), "{err}");
     }
 
     #[test]
