@@ -48,10 +48,13 @@
 //! step (the energy for the Anderson point's rotations minimised over the affine span of the
 //! last 7 images, an `m × m` system from `(−L)` edge products) and a second local step to take
 //! the lower point: 12, 14, 15, 12 (camel head), 14 (armadillo) with spokes and rims; 12, 14, 14
-//! with spokes; 11, 19, 16 with elements. Not adopted: the local step is not cheaper than a
-//! solve here (armadillo, spokes and rims: local step 0.085 s, back-substitution 0.04-0.07 s on
-//! the 2 shared cores), so the extra local step makes an iteration ~1.5× dearer and the energy of
-//! 50 plain iterations arrives later in wall time (14 × 1.5 > 15). Also no gain from the mixing
+//! with spokes; 11, 19, 16 with elements. Not adopted: it still misses 10, and when it was
+//! measured the local step was not cheaper than a solve (armadillo, spokes and rims: local step
+//! 0.085 s, back-substitution 0.04-0.07 s on the 2 shared cores), so the extra local step made an
+//! iteration ~1.5× dearer and the energy of 50 plain iterations arrived later in wall time
+//! (14 × 1.5 > 15). Since commit 62b43bd the local step is several times cheaper (on the
+//! subdivided camel head about 8 ms against a 10-12 ms solve), which makes the refinement worth
+//! re-measuring in wall time. Also no gain from the mixing
 //! (all nine procedural rows): `β = 2` then 1 or 1.5 after 4 or 6 Anderson steps (13-22), then 3
 //! (13-19), `β = 3` throughout (12-20; `β = 2`: 13-19).
 
