@@ -141,3 +141,48 @@ fn bad_skeletons_and_poses_are_named() {
     );
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `--weights biharmonic-coordinates` on a tube with two bones along its axis (which passes
+/// through no vertex): the vertices around each bone's middle move by its map, the joint
+/// blends, the coordinates are written four columns per bone, and `--method dqs` is refused.
+#[test]
+fn biharmonic_coordinates_move_the_regions_by_their_bones() {
+    let d = dir("bc");
+    let tube = shapes::cylinder(0.2, 2.0, 12, 20).unwrap();
+    let mesh = d.join("tube.obj");
+    io::write(&mesh, &tube).unwrap();
+    let tgf = d.join("tube.tgf");
+    std::fs::write(&tgf, "1 0 0 -1\n2 0 0 0\n3 0 0 1\n#\n1 2\n2 3\n#\n").unwrap();
+    let rest = io::read(&mesh).unwrap();
+    let bend = Rotation3::from_axis_angle(&Vector3::y_axis(), 0.6);
+    let pose = d.join("bend.json");
+    let rows = [row(&Rotation3::identity(), Vector3::zeros()), row(&bend, Vector3::zeros())];
+    std::fs::write(&pose, serde_json::to_string(&rows).unwrap()).unwrap();
+    let out = d.join("posed.obj");
+    let csv = d.join("bc.csv");
+    let extra = ["--weights", "biharmonic-coordinates", "--weights-out", csv.to_str().unwrap()];
+    let o = skin(&mesh, &tgf, &pose, &extra, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("biharmonic coordinates (k = 2): 2 bones"));
+    let posed = io::read(&out).unwrap();
+    let mut moved_between = 0.0f64;
+    for (p, q) in rest.positions().iter().zip(posed.positions()) {
+        if p.z >= 0.3 {
+            assert!((bend * p - q).norm() < 1e-9, "bone 1 region at z = {}", p.z);
+        } else if p.z <= -0.3 {
+            assert!((p - q).norm() < 1e-9, "bone 0 region at z = {}", p.z);
+        } else {
+            moved_between = moved_between.max((p - q).norm());
+        }
+    }
+    // The joint blends: its vertices move, less than the far end does.
+    assert!(moved_between > 1e-3 && moved_between < 0.6, "{moved_between}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), rest.n_vertices());
+    assert!(text.lines().all(|l| l.split(',').count() == 8));
+    let o =
+        skin(&mesh, &tgf, &pose, &["--weights", "biharmonic-coordinates", "--method", "dqs"], &out);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("drop --method dqs"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -1,16 +1,18 @@
 //! `meridian skin MESH --skeleton S.tgf --pose POSE --out OUT`: poses a mesh by a skeleton:
-//! bone weights (bounded biharmonic or harmonic), then linear blend or dual quaternion skinning.
+//! bone weights (bounded biharmonic or harmonic), then linear blend or dual quaternion skinning;
+//! or biharmonic coordinates, each bone driving the region of vertices nearest to it.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use meridian_deformation::biharmonic_coordinates::{BiharmonicCoordinates, HandleMotion};
 use meridian_deformation::skinning::{
-    BbwParams, BoneTransform, LIBIGL_BONE_TOLERANCE, Skeleton, bone_conditions,
-    bounded_biharmonic_weights, dual_quaternion_skinning, linear_blend_skinning, normalize_rows,
-    parse_pose,
+    BbwParams, BoneTransform, LIBIGL_BONE_TOLERANCE, REGION_SLACK, Skeleton, bone_conditions,
+    bone_regions, bounded_biharmonic_weights, dual_quaternion_skinning, linear_blend_skinning,
+    normalize_rows, parse_pose,
 };
 use meridian_deformation::{DeformError, KHarmonic, KHarmonicParams, Unhandled};
-use meridian_mesh_core::io;
+use meridian_mesh_core::{TriMesh, io};
 use meridian_operators::faer::Mat;
 
 use crate::error::{CliError, CliResult};
@@ -22,6 +24,10 @@ pub enum WeightsArg {
     Bbw,
     /// Harmonic weights (Dirichlet energy, no bounds needed).
     Harmonic,
+    /// Biharmonic coordinates (libigl's `biharmonic_coordinates`): each bone moves the region
+    /// of the vertices nearest to it by its affine map, the rest follows (a linear blend by
+    /// construction; the bones need not pass through vertices).
+    BiharmonicCoordinates,
 }
 
 /// How the bone transforms are blended.
@@ -55,7 +61,8 @@ pub struct Args {
     /// A vertex within this distance of a bone is held by it (default: libigl's, 3.2e-4).
     #[arg(long, default_value_t = LIBIGL_BONE_TOLERANCE)]
     pub bone_tolerance: f64,
-    /// Also write the (normalised) weights as CSV, one row per vertex, one column per bone.
+    /// Also write the (normalised) weights as CSV, one row per vertex, one column per bone
+    /// (biharmonic coordinates: four per bone, the x, y, z and constant columns).
     #[arg(long, value_name = "FILE")]
     pub weights_out: Option<PathBuf>,
     /// Output mesh (format from the extension).
@@ -102,6 +109,9 @@ pub fn run(args: &Args) -> CliResult {
             skeleton.n_bones()
         )));
     }
+    if args.weights == WeightsArg::BiharmonicCoordinates {
+        return run_biharmonic_coordinates(args, &mesh, &skeleton, &pose);
+    }
     let fail = |e: DeformError| CliError::algorithm(&args.input)(e);
     // The text lines and the JSON summary, printed at the end as `--json` chooses.
     let mut lines: Vec<String> = Vec::new();
@@ -140,6 +150,7 @@ pub fn run(args: &Args) -> CliResult {
                 .and_then(|k| k.interpolate(c.values.as_ref()))
                 .map_err(fail)?
         }
+        WeightsArg::BiharmonicCoordinates => unreachable!("handled above"),
     };
     normalize_rows(weights.as_mut());
     let (lo, hi) = weights
@@ -152,13 +163,7 @@ pub fn run(args: &Args) -> CliResult {
         c.vertices.len()
     ));
     if let Some(path) = &args.weights_out {
-        let mut csv = String::new();
-        for v in 0..weights.nrows() {
-            let row: Vec<String> =
-                (0..weights.ncols()).map(|b| format!("{:.17e}", weights[(v, b)])).collect();
-            let _ = writeln!(csv, "{}", row.join(","));
-        }
-        std::fs::write(path, csv).map_err(CliError::io(path))?;
+        write_weights(path, weights.as_ref())?;
         lines.push(format!("weights written to {}", path.display()));
     }
     let positions = match args.method {
@@ -166,19 +171,85 @@ pub fn run(args: &Args) -> CliResult {
         BlendArg::Dqs => dual_quaternion_skinning(mesh.positions(), weights.as_ref(), &pose),
     }
     .map_err(|e| CliError::algorithm(&args.pose)(e))?;
+    summary.insert("held_vertices".into(), c.vertices.len().into());
+    summary.insert("weight_range".into(), serde_json::json!([lo, hi]));
+    finish(args, &mesh, &skeleton, positions, lines, summary)
+}
+
+/// The weights as CSV, one row per vertex.
+fn write_weights(path: &Path, weights: meridian_operators::faer::MatRef<'_, f64>) -> CliResult {
+    let mut csv = String::new();
+    for v in 0..weights.nrows() {
+        let row: Vec<String> =
+            (0..weights.ncols()).map(|b| format!("{:.17e}", weights[(v, b)])).collect();
+        let _ = writeln!(csv, "{}", row.join(","));
+    }
+    std::fs::write(path, csv).map_err(CliError::io(path))
+}
+
+/// `--weights biharmonic-coordinates`: the bones' region handles ([`bone_regions`]) move by
+/// their bones' affine maps and the coordinates carry the rest. The coordinates are linear in
+/// those maps, a linear blend by construction, so `--method dqs` is refused.
+fn run_biharmonic_coordinates(
+    args: &Args,
+    mesh: &TriMesh,
+    skeleton: &Skeleton,
+    pose: &[BoneTransform],
+) -> CliResult {
+    if args.method == BlendArg::Dqs {
+        return Err(CliError::Usage(
+            "--weights biharmonic-coordinates blends the bones' affine maps linearly (linear \
+             blend skinning by construction): drop --method dqs, or use --weights bbw with it"
+                .into(),
+        ));
+    }
+    let fail = |e: DeformError| CliError::algorithm(&args.input)(e);
+    let regions = bone_regions(mesh, skeleton, REGION_SLACK).map_err(fail)?;
+    let bc = BiharmonicCoordinates::new(mesh, &regions, 2, Unhandled::Stay).map_err(fail)?;
+    let motions: Vec<HandleMotion> =
+        pose.iter().map(|t| HandleMotion::Affine(t.linear, t.translation)).collect();
+    let positions = bc.deform(&motions).map_err(fail)?;
+    let held: usize = regions.iter().map(Vec::len).sum();
+    let (fewest, most) =
+        regions.iter().map(Vec::len).fold((usize::MAX, 0), |(lo, hi), n| (lo.min(n), hi.max(n)));
+    let mut lines = vec![format!(
+        "biharmonic coordinates (k = 2): {} bones, regions of {fewest} to {most} vertices, \
+         {held} of {} vertices held",
+        skeleton.n_bones(),
+        mesh.n_vertices()
+    )];
+    if let Some(path) = &args.weights_out {
+        write_weights(path, bc.weights())?;
+        lines.push(format!("coordinates written to {}", path.display()));
+    }
+    let mut summary = serde_json::Map::new();
+    summary.insert("held_vertices".into(), held.into());
+    summary.insert("region_sizes".into(), regions.iter().map(Vec::len).collect::<Vec<_>>().into());
+    finish(args, mesh, skeleton, positions, lines, summary)
+}
+
+/// Writes the posed mesh and prints the summary (text lines, or JSON with `summary`'s keys).
+fn finish(
+    args: &Args,
+    mesh: &TriMesh,
+    skeleton: &Skeleton,
+    positions: Vec<meridian_mesh_core::nalgebra::Point3<f64>>,
+    mut lines: Vec<String>,
+    mut summary: serde_json::Map<String, serde_json::Value>,
+) -> CliResult {
     let moved =
         positions.iter().zip(mesh.positions()).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
     lines.push(format!("largest displacement {moved:.6}"));
     io::write(&args.out, &mesh.with_positions(positions)?)?;
     lines.push(format!("wrote {}", args.out.display()));
     if args.json {
+        let weights = clap::ValueEnum::to_possible_value(&args.weights)
+            .map_or_else(String::new, |v| v.get_name().to_string());
         let extra = serde_json::json!({
             "mesh": args.input,
             "vertices": mesh.n_vertices(),
             "bones": skeleton.n_bones(),
-            "held_vertices": c.vertices.len(),
-            "weights": format!("{:?}", args.weights).to_lowercase(),
-            "weight_range": [lo, hi],
+            "weights": weights,
             "weights_out": args.weights_out,
             "method": format!("{:?}", args.method).to_lowercase(),
             "largest_displacement": moved,

@@ -1,5 +1,6 @@
 //! Skeleton skinning: a skeleton of bones ([`Skeleton`], libigl's `.tgf`), the mesh vertices
-//! each bone holds ([`bone_conditions`]), bounded biharmonic weights
+//! each bone holds ([`bone_conditions`]) or the region handle it drives through biharmonic
+//! coordinates ([`bone_regions`]), bounded biharmonic weights
 //! ([`bounded_biharmonic_weights`], libigl's `bbw`), and the posed mesh from per-bone
 //! transforms by linear blend or dual quaternion skinning ([`linear_blend_skinning`],
 //! [`dual_quaternion_skinning`]).
@@ -38,6 +39,9 @@ mod tests;
 pub use active_set::{ActiveSetParams, ActiveSetStatus};
 pub use bbw::{BbwParams, BbwWeights, bounded_biharmonic_weights, normalize_rows};
 pub use blend::{PARTITION_TOLERANCE, dual_quaternion_skinning, linear_blend_skinning};
-pub use conditions::{BoneConditions, LIBIGL_BONE_TOLERANCE, bone_conditions};
+pub use conditions::{
+    BoneConditions, LIBIGL_BONE_TOLERANCE, REGION_MIN_VERTICES, REGION_SLACK, bone_conditions,
+    bone_regions,
+};
 pub use pose::{BoneTransform, RIGID_TOLERANCE, parse_pose};
 pub use skeleton::Skeleton;

@@ -3,7 +3,7 @@
 
 use faer::Mat;
 use meridian_mesh_core::geometry::signed_volume;
-use meridian_mesh_core::nalgebra::{Point3, UnitQuaternion, Vector3};
+use meridian_mesh_core::nalgebra::{Matrix3, Point3, UnitQuaternion, Vector3};
 use meridian_mesh_core::{TriMesh, shapes};
 
 use super::*;
@@ -289,4 +289,71 @@ fn skinning_refuses_bad_input() {
         let e = parse_pose(text).unwrap_err();
         assert!(matches!(e, DeformError::PoseFile { line: l, .. } if l == line), "{text:?}: {e}");
     }
+}
+
+/// Bone regions on a bar along z with two bones on its axis: disjoint, each at least
+/// `REGION_MIN_VERTICES` vertices of that bone's nearest ring; driven by biharmonic
+/// coordinates, each region lands on its bone's map exactly, a common translation moves the
+/// whole bar, and a bone off to one side of a mesh is refused.
+#[test]
+fn bone_regions_drive_biharmonic_coordinates() {
+    use crate::biharmonic_coordinates::{BiharmonicCoordinates, HandleMotion};
+    let bar = shapes::cylinder(0.2, 2.0, 12, 20).unwrap();
+    let s = Skeleton::new(
+        vec![Point3::new(0.0, 0.0, -1.0), Point3::new(0.0, 0.0, 0.0), Point3::new(0.0, 0.0, 1.0)],
+        vec![[0, 1], [1, 2]],
+    )
+    .unwrap();
+    let regions = bone_regions(&bar, &s, REGION_SLACK).unwrap();
+    assert_eq!(regions.len(), 2);
+    let mut seen = vec![false; bar.n_vertices()];
+    for (b, r) in regions.iter().enumerate() {
+        assert!(r.len() >= REGION_MIN_VERTICES, "bone {b}: {} vertices", r.len());
+        for &v in r {
+            assert!(!std::mem::replace(&mut seen[v as usize], true), "vertex {v} in two regions");
+            // Bone 0 holds z < 0, bone 1 z > 0.
+            let z = bar.positions()[v as usize].z;
+            assert!(if b == 0 { z <= 0.0 } else { z >= 0.0 }, "bone {b}: vertex at z = {z}");
+        }
+    }
+    let bc = BiharmonicCoordinates::new(&bar, &regions, 2, crate::Unhandled::Stay).unwrap();
+    let t = Vector3::new(0.3, -0.2, 0.5);
+    let shifted = bc.deform(&[HandleMotion::Affine(Matrix3::identity(), t); 2]).unwrap();
+    for (p, q) in shifted.iter().zip(bar.positions()) {
+        assert!(
+            (p - (q + t)).norm() < 1e-9,
+            "translation not reproduced: {}",
+            (p - (q + t)).norm()
+        );
+    }
+    let turn = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.6);
+    let bend = BoneTransform::rotation_about(&turn, &s.joints()[1]);
+    let posed = bc
+        .deform(&[
+            HandleMotion::Affine(Matrix3::identity(), Vector3::zeros()),
+            HandleMotion::Affine(bend.linear, bend.translation),
+        ])
+        .unwrap();
+    for &v in &regions[1] {
+        let want = bend.apply(&bar.positions()[v as usize]);
+        assert!((posed[v as usize] - want).norm() < 1e-9);
+    }
+    for &v in &regions[0] {
+        assert!((posed[v as usize] - bar.positions()[v as usize]).norm() < 1e-9);
+    }
+    assert!(posed.iter().all(|p| p.iter().all(|x| x.is_finite())));
+    // A third bone far outside the bar is the nearest bone of no vertex.
+    let off = Skeleton::new(
+        vec![
+            Point3::new(0.0, 0.0, -1.0),
+            Point3::new(0.0, 0.0, 1.0),
+            Point3::new(5.0, 0.0, 0.0),
+            Point3::new(6.0, 0.0, 0.0),
+        ],
+        vec![[0, 1], [2, 3]],
+    )
+    .unwrap();
+    let err = bone_regions(&bar, &off, REGION_SLACK).unwrap_err();
+    assert!(err.to_string().contains("bone 1 (joints 2-3)"), "{err}");
+    assert!(bone_regions(&bar, &s, f64::NAN).is_err());
 }
