@@ -18,11 +18,12 @@ use crate::error::{OperatorsError, Result};
 /// # Ok::<(), meridian_operators::OperatorsError>(())
 /// ```
 ///
-/// Well-conditioned matrices with a positive determinant (every ARAP covariance of a curved,
-/// not inverted neighbourhood) take the scaled Newton iteration for the polar factor (Higham
-/// 1986), about ten times faster than the SVD and equal to it to rounding; the others
-/// (reflections, near-singular matrices such as the covariances of flat neighbourhoods) take
-/// the SVD.
+/// Three paths, each equal to the SVD's answer to rounding (1e-12 in the tests): matrices with
+/// one singular value well below the other two (the covariances of nearly flat neighbourhoods,
+/// most of a surface's, and rank-2 ones) take an exact plane construction; near-isotropic ones
+/// with a positive determinant the scaled Newton iteration for the polar factor (Higham 1986);
+/// the rest (reflections whose two smallest singular values nearly coincide, rank 1) the SVD.
+/// The first two are about ten times faster than the SVD.
 ///
 /// # Errors
 /// [`OperatorsError::NonFinite`] for non-finite input, [`OperatorsError::NoConvergence`] if the
