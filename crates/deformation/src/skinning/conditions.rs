@@ -221,8 +221,6 @@ fn segment_distance_and_parameter(p: &Point3<f64>, [a, b]: &[Point3<f64>; 2]) ->
 }
 
 /// Distance from `p` to the segment `[a, b]` (`a ≠ b`).
-fn segment_distance(p: &Point3<f64>, [a, b]: &[Point3<f64>; 2]) -> f64 {
-    let ab = b - a;
-    let t = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
-    (p - (a + ab * t)).norm()
+fn segment_distance(p: &Point3<f64>, segment: &[Point3<f64>; 2]) -> f64 {
+    segment_distance_and_parameter(p, segment).0
 }
