@@ -6,6 +6,7 @@ pub mod bench;
 pub mod inputs;
 pub mod layers;
 pub mod npy;
+pub mod python;
 pub mod refs;
 pub mod validate;
 pub mod venv;

@@ -4,12 +4,13 @@
 //! - `validate`: compares Meridian with the committed references (no Python needed).
 //! - `bench`: runs our and the peers' benchmark cases side by side, writes `docs/benchmarks.md`.
 //! - `layers`: checks the crate graph against the layer table of `docs/ARCHITECTURE.md`.
+//! - `python-test`: builds the Python module, installs it in a venv, runs its pytest suite.
 //! - `geodesic-errors`: the accuracy table of the approximate geodesic methods (no dumps needed).
 #![allow(clippy::print_stdout)]
 
 use std::process::ExitCode;
 
-use xtask::{bench, layers, refs, validate};
+use xtask::{bench, layers, python, refs, validate};
 
 use clap::{Parser, Subcommand};
 
@@ -32,6 +33,8 @@ enum Task {
     GeodesicErrors(validate::geodesic_table::Args),
     /// Check that every crate depends only on the layers below it (docs/ARCHITECTURE.md).
     Layers(layers::Args),
+    /// Build the Python module, install it into target/python-venv and run its pytest suite.
+    PythonTest(python::Args),
     /// Internal: time one of our benchmark cases in this process and print JSON.
     BenchCase(bench::CaseArgs),
 }
@@ -45,6 +48,7 @@ fn main() -> ExitCode {
         Task::GeodesicErrors(a) => validate::geodesic_table::run(a).map(|()| true),
         Task::Layers(a) => layers::run(a),
         Task::BenchCase(a) => bench::run_case(a).map(|()| true),
+        Task::PythonTest(a) => python::run(a),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

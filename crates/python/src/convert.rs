@@ -8,8 +8,7 @@ use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_operators::SparseMatrix;
 use numpy::{
-    Element, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods,
-    dtype,
+    Element, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods, dtype,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -30,13 +29,12 @@ fn read_rows<'py, T: Element + Copy>(
             let np = obj.py().import("numpy")?;
             let target = dtype::<T>(obj.py());
             converted = np.call_method1("asarray", (obj, &target)).map_err(|e| {
-                PyValueError::new_err(format!("{what}: cannot be read as an array of {target}: {e}"))
+                PyValueError::new_err(format!(
+                    "{what}: cannot be read as an array of {target}: {e}"
+                ))
             })?;
             converted.cast::<PyArray2<T>>().map_err(|_| {
-                let nd = converted
-                    .cast::<PyArrayDyn<T>>()
-                    .map(|a| a.ndim())
-                    .unwrap_or(0);
+                let nd = converted.cast::<PyArrayDyn<T>>().map(|a| a.ndim()).unwrap_or(0);
                 PyValueError::new_err(format!("{what}: expected a 2-D array, got {nd} dimensions"))
             })?
         }
@@ -48,33 +46,13 @@ fn read_rows<'py, T: Element + Copy>(
             "{what}: expected shape (n, {cols}), got ({n}, {c})"
         )));
     }
-    let ro = arr.try_readonly()?;
-    let flat = match ro.as_slice() {
-        Ok(s) => s.to_vec(),
-        // Strided or Fortran-ordered: walk the view in logical (row-major) order.
-        Err(_) => ro.as_array().iter().copied().collect(),
-    };
-    Ok((flat, n))
+    Ok((c_order(arr)?, n))
 }
 
 /// `(n, 3)` vertex positions, any real dtype and order.
 pub fn points(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Point3<f64>>> {
     let (flat, _) = read_rows::<f64>(obj, what, 3)?;
     Ok(flat.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])).collect())
-}
-
-/// A 1-D float array of length `n` (any dtype convertible to float64).
-pub fn floats(obj: &Bound<'_, PyAny>, what: &str, n: Option<usize>) -> PyResult<Vec<f64>> {
-    let v = vector::<f64>(obj, what)?;
-    if let Some(n) = n
-        && v.len() != n
-    {
-        return Err(PyValueError::new_err(format!(
-            "{what}: expected {n} values (one per vertex), got {}",
-            v.len()
-        )));
-    }
-    Ok(v)
 }
 
 /// A 1-D array of `T` (a scalar counts as one element).
@@ -85,18 +63,16 @@ fn vector<T: Element + Copy>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec
         Err(_) => {
             let np = obj.py().import("numpy")?;
             let target = dtype::<T>(obj.py());
-            converted = np
-                .call_method1("ravel", (np.call_method1("asarray", (obj, &target)).map_err(
-                    |e| PyValueError::new_err(format!("{what}: cannot be read as {target}: {e}")),
-                )?,))?;
+            converted = np.call_method1(
+                "ravel",
+                (np.call_method1("asarray", (obj, &target)).map_err(|e| {
+                    PyValueError::new_err(format!("{what}: cannot be read as {target}: {e}"))
+                })?,),
+            )?;
             converted.cast::<PyArray1<T>>().map_err(|e| PyValueError::new_err(e.to_string()))?
         }
     };
-    let ro = arr.try_readonly()?;
-    Ok(match ro.as_slice() {
-        Ok(s) => s.to_vec(),
-        Err(_) => ro.as_array().iter().copied().collect(),
-    })
+    c_order(arr)
 }
 
 /// Integer indices (any integer dtype, 1-D or scalar), checked to fit `u32` and be below
@@ -121,7 +97,7 @@ pub fn indices(obj: &Bound<'_, PyAny>, what: &str, bound: Option<usize>) -> PyRe
 /// dtypes converted once; floats refused: an index is never rounded silently).
 fn int_values(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<i64>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<i64>>() {
-        return Ok(read_dyn(a)?);
+        return read_dyn(a);
     }
     if let Ok(a) = obj.cast::<PyArrayDyn<i32>>() {
         return Ok(read_dyn(a)?.into_iter().map(i64::from).collect());
@@ -140,20 +116,27 @@ fn int_values(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<i64>> {
 }
 
 fn read_dyn<T: Element + Copy>(a: &Bound<'_, PyArrayDyn<T>>) -> PyResult<Vec<T>> {
+    c_order(a)
+}
+
+/// The elements of `a` in logical (row-major) order: one `memcpy` from a C-contiguous buffer,
+/// a strided walk otherwise. (`as_slice` alone is not enough: NumPy calls a Fortran-ordered
+/// array contiguous too, and its buffer is in column order.)
+fn c_order<T: Element + Copy, D: numpy::ndarray::Dimension>(
+    a: &Bound<'_, numpy::PyArray<T, D>>,
+) -> PyResult<Vec<T>> {
     let ro = a.try_readonly()?;
-    Ok(match ro.as_slice() {
-        Ok(s) => s.to_vec(),
-        Err(_) => ro.as_array().iter().copied().collect(),
-    })
+    if a.is_c_contiguous()
+        && let Ok(s) = ro.as_slice()
+    {
+        return Ok(s.to_vec());
+    }
+    Ok(ro.as_array().iter().copied().collect())
 }
 
 /// `(m, 3)` triangle indices, any integer dtype and order.
 pub fn faces(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[u32; 3]>> {
-    let shape: Vec<usize> = obj
-        .py()
-        .import("numpy")?
-        .call_method1("shape", (obj,))?
-        .extract()?;
+    let shape: Vec<usize> = obj.py().import("numpy")?.call_method1("shape", (obj,))?.extract()?;
     if shape.len() != 2 || shape[1] != 3 {
         return Err(PyValueError::new_err(format!(
             "{what}: expected shape (m, 3) of triangle indices, got {shape:?}"
@@ -197,6 +180,51 @@ pub fn faces_out<'py>(py: Python<'py>, f: &[[u32; 3]]) -> PyResult<Bound<'py, Py
     Ok(PyArray1::from_vec(py, flat).reshape([f.len(), 3])?.into_any())
 }
 
+/// A 1-D int64 array owning `v` (face indices, labels).
+pub fn ints_out(py: Python<'_>, v: Vec<i64>) -> Bound<'_, PyAny> {
+    PyArray1::from_vec(py, v).into_any()
+}
+
+/// A `(rows, cols)` float64 array from a faer matrix (column-major there, C order here).
+pub fn mat_out<'py>(py: Python<'py>, m: &faer::Mat<f64>) -> PyResult<Bound<'py, PyAny>> {
+    let (r, c) = (m.nrows(), m.ncols());
+    let mut flat = Vec::with_capacity(r * c);
+    for i in 0..r {
+        flat.extend((0..c).map(|j| m[(i, j)]));
+    }
+    Ok(PyArray1::from_vec(py, flat).reshape([r, c])?.into_any())
+}
+
+/// A 2-D float array of any width as a faer matrix, with its number of rows and columns
+/// checked against `rows` when given.
+pub fn matrix(obj: &Bound<'_, PyAny>, what: &str, rows: Option<usize>) -> PyResult<faer::Mat<f64>> {
+    let nd: usize = obj.py().import("numpy")?.call_method1("ndim", (obj,))?.extract()?;
+    let (flat, n, c) = if nd == 1 {
+        let v = vector::<f64>(obj, what)?;
+        let n = v.len();
+        (v, n, 1)
+    } else {
+        let (flat, n) = read_rows::<f64>(obj, what, 0)?;
+        let c = flat.len().checked_div(n).unwrap_or(0);
+        (flat, n, c)
+    };
+    if let Some(r) = rows
+        && r != n
+    {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected {r} rows (one per handle), got {n}"
+        )));
+    }
+    if let Some(bad) = flat.iter().position(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "{what}: value {} at row {} is not finite",
+            flat[bad],
+            bad / c.max(1)
+        )));
+    }
+    Ok(faer::Mat::from_fn(n, c, |i, j| flat[i * c + j]))
+}
+
 /// A 1-D float64 array owning `v`.
 pub fn vec_out<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyAny> {
     PyArray1::from_vec(py, v).into_any()
@@ -229,7 +257,8 @@ pub fn csc_out<'py>(py: Python<'py>, m: SparseMatrix) -> PyResult<Bound<'py, PyA
         if v.iter().all(|&x| x <= i32::MAX as u32) {
             PyArray1::from_vec(py, v).call_method1("view", ("int32",))
         } else {
-            Ok(PyArray1::from_vec(py, v.into_iter().map(i64::from).collect::<Vec<i64>>()).into_any())
+            Ok(PyArray1::from_vec(py, v.into_iter().map(i64::from).collect::<Vec<i64>>())
+                .into_any())
         }
     };
     let sparse = py.import("scipy.sparse")?;
@@ -239,4 +268,3 @@ pub fn csc_out<'py>(py: Python<'py>, m: SparseMatrix) -> PyResult<Bound<'py, PyA
     )?;
     sparse.call_method1("csc_matrix", (parts, (nrows, ncols)))
 }
-

@@ -84,3 +84,9 @@ pub fn to_py<E: Error + 'static>(e: E) -> PyErr {
         Kind::Os => PyOSError::new_err(msg),
     }
 }
+
+/// Issues a Python `UserWarning` (what a computation changed on the way, e.g. a lowered depth).
+pub fn warn(py: pyo3::Python<'_>, message: &str) -> pyo3::PyResult<()> {
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    pyo3::PyErr::warn(py, &category, &std::ffi::CString::new(message).unwrap_or_default(), 1)
+}

@@ -7,9 +7,17 @@
 //! module docstring. The bindings are tested from Python (`crates/python/tests`).
 
 mod convert;
+mod deformation;
 mod errors;
+mod fairing;
+mod geodesics;
 mod mesh_io;
 mod operators;
+mod parameterization;
+mod reconstruction;
+mod registration;
+mod remeshing;
+mod spatial;
 
 use pyo3::prelude::*;
 
@@ -25,5 +33,27 @@ fn meridian(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(operators::grad, m)?)?;
     m.add_function(wrap_pyfunction!(operators::gaussian_curvature, m)?)?;
     m.add_function(wrap_pyfunction!(operators::principal_curvature, m)?)?;
+    m.add_class::<geodesics::HeatMethodDistanceSolver>()?;
+    // potpourri3d's name for the same class, so switching is a rename of the module only.
+    m.add("MeshHeatMethodDistanceSolver", m.getattr("HeatMethodDistanceSolver")?)?;
+    m.add_function(wrap_pyfunction!(geodesics::exact_geodesic, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial::signed_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial::winding_number, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial::fast_winding_number, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial::sample_surface, m)?)?;
+    m.add_function(wrap_pyfunction!(registration::icp, m)?)?;
+    m.add_function(wrap_pyfunction!(parameterization::harmonic, m)?)?;
+    m.add_function(wrap_pyfunction!(parameterization::lscm, m)?)?;
+    m.add_function(wrap_pyfunction!(parameterization::tutte, m)?)?;
+    m.add_function(wrap_pyfunction!(parameterization::spectral_conformal, m)?)?;
+    m.add_function(wrap_pyfunction!(fairing::fair, m)?)?;
+    m.add_function(wrap_pyfunction!(fairing::smooth, m)?)?;
+    m.add_class::<deformation::Arap>()?;
+    m.add_function(wrap_pyfunction!(reconstruction::estimate_normals, m)?)?;
+    m.add_function(wrap_pyfunction!(reconstruction::orient_normals, m)?)?;
+    m.add_function(wrap_pyfunction!(reconstruction::poisson_reconstruction, m)?)?;
+    m.add_function(wrap_pyfunction!(remeshing::decimate, m)?)?;
+    m.add_function(wrap_pyfunction!(remeshing::remesh, m)?)?;
+    m.add_function(wrap_pyfunction!(remeshing::fill_holes, m)?)?;
     Ok(())
 }

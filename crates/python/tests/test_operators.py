@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import meridian
-from conftest import icosphere, rel, torus
+from conftest import grid, icosphere, rel, torus
 
 # xtask/src/validate/operators.rs: MATRIX, PER_VERTEX, PRINCIPAL.
 MATRIX = 1e-10
@@ -56,9 +56,17 @@ def test_grad_matches_libigl(any_mesh):
     ours = meridian.grad(v, f)
     assert ours.shape == (3 * len(f), len(v))
     assert rel(ours, igl.grad(v, f)) < MATRIX
-    # The gradient of a linear function is its constant vector on every face.
+    # The gradient of a piecewise-linear function lies in each face's plane, and its
+    # component along each edge is the function's difference along it.
     g = (ours @ v[:, 0]).reshape(3, -1).T
-    assert np.allclose(g, [1.0, 0.0, 0.0], atol=1e-9)
+    e = v[f[:, 1]] - v[f[:, 0]]
+    assert np.allclose(np.einsum("ij,ij->i", g, e), e[:, 0], atol=1e-9)
+
+
+def test_grad_of_a_linear_function_on_a_plane_is_constant():
+    v, f = grid(6, 4)
+    g = (meridian.grad(v, f) @ (2.0 * v[:, 0] - v[:, 1])).reshape(3, -1).T
+    assert np.allclose(g, [2.0, -1.0, 0.0], atol=1e-12)
 
 
 def test_gaussian_curvature_matches_libigl(any_mesh):
