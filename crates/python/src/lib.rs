@@ -12,6 +12,7 @@ mod errors;
 mod fairing;
 mod geodesics;
 mod mesh_io;
+mod neural_sdf;
 mod operators;
 mod parameterization;
 mod reconstruction;
@@ -55,5 +56,7 @@ fn meridian(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(remeshing::decimate, m)?)?;
     m.add_function(wrap_pyfunction!(remeshing::remesh, m)?)?;
     m.add_function(wrap_pyfunction!(remeshing::fill_holes, m)?)?;
+    m.add_function(wrap_pyfunction!(neural_sdf::sdf_samples, m)?)?;
+    m.add_class::<neural_sdf::SdfModel>()?;
     Ok(())
 }
