@@ -22,7 +22,9 @@ mod spatial;
 
 use pyo3::prelude::*;
 
-/// The module `meridian`: registers every function and class.
+// The Python module's docstring is the bindings' README (install, arrays, errors, threads, the
+// table from libigl/potpourri3d/trimesh names to Meridian's), so `help(meridian)` shows it.
+#[doc = include_str!("../README.md")]
 #[pymodule]
 fn meridian(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

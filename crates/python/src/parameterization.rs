@@ -125,6 +125,8 @@ pub fn tutte<'py>(
 ///
 /// The spectral conformal map (Mullen et al. 2008): free boundary, no pins, the conformal
 /// energy's smallest non-trivial generalised eigenvector.
+///
+/// >>> UV = meridian.spectral_conformal(V, F)
 #[pyfunction]
 #[pyo3(signature = (v, f))]
 pub fn spectral_conformal<'py>(
