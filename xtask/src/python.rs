@@ -5,7 +5,8 @@
 //!
 //! The wheel is built in the dev profile by default, the one `cargo test --workspace` has just
 //! built, so `.ci/run` compiles the crates under the bindings once; `--release` builds the
-//! optimised wheel a user installs (the one the Python benchmark rows time).
+//! optimised wheel a user installs. `cargo xtask bench` installs that one ([`install`]) for
+//! its `meridian (Python)` rows (`xtask/py/bench_python.py`, [`BENCH_SCRIPT`]).
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -13,6 +14,10 @@ use std::process::Command;
 use anyhow::{Context, Result, bail};
 
 use crate::venv;
+
+/// The peer script of the benchmark rows that time Meridian through its Python module; it runs
+/// in the test venv with the release wheel instead of the peers' venv.
+pub const BENCH_SCRIPT: &str = "bench_python.py";
 
 /// `cargo xtask python-test` options.
 #[derive(clap::Args, Debug, Default)]
@@ -31,8 +36,8 @@ fn target_dir() -> PathBuf {
         .map_or_else(|| crate::workspace_root().join("target"), PathBuf::from)
 }
 
-/// Builds and installs the wheel, then runs pytest; `Ok(false)` when a test failed.
-pub fn run(args: &Args) -> Result<bool> {
+/// Builds the wheel in `profile` and installs it into the test venv; returns the venv's Python.
+pub fn install(profile: &str) -> Result<PathBuf> {
     let root = crate::workspace_root();
     let crate_dir = root.join("crates/python");
     let py = venv::python_in(
@@ -45,7 +50,6 @@ pub fn run(args: &Args) -> Result<bool> {
     if wheels.exists() {
         std::fs::remove_dir_all(&wheels).with_context(|| format!("{}", wheels.display()))?;
     }
-    let profile = if args.release { "release" } else { "dev" };
     eprintln!("building the meridian wheel ({profile} profile)");
     venv::run(
         Command::new(bin.join("maturin"))
@@ -65,6 +69,13 @@ pub fn run(args: &Args) -> Result<bool> {
             .args(["-m", "pip", "install", "--quiet", "--force-reinstall", "--no-deps"])
             .arg(&wheel),
     )?;
+    Ok(py)
+}
+
+/// Builds and installs the wheel, then runs pytest; `Ok(false)` when a test failed.
+pub fn run(args: &Args) -> Result<bool> {
+    let crate_dir = crate::workspace_root().join("crates/python");
+    let py = install(if args.release { "release" } else { "dev" })?;
     let status = Command::new(&py)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
         .arg(crate_dir.join("tests"))

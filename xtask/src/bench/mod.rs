@@ -14,6 +14,7 @@ pub mod geodesics;
 pub mod inside;
 pub mod param;
 mod plots;
+pub mod python;
 pub mod record;
 pub mod registration;
 pub mod remeshing;
@@ -130,6 +131,7 @@ pub fn run(args: &Args) -> Result<()> {
         let py = crate::venv::python()?;
         let exe = std::env::current_exe()?;
         let peers_versions = versions(&py);
+        let mut meridian_py: Option<PathBuf> = None;
         for case in CASES.iter().filter(|c| {
             args.cases.is_empty() || args.cases.iter().any(|n| c.name.contains(n.as_str()))
         }) {
@@ -151,7 +153,20 @@ pub fn run(args: &Args) -> Result<()> {
             };
             let mut peers = Vec::new();
             for p in case.peers {
-                let mut cmd = Command::new(&py);
+                let interpreter = if p.script == crate::python::BENCH_SCRIPT {
+                    // Built once per run, on first use: only runs with such a row pay for it.
+                    match &meridian_py {
+                        Some(py) => py.clone(),
+                        None => {
+                            let py = crate::python::install("release")?;
+                            meridian_py = Some(py.clone());
+                            py
+                        }
+                    }
+                } else {
+                    py.clone()
+                };
+                let mut cmd = Command::new(&interpreter);
                 cmd.arg(root.join("xtask/py").join(p.script))
                     .arg(p.case)
                     .arg(&input)

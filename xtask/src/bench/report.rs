@@ -68,7 +68,10 @@ pub fn markdown(records: &[Record]) -> String {
         "- Method: each side of each case runs in its own process: one warm-up, then the median of the \
          stated number of runs; peak memory is that process's peak RSS (it includes the setup, e.g. \
          loading the input). Ratio = peer time / our time from the same run (> 1: we are faster). The \
-         machine is shared and noisy: each row gives the time and the load average of its run.\n"
+         machine is shared and noisy: each row gives the time and the load average of its run. \
+         Rows whose peer is `meridian (Python)` time the same work through the Python module \
+         (release wheel, arrays in and out): their ratio is Python time / Rust time, so at most \
+         1.10 keeps the binding within 10% of the Rust ratio to every other peer.\n"
     );
     let _ = writeln!(
         s,
