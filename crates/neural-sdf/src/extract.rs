@@ -1,12 +1,16 @@
 //! Meshes from a code: the network on a regular grid of `[−1, 1]³`, marching cubes (mesh-core),
 //! and DeepSDF's Chamfer distance to a reference.
 //!
-//! The grid is evaluated coarse to fine: first every [`BLOCK`]-th point per axis, then all points
-//! of each block whose corner values come within `band · (block diagonal)` of zero; the other
-//! blocks lie wholly on one side of the surface and are filled by trilinear interpolation of
-//! their corners (which keeps their sign). With `band = 2` a field changing at most twice as fast
-//! as a distance is evaluated exactly wherever the surface can be; [`Extraction::dense`] evaluates
-//! every point.
+//! The grid is evaluated coarse to fine, octree fashion: first the corners of blocks of
+//! [`BLOCK`] grid steps; a block is split in eight (and its children's corners evaluated) when
+//! its corners change sign or one comes within `band · (block diagonal)` of zero, down to single
+//! cells. A block that is never split lies wholly on one side of the surface and its points are
+//! filled by trilinear interpolation of its corners (which keeps their sign). The rule is
+//! conservative for a field whose gradient stays below `2 · band` (4 with the default band of
+//! 2: a signed distance has 1): from the nearest corner, no point of a block is farther than half
+//! its diagonal, so such a field cannot reach zero inside. Splitting down to cells (rather than
+//! evaluating every point of a near block) only skips what the same rule rules out at the finer
+//! block size; [`Extraction::dense`] evaluates every point.
 
 use meridian_mesh_core::TriMesh;
 use meridian_mesh_core::marching::{Grid, marching_cubes};
@@ -18,8 +22,8 @@ use rayon::prelude::*;
 use crate::error::{NeuralSdfError, Result};
 use crate::model::Model;
 
-/// Grid points per coarse block edge.
-pub const BLOCK: usize = 4;
+/// Grid steps per edge of the coarsest blocks of the coarse-to-fine evaluation (a power of two).
+pub const BLOCK: usize = 16;
 
 /// How a code is turned into a mesh.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,98 +94,167 @@ fn to_f32(p: Point3<f64>) -> [f32; 3] {
 pub fn sdf_grid(model: &Model, z: &[f32], params: &Extraction) -> Result<(Grid, Vec<f64>)> {
     let g = grid(params)?;
     let n = params.resolution;
-    let at = |i: usize, j: usize, k: usize| to_f32(g.point(i, j, k));
+    let at = |m: usize| to_f32(g.point(m % n, (m / n) % n, m / (n * n)));
     if params.band <= 0.0 || n <= 2 * BLOCK {
-        let pts: Vec<[f32; 3]> =
-            (0..g.len()).map(|m| at(m % n, (m / n) % n, m / (n * n))).collect();
+        let pts: Vec<[f32; 3]> = (0..g.len()).map(at).collect();
         let v = model.evaluate(z, &pts)?;
         return Ok((g, v.into_iter().map(f64::from).collect()));
     }
-    // Coarse lattice: every BLOCK-th index and the last.
-    let mut coarse: Vec<usize> = (0..n).step_by(BLOCK).collect();
-    if coarse.last() != Some(&(n - 1)) {
-        coarse.push(n - 1);
-    }
-    let c = coarse.len();
-    let mut cpts = Vec::with_capacity(c * c * c);
-    for &k in &coarse {
-        for &j in &coarse {
-            for &i in &coarse {
-                cpts.push(at(i, j, k));
+    let len = g.len();
+    let index = |i: usize, j: usize, k: usize| i + n * (j + n * k);
+    let mut values = vec![0.0f64; len];
+    let mut known = vec![false; len];
+    // Evaluates the listed points (not yet known, no repeats) in one batch.
+    let evaluate = |points: Vec<usize>, values: &mut [f64], known: &mut [bool]| -> Result<()> {
+        let pts: Vec<[f32; 3]> = points.par_iter().map(|&m| at(m)).collect();
+        let v = model.evaluate(z, &pts)?;
+        for (&m, v) in points.iter().zip(v) {
+            values[m] = f64::from(v);
+            known[m] = true;
+        }
+        Ok(())
+    };
+    // The top level: every BLOCK-th point per axis (and the last), blocks of BLOCK steps.
+    let starts: Vec<usize> = (0..n - 1).step_by(BLOCK).collect();
+    let mut blocks: Vec<[usize; 3]> = Vec::with_capacity(starts.len().pow(3));
+    for &k in &starts {
+        for &j in &starts {
+            for &i in &starts {
+                blocks.push([i, j, k]);
             }
         }
     }
-    let cval = model.evaluate(z, &cpts)?;
-    let cv = |a: usize, b: usize, d: usize| cval[a + c * (b + c * d)];
-    let h = 2.0 / (n - 1) as f64;
-    // Which blocks straddle (or may straddle) the surface.
-    let blocks = c - 1;
-    let near: Vec<bool> = (0..blocks * blocks * blocks)
-        .into_par_iter()
-        .map(|b| {
-            let (bi, bj, bk) = (b % blocks, (b / blocks) % blocks, b / (blocks * blocks));
-            let span = (coarse[bi + 1] - coarse[bi]) as f64 * h;
-            let diag = span * 3f64.sqrt();
-            let mut min = f64::INFINITY;
-            let mut pos = false;
-            let mut neg = false;
-            for corner in 0..8 {
-                let v =
-                    f64::from(cv(bi + (corner & 1), bj + (corner >> 1 & 1), bk + (corner >> 2)));
-                min = min.min(v.abs());
-                pos |= v >= 0.0;
-                neg |= v < 0.0;
+    let hi = |lo: usize, s: usize| (lo + s).min(n - 1);
+    let corners = |b: &[usize; 3], s: usize| {
+        let [i, j, k] = *b;
+        let (i1, j1, k1) = (hi(i, s), hi(j, s), hi(k, s));
+        [i, i1, j, j1, k, k1]
+    };
+    let mut top: Vec<usize> = Vec::with_capacity(blocks.len() * 8);
+    for b in &blocks {
+        let [i0, i1, j0, j1, k0, k1] = corners(b, BLOCK);
+        for c in 0..8 {
+            let m = index(
+                if c & 1 == 0 { i0 } else { i1 },
+                if c & 2 == 0 { j0 } else { j1 },
+                if c & 4 == 0 { k0 } else { k1 },
+            );
+            if !known[m] {
+                known[m] = true;
+                top.push(m);
             }
-            (pos && neg) || min < params.band * diag
-        })
-        .collect();
-    // Block of a fine index along one axis (the last index belongs to the last block).
-    let block_of: Vec<usize> = (0..n).map(|i| (i / BLOCK).min(blocks - 1)).collect();
-    let in_near = |i: usize, j: usize, k: usize| {
-        // A point on a block face belongs to every block touching it: evaluate it if any is near.
-        let lo = |x: usize| {
-            if x % BLOCK == 0 && x > 0 { (x / BLOCK - 1).min(blocks - 1) } else { block_of[x] }
-        };
-        let (i0, i1, j0, j1, k0, k1) = (lo(i), block_of[i], lo(j), block_of[j], lo(k), block_of[k]);
-        for bk in k0..=k1 {
-            for bj in j0..=j1 {
-                for bi in i0..=i1 {
-                    if near[bi + blocks * (bj + blocks * bk)] {
-                        return true;
+        }
+    }
+    evaluate(top, &mut values, &mut known)?;
+    let h = 2.0 / (n - 1) as f64;
+    let mut far: Vec<([usize; 3], usize)> = Vec::new();
+    let mut s = BLOCK;
+    loop {
+        // Which blocks of edge `s` straddle (or may straddle) the surface: see the module docs.
+        let diag = s as f64 * h * 3f64.sqrt();
+        let near: Vec<bool> = blocks
+            .par_iter()
+            .map(|b| {
+                let [i0, i1, j0, j1, k0, k1] = corners(b, s);
+                let (mut min, mut pos, mut neg) = (f64::INFINITY, false, false);
+                for c in 0..8 {
+                    let v = values[index(
+                        if c & 1 == 0 { i0 } else { i1 },
+                        if c & 2 == 0 { j0 } else { j1 },
+                        if c & 4 == 0 { k0 } else { k1 },
+                    )];
+                    min = min.min(v.abs());
+                    pos |= v >= 0.0;
+                    neg |= v < 0.0;
+                }
+                (pos && neg) || min < params.band * diag
+            })
+            .collect();
+        far.extend(blocks.iter().zip(&near).filter(|(_, near)| !**near).map(|(b, _)| (*b, s)));
+        if s == 1 {
+            // The near blocks are cells: all their corners are known.
+            break;
+        }
+        // Split every near block in eight (fewer at the grid's last index) and evaluate the new
+        // corners, each once.
+        let half = s / 2;
+        let mut children = Vec::new();
+        let mut fresh = Vec::new();
+        for (b, _) in blocks.iter().zip(&near).filter(|(_, near)| **near) {
+            let [i0, i1, j0, j1, k0, k1] = corners(b, s);
+            let axis = |lo: usize, top: usize| {
+                let mid = lo + half;
+                if mid < top { [lo, mid, top] } else { [lo, top, top] }
+            };
+            let (xi, xj, xk) = (axis(i0, i1), axis(j0, j1), axis(k0, k1));
+            for c in 0..8 {
+                let (a, b2, d) = (c & 1, c >> 1 & 1, c >> 2);
+                if (a == 1 && xi[1] == xi[2])
+                    || (b2 == 1 && xj[1] == xj[2])
+                    || (d == 1 && xk[1] == xk[2])
+                {
+                    continue;
+                }
+                children.push([xi[a], xj[b2], xk[d]]);
+            }
+            for &k in &xk {
+                for &j in &xj {
+                    for &i in &xi {
+                        let m = index(i, j, k);
+                        if !known[m] {
+                            known[m] = true;
+                            fresh.push(m);
+                        }
                     }
                 }
             }
         }
-        false
-    };
-    let len = g.len();
-    let exact: Vec<usize> =
-        (0..len).into_par_iter().filter(|&m| in_near(m % n, (m / n) % n, m / (n * n))).collect();
-    let pts: Vec<[f32; 3]> =
-        exact.par_iter().map(|&m| at(m % n, (m / n) % n, m / (n * n))).collect();
-    let ev = model.evaluate(z, &pts)?;
-    // Trilinear fill of everything, then the exact values on top.
-    let mut values: Vec<f64> = (0..len)
-        .into_par_iter()
-        .map(|m| {
-            let (i, j, k) = (m % n, (m / n) % n, m / (n * n));
-            let (bi, bj, bk) = (block_of[i], block_of[j], block_of[k]);
-            let t =
-                |x: usize, b: usize| (x - coarse[b]) as f64 / (coarse[b + 1] - coarse[b]) as f64;
-            let (u, v, w) = (t(i, bi), t(j, bj), t(k, bk));
-            let mut s = 0.0;
-            for corner in 0..8 {
-                let (a, b, d) = (corner & 1, corner >> 1 & 1, corner >> 2);
-                let wt = (if a == 1 { u } else { 1.0 - u })
-                    * (if b == 1 { v } else { 1.0 - v })
-                    * (if d == 1 { w } else { 1.0 - w });
-                s += wt * f64::from(cv(bi + a, bj + b, bk + d));
+        evaluate(fresh, &mut values, &mut known)?;
+        blocks = children;
+        s = half;
+    }
+    // Every point not evaluated lies in one far block (blocks own their points half-open, the
+    // last index closing the last block): trilinear interpolation of that block's corners,
+    // which keeps their common sign.
+    let fills: Vec<Vec<(usize, f64)>> = far
+        .par_iter()
+        .map(|&(b, s)| {
+            let [i0, i1, j0, j1, k0, k1] = corners(&b, s);
+            let end = |top: usize| if top == n - 1 { top + 1 } else { top };
+            let cv = |a: usize, b2: usize, d: usize| {
+                values[index(
+                    if a == 0 { i0 } else { i1 },
+                    if b2 == 0 { j0 } else { j1 },
+                    if d == 0 { k0 } else { k1 },
+                )]
+            };
+            let t = |x: usize, lo: usize, top: usize| (x - lo) as f64 / (top - lo) as f64;
+            let mut out = Vec::new();
+            for k in k0..end(k1) {
+                for j in j0..end(j1) {
+                    for i in i0..end(i1) {
+                        let m = index(i, j, k);
+                        if known[m] {
+                            continue;
+                        }
+                        let (u, v, w) = (t(i, i0, i1), t(j, j0, j1), t(k, k0, k1));
+                        let mut sum = 0.0;
+                        for c in 0..8 {
+                            let (a, b2, d) = (c & 1, c >> 1 & 1, c >> 2);
+                            let wt = (if a == 1 { u } else { 1.0 - u })
+                                * (if b2 == 1 { v } else { 1.0 - v })
+                                * (if d == 1 { w } else { 1.0 - w });
+                            sum += wt * cv(a, b2, d);
+                        }
+                        out.push((m, sum));
+                    }
+                }
             }
-            s
+            out
         })
         .collect();
-    for (&m, v) in exact.iter().zip(ev) {
-        values[m] = f64::from(v);
+    for (m, v) in fills.into_iter().flatten() {
+        values[m] = v;
     }
     Ok((g, values))
 }
