@@ -44,7 +44,8 @@ def main():
             idx = slice(lo, min(lo + batch, n))
             z = latents[shape[idx]]
             f = net(torch.cat([z, pts[idx]], 1))
-            loss = (torch.clamp(f, -1, 1) - torch.clamp(sdf[idx], -1, 1)).abs().mean()
+            delta = tp["delta"]
+            loss = (torch.clamp(f, -delta, delta) - torch.clamp(sdf[idx], -delta, delta)).abs().mean()
             loss = loss + tp["latent_reg"] * z.norm(dim=1).mean()
             opt.zero_grad()
             loss.backward()

@@ -179,8 +179,13 @@ pub struct Decoder {
 
 impl Decoder {
     /// PyTorch's default `nn.Linear` initialisation (weights and biases uniform in `±1/√in`),
-    /// from a seeded PCG stream; under weight normalisation `g = ‖v‖` so the initial weights are
-    /// the same.
+    /// from a seeded PCG stream, except for the output layer's bias, which starts at 0; under
+    /// weight normalisation `g = ‖v‖` so the initial weights are the same.
+    ///
+    /// Why the zero output bias: the clamped L1 loss has no gradient where the output is beyond
+    /// ±δ, and at the start every output is close to that bias. PyTorch's `±1/√in` reaches 0.125
+    /// for 64 hidden units, beyond DeepSDF's δ = 0.1: the demo's 6 × 64 network started at
+    /// outputs 0.116 to 0.137 everywhere and its loss never moved.
     ///
     /// # Errors
     /// As [`Architecture::validate`].
@@ -189,13 +194,18 @@ impl Decoder {
         let layout = arch.layout();
         let mut params = vec![0.0f32; arch.n_params()];
         let mut rng = Pcg64::seed_from_u64(seed);
-        for s in &layout {
+        let last = layout.len() - 1;
+        for (l, s) in layout.iter().enumerate() {
             let bound = 1.0 / (s.inputs as f32).sqrt();
             for p in &mut params[s.weight.clone()] {
                 *p = rng.random_range(-bound..bound);
             }
             for p in &mut params[s.bias.clone()] {
                 *p = rng.random_range(-bound..bound);
+            }
+            if l == last {
+                // Drawn and then cleared, so the other parameters are the ones drawn without it.
+                params[s.bias.clone()].fill(0.0);
             }
             if let Some(g) = &s.scale {
                 for i in 0..s.outputs {

@@ -28,15 +28,25 @@ pub const LANES: usize = 8;
 /// Samples per forward/backward call inside a lane.
 pub const CHUNK: usize = 256;
 
-/// Training settings. The default is the original project's: δ = 1, λ = 1e-4, learning rates 1e-3
-/// (network) and 1e-2 (codes), halved every 500 epochs.
+/// Training settings. The default is the original project's (λ = 1e-4, learning rates 1e-3 for
+/// the network and 1e-2 for the codes, halved every 500 epochs) except for the clamp: DeepSDF's
+/// δ = 0.1 instead of the original project's 1.
+///
+/// Why δ = 0.1: with δ = 1 almost nothing is clamped (of the dev meshes' samples, 3 in 100,000
+/// have |SDF| > 1, 12% have |SDF| > 0.1), so far samples pull on the network as hard as
+/// near-surface ones. On `torus.obj` + `cup.obj` (8 × 124, 300 epochs) the cup's wall, 0.03
+/// thick in the normalised cube (under two steps of a 128³ grid), came out thinner in places
+/// (0.011 where the true wall is 0.02) and the 128³ extraction saw holes through it: genus 14
+/// (seed 0) and 3 (seed 1), 1 at 256³. With δ = 0.1, where far samples already on the right side
+/// stop contributing, the cup has genus 1 at 128³ and 256³ for both seeds, the Chamfer distance
+/// the same (3.6e-5 of the squared bounding-box diagonal).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainParams {
     /// Passes over the data.
     pub epochs: usize,
     /// Samples per optimisation step; 0 means all samples (one step per epoch).
     pub batch_size: usize,
-    /// Clamp of the L1 loss.
+    /// Clamp δ of the L1 loss (0.1, DeepSDF's; see the type's documentation).
     pub delta: f32,
     /// Weight λ of the latent-norm regulariser.
     pub latent_reg: f32,
@@ -61,7 +71,7 @@ impl Default for TrainParams {
         Self {
             epochs: 500,
             batch_size: 16384,
-            delta: 1.0,
+            delta: 0.1,
             latent_reg: 1e-4,
             lr_net: 1e-3,
             lr_latent: 1e-2,

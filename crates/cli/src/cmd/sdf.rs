@@ -73,8 +73,9 @@ struct TrainArgs {
     /// Dropout probability after each hidden layer.
     #[arg(long, default_value_t = 0.0)]
     dropout: f32,
-    /// Clamp δ of the L1 loss.
-    #[arg(long, default_value_t = 1.0)]
+    /// Clamp δ of the L1 loss (DeepSDF's 0.1; the original project's 1 leaves thin walls with
+    /// holes).
+    #[arg(long, default_value_t = 0.1)]
     delta: f32,
     /// Network learning rate.
     #[arg(long, default_value_t = 1e-3)]
