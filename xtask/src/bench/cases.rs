@@ -182,6 +182,20 @@ pub const CASES: &[Case] = &[
         peers: &[super::spatial::SKIMAGE_MC],
     },
     Case {
+        name: "sdf_grid_128_dense",
+        what: "DeepSDF network (8 × 124, latent 16) at every point of a 128³ grid, one code (the cup of a torus + cup model trained 60 epochs in the setup)",
+        input: Input::Synthetic("8 × 124 network, 128³ grid"),
+        ours: Some(super::neural_sdf::grid_128_dense),
+        peers: &[],
+    },
+    Case {
+        name: "sdf_grid_128",
+        what: "the same grid coarse to fine (octree down to cells, band 2 × block diagonal): the default extraction's values",
+        input: Input::Synthetic("8 × 124 network, 128³ grid"),
+        ours: Some(super::neural_sdf::grid_128),
+        peers: &[],
+    },
+    Case {
         name: "icp_point_100k",
         what: "point-to-point ICP, bunny, 100k points each side, ≤30 iterations, max distance 5% diag (with the target kd-tree build)",
         input: Input::Dev("stanford-bunny.obj"),

@@ -12,6 +12,7 @@ pub mod deformation;
 pub mod fairing;
 pub mod geodesics;
 pub mod inside;
+pub mod neural_sdf;
 pub mod param;
 mod plots;
 pub mod record;
