@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use super::Measured;
-use super::record::{Outcome, Record};
+use super::record::{Outcome, PeerRecord, Record};
 
 /// Machine facts: cores, CPU model, memory.
 pub fn machine() -> String {
@@ -80,22 +80,27 @@ pub fn markdown(records: &[Record]) -> String {
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
     for r in records {
         let ours_t = r.ours.measured().and_then(Measured::median);
-        for p in &r.peers {
-            let ratio = match (ours_t, p.result.measured().and_then(Measured::median)) {
+        // A case without peers (ours alone, e.g. a target to meet) still gets its row.
+        let peers: Vec<Option<&PeerRecord>> =
+            if r.peers.is_empty() { vec![None] } else { r.peers.iter().map(Some).collect() };
+        for p in peers {
+            let peer_t = p.and_then(|p| p.result.measured().and_then(Measured::median));
+            let ratio = match (ours_t, peer_t) {
                 (Some(o), Some(t)) if o > 0.0 => format!("{:.2}×", t / o),
                 _ => "-".to_owned(),
             };
+            let (label, time, mem) = match p {
+                Some(p) => (p.label.as_str(), secs(&p.result), rss(&p.result)),
+                None => ("(none)", "-".to_owned(), "-".to_owned()),
+            };
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {ratio} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {label} | {time} | {mem} | {ratio} | {} | {} |",
                 r.case,
                 r.what,
                 r.input,
                 secs(&r.ours),
                 rss(&r.ours),
-                p.label,
-                secs(&p.result),
-                rss(&p.result),
                 r.runs,
                 r.measured
             );
@@ -137,7 +142,6 @@ fn fmt_time(t: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bench::record::PeerRecord;
 
     #[test]
     fn report_rows_give_ratio_peer_over_ours_and_name_missing_sides() {
@@ -164,6 +168,7 @@ mod tests {
                 m(&[0.5, 0.4, 0.6], 102_400),
                 vec![PeerRecord { label: "trimesh".into(), result: m(&[2.0, 2.2, 1.8], 204_800) }],
             ),
+            rec("ours_alone", m(&[1.0, 1.2, 1.1], 1024), vec![]),
         ];
         insta::assert_snapshot!(markdown(&records));
     }
