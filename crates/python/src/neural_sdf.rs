@@ -3,14 +3,16 @@
 
 use std::path::PathBuf;
 
+use meridian_mesh_core::MeshError;
 use meridian_mesh_core::TriMesh;
+use meridian_neural_sdf::NeuralSdfError;
 use meridian_neural_sdf::data::{self, DataParams};
 use meridian_neural_sdf::extract::{Extraction, extract};
 use meridian_neural_sdf::model::Model;
 use meridian_neural_sdf::network::Architecture;
 use meridian_neural_sdf::train::{TrainParams, train};
 use numpy::{PyArray1, PyArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::convert;
@@ -204,7 +206,8 @@ impl SdfModel {
     ///
     /// The zero level set of the code of `shape` (default 0) or of `z`, by marching cubes on a
     /// `resolution`³ grid of `[−1, 1]³` (coarse to fine: only blocks near the surface are
-    /// evaluated densely).
+    /// evaluated densely). Raises `RuntimeError` when the level set misses the grid (an
+    /// untrained network, or a code far from every shape).
     #[pyo3(signature = (shape = None, z = None, resolution = 128))]
     fn extract<'py>(
         &self,
@@ -215,7 +218,15 @@ impl SdfModel {
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let code = self.code(shape, z)?;
         let params = Extraction { resolution, ..Default::default() };
-        let mesh = py.detach(|| extract(&self.model, &code, &params)).map_err(to_py)?;
+        let mesh = py.detach(|| extract(&self.model, &code, &params)).map_err(|e| match e {
+            // A valid code whose level set misses the grid (an untrained or far code): a
+            // numerical outcome, not bad input.
+            NeuralSdfError::Mesh(MeshError::Empty { what }) => PyRuntimeError::new_err(format!(
+                "no surface to extract: {what} (the code's network is positive or negative \
+                 everywhere in [-1, 1]^3; train longer or pick another code)"
+            )),
+            e => to_py(e),
+        })?;
         Ok((convert::points_out(py, mesh.positions())?, convert::faces_out(py, mesh.faces())?))
     }
 }
