@@ -88,6 +88,8 @@ enum Command {
 fn main() {
     // Negative numbers after a space, one-line usage errors (args.rs).
     let cli: Cli = args::parse();
+    // Memory refusals name this CLI's option for raising the limit.
+    meridian_mesh_core::memory::set_limit_knob("--max-memory");
     if let Some(bytes) = cli.max_memory {
         meridian_mesh_core::memory::set_limit(bytes);
     }

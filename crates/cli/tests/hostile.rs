@@ -150,7 +150,7 @@ fn sizes_from_the_user_are_checked_before_allocating() {
         "--max-memory",
         "100K",
     ]);
-    refused(&o, &["exact geodesics", "windows", "--method heat"]);
+    refused(&o, &["exact geodesics", "windows", "heat or hybrid method"]);
     // Every network size is bounded, but together they can ask for 17 GB of parameters (and
     // ten times that to train them): refused before allocating, naming the flags.
     let start = Instant::now();
@@ -161,10 +161,10 @@ fn sizes_from_the_user_are_checked_before_allocating() {
         run(&[&args[..], &["--out", o, "--max-memory", limit]].concat())
     };
     for limit in ["1G", "4G"] {
-        refused(&train("8192", "64", limit), &["parameters", "lower --hidden or --layers"]);
+        refused(&train("8192", "64", limit), &["parameters", "fewer or narrower hidden layers"]);
     }
     // Parameters that fit, but not their training state (a gradient per lane, Adam's moments).
-    refused(&train("2048", "16", "1G"), &["training a network", "lower --hidden or --layers"]);
+    refused(&train("2048", "16", "1G"), &["training a network", "fewer or narrower hidden layers"]);
     assert!(start.elapsed() < Duration::from_secs(20), "{:?}", start.elapsed());
     // Zero points: refused, not a file the readers then refuse.
     let o = run(&["sample", s(&mesh), "0", "--out", &out]);

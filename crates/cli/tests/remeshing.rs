@@ -255,7 +255,7 @@ fn fill_holes_closes_small_loops_and_keeps_large_ones() {
 
 #[test]
 fn remesh_and_fill_holes_refuse_bad_targets_in_one_line() {
-    let d = dir("bad");
+    let d = dir("bad-targets");
     let (input, out) = (d.join("sphere.obj"), d.join("out.obj"));
     io::write(&input, &shapes::icosphere(2).unwrap()).unwrap();
     for (args, expect) in [

@@ -225,6 +225,6 @@ fn bad_input_is_refused_naming_the_file_and_the_problem() {
         "--out",
         s(&out),
     ]));
-    assert!(e.contains("the render needs") && e.contains("--size"), "{e}");
+    assert!(e.contains("the render needs") && e.contains("image size"), "{e}");
     assert!(!out.exists(), "nothing is written when the input is refused");
 }

@@ -58,6 +58,7 @@ pub mod field;
 mod query;
 pub mod rays;
 pub mod segment;
+pub mod signed;
 mod simd;
 pub mod solid_angle;
 #[cfg(any(test, feature = "testing"))]
@@ -69,4 +70,5 @@ pub use error::{InsideOutsideError, Result};
 pub use exact::{WindingNumber, winding_number, winding_number_direct};
 pub use fast::{ExpansionOrder, FastParams, FastWindingNumber, OrientedPoints};
 pub use field::InsideOutside;
+pub use signed::{SignRule, signed_distances};
 pub use solid_angle::solid_angle;

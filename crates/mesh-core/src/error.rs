@@ -222,8 +222,8 @@ pub enum MeshError {
     /// A computation would need more memory than the limit; nothing was allocated
     /// (see [`crate::memory`]).
     #[error(
-        "{what} needs about {}, more than {limit_source} ({}); {remedy}, or raise --max-memory \
-         if the memory is there",
+        "{what} needs about {}, more than {limit_source} ({}); {remedy}, or raise the limit \
+         ({knob}) if the memory is there",
         crate::memory::human(u128::from(*needed)),
         crate::memory::human(u128::from(*limit))
     )]
@@ -234,10 +234,12 @@ pub enum MeshError {
         needed: u64,
         /// The limit in bytes.
         limit: u64,
-        /// Where the limit comes from ("the memory available", "the limit set by --max-memory").
+        /// Where the limit comes from ("the memory available", "the limit set").
         limit_source: &'static str,
-        /// What shrinks the need ("lower --grid").
+        /// What shrinks the need ("lower the grid resolution").
         remedy: &'static str,
+        /// How to raise the limit in the caller's front end ([`crate::memory::set_limit_knob`]).
+        knob: &'static str,
     },
 }
 

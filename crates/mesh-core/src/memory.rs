@@ -15,6 +15,7 @@
 //! they are meant to refuse a request that cannot fit (a 1000³ grid), not to predict the resident
 //! size to the byte.
 
+use std::sync::RwLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{MeshError, Result};
@@ -31,6 +32,24 @@ pub fn set_limit(bytes: u64) {
     LIMIT.store(bytes, Ordering::Relaxed);
 }
 
+/// How the user of the current front end raises the limit, as refusals name it.
+static LIMIT_KNOB: RwLock<&'static str> = RwLock::new("meridian_mesh_core::memory::set_limit");
+
+/// Names the way to raise the limit in refusals: each front end sets its own spelling (the
+/// CLI `"--max-memory"`, the Python module `"meridian.set_max_memory(bytes)"`), so a message
+/// never sends a user to an option their tool does not have. Rust callers see
+/// `meridian_mesh_core::memory::set_limit` unless a front end changed it.
+pub fn set_limit_knob(knob: &'static str) {
+    // A poisoned lock only means a panic elsewhere while holding it: the value is still a
+    // valid `&'static str`.
+    *LIMIT_KNOB.write().unwrap_or_else(std::sync::PoisonError::into_inner) = knob;
+}
+
+/// The spelling set by [`set_limit_knob`].
+pub fn limit_knob() -> &'static str {
+    *LIMIT_KNOB.read().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
 /// The memory a computation may use, in bytes, and where that number comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Limit {
@@ -43,7 +62,7 @@ pub struct Limit {
 /// Where a [`Limit`] comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LimitSource {
-    /// Set by [`set_limit`] (`--max-memory`).
+    /// Set by [`set_limit`] (the CLI's `--max-memory`).
     Set,
     /// The available memory reported by the operating system.
     Available,
@@ -135,11 +154,12 @@ impl MemoryNeed {
             needed: u64::try_from(self.bytes).unwrap_or(u64::MAX),
             limit: limit.bytes,
             limit_source: match limit.source {
-                LimitSource::Set => "the limit set by --max-memory",
+                LimitSource::Set => "the limit set",
                 LimitSource::Available => "the memory available",
                 LimitSource::Fallback => "the assumed limit (available memory unknown)",
             },
             remedy: self.remedy,
+            knob: limit_knob(),
         })
     }
 }
@@ -217,7 +237,7 @@ mod tests {
         let limit = Limit { bytes: 1 << 30, source: LimitSource::Set };
         let e = need.check_against(limit).unwrap_err().to_string();
         assert!(e.contains("a grid") && e.contains("--grid") && e.contains("1.0 GiB"), "{e}");
-        assert!(e.contains("--max-memory"), "{e}");
+        assert!(e.contains(limit_knob()), "{e}");
         let small = MemoryNeed::new("a grid", "lower --grid").array::<f64>(count(&[10, 10, 10]));
         assert!(small.check_against(limit).is_ok());
     }

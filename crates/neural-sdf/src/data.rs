@@ -13,12 +13,11 @@
 
 use std::path::Path;
 
-use meridian_inside_outside::{InsideOutside, WindingNumber};
+use meridian_inside_outside::SignRule;
 use meridian_mesh_core::geometry::{bounding_box, normalize_to_volume};
 use meridian_mesh_core::io::npy::{NpyArray, NpyData};
 use meridian_mesh_core::nalgebra::{Point3, Vector3};
 use meridian_mesh_core::sampling::{BlueNoiseTarget, sample_blue_noise};
-use meridian_mesh_core::spatial::{MeshBvh, SignedDistance};
 use meridian_mesh_core::{MeshError, TriMesh};
 use rand::Rng;
 use rand::seq::SliceRandom;
@@ -240,29 +239,24 @@ pub fn normalise(meshes: &[TriMesh], fit: f64) -> Result<Vec<Normalisation>> {
     Ok(maps)
 }
 
-/// Signed distances to `mesh` at `points`: pseudo-normal sign when closed, winding-number sign
-/// when open. Returns the values and the rule used.
+/// Signed distances to `mesh` at `points` through the spatial layer's one sign rule
+/// ([`meridian_inside_outside::signed_distances`]: pseudo-normal sign when closed and
+/// consistently oriented, winding-number sign otherwise). Returns the values and the rule used.
 ///
 /// # Errors
-/// Mesh-core or inside-outside errors (non-finite queries).
+/// Inside-outside errors (an empty mesh, non-finite queries).
 pub fn signed_distances(mesh: &TriMesh, points: &[Point3<f64>]) -> Result<(Vec<f64>, SignMethod)> {
-    if mesh.topology().is_closed() && mesh.topology().is_edge_manifold() {
-        let sd = SignedDistance::new(mesh)?;
-        let d = sd.signed_distances(points)?.into_iter().map(|s| s.distance).collect();
-        return Ok((d, SignMethod::PseudoNormal));
+    let (rows, rule) = meridian_inside_outside::signed_distances(mesh, points)?;
+    Ok((rows.into_iter().map(|s| s.distance).collect(), rule.into()))
+}
+
+impl From<SignRule> for SignMethod {
+    fn from(rule: SignRule) -> Self {
+        match rule {
+            SignRule::PseudoNormal => Self::PseudoNormal,
+            SignRule::WindingNumber => Self::WindingNumber,
+        }
     }
-    let tree = MeshBvh::new(mesh);
-    let closest = tree.closest_points(points, None)?;
-    let w = WindingNumber::new(mesh)?.values(points)?;
-    let d = closest
-        .iter()
-        .zip(&w)
-        .map(|(c, w)| {
-            let d = c.map_or(f64::INFINITY, |c| c.distance_squared.sqrt());
-            if *w > 0.5 { -d } else { d }
-        })
-        .collect();
-    Ok((d, SignMethod::WindingNumber))
 }
 
 /// Samples every mesh (see the module documentation) and shuffles them together.

@@ -130,7 +130,7 @@ impl Architecture {
                 self.layers,
                 self.hidden
             ),
-            "lower --hidden or --layers",
+            "fewer or narrower hidden layers",
         )
         .array::<f32>(self.n_params() as u128)
         .check()?;

@@ -91,6 +91,13 @@ impl TrainParams {
     /// [`NeuralSdfError::InvalidParameter`] naming the bad value.
     pub fn validate(&self) -> Result<()> {
         let ok = |v: f32| v.is_finite() && v >= 0.0;
+        if self.epochs == 0 {
+            // Zero epochs would return the random initial network as if trained.
+            return Err(NeuralSdfError::InvalidParameter {
+                name: "epochs",
+                reason: "at least one epoch is needed (an untrained model is `Model::new`)".into(),
+            });
+        }
         if !(self.delta > 0.0 && self.delta.is_finite()) {
             return Err(NeuralSdfError::InvalidParameter {
                 name: "delta",
@@ -197,7 +204,7 @@ fn training_memory(
     let values = (n_params + n_latent) as u128;
     meridian_mesh_core::memory::MemoryNeed::new(
         format!("training a network of {n_params} parameters"),
-        "lower --hidden or --layers",
+        "fewer or narrower hidden layers",
     )
     .items(values, per_value)
     .items(LANES as u128, usize::try_from(workspace).unwrap_or(usize::MAX))

@@ -158,7 +158,7 @@ pub fn render(mesh: &TriMesh, paint: Paint<'_>, params: &RenderParams) -> Result
     let viewport = if bar { width - bar_width } else { width };
     summary.color_bar = bar;
 
-    MemoryNeed::new("the render", "lower --size or --supersample")
+    MemoryNeed::new("the render", "a smaller image size or less supersampling")
         .items(u128::from(width) * u128::from(height), 3)
         .array::<Projected>(positions.len() as u128)
         .array::<[u32; 3]>(faces.len() as u128)
@@ -222,7 +222,7 @@ pub fn render(mesh: &TriMesh, paint: Paint<'_>, params: &RenderParams) -> Result
     for b in 0..n_bands {
         offsets[b + 1] += offsets[b];
     }
-    MemoryNeed::new("the render's face lists", "lower --size")
+    MemoryNeed::new("the render's face lists", "a smaller image size")
         .array::<u32>(offsets[n_bands] as u128)
         .check()?;
     let mut bins = vec![0u32; offsets[n_bands]];

@@ -4,8 +4,9 @@
 //! `distance SHAPE POINTS` still works.
 //!
 //! When SHAPE is a mesh, one row per query: `face cx cy cz distance` (closest face, closest
-//! point, distance). The distance is signed (negative inside, libigl's convention, by
-//! angle-weighted pseudo-normals) when the mesh is closed, unsigned when it is open or with
+//! point, distance). The distance is signed (negative inside, libigl's convention): by
+//! angle-weighted pseudo-normals when the mesh is closed, by the generalized winding number
+//! (inside where it exceeds ½) when it is open, as libigl's `signed_distance`; unsigned with
 //! `--unsigned`.
 //!
 //! When SHAPE is a point cloud (a point file, or a mesh file without faces), one row per query:
@@ -16,10 +17,11 @@
 
 use std::path::PathBuf;
 
+use meridian_inside_outside::{InsideOutsideError, SignRule, signed_distances};
 use meridian_mesh_core::io::points::read_points;
 use meridian_mesh_core::io::values::{Column, write_values};
 use meridian_mesh_core::nalgebra::Point3;
-use meridian_mesh_core::spatial::{MeshBvh, SignedDistance};
+use meridian_mesh_core::spatial::MeshBvh;
 use meridian_mesh_core::{MeshError, PointCloud, TriMesh};
 
 use crate::error::{CliError, CliResult};
@@ -73,7 +75,8 @@ pub fn run(args: &Args) -> CliResult {
             } else {
                 crate::orient::outward(mesh, &args.mesh, "signed distances")?
             };
-            to_mesh(&mesh, queries.positions(), args.unsigned).map_err(in_points)?
+            to_mesh(&mesh, queries.positions(), args.unsigned)
+                .map_err(|e| CliError::algorithm(points)(e))?
         }
         Shape::Cloud(cloud) => {
             to_cloud(&cloud, queries.positions(), args.unsigned).map_err(in_points)?
@@ -104,24 +107,26 @@ pub fn run(args: &Args) -> CliResult {
     Ok(())
 }
 
-fn to_mesh(mesh: &TriMesh, queries: &[Point3<f64>], unsigned: bool) -> Result<Rows, MeshError> {
-    let signed = if unsigned { None } else { SignedDistance::new(mesh).ok() };
-    let (closest, distance, kind) = match &signed {
-        Some(sd) => {
-            let r = sd.signed_distances(queries)?;
-            (
-                r.iter().map(|s| s.closest).collect::<Vec<_>>(),
-                r.iter().map(|s| s.distance).collect(),
-                "signed",
-            )
-        }
-        None => {
-            let c = MeshBvh::new(mesh).closest_points(queries, None)?;
-            // No limit: every query has a closest point.
-            let c: Vec<_> = c.into_iter().flatten().collect();
-            let d: Vec<f64> = c.iter().map(|c| c.distance_squared.sqrt()).collect();
-            (c, d, if unsigned { "unsigned" } else { "unsigned (the mesh is not closed)" })
-        }
+fn to_mesh(
+    mesh: &TriMesh,
+    queries: &[Point3<f64>],
+    unsigned: bool,
+) -> Result<Rows, InsideOutsideError> {
+    let (closest, distance, kind) = if unsigned {
+        let c = MeshBvh::new(mesh).closest_points(queries, None)?;
+        // No limit: every query has a closest point.
+        let c: Vec<_> = c.into_iter().flatten().collect();
+        let d: Vec<f64> = c.iter().map(|c| c.distance_squared.sqrt()).collect();
+        (c, d, "unsigned")
+    } else {
+        // The spatial layer's one sign rule: pseudo-normals on a closed mesh, the generalized
+        // winding number on an open one (as libigl's signed_distance).
+        let (r, rule) = signed_distances(mesh, queries)?;
+        let kind = match rule {
+            SignRule::PseudoNormal => "signed",
+            SignRule::WindingNumber => "signed (by the winding number: the mesh is not closed)",
+        };
+        (r.iter().map(|s| s.closest).collect(), r.iter().map(|s| s.distance).collect(), kind)
     };
     Ok(Rows {
         element: "face",

@@ -101,11 +101,14 @@ impl HarmonicCage {
         // measured 1.4 GB peak for ~1.6e5 unknowns (spot in its box at resolution 64), ~20
         // n^(4/3) values; the grid's node count bounds the unknowns.
         let factor = 20.0 * (n_nodes as f64).powf(4.0 / 3.0);
-        MemoryNeed::new("the harmonic cage coordinates' grid and factor", "a lower --resolution")
-            .array::<f64>(count(&[n_nodes, 4]))
-            .array::<f64>(count(&[n_nodes, nc]).saturating_mul(3))
-            .array::<f64>(factor.min(u128::MAX as f64) as u128)
-            .check()?;
+        MemoryNeed::new(
+            "the harmonic cage coordinates' grid and factor",
+            "a lower grid resolution",
+        )
+        .array::<f64>(count(&[n_nodes, 4]))
+        .array::<f64>(count(&[n_nodes, nc]).saturating_mul(3))
+        .array::<f64>(factor.min(u128::MAX as f64) as u128)
+        .check()?;
         let node = |i: usize, j: usize, k: usize| i + dims[0] * (j + dims[1] * k);
         let at = |i: usize, j: usize, k: usize| {
             origin + Vector3::new(i as f64, j as f64, k as f64) * spacing

@@ -67,7 +67,7 @@ impl<'a> Propagation<'a> {
         }
         meridian_mesh_core::memory::MemoryNeed::new(
             format!("exact geodesics (at {n} windows and growing)"),
-            "use --method heat or hybrid (or a coarser mesh)",
+            "use the heat or hybrid method (or a coarser mesh)",
         )
         .items(n as u128, WINDOW_BYTES)
         .check_against(limit)
