@@ -93,9 +93,23 @@ def grid_1k():
     return V, F.astype(np.int64)
 
 
+CALLS = 200  # calls per timed run of call_1k (xtask/src/bench/python.rs::CALLS)
+
+
 def call_1k(_path):
+    """CALLS calls on one thread: the binding's fixed cost shows as (this − ours) / CALLS, free
+    of the thread wake-ups that dominate one small call on a loaded machine."""
+    import os
+
+    # Read by rayon when its pool starts, at the first call below (this process runs one case).
+    os.environ["RAYON_NUM_THREADS"] = "1"
     V, F = grid_1k()
-    return lambda: meridian.gaussian_curvature(V, F)
+
+    def run():
+        for _ in range(CALLS):
+            meridian.gaussian_curvature(V, F)
+
+    return run
 
 
 CASES = {

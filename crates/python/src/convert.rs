@@ -15,13 +15,15 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 /// Reads `obj` as a 2-D array of `T` with `cols` columns (`cols == 0`: any), converting it
-/// with `numpy.asarray(obj, dtype=T)` when it is not one already. Returns the rows, flattened
-/// in C order.
-fn read_rows<'py, T: Element + Copy>(
+/// with `numpy.asarray(obj, dtype=T)` when it is not one already, and hands its elements in C
+/// order (with the row count) to `build`: straight from NumPy's buffer when it is C-ordered,
+/// so the caller's own layout is the only copy.
+fn read_rows_with<'py, T: Element + Copy, R>(
     obj: &Bound<'py, PyAny>,
     what: &str,
     cols: usize,
-) -> PyResult<(Vec<T>, usize)> {
+    build: impl FnOnce(&[T], usize) -> R,
+) -> PyResult<R> {
     let converted;
     let arr = match obj.cast::<PyArray2<T>>() {
         Ok(a) => a,
@@ -46,13 +48,23 @@ fn read_rows<'py, T: Element + Copy>(
             "{what}: expected shape (n, {cols}), got ({n}, {c})"
         )));
     }
-    Ok((c_order(arr)?, n))
+    with_c_order(arr, |flat| build(flat, n))
+}
+
+/// [`read_rows_with`] collecting the elements.
+fn read_rows<T: Element + Copy>(
+    obj: &Bound<'_, PyAny>,
+    what: &str,
+    cols: usize,
+) -> PyResult<(Vec<T>, usize)> {
+    read_rows_with(obj, what, cols, |flat, n| (flat.to_vec(), n))
 }
 
 /// `(n, 3)` vertex positions, any real dtype and order.
 pub fn points(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Point3<f64>>> {
-    let (flat, _) = read_rows::<f64>(obj, what, 3)?;
-    Ok(flat.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])).collect())
+    read_rows_with::<f64, _>(obj, what, 3, |flat, _| {
+        flat.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])).collect()
+    })
 }
 
 /// A 1-D array of `T` (a scalar counts as one element).
@@ -78,29 +90,13 @@ fn vector<T: Element + Copy>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec
 /// Integer indices (any integer dtype, 1-D or scalar), checked to fit `u32` and be below
 /// `bound` when given.
 pub fn indices(obj: &Bound<'_, PyAny>, what: &str, bound: Option<usize>) -> PyResult<Vec<u32>> {
-    let raw = int_values(obj, what)?;
-    let mut out = Vec::with_capacity(raw.len());
-    for (k, &i) in raw.iter().enumerate() {
-        let ok = i >= 0 && bound.is_none_or(|b| (i as u64) < b as u64) && i <= u32::MAX as i64;
-        if !ok {
-            let range = bound.map_or_else(|| "0..2^32".to_string(), |b| format!("0..{b}"));
-            return Err(PyValueError::new_err(format!(
-                "{what}[{k}] = {i} is out of range {range}"
-            )));
-        }
-        out.push(i as u32);
-    }
-    Ok(out)
-}
-
-/// The values of an integer array as `i64` (int32 and int64 read in place; other integer
-/// dtypes converted once; floats refused: an index is never rounded silently).
-fn int_values(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<i64>> {
+    // int32 and int64 are read in place; other integer dtypes converted once; floats refused:
+    // an index is never rounded silently.
     if let Ok(a) = obj.cast::<PyArrayDyn<i64>>() {
-        return read_dyn(a);
+        return with_c_order(a, |raw| checked_indices(raw, what, bound))?;
     }
     if let Ok(a) = obj.cast::<PyArrayDyn<i32>>() {
-        return Ok(read_dyn(a)?.into_iter().map(i64::from).collect());
+        return with_c_order(a, |raw| checked_indices(raw, what, bound))?;
     }
     let np = obj.py().import("numpy")?;
     let arr = np.call_method1("asarray", (obj,))?;
@@ -112,38 +108,75 @@ fn int_values(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<i64>> {
         )));
     }
     let arr = arr.call_method1("astype", ("int64",))?;
-    read_dyn(arr.cast::<PyArrayDyn<i64>>().map_err(|e| PyValueError::new_err(e.to_string()))?)
+    let a = arr.cast::<PyArrayDyn<i64>>().map_err(|e| PyValueError::new_err(e.to_string()))?;
+    with_c_order(a, |raw| checked_indices(raw, what, bound))?
 }
 
-fn read_dyn<T: Element + Copy>(a: &Bound<'_, PyArrayDyn<T>>) -> PyResult<Vec<T>> {
-    c_order(a)
+/// The indices as `u32`, each checked against `0..bound` (or `0..2^32`).
+fn checked_indices<T: Copy + Into<i64>>(
+    raw: &[T],
+    what: &str,
+    bound: Option<usize>,
+) -> PyResult<Vec<u32>> {
+    let limit = bound.map_or(u64::from(u32::MAX) + 1, |b| b as u64);
+    let mut out = Vec::with_capacity(raw.len());
+    for (k, &i) in raw.iter().enumerate() {
+        let i: i64 = i.into();
+        if i < 0 || i as u64 >= limit {
+            let range = bound.map_or_else(|| "0..2^32".to_string(), |b| format!("0..{b}"));
+            return Err(PyValueError::new_err(format!(
+                "{what}[{k}] = {i} is out of range {range}"
+            )));
+        }
+        out.push(i as u32);
+    }
+    Ok(out)
 }
 
-/// The elements of `a` in logical (row-major) order: one `memcpy` from a C-contiguous buffer,
-/// a strided walk otherwise. (`as_slice` alone is not enough: NumPy calls a Fortran-ordered
-/// array contiguous too, and its buffer is in column order.)
-fn c_order<T: Element + Copy, D: numpy::ndarray::Dimension>(
+/// Hands the elements of `a` in logical (row-major) order to `f`: NumPy's buffer itself when
+/// it is C-contiguous, a strided walk collected once otherwise. (`as_slice` alone is not
+/// enough: NumPy calls a Fortran-ordered array contiguous too, and its buffer is in column
+/// order.)
+fn with_c_order<T: Element + Copy, D: numpy::ndarray::Dimension, R>(
     a: &Bound<'_, numpy::PyArray<T, D>>,
-) -> PyResult<Vec<T>> {
+    f: impl FnOnce(&[T]) -> R,
+) -> PyResult<R> {
     let ro = a.try_readonly()?;
     if a.is_c_contiguous()
         && let Ok(s) = ro.as_slice()
     {
-        return Ok(s.to_vec());
+        return Ok(f(s));
     }
-    Ok(ro.as_array().iter().copied().collect())
+    let owned: Vec<T> = ro.as_array().iter().copied().collect();
+    Ok(f(&owned))
+}
+
+/// The elements of `a` in logical (row-major) order, collected.
+fn c_order<T: Element + Copy, D: numpy::ndarray::Dimension>(
+    a: &Bound<'_, numpy::PyArray<T, D>>,
+) -> PyResult<Vec<T>> {
+    with_c_order(a, <[T]>::to_vec)
+}
+
+/// `(m, K)` index rows (triangles, edges), any integer dtype and order.
+pub fn index_rows<const K: usize>(
+    obj: &Bound<'_, PyAny>,
+    what: &str,
+    bound: Option<usize>,
+) -> PyResult<Vec<[u32; K]>> {
+    let shape: Vec<usize> = obj.py().import("numpy")?.call_method1("shape", (obj,))?.extract()?;
+    if shape.len() != 2 || shape[1] != K {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected shape (m, {K}) of indices, got {shape:?}"
+        )));
+    }
+    let flat = indices(obj, what, bound)?;
+    Ok(flat.chunks_exact(K).map(|c| std::array::from_fn(|i| c[i])).collect())
 }
 
 /// `(m, 3)` triangle indices, any integer dtype and order.
 pub fn faces(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[u32; 3]>> {
-    let shape: Vec<usize> = obj.py().import("numpy")?.call_method1("shape", (obj,))?.extract()?;
-    if shape.len() != 2 || shape[1] != 3 {
-        return Err(PyValueError::new_err(format!(
-            "{what}: expected shape (m, 3) of triangle indices, got {shape:?}"
-        )));
-    }
-    let flat = indices(obj, what, None)?;
-    Ok(flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
+    index_rows::<3>(obj, what, None)
 }
 
 /// A validated mesh from `V` and `F`.
@@ -153,25 +186,48 @@ pub fn mesh(v: &Bound<'_, PyAny>, f: &Bound<'_, PyAny>) -> PyResult<TriMesh> {
     TriMesh::new(positions, tris).map_err(crate::errors::to_py)
 }
 
-/// `(n, 3)` float64 array from points, one copy into a flat buffer NumPy then owns.
-pub fn points_out<'py>(py: Python<'py>, p: &[Point3<f64>]) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<f64> = p.iter().flat_map(|x| [x.x, x.y, x.z]).collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([p.len(), 3])?.into_any())
+/// A fixed-width row of an output array: points, vectors and plain arrays all go out through
+/// [`rows_out`].
+pub trait Row {
+    /// The NumPy element type.
+    type Elem: Element + Copy;
+    /// The number of columns.
+    const WIDTH: usize;
+    /// Appends the row's values to `out`.
+    fn extend_into(&self, out: &mut Vec<Self::Elem>);
 }
 
-/// `(n, 3)` float64 array from vectors.
-pub fn vectors_out<'py>(py: Python<'py>, p: &[Vector3<f64>]) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<f64> = p.iter().flat_map(|x| [x.x, x.y, x.z]).collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([p.len(), 3])?.into_any())
+impl Row for Point3<f64> {
+    type Elem = f64;
+    const WIDTH: usize = 3;
+    fn extend_into(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.coords.as_slice());
+    }
 }
 
-/// `(n, k)` array from fixed-size rows.
-pub fn rows_out<'py, const K: usize>(
-    py: Python<'py>,
-    rows: &[[f64; K]],
-) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([rows.len(), K])?.into_any())
+impl Row for Vector3<f64> {
+    type Elem = f64;
+    const WIDTH: usize = 3;
+    fn extend_into(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.as_slice());
+    }
+}
+
+impl<T: Element + Copy, const K: usize> Row for [T; K] {
+    type Elem = T;
+    const WIDTH: usize = K;
+    fn extend_into(&self, out: &mut Vec<T>) {
+        out.extend_from_slice(self);
+    }
+}
+
+/// An `(n, width)` array from rows: one copy into a flat buffer NumPy then owns.
+pub fn rows_out<'py, R: Row>(py: Python<'py>, rows: &[R]) -> PyResult<Bound<'py, PyAny>> {
+    let mut flat = Vec::with_capacity(rows.len() * R::WIDTH);
+    for r in rows {
+        r.extend_into(&mut flat);
+    }
+    Ok(PyArray1::from_vec(py, flat).reshape([rows.len(), R::WIDTH])?.into_any())
 }
 
 /// `(m, 3)` int64 faces (libigl's and trimesh's default index dtype).

@@ -88,5 +88,8 @@ pub fn to_py<E: Error + 'static>(e: E) -> PyErr {
 /// Issues a Python `UserWarning` (what a computation changed on the way, e.g. a lowered depth).
 pub fn warn(py: pyo3::Python<'_>, message: &str) -> pyo3::PyResult<()> {
     let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
-    pyo3::PyErr::warn(py, &category, &std::ffi::CString::new(message).unwrap_or_default(), 1)
+    // A C string cannot hold NUL: show it as U+2400 rather than lose the whole message.
+    let text = std::ffi::CString::new(message.replace('\0', "\u{2400}"))
+        .unwrap_or_else(|_| c"a warning whose text could not be shown".to_owned());
+    pyo3::PyErr::warn(py, &category, &text, 1)
 }

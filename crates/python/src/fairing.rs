@@ -59,7 +59,7 @@ pub fn fair<'py>(
     };
     let mesh = convert::mesh(v, f)?;
     let out = py.detach(|| fair_mesh(&mesh, &method)).map_err(to_py)?;
-    convert::points_out(py, out.mesh.positions())
+    convert::rows_out(py, out.mesh.positions())
 }
 
 /// smooth(V, F, lamb=0.5, iterations=10, volume_constraint=True) -> (n, 3) float64
@@ -90,5 +90,5 @@ pub fn smooth<'py>(
     let out = py
         .detach(|| meridian_fairing::smoothing::laplacian_smoothing(&mesh, &params))
         .map_err(to_py)?;
-    convert::points_out(py, out.positions())
+    convert::rows_out(py, out.positions())
 }

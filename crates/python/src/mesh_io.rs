@@ -24,7 +24,7 @@ pub fn read_triangle_mesh<'py>(
     path: PathBuf,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let mesh = py.detach(|| io::read(&path)).map_err(to_py)?;
-    Ok((convert::points_out(py, mesh.positions())?, convert::faces_out(py, mesh.faces())?))
+    Ok((convert::rows_out(py, mesh.positions())?, convert::faces_out(py, mesh.faces())?))
 }
 
 /// write_triangle_mesh(path, V, F)

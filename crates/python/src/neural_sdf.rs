@@ -8,12 +8,15 @@ use meridian_mesh_core::TriMesh;
 use meridian_neural_sdf::NeuralSdfError;
 use meridian_neural_sdf::data::{self, DataParams};
 use meridian_neural_sdf::extract::{Extraction, extract};
+use meridian_neural_sdf::interpolate::{MeshTopology, interpolate};
 use meridian_neural_sdf::model::Model;
 use meridian_neural_sdf::network::Architecture;
+use meridian_neural_sdf::path::{PathParams, keep_genus_path};
 use meridian_neural_sdf::train::{TrainParams, train};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
 
 use crate::convert;
 use crate::errors::to_py;
@@ -21,10 +24,28 @@ use crate::errors::to_py;
 /// At most this many training samples per call (about 16 bytes each), unless raised.
 const MAX_SAMPLES: usize = 50_000_000;
 
-/// `(n, 3)` float32 points from `[f32; 3]` rows.
-fn points32_out<'py>(py: Python<'py>, p: &[[f32; 3]]) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<f32> = p.iter().flatten().copied().collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([p.len(), 3])?.into_any())
+/// A step's topology as a dict with the keys of `meridian sdf interpolate`'s table (`genus` is
+/// `None` for a non-manifold or empty level set).
+fn topology_dict<'py>(py: Python<'py>, t: &MeshTopology) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("chi", t.chi)?;
+    d.set_item("genus", t.genus)?;
+    d.set_item("components", t.components)?;
+    d.set_item("boundary_loops", t.boundary_loops)?;
+    d.set_item("faces", t.faces)?;
+    Ok(d)
+}
+
+/// The mesh as `(V, F)`, or `None`.
+fn mesh_tuple<'py>(py: Python<'py>, m: Option<&TriMesh>) -> PyResult<Bound<'py, PyAny>> {
+    match m {
+        None => Ok(py.None().into_bound(py)),
+        Some(m) => Ok(pyo3::types::PyTuple::new(
+            py,
+            [convert::rows_out(py, m.positions())?, convert::faces_out(py, m.faces())?],
+        )?
+        .into_any()),
+    }
 }
 
 /// sdf_samples(V, F, radius=0.02, copies=5, sigma=0.02, uniform_ratio=1.0, seed=0,
@@ -57,7 +78,7 @@ pub fn sdf_samples<'py>(
     let d = py
         .detach(|| data::build(&[mesh], &["mesh".to_string()], &params, max_samples))
         .map_err(to_py)?;
-    Ok((points32_out(py, &d.points)?, PyArray1::from_vec(py, d.sdf).into_any()))
+    Ok((convert::rows_out(py, &d.points)?, PyArray1::from_vec(py, d.sdf).into_any()))
 }
 
 /// SdfModel: a DeepSDF auto-decoder with one latent code per shape.
@@ -75,6 +96,24 @@ pub struct SdfModel {
 }
 
 impl SdfModel {
+    /// An interpolation endpoint: a shape index, or a code array (`default` when None).
+    fn endpoint(
+        &self,
+        x: Option<&Bound<'_, PyAny>>,
+        default: usize,
+        what: &str,
+    ) -> PyResult<Vec<f32>> {
+        let Some(x) = x.filter(|x| !x.is_none()) else {
+            return self.code(Some(default), None);
+        };
+        if let Ok(i) = x.extract::<usize>() {
+            return self.code(Some(i), None);
+        }
+        self.code(None, Some(x)).map_err(|e| {
+            PyValueError::new_err(format!("{what}: a shape index or a latent code: {e}"))
+        })
+    }
+
     /// The code of `shape`, or `z` when given (length checked).
     fn code(&self, shape: Option<usize>, z: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f32>> {
         match (shape, z) {
@@ -227,6 +266,100 @@ impl SdfModel {
             )),
             e => to_py(e),
         })?;
-        Ok((convert::points_out(py, mesh.positions())?, convert::faces_out(py, mesh.faces())?))
+        Ok((convert::rows_out(py, mesh.positions())?, convert::faces_out(py, mesh.faces())?))
+    }
+
+    /// interpolate(a=0, b=1, steps=9, resolution=64) -> (table, meshes)
+    ///
+    /// The straight walk `z(t) = (1 − t) z_a + t z_b` between the codes of shapes `a` and `b`
+    /// (or codes given as arrays), `t = i / (steps − 1)`: each step extracted on a
+    /// `resolution`³ grid and measured exactly (marching cubes + topology, not predicted).
+    /// `table` is a list of one dict per step with the keys `t`, `chi`, `genus` (None when
+    /// the level set is not manifold or empty), `components`, `boundary_loops`, `faces` and
+    /// `genus_changed` (the genus differs from the previous step's); `meshes` the `(V, F)` of
+    /// each step, None for an empty level set. As `meridian sdf interpolate`.
+    ///
+    /// >>> table, meshes = model.interpolate(0, 1, steps=9)
+    /// >>> [row["genus"] for row in table]
+    #[pyo3(signature = (a = None, b = None, steps = 9, resolution = 64))]
+    fn interpolate<'py>(
+        &self,
+        py: Python<'py>,
+        a: Option<&Bound<'py, PyAny>>,
+        b: Option<&Bound<'py, PyAny>>,
+        steps: usize,
+        resolution: usize,
+    ) -> PyResult<(Bound<'py, PyList>, Bound<'py, PyList>)> {
+        let (za, zb) = (self.endpoint(a, 0, "a")?, self.endpoint(b, 1, "b")?);
+        let params = Extraction { resolution, ..Default::default() };
+        let out =
+            py.detach(|| interpolate(&self.model, &za, &zb, steps, &params)).map_err(to_py)?;
+        let changes = out.genus_changes();
+        let table = PyList::empty(py);
+        for (i, step) in out.steps.iter().enumerate() {
+            let d = topology_dict(py, &step.topology)?;
+            d.set_item("t", step.t)?;
+            d.set_item("genus_changed", changes.contains(&i))?;
+            table.append(d)?;
+        }
+        let meshes = PyList::empty(py);
+        for m in &out.meshes {
+            meshes.append(mesh_tuple(py, m.as_ref())?)?;
+        }
+        Ok((table, meshes))
+    }
+
+    /// keep_genus_path(a=0, b=1, resolution=64, budget=400, seed=0) -> dict
+    ///
+    /// A path in latent space from the code of `a` to that of `b` (shape indices or code
+    /// arrays of the same topology) along which every sampled step's extracted mesh keeps the
+    /// endpoints' genus, components and boundary loops: failing segments are subdivided and
+    /// bent away from the steps that break it, at most `budget` extractions. Returns a dict:
+    /// `found` (bool), `reason` (why not, or None), `waypoints` `(k, latent)` float32,
+    /// `steps` (one dict per sampled step: `segment`, `z`, and the topology keys of
+    /// `interpolate`), `length` and `straight_length` (Euclidean, in latent space),
+    /// `extractions` and `target` (the endpoints' topology). As `meridian sdf path
+    /// --keep-genus`; when no path is found it says so rather than return a broken one.
+    ///
+    /// >>> path = model.keep_genus_path(0, 1)
+    /// >>> path["found"], [s["genus"] for s in path["steps"]]
+    #[pyo3(signature = (a = None, b = None, resolution = 64, budget = 400, seed = 0))]
+    fn keep_genus_path<'py>(
+        &self,
+        py: Python<'py>,
+        a: Option<&Bound<'py, PyAny>>,
+        b: Option<&Bound<'py, PyAny>>,
+        resolution: usize,
+        budget: usize,
+        seed: u64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (za, zb) = (self.endpoint(a, 0, "a")?, self.endpoint(b, 1, "b")?);
+        let params = PathParams {
+            budget,
+            seed,
+            extraction: Extraction { resolution, ..Default::default() },
+            ..Default::default()
+        };
+        let path = py.detach(|| keep_genus_path(&self.model, &za, &zb, &params)).map_err(to_py)?;
+        let d = PyDict::new(py);
+        d.set_item("found", path.found)?;
+        d.set_item("reason", path.reason.as_deref())?;
+        let dim = self.model.latent_dim();
+        let flat: Vec<f32> = path.waypoints.iter().flatten().copied().collect();
+        let n = path.waypoints.len();
+        d.set_item("waypoints", PyArray1::from_vec(py, flat).reshape([n, dim])?)?;
+        let steps = PyList::empty(py);
+        for s in &path.steps {
+            let row = topology_dict(py, &s.topology)?;
+            row.set_item("segment", s.segment)?;
+            row.set_item("z", PyArray1::from_vec(py, s.z.clone()))?;
+            steps.append(row)?;
+        }
+        d.set_item("steps", steps)?;
+        d.set_item("length", path.length)?;
+        d.set_item("straight_length", path.straight_length)?;
+        d.set_item("extractions", path.extractions)?;
+        d.set_item("target", topology_dict(py, &path.target)?)?;
+        Ok(d)
     }
 }

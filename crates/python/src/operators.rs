@@ -140,8 +140,8 @@ pub fn principal_curvature<'py>(
         .detach(|| principal_curvatures(&mesh, &PrincipalParams { rings: radius }))
         .map_err(to_py)?;
     Ok((
-        convert::vectors_out(py, &pc.d1)?,
-        convert::vectors_out(py, &pc.d2)?,
+        convert::rows_out(py, &pc.d1)?,
+        convert::rows_out(py, &pc.d2)?,
         convert::vec_out(py, pc.k1),
         convert::vec_out(py, pc.k2),
     ))

@@ -7,7 +7,9 @@ use meridian_mesh_core::memory;
 use meridian_mesh_core::point_cloud::{
     Neighbourhood, NormalParams, PointCloud, estimate_normals as pca,
 };
-use meridian_reconstruction::{OrientParams, PoissonParams, orient_mst, reconstruct};
+use meridian_reconstruction::{
+    OrientParams, PoissonParams, TrimParams, orient_mst, reconstruct, trim,
+};
 use pyo3::prelude::*;
 
 use crate::convert;
@@ -30,7 +32,7 @@ pub fn estimate_normals<'py>(
     let points = convert::points(p, "P")?;
     let params = NormalParams { neighbourhood: Neighbourhood::Nearest(k), ..Default::default() };
     let n = py.detach(|| PointCloud::new(points).and_then(|c| pca(&c, &params))).map_err(to_py)?;
-    convert::vectors_out(py, &n)
+    convert::rows_out(py, &n)
 }
 
 /// orient_normals(P, N, k=12) -> (N_oriented, flipped)
@@ -53,7 +55,7 @@ pub fn orient_normals<'py>(
     let normals: Vec<_> = convert::points(n, "N")?.into_iter().map(|q| q.coords).collect();
     let params = OrientParams { k, ..Default::default() };
     let o = py.detach(|| orient_mst(&points, &normals, &params)).map_err(to_py)?;
-    Ok((convert::vectors_out(py, &o.normals)?, o.flipped))
+    Ok((convert::rows_out(py, &o.normals)?, o.flipped))
 }
 
 /// poisson_reconstruction(P, N, depth=8, screening=4.0, max_memory=None) -> (V, F, density)
@@ -86,8 +88,48 @@ pub fn poisson_reconstruction<'py>(
         crate::errors::warn(py, note)?;
     }
     Ok((
-        convert::points_out(py, r.mesh.positions())?,
+        convert::rows_out(py, r.mesh.positions())?,
         convert::faces_out(py, r.mesh.faces())?,
         convert::vec_out(py, r.density),
+    ))
+}
+
+/// trim_by_density(V, F, density, quantile=0.1, island_fraction=0.001) -> (V, F, density)
+///
+/// Opens a Poisson surface where the samples were sparse (PoissonRecon's SurfaceTrimmer; in
+/// Open3D, `remove_vertices_by_mask(densities < np.quantile(densities, q))`): triangles whose
+/// vertices' mean `density` is below the `quantile` of the vertex densities go, then
+/// face-connected islands with less than `island_fraction` of the remaining area; unused
+/// vertices are dropped and `density` re-indexed. As `meridian reconstruct --trim Q`.
+///
+/// >>> V, F, d = meridian.poisson_reconstruction(P, N)
+/// >>> V, F, d = meridian.trim_by_density(V, F, d, quantile=0.1)
+#[pyfunction]
+#[pyo3(signature = (v, f, density, quantile = 0.1, island_fraction = 0.001))]
+#[allow(clippy::type_complexity)]
+pub fn trim_by_density<'py>(
+    py: Python<'py>,
+    v: &Bound<'py, PyAny>,
+    f: &Bound<'py, PyAny>,
+    density: &Bound<'py, PyAny>,
+    quantile: f64,
+    island_fraction: f64,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let mesh = convert::mesh(v, f)?;
+    let d = convert::matrix(density, "density", None)?;
+    if d.ncols() != 1 {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "density: expected one value per vertex, got shape ({}, {})",
+            d.nrows(),
+            d.ncols()
+        )));
+    }
+    let d: Vec<f64> = (0..d.nrows()).map(|i| d[(i, 0)]).collect();
+    let params = TrimParams { quantile, island_fraction };
+    let t = py.detach(|| trim(&mesh, &d, &params)).map_err(to_py)?;
+    Ok((
+        convert::rows_out(py, t.mesh.positions())?,
+        convert::faces_out(py, t.mesh.faces())?,
+        convert::vec_out(py, t.density),
     ))
 }

@@ -93,5 +93,5 @@ pub fn icp<'py>(
     let h = reg.transform.to_homogeneous();
     let rows: Vec<[f64; 4]> =
         (0..4).map(|i| [h[(i, 0)], h[(i, 1)], h[(i, 2)], h[(i, 3)]]).collect();
-    Ok((convert::rows_out(py, &rows)?, convert::points_out(py, &moved)?, reg.rmse))
+    Ok((convert::rows_out(py, &rows)?, convert::rows_out(py, &moved)?, reg.rmse))
 }

@@ -1,17 +1,13 @@
 //! Queries in space: `signed_distance`, `winding_number`, `fast_winding_number` (libigl's) and
 //! `sample_surface` (trimesh's).
 
-use meridian_inside_outside::{FastParams, FastWindingNumber, InsideOutside, WindingNumber};
+use meridian_inside_outside::{FastParams, FastWindingNumber, InsideOutside};
 use meridian_mesh_core::sampling::{BlueNoiseTarget, sample_blue_noise, sample_uniform};
-use meridian_mesh_core::spatial::{MeshBvh, SignedDistance};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::convert;
 use crate::errors::to_py;
-
-/// The pieces of a signed-distance answer, gathered per query.
-type SignedRows = (Vec<f64>, Vec<i64>, Vec<[f64; 3]>);
 
 /// signed_distance(P, V, F) -> (S, I, C)
 ///
@@ -24,7 +20,6 @@ type SignedRows = (Vec<f64>, Vec<i64>, Vec<[f64; 3]>);
 /// >>> S, I, C = meridian.signed_distance(P, V, F)
 #[pyfunction]
 #[pyo3(signature = (p, v, f))]
-#[allow(clippy::type_complexity)]
 pub fn signed_distance<'py>(
     py: Python<'py>,
     p: &Bound<'py, PyAny>,
@@ -33,30 +28,11 @@ pub fn signed_distance<'py>(
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let queries = convert::points(p, "P")?;
     let mesh = convert::mesh(v, f)?;
-    let (s, i, c) = py
-        .detach(|| -> Result<SignedRows, Box<dyn std::error::Error + Send + Sync>> {
-            if let Ok(sd) = SignedDistance::new(&mesh) {
-                let rows = sd.signed_distances(&queries)?;
-                return Ok((
-                    rows.iter().map(|r| r.distance).collect(),
-                    rows.iter().map(|r| i64::from(r.closest.face)).collect(),
-                    rows.iter().map(|r| r.closest.point.coords.into()).collect(),
-                ));
-            }
-            let tree = MeshBvh::new(&mesh);
-            let closest = tree.closest_points(&queries, None)?;
-            let w = WindingNumber::new(&mesh)?.values(&queries)?;
-            let mut out: SignedRows = Default::default();
-            for (c, w) in closest.iter().zip(w) {
-                let c = c.as_ref().ok_or("the mesh has no faces")?;
-                let sign = if w > 0.5 { -1.0 } else { 1.0 };
-                out.0.push(sign * c.distance_squared.sqrt());
-                out.1.push(i64::from(c.face));
-                out.2.push(c.point.coords.into());
-            }
-            Ok(out)
-        })
-        .map_err(|e| PyValueError::new_err(format!("signed_distance: {e}")))?;
+    let (rows, _) =
+        py.detach(|| meridian_inside_outside::signed_distances(&mesh, &queries)).map_err(to_py)?;
+    let s = rows.iter().map(|r| r.distance).collect();
+    let i = rows.iter().map(|r| i64::from(r.closest.face)).collect();
+    let c: Vec<[f64; 3]> = rows.iter().map(|r| r.closest.point.coords.into()).collect();
     Ok((convert::vec_out(py, s), convert::ints_out(py, i), convert::rows_out(py, &c)?))
 }
 
@@ -146,5 +122,5 @@ pub fn sample_surface<'py>(
         .map_err(to_py)?;
     let points: Vec<_> = samples.iter().map(|s| s.point).collect();
     let faces = samples.iter().map(|s| i64::from(s.face)).collect();
-    Ok((convert::points_out(py, &points)?, convert::ints_out(py, faces)))
+    Ok((convert::rows_out(py, &points)?, convert::ints_out(py, faces)))
 }

@@ -68,3 +68,52 @@ def test_loading_a_missing_or_foreign_file_raises(tmp_path):
     bad.write_bytes(b"not a tensor file")
     with pytest.raises((OSError, ValueError)):
         meridian.SdfModel.load(bad)
+
+
+@pytest.fixture(scope="module")
+def sphere_model():
+    # Two spheres of different radius (both genus 0), trained long enough to have surfaces.
+    v, f = icosphere(3)
+    return meridian.SdfModel.train([(v, f), (0.6 * v, f)], epochs=40, latent=4, hidden=32,
+                                   layers=4, batch_size=4096, radius=0.08, seed=1)
+
+
+def test_interpolate_measures_every_step(sphere_model):
+    table, meshes = sphere_model.interpolate(0, 1, steps=5, resolution=32)
+    assert [row["t"] for row in table] == [0.0, 0.25, 0.5, 0.75, 1.0]
+    assert len(meshes) == 5
+    for row, mesh in zip(table, meshes):
+        assert set(row) >= {"t", "chi", "genus", "components", "boundary_loops", "faces",
+                            "genus_changed"}
+        if mesh is None:
+            assert row["faces"] == 0 and row["genus"] is None
+        else:
+            v, f = mesh
+            t = meridian.topology(v, f)
+            assert row["faces"] == len(f) and row["genus"] == t["genus"]
+    assert table[0]["genus"] == 0 and table[-1]["genus"] == 0
+    # Codes as arrays give the same table.
+    same, _ = sphere_model.interpolate(sphere_model.latent(0), sphere_model.latent(1), steps=5,
+                                       resolution=32)
+    assert same == table
+    with pytest.raises(ValueError, match="steps"):
+        sphere_model.interpolate(0, 1, steps=1)
+
+
+def test_keep_genus_path_between_two_spheres(sphere_model):
+    path = sphere_model.keep_genus_path(0, 1, resolution=32, budget=60)
+    assert set(path) >= {"found", "reason", "waypoints", "steps", "length", "straight_length",
+                         "extractions", "target"}
+    assert path["target"]["genus"] == 0
+    assert path["waypoints"].shape[1] == 4 and path["waypoints"].dtype == np.float32
+    assert path["length"] >= path["straight_length"] - 1e-9
+    if path["found"]:
+        assert path["reason"] is None
+        assert all(s["genus"] == 0 for s in path["steps"])
+    else:
+        assert path["reason"]
+
+
+def test_training_needs_an_epoch():
+    with pytest.raises(ValueError, match="epoch"):
+        meridian.SdfModel.train([icosphere(1)], epochs=0)

@@ -80,3 +80,38 @@ def test_fill_holes_closes_a_punched_sphere():
     gv, gf = grid(6)
     _, g2, n2 = meridian.fill_holes(gv, gf, max_edges=10)
     assert n2 == 0 and len(g2) == len(gf)
+
+
+def test_trim_by_density_opens_the_sparse_side():
+    v, f = icosphere(3)
+    density = np.where(v[:, 2] > 0.5, 0.1, 1.0)
+    tv, tf, td = meridian.trim_by_density(v, f, density, quantile=0.3, island_fraction=0.0)
+    assert len(tf) < len(f) and len(td) == len(tv)
+    assert meridian.topology(tv, tf)["boundary_loops"] == 1
+    assert td.min() == 1.0 and np.all(tv[:, 2] <= 0.5 + 1e-9)
+    kv, kf, _ = meridian.trim_by_density(v, f, density, quantile=0.0, island_fraction=0.0)
+    assert len(kf) == len(f) and len(kv) == len(v)
+    with pytest.raises(ValueError, match="quantile"):
+        meridian.trim_by_density(v, f, density, quantile=2.0)
+    with pytest.raises(ValueError, match="densit"):
+        meridian.trim_by_density(v, f, density[1:])
+
+
+def test_progressive_mesh_levels_and_file_roundtrip(tmp_path):
+    v, f = icosphere(4)
+    pm = meridian.ProgressiveMesh(v, f, base_faces=200)
+    assert pm.n_base_faces <= 200 and pm.n_full_faces == len(f) and pm.n_splits > 0
+    fv, ff = pm.mesh_at(len(f))
+    assert len(ff) == len(f) and meridian.topology(fv, ff)["genus"] == 0
+    mv, mf = pm.mesh_at(1000)
+    assert 990 <= len(mf) <= 1000
+    path = tmp_path / "sphere.pm"
+    pm.save(path)
+    again = meridian.ProgressiveMesh.load(path)
+    av, af = again.mesh_at(1000)
+    assert np.array_equal(av, mv) and np.array_equal(af, mf)
+    with pytest.raises(ValueError, match="faces"):
+        pm.mesh_at(10)
+    path.write_bytes(path.read_bytes()[:40])
+    with pytest.raises(ValueError):
+        meridian.ProgressiveMesh.load(path)

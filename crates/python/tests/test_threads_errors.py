@@ -87,3 +87,18 @@ def test_bad_arguments_raise_value_error(call):
     v, f = icosphere(2)
     with pytest.raises(ValueError):
         call(v, f)
+
+
+def test_memory_refusals_name_the_python_knob():
+    from conftest import icosphere
+
+    v, f = icosphere(1)
+    try:
+        meridian.set_max_memory(1 << 20)
+        assert meridian.max_memory() == (1 << 20, "set")
+        with pytest.raises(ValueError, match=r"meridian\.set_max_memory") as e:
+            meridian.sample_surface(v, f, 10_000_000)
+        assert "--max-memory" not in str(e.value)
+    finally:
+        meridian.set_max_memory(0)
+    assert meridian.max_memory()[1] in ("available", "fallback")

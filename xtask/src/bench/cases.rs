@@ -165,7 +165,7 @@ pub const CASES: &[Case] = &[
     },
     Case {
         name: "python_call_1k",
-        what: "per-call overhead: angle defects of a 1,000-face grid, from arrays (ours: TriMesh::new + angle_defect; Python: meridian.gaussian_curvature(V, F))",
+        what: "per-call overhead: 200 calls of angle defects of a 1,000-face grid from arrays, one thread (ours: TriMesh::new + angle_defect; Python: meridian.gaussian_curvature(V, F)); (Python − ours) / 200 is the binding's cost per call",
         input: Input::Synthetic("grid 25 × 20 (1,000 faces)"),
         ours: Some(super::python::call_1k),
         peers: &[super::python::CALL_1K],

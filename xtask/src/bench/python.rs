@@ -55,13 +55,23 @@ pub fn grid_1k() -> Result<TriMesh> {
     Ok(TriMesh::new(p, f)?)
 }
 
-/// Our side of the per-call row: the mesh built from its arrays (what the binding does with
-/// NumPy's) and the angle defects.
+/// Calls per timed run of the per-call row (xtask/py/bench_python.py's `CALLS`).
+pub const CALLS: usize = 200;
+
+/// Our side of the per-call row: [`CALLS`] times the mesh built from its arrays (what the
+/// binding does with NumPy's) and the angle defects, on a one-thread pool as the Python side
+/// (`RAYON_NUM_THREADS=1`), so the difference of the two rows over [`CALLS`] is the binding's
+/// fixed cost per call rather than the noise of waking threads for a tiny job.
 pub fn call_1k(_: &Path) -> Result<Timed> {
     let m = grid_1k()?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     Ok(Box::new(move || {
-        let m = super::data::cold(&m)?;
-        std::hint::black_box(meridian_operators::curvature::angle_defect(&m));
-        Ok(())
+        pool.install(|| -> Result<()> {
+            for _ in 0..CALLS {
+                let m = super::data::cold(&m)?;
+                std::hint::black_box(meridian_operators::curvature::angle_defect(&m));
+            }
+            Ok(())
+        })
     }))
 }
