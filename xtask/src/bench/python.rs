@@ -59,19 +59,19 @@ pub fn grid_1k() -> Result<TriMesh> {
 pub const CALLS: usize = 200;
 
 /// Our side of the per-call row: [`CALLS`] times the mesh built from its arrays (what the
-/// binding does with NumPy's) and the angle defects, on a one-thread pool as the Python side
-/// (`RAYON_NUM_THREADS=1`), so the difference of the two rows over [`CALLS`] is the binding's
-/// fixed cost per call rather than the noise of waking threads for a tiny job.
+/// binding does with NumPy's) and the angle defects, with a one-thread global pool as the
+/// Python side (`RAYON_NUM_THREADS=1`), called from the main thread as Python calls it (so
+/// both pay the same hand-over to the pool's worker), so the difference of the two rows over
+/// [`CALLS`] is the binding's fixed cost per call rather than the noise of waking threads.
 pub fn call_1k(_: &Path) -> Result<Timed> {
     let m = grid_1k()?;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    // `xtask bench-case` runs this case alone in its process: the global pool is not built yet.
+    rayon::ThreadPoolBuilder::new().num_threads(1).build_global()?;
     Ok(Box::new(move || {
-        pool.install(|| -> Result<()> {
-            for _ in 0..CALLS {
-                let m = super::data::cold(&m)?;
-                std::hint::black_box(meridian_operators::curvature::angle_defect(&m));
-            }
-            Ok(())
-        })
+        for _ in 0..CALLS {
+            let m = super::data::cold(&m)?;
+            std::hint::black_box(meridian_operators::curvature::angle_defect(&m));
+        }
+        Ok(())
     }))
 }
