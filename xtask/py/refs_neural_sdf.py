@@ -1,7 +1,8 @@
 """PyTorch reference of meridian-neural-sdf's training: the same network, data, initial weights,
-loss and optimiser, trained for the epochs of init.json; writes torch_losses.json.
+loss and optimiser, trained for the epochs of init.json at each clamp delta of DELTAS; writes
+torch_losses.json (one run per delta) and the area's entry of ../manifest.json.
 
-Inputs (written by `cargo run -p meridian-neural-sdf --example reference_inputs`):
+Inputs (written by `cargo xtask refs --area neural-sdf`, which then runs this script):
 points.npy [n,3], sdf.npy [n], shape.npy [n], init.safetensors + init.json (the model files).
 
     target/peers-venv/bin/python xtask/py/refs_neural_sdf.py testdata/reference/neural-sdf
@@ -14,6 +15,12 @@ import sys
 
 import numpy as np
 import torch
+
+sys.path.insert(0, os.path.dirname(__file__))
+import refs_common  # noqa: E402
+
+# DeepSDF's clamp (the library's default) and the original project's.
+DELTAS = [0.1, 1.0]
 
 
 def read_safetensors(path):
@@ -60,24 +67,15 @@ class Decoder(torch.nn.Module):
         return x[:, 0]
 
 
-def main():
-    d = sys.argv[1]
-    torch.set_num_threads(1)
-    settings = json.load(open(os.path.join(d, "init.json")))
-    arch, tp = settings["architecture"], settings["train"]
-    assert not arch["weight_norm"] and arch["dropout"] == 0.0
-    assert not tp["reshuffle"], "the reference walks the stored order"
-    tensors = read_safetensors(os.path.join(d, "init.safetensors"))
+def train(tensors, arch, tp, pts, sdf, shape, delta):
+    """The epoch losses and the batch losses of one training run at clamp `delta`."""
     net = Decoder(tensors, arch)
     latents = torch.nn.Parameter(tensors["latents"].clone())
-    pts = torch.from_numpy(np.load(os.path.join(d, "points.npy")).astype(np.float32))
-    sdf = torch.from_numpy(np.load(os.path.join(d, "sdf.npy")).astype(np.float32))
-    shape = torch.from_numpy(np.load(os.path.join(d, "shape.npy")).astype(np.int64))
     n = len(sdf)
     opt = torch.optim.Adam(
         [{"params": net.parameters(), "lr": tp["lr_net"]}, {"params": [latents], "lr": tp["lr_latent"]}]
     )
-    delta, lam = tp["delta"], tp["latent_reg"]
+    lam = tp["latent_reg"]
     batch = n if tp["batch_size"] == 0 else min(tp["batch_size"], n)
     epoch_losses, step_losses = [], []
     for epoch in range(tp["epochs"]):
@@ -98,15 +96,35 @@ def main():
             step_losses.append(loss.item())
             total += loss.item() * (idx.stop - idx.start)
         epoch_losses.append(total / n)
-        print(f"epoch {epoch}: {epoch_losses[-1]:.8f}")
+        print(f"delta {delta}: epoch {epoch}: {epoch_losses[-1]:.8f}")
+    return batch, epoch_losses, step_losses
+
+
+def main():
+    d = sys.argv[1]
+    torch.set_num_threads(1)
+    settings = json.load(open(os.path.join(d, "init.json")))
+    arch, tp = settings["architecture"], settings["train"]
+    assert not arch["weight_norm"] and arch["dropout"] == 0.0
+    assert not tp["reshuffle"], "the reference walks the stored order"
+    tensors = read_safetensors(os.path.join(d, "init.safetensors"))
+    pts = torch.from_numpy(np.load(os.path.join(d, "points.npy")).astype(np.float32))
+    sdf = torch.from_numpy(np.load(os.path.join(d, "sdf.npy")).astype(np.float32))
+    shape = torch.from_numpy(np.load(os.path.join(d, "shape.npy")).astype(np.int64))
+    runs = []
+    for delta in DELTAS:
+        batch, epoch_losses, step_losses = train(tensors, arch, tp, pts, sdf, shape, delta)
+        runs.append({"delta": delta, "epoch_losses": epoch_losses, "step_losses": step_losses})
     out = {
         "peer": f"torch {torch.__version__} (CPU, 1 thread)",
-        "samples": n,
+        "samples": len(sdf),
         "batch": batch,
-        "epoch_losses": epoch_losses,
-        "step_losses": step_losses,
+        "runs": runs,
     }
-    json.dump(out, open(os.path.join(d, "torch_losses.json"), "w"), indent=1)
+    with open(os.path.join(d, "torch_losses.json"), "w") as f:
+        json.dump(out, f, indent=1)
+        f.write("\n")
+    refs_common.finish("neural-sdf", os.path.dirname(os.path.abspath(d)), ["torch", "numpy"], [])
 
 
 if __name__ == "__main__":

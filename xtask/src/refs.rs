@@ -30,6 +30,11 @@ pub const AREAS: &[&str] = &[
     "remeshing_fill",
 ];
 
+/// Areas whose references are one set of their own, not per mesh (the script
+/// `xtask/py/refs_<area with _>.py` takes the set's folder): their inputs are written by
+/// Meridian first.
+pub const SET_AREAS: &[&str] = &["neural-sdf"];
+
 /// Options of `cargo xtask refs`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -44,9 +49,36 @@ pub struct Args {
 /// Runs the task.
 pub fn run(args: &Args) -> Result<()> {
     let root = crate::workspace_root();
-    let input_dir = root.join("target/refs-input");
     let out_dir = root.join("testdata/reference");
     std::fs::create_dir_all(&out_dir)?;
+    let selected = |area: &str| args.areas.is_empty() || args.areas.iter().any(|a| a == area);
+    if AREAS.iter().any(|a| selected(a)) {
+        mesh_areas(args, &root, &out_dir)?;
+    }
+    for area in SET_AREAS.iter().filter(|a| selected(a)) {
+        let dir = out_dir.join(area);
+        std::fs::create_dir_all(&dir)?;
+        match *area {
+            "neural-sdf" => crate::validate::neural_sdf::write_inputs(&dir)?,
+            other => anyhow::bail!("no input writer for the set area {other}"),
+        }
+        let script = root.join(format!("xtask/py/refs_{}.py", area.replace('-', "_")));
+        eprintln!("running {}", script.display());
+        crate::venv::run(Command::new(crate::venv::python()?).arg(&script).arg(&dir))?;
+    }
+    let bytes = dir_size(&out_dir);
+    eprintln!("{}: {:.1} MB (budget {BUDGET_MB} MB)", out_dir.display(), bytes as f64 / 1e6);
+    if bytes as f64 > BUDGET_MB * 1e6 {
+        eprintln!(
+            "warning: the reference dumps exceed their budget; lower the full-storage thresholds in refs_common.py"
+        );
+    }
+    Ok(())
+}
+
+/// The per-mesh areas: exports every selected mesh, then runs each selected area's script.
+fn mesh_areas(args: &Args, root: &Path, out_dir: &Path) -> Result<()> {
+    let input_dir = root.join("target/refs-input");
     let mut listed = Vec::new();
     for input in inputs::all()? {
         if !args.meshes.is_empty() && !args.meshes.iter().any(|m| input.name.contains(m.as_str())) {
@@ -85,15 +117,8 @@ pub fn run(args: &Args) -> Result<()> {
         let script = root.join(format!("xtask/py/refs_{area}.py"));
         eprintln!("running {}", script.display());
         crate::venv::run(
-            Command::new(&py).arg(&script).arg("--meshes").arg(&list).arg("--out").arg(&out_dir),
+            Command::new(&py).arg(&script).arg("--meshes").arg(&list).arg("--out").arg(out_dir),
         )?;
-    }
-    let bytes = dir_size(&out_dir);
-    eprintln!("{}: {:.1} MB (budget {BUDGET_MB} MB)", out_dir.display(), bytes as f64 / 1e6);
-    if bytes as f64 > BUDGET_MB * 1e6 {
-        eprintln!(
-            "warning: the reference dumps exceed their budget; lower the full-storage thresholds in refs_common.py"
-        );
     }
     Ok(())
 }

@@ -204,6 +204,26 @@ pub fn per_element(
     Outcome { n: count * width, max_abs, rel: ratio(max_abs, scale), note: None }
 }
 
+/// Our series against a reference series of the same length, with a pointwise relative error
+/// `max_i |a_i − r_i| / |r_i|` (for series whose every value matters on its own scale, such as a
+/// loss per epoch).
+pub fn pointwise(ours: &[f64], reference: &[f64]) -> Outcome {
+    if ours.len() != reference.len() {
+        return Outcome::mismatch(format!(
+            "ours {} values, reference {}",
+            ours.len(),
+            reference.len()
+        ));
+    }
+    let (mut max_abs, mut rel) = (0.0f64, 0.0f64);
+    for (&a, &r) in ours.iter().zip(reference) {
+        let e = diff(a, r);
+        max_abs = max_abs.max(e);
+        rel = rel.max(ratio(e, r.abs()));
+    }
+    Outcome { n: ours.len(), max_abs, rel, note: None }
+}
+
 /// Statistics of our values, as the reference script computes them (finite values only).
 pub fn stats(ours: &(impl PerElement + ?Sized)) -> Stats {
     let (mut s, mut min, mut max, mut sq, mut cnt, mut bad) =
@@ -330,6 +350,14 @@ mod tests {
         assert_eq!((o.n, o.max_abs, o.note), (4, 0.0, None));
         let bad = per_element(&ours[..], 3, 2, Some(&[0, 1]), &[0.0, 1.0, 4.0, 5.0]);
         assert_eq!(bad.max_abs, 2.0);
+    }
+
+    #[test]
+    fn a_series_is_relative_value_by_value() {
+        // 1e-3 off on the small value is 1e-2 of it, although 1e-4 of the series' largest.
+        let o = pointwise(&[10.0, 0.101], &[10.0, 0.1]);
+        assert!((o.rel - 1e-2).abs() < 1e-12 && (o.max_abs - 1e-3).abs() < 1e-12);
+        assert!(pointwise(&[1.0], &[1.0, 2.0]).note.is_some());
     }
 
     #[test]

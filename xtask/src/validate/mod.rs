@@ -16,6 +16,7 @@ mod fairing;
 pub mod geodesic_table;
 pub mod geodesics;
 pub mod inside;
+pub mod neural_sdf;
 mod operators;
 mod param;
 pub mod reference;
@@ -53,6 +54,15 @@ pub const AREAS: &[(&str, AreaFn)] = &[
     ("deformation", deformation::validate),
     ("remeshing", remeshing::validate),
 ];
+
+/// An area whose references are one set of its own rather than per mesh: compares its
+/// quantities from `testdata/reference` (the set's folder is under it).
+pub type SetFn = fn(&mut Ctx, &std::path::Path) -> Result<()>;
+
+/// The areas of [`SetFn`] kind, run after the meshes: (area, set name, function). `--mesh`
+/// selects a set by its name as it selects meshes.
+pub const SET_AREAS: &[(&str, &str, SetFn)] =
+    &[("neural-sdf", neural_sdf::SET, neural_sdf::validate)];
 
 /// One mesh under validation: Meridian's mesh and its references.
 pub struct MeshCase {
@@ -106,10 +116,21 @@ impl Ctx {
         outcome: Result<Outcome, Status>,
         tol: Tol,
     ) {
-        self.seen.insert((mesh.name.clone(), quantity.to_owned()));
+        self.push_named(&mesh.name, quantity, form, outcome, tol);
+    }
+
+    fn push_named(
+        &mut self,
+        mesh: &str,
+        quantity: &str,
+        form: &str,
+        outcome: Result<Outcome, Status>,
+        tol: Tol,
+    ) {
+        self.seen.insert((mesh.to_owned(), quantity.to_owned()));
         let row = match outcome {
             Ok(o) => Row {
-                mesh: mesh.name.clone(),
+                mesh: mesh.to_owned(),
                 quantity: quantity.to_owned(),
                 form: form.to_owned(),
                 status: if tol.accepts(&o) { Status::Pass } else { Status::Fail },
@@ -119,9 +140,27 @@ impl Ctx {
                 tol: Some(tol),
                 note: o.note.unwrap_or_default(),
             },
-            Err(status) => Row::bare(&mesh.name, quantity, status, ""),
+            Err(status) => Row::bare(mesh, quantity, status, ""),
         };
         self.rows.push(row);
+    }
+
+    /// Compares a series of values (e.g. a loss per epoch) with a reference series of a
+    /// reference set that is not a mesh (`set` names it in the mesh column): the relative error
+    /// is pointwise, `max_i |ours_i − ref_i| / |ref_i|`; `note` says what was compared.
+    pub fn compare_series(
+        &mut self,
+        set: &str,
+        quantity: &str,
+        ours: &[f64],
+        reference: &[f64],
+        tol: Tol,
+        note: &str,
+    ) {
+        self.push_named(set, quantity, "series", Ok(compare::pointwise(ours, reference)), tol);
+        if let Some(r) = self.rows.last_mut().filter(|r| r.note.is_empty()) {
+            r.note = note.to_owned();
+        }
     }
 
     /// Records a row whose reference side is derived from the dumps (e.g. a measure applied to
@@ -419,7 +458,10 @@ pub fn run(args: &Args) -> Result<bool> {
         args.meshes.is_empty() || args.meshes.iter().any(|m| name.contains(m.as_str()))
     };
     let mut ctx = Ctx::default();
-    for (name, entry) in manifest.meshes.iter().filter(|(n, _)| wanted(n)) {
+    let area_wanted = |a: &str| args.areas.is_empty() || args.areas.iter().any(|w| w == a);
+    // Only set areas asked for (`--area neural-sdf`): no mesh to load.
+    let any_mesh_area = AREAS.iter().any(|(a, _)| area_wanted(a));
+    for (name, entry) in manifest.meshes.iter().filter(|(n, _)| any_mesh_area && wanted(n)) {
         let (mesh, file) = match load_case(name, &entry.source) {
             Ok(m) => m,
             Err((status, note)) => {
@@ -440,17 +482,20 @@ pub fn run(args: &Args) -> Result<bool> {
         }
         let case =
             MeshCase { name: name.clone(), mesh, file, refs: MeshRefs::load(&root.join(name))? };
-        for (area, validate) in
-            AREAS.iter().filter(|(a, _)| args.areas.is_empty() || args.areas.iter().any(|w| w == a))
-        {
+        for (area, validate) in AREAS.iter().filter(|(a, _)| area_wanted(a)) {
             if let Err(e) = validate(&mut ctx, &case) {
                 ctx.note(name, &format!("({area})"), Status::Error, &format!("{e:#}"));
             }
         }
         ctx.unchecked(&case);
     }
+    for (area, set, validate) in SET_AREAS.iter().filter(|(a, s, _)| area_wanted(a) && wanted(s)) {
+        if let Err(e) = validate(&mut ctx, &root) {
+            ctx.note(set, &format!("({area})"), Status::Error, &format!("{e:#}"));
+        }
+    }
     // Dev meshes on disk that have no references at all.
-    for input in inputs::all()?.into_iter().filter(|i| wanted(&i.name)) {
+    for input in inputs::all()?.into_iter().filter(|i| any_mesh_area && wanted(&i.name)) {
         if !manifest.meshes.contains_key(&input.name) {
             ctx.note(
                 &input.name,
