@@ -192,6 +192,13 @@ pub const CASES: &[Case] = &[
         peers: &[super::spatial::SKIMAGE_MC],
     },
     Case {
+        name: "sdf_epoch",
+        what: "one DeepSDF training epoch, the original configuration: torus.obj + cup.obj, every sample (radius 0.02, 5 jittered copies, as many uniform), 8 × 124, latent 16, batches of 16,384, δ = 0.1, Adam; all cores each side",
+        input: Input::Dev("torus.obj"),
+        ours: Some(super::neural_sdf::epoch),
+        peers: &[super::neural_sdf::TORCH_EPOCH],
+    },
+    Case {
         name: "sdf_grid_128_dense",
         what: "DeepSDF network (8 × 124, latent 16) at every point of a 128³ grid, one code (the cup of a torus + cup model trained 60 epochs in the setup)",
         input: Input::Synthetic("8 × 124 network, 128³ grid"),
@@ -200,7 +207,7 @@ pub const CASES: &[Case] = &[
     },
     Case {
         name: "sdf_grid_128",
-        what: "the same grid coarse to fine (octree down to cells, band 2 × block diagonal): the default extraction's values",
+        what: "the same grid coarse to fine (octree down to cells, band 2 × block diagonal): the default extraction's values (the setup checks that its marching-cubes mesh is the dense grid's, vertex for vertex)",
         input: Input::Synthetic("8 × 124 network, 128³ grid"),
         ours: Some(super::neural_sdf::grid_128),
         peers: &[],

@@ -229,7 +229,7 @@ fn input_label(input: &Path, data: &data::BenchData) -> String {
 
 fn versions(py: &Path) -> String {
     let out = Command::new(py)
-        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian', 'open3d-cpu', 'potpourri3d', 'pygeodesic', 'pymeshlab']))"])
+        .args(["-c", "import importlib.metadata as m; print(', '.join(p + ' ' + m.version(p) for p in ['libigl', 'trimesh', 'numpy', 'scipy', 'robust-laplacian', 'open3d-cpu', 'potpourri3d', 'pygeodesic', 'pymeshlab', 'torch']))"])
         .output();
     out.map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned()).unwrap_or_default()
 }

@@ -1,12 +1,12 @@
 //! Neural-sdf area: DeepSDF training against PyTorch (`xtask/py/refs_neural_sdf.py`, torch on
 //! the CPU). Not a per-mesh area: its reference set is `testdata/reference/neural-sdf/`, the
-//! training samples of a procedural sphere and torus (2,086 samples), the initial model (the
+//! training samples of a procedural sphere and torus (2,016 samples), the initial model (the
 //! original project's 8 × 124 network, latent 16) and torch's losses of the same training from
 //! the same weights, at each clamp δ of [`DELTAS`]: batches of 1,024 in the stored order (no
 //! reshuffle), Adam with the two learning rates.
 //!
 //! Compared: the mean loss of each of the first 10 epochs (the sample-weighted mean of the
-//! epoch's three batch losses, data term plus latent regulariser), value by value, relative to
+//! epoch's two batch losses, data term plus latent regulariser), value by value, relative to
 //! torch's value of that epoch. Both sides compute in `f32`; the bound is the 1e-5.
 //!
 //! [`write_inputs`] makes the inputs (`cargo xtask refs --area neural-sdf` calls it before the
