@@ -44,7 +44,8 @@ pub struct PathParams {
     pub smoothing: usize,
     /// Most extractions the search may spend (400).
     pub budget: usize,
-    /// Grid of each extraction.
+    /// Grid of each extraction (128³: on 64³ the dev cup's wall, 0.03 thick in the normalised
+    /// cube, is under one grid step, and its reconstruction reads genus 22).
     pub extraction: Extraction,
     /// Seed of the directions.
     pub seed: u64,
@@ -59,7 +60,7 @@ impl Default for PathParams {
             bends: vec![0.25, 0.5, 1.0],
             smoothing: 3,
             budget: 400,
-            extraction: Extraction { resolution: 64, ..Extraction::default() },
+            extraction: Extraction::default(),
             seed: 0,
         }
     }
@@ -243,10 +244,18 @@ pub fn keep_genus_path(
     let ta = extract_and_measure(model, za, &params.extraction)?.1;
     let tb = extract_and_measure(model, zb, &params.extraction)?.1;
     if !ta.same_kind(&tb) {
+        let n = params.extraction.resolution;
         return Err(NeuralSdfError::InvalidArgument(format!(
-            "the endpoints differ in topology (genus {:?}, {} components, {} loops vs genus {:?}, \
-             {} components, {} loops): no path can keep it",
-            ta.genus, ta.components, ta.boundary_loops, tb.genus, tb.components, tb.boundary_loops
+            "the endpoints differ in topology on the {n}³ grid (genus {:?}, {} components, {} loops \
+             vs genus {:?}, {} components, {} loops): no path can keep it; a wall thinner than two \
+             grid steps ({:.3}) can break on this grid, so a finer one may see the same topology",
+            ta.genus,
+            ta.components,
+            ta.boundary_loops,
+            tb.genus,
+            tb.components,
+            tb.boundary_loops,
+            2.0 * 2.0 / (n.max(2) - 1) as f64
         )));
     }
     let mut search =

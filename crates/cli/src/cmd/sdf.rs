@@ -125,8 +125,9 @@ struct InterpolateArgs {
     /// Steps, ends included.
     #[arg(long, default_value_t = 11)]
     steps: usize,
-    /// Grid points per axis.
-    #[arg(long, default_value_t = 64)]
+    /// Grid points per axis (128, as `sdf mesh`: on 64³ the dev cup's wall, 0.03 thick in the
+    /// normalised cube, is under one grid step and its reconstruction reads genus 22).
+    #[arg(long, default_value_t = 128)]
     res: usize,
     /// Output folder: `step-NN.obj`, `genus.txt`, `genus.json`.
     #[arg(long)]
@@ -146,8 +147,9 @@ struct PathArgs {
     /// Keep the genus (and components, boundary loops) at every sampled step: the only mode.
     #[arg(long)]
     keep_genus: bool,
-    /// Grid points per axis of each test.
-    #[arg(long, default_value_t = 64)]
+    /// Grid points per axis of each test (128: a coarser grid can break thin walls, and the
+    /// endpoints then differ in topology).
+    #[arg(long, default_value_t = 128)]
     res: usize,
     /// Interior steps tested per segment.
     #[arg(long, default_value_t = 4)]
