@@ -8,7 +8,12 @@ import time
 def main(cases, argv):
     name, path, runs = argv[0], argv[1], int(argv[2])
     timed = cases[name](path)
-    timed()  # warm-up: page cache, lazy imports
+    if getattr(timed, "single", False):
+        # A case of minutes per run (marked `run.single = True`): timed once, no warm-up,
+        # whatever --runs says (the record's `times` then holds one value).
+        runs = 1
+    else:
+        timed()  # warm-up: page cache, lazy imports
     times = []
     for _ in range(runs):
         t0 = time.perf_counter()

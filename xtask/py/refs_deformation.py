@@ -57,7 +57,7 @@ END_FRACTION = 0.04
 BEND_ANGLE = 0.5
 
 
-def handles_and_targets(V):
+def handles_and_targets(V, angle=BEND_ANGLE):
     lo, hi = V.min(axis=0), V.max(axis=0)
     ext = hi - lo
     a = int(np.argmax(ext))
@@ -70,7 +70,7 @@ def handles_and_targets(V):
     w = np.zeros(3)
     w[p] = 1.0
     k = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-    R = np.eye(3) + np.sin(BEND_ANGLE) * k + (1 - np.cos(BEND_ANGLE)) * (k @ k)
+    R = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
     c = V[high].mean(axis=0)
     shift = np.zeros(3)
     shift[(a + 2) % 3] = 0.2 * ext[a]
