@@ -57,6 +57,25 @@
 //! re-measuring in wall time. Also no gain from the mixing
 //! (all nine procedural rows): `β = 2` then 1 or 1.5 after 4 or 6 Anderson steps (13-22), then 3
 //! (13-19), `β = 3` throughout (12-20; `β = 2`: 13-19).
+//!
+//! Measured 2026-12-25, L-BFGS on the energy (Liu, Bouaziz & Kavan 2017; now
+//! `Acceleration::Lbfgs`, `ARAP_LBFGS=6` here): the gradient is `H (u − G(u))` with
+//! `H = 2·mult·(−L)` (the residual of the iteration's one back-substitution; it equals the direct
+//! `2·mult·((−L)u − rhs(R))` to 1e-14), the initial inverse Hessian `γ H⁻¹` costs no solve in
+//! the two-loop recursion (`H⁻¹ Δg = Δ(u − G(u))`), and an iteration is still one
+//! back-substitution, one local step at the trial point and one more per Armijo halving (at most
+//! 2, then the plain image). Reached at (spokes and rims; disk, capsule, bar): `γ = 1` 16, 18,
+//! 19; the usual scaling `sᵀy / yᵀH⁻¹y` 13, 14, 15; `γ = 1.5` 12, 14, 13; `γ = 2` 12, 11, 13
+//! (the default; spokes 11, 11, 12; elements 10, 7, 46: on the bar it stalls); 2.5: 11, 13, 14;
+//! 3: 12, 14, 13; 4: 13, 13, 14. Windows 6, 12, 25: the same counts (±1). Ten iterations close
+//! 99-100% of the gap between 10 and 50 plain iterations, but the last percent still takes 1-3
+//! more. Real meshes (spokes and rims, the validation handles): camel head 11 (94% at 10;
+//! Anderson 14), armadillo 15 (73%; Anderson 15), and two unseen ones, `cow.obj` (closed) 11
+//! and `beetle.off` 11. L-BFGS therefore saves 1-3 iterations against Anderson where it saves
+//! any and still misses the 10 everywhere but the disk with the elements energy. A secant extrapolation along the direction from the slope
+//! at the accepted point (its gradient needs a right-hand side and a product, no solve; one more
+//! local step): 11, 11, 13. Not tried (time box): several local steps per solve, Anderson over
+//! rotations and positions jointly.
 
 // A measurement tool: its table is its output.
 #![allow(clippy::print_stdout)]
@@ -71,11 +90,16 @@ use meridian_mesh_core::TriMesh;
 fn row(name: &str, m: &TriMesh, fraction: f64, angle: f64, energy: ArapEnergy) {
     let (handles, targets) = end_handles(m, fraction, angle);
     let t0 = Instant::now();
-    // `ANDERSON_WINDOW` overrides the default window (for tuning).
+    // `ANDERSON_WINDOW` overrides the default window (for tuning); `ARAP_LBFGS=m` measures
+    // L-BFGS with `m` pairs instead.
     let acceleration = std::env::var("ANDERSON_WINDOW")
         .ok()
         .and_then(|w| w.parse().ok())
         .map_or_else(Acceleration::default, Acceleration::Anderson);
+    let acceleration = std::env::var("ARAP_LBFGS")
+        .ok()
+        .and_then(|w| w.parse().ok())
+        .map_or(acceleration, Acceleration::Lbfgs);
     match anderson_target(m, &handles, &targets, energy, acceleration) {
         Ok(r) => {
             if std::env::var("ANDERSON_TRACE").is_ok() {

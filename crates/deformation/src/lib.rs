@@ -22,8 +22,9 @@
 //! bent bar) are in the `testing` module behind the `testing` feature; they are not part of the
 //! library API.
 //!
-//! Issue 20's Anderson target (50 plain iterations' energy within 10) is not met yet (see
-//! `examples/anderson_target.rs`).
+//! Issue 20's Anderson target (50 plain iterations' energy within 10) is not met yet, by
+//! Anderson (13-16 iterations) nor by the L-BFGS mode ([`Acceleration::Lbfgs`], 11-13); see
+//! `examples/anderson_target.rs`.
 //!
 //! ```
 //! use meridian_deformation::{ArapParams, ArapSolver, KHarmonic, KHarmonicParams};

@@ -12,9 +12,12 @@
 //! one local-global iteration as a fixed-point map `G` on the positions and extrapolates from
 //! the last [`Acceleration::Anderson`] window of iterates, over-relaxed (mixing 2, see
 //! `MIXING`); the safeguard keeps the plain image whenever the extrapolated point would not lower
-//! the energy, so the energy never rises.
+//! the energy, so the energy never rises. [`Acceleration::Lbfgs`] is the alternative: L-BFGS on
+//! the energy with the global system as the initial Hessian (`lbfgs.rs`), also one solve per
+//! iteration.
 
 mod anderson;
+mod lbfgs;
 mod terms;
 
 use faer::Mat;
@@ -49,6 +52,13 @@ pub enum Acceleration {
     None,
     /// Anderson acceleration with this many previous iterates (Peng et al. use 5 to 10).
     Anderson(usize),
+    /// L-BFGS on the energy with this many curvature pairs, the global system (scaled by ½)
+    /// as the initial Hessian and a backtracking (Armijo) line search (Liu, Bouaziz & Kavan
+    /// 2017); the safeguard is the same plain image. One back-substitution per iteration, as
+    /// the other modes. Fewer iterations than Anderson with the spokes and spokes-and-rims
+    /// energies (the energy of 50 plain iterations in 11-13 instead of 13-16 on
+    /// `testing::anderson_cases`); with the elements energy it can stall (the bar: 46).
+    Lbfgs(usize),
 }
 
 impl Default for Acceleration {
@@ -176,6 +186,8 @@ pub struct ArapSolver {
     fixed: FixedSet,
     terms: Terms,
     solver: FixedSystem,
+    /// `−L`, for the energy's gradient (L-BFGS).
+    laplacian: meridian_operators::SparseMatrix,
 }
 
 impl std::fmt::Debug for ArapSolver {
@@ -206,7 +218,7 @@ impl ArapSolver {
                 ),
             });
         }
-        if params.acceleration == Acceleration::Anderson(0) {
+        if matches!(params.acceleration, Acceleration::Anderson(0) | Acceleration::Lbfgs(0)) {
             return Err(DeformError::InvalidParameter {
                 name: "acceleration",
                 reason: "the Anderson window must be at least 1 (or turn acceleration off)".into(),
@@ -217,13 +229,20 @@ impl ArapSolver {
         // The terms do not need the factorisation: build them while it runs.
         let (terms, solver) = rayon::join(
             || Terms::new(mesh, params.energy, &cot),
-            || -> Result<FixedSystem> {
+            || -> Result<(FixedSystem, meridian_operators::SparseMatrix)> {
                 let l = negated(&cotan_laplacian_from_corners(mesh, &cot)?);
-                Ok(FixedSystem::new(&l, &fixed.known)?)
+                Ok((FixedSystem::new(&l, &fixed.known)?, l))
             },
         );
-        let solver = solver?;
-        Ok(Self { params: *params, rest: mesh.positions().to_vec(), fixed, terms, solver })
+        let (solver, laplacian) = solver?;
+        Ok(Self {
+            params: *params,
+            rest: mesh.positions().to_vec(),
+            fixed,
+            terms,
+            solver,
+            laplacian,
+        })
     }
 
     /// The handle vertices, in the order targets are given.
@@ -288,6 +307,7 @@ impl ArapSolver {
         let (positions, converged) = match self.params.acceleration {
             Acceleration::None => run.plain(&start)?,
             Acceleration::Anderson(m) => run.anderson(&start, m)?,
+            Acceleration::Lbfgs(m) => run.lbfgs(&start, m)?,
         };
         Ok(ArapResult {
             positions,
@@ -315,6 +335,16 @@ impl ArapSolver {
         }
         Ok(out)
     }
+}
+
+/// Positions as one vector `x0 y0 z0 x1 …` (the accelerations' vectors).
+fn flat(p: &[Point3<f64>]) -> Vec<f64> {
+    p.iter().flat_map(|q| [q.x, q.y, q.z]).collect()
+}
+
+/// The inverse of [`flat`].
+fn unflat(x: &[f64]) -> Vec<Point3<f64>> {
+    x.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])).collect()
 }
 
 /// One call of `deform`: the iteration state shared by the plain and accelerated loops.
@@ -367,8 +397,6 @@ impl Run<'_> {
         initial: &[Point3<f64>],
         window: usize,
     ) -> Result<(Vec<Point3<f64>>, bool)> {
-        let flat = |p: &[Point3<f64>]| p.iter().flat_map(|q| [q.x, q.y, q.z]).collect::<Vec<f64>>();
-        let unflat = |x: &[f64]| x.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
         let terms = &self.solver.terms;
         let mut u = initial.to_vec();
         let (mut rot, _) = terms.local(&u)?;
@@ -403,6 +431,76 @@ impl Run<'_> {
         Ok((u, false))
     }
 }
+
+impl Run<'_> {
+    fn lbfgs(
+        &mut self,
+        initial: &[Point3<f64>],
+        window: usize,
+    ) -> Result<(Vec<Point3<f64>>, bool)> {
+        let solver = self.solver;
+        let terms = &solver.terms;
+        let scale = 2.0 * terms.multiplicity();
+        let known = &solver.fixed.known;
+        let y = self.y.clone();
+        let on_targets = |u: &[Point3<f64>]| {
+            known.iter().enumerate().all(|(r, &v)| (0..3).all(|c| u[v as usize][c] == y[(r, c)]))
+        };
+        let mut u = initial.to_vec();
+        let (mut rot, mut energy) = terms.local(&u)?;
+        let mut hist = lbfgs::Lbfgs::new(window);
+        for it in 1..=self.params().max_iterations {
+            let image = solver.global(&rot, &y, it)?;
+            let mut next = None;
+            // Off the targets (an unsnapped start) the plain step puts the handles on them.
+            if on_targets(&u) {
+                let x = flat(&u);
+                let p: Vec<f64> = x.iter().zip(flat(&image)).map(|(a, b)| a - b).collect();
+                let g = lbfgs::sym_product(&solver.laplacian, &p, scale, known);
+                let d = hist.direction(&x, &g, &p);
+                let slope: f64 = g.iter().zip(&d).map(|(a, b)| a * b).sum();
+                let mut step = 1.0;
+                for _ in 0..=BACKTRACKS {
+                    if !(slope < 0.0) {
+                        break;
+                    }
+                    let cand: Vec<Point3<f64>> =
+                        unflat(&x.iter().zip(&d).map(|(a, b)| a + step * b).collect::<Vec<_>>());
+                    let (r, e) = terms.local(&cand)?;
+                    if e.is_finite() && e <= energy + ARMIJO * step * slope {
+                        next = Some((cand, r, e));
+                        break;
+                    }
+                    step *= 0.5;
+                }
+            }
+            match next {
+                Some(n) => {
+                    self.accelerated += 1;
+                    (u, rot, energy) = n;
+                }
+                None => {
+                    if it > 1 {
+                        self.rejected += 1;
+                    }
+                    let (r, e) = terms.local(&image)?;
+                    (u, rot, energy) = (image, r, e);
+                }
+            }
+            if self.record(energy)? {
+                return Ok((u, true));
+            }
+        }
+        Ok((u, false))
+    }
+}
+
+/// The sufficient decrease of the L-BFGS line search.
+const ARMIJO: f64 = 1e-4;
+
+/// Halvings of the L-BFGS step before the plain image is taken instead (0 gives the same
+/// counts on the Anderson cases but for the bar with the elements energy).
+const BACKTRACKS: usize = 2;
 
 #[cfg(test)]
 mod tests;

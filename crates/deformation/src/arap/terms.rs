@@ -88,7 +88,7 @@ impl Terms {
     }
 
     /// Owners per face edge.
-    fn multiplicity(&self) -> f64 {
+    pub fn multiplicity(&self) -> f64 {
         match self.energy {
             ArapEnergy::Spokes => 2.0,
             ArapEnergy::SpokesAndRims => 3.0,

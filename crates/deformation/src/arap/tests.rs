@@ -26,22 +26,26 @@ fn rotations(n: usize) -> Vec<Matrix3<f64>> {
         .collect()
 }
 
+/// A solver on the noisy sphere for `handles`, each target offset by (0.1, 0.2, −0.1), and the
+/// fixed values of the global step.
+fn sphere_problem(handles: &[u32], energy: ArapEnergy) -> (ArapSolver, Vec<Point3<f64>>, Mat<f64>) {
+    let m = noisy_sphere();
+    let s = ArapSolver::new(&m, handles, &ArapParams { energy, ..ArapParams::plain(1) }).unwrap();
+    let targets: Vec<_> =
+        handles.iter().map(|&v| m.positions()[v as usize] + Vector3::new(0.1, 0.2, -0.1)).collect();
+    let y = s.fixed.values(&s.rest, &targets, false).unwrap();
+    (s, targets, y)
+}
+
 /// The global step is the exact minimiser of the energy for fixed rotations: the central
 /// finite-difference gradient of `E_R` at the solved positions vanishes on every free vertex
 /// and coordinate, for each energy (this ties the right-hand side to the energy's definition).
 #[test]
 fn global_step_zeroes_the_energy_gradient() {
-    let m = noisy_sphere();
     let handles = [0u32, 7, 40];
     for energy in ENERGIES {
-        let s =
-            ArapSolver::new(&m, &handles, &ArapParams { energy, ..ArapParams::plain(1) }).unwrap();
+        let (s, _, y) = sphere_problem(&handles, energy);
         let rot = rotations(s.terms.n_rotations());
-        let targets: Vec<_> = handles
-            .iter()
-            .map(|&v| m.positions()[v as usize] + Vector3::new(0.1, 0.2, -0.1))
-            .collect();
-        let y = s.fixed.values(&s.rest, &targets, false).unwrap();
         let u = s.global(&rot, &y, 1).unwrap();
         let e0 = s.terms.energy_with(&u, &rot);
         let h = 1e-5;
@@ -249,10 +253,81 @@ fn anderson_reaches_50_plain_iterations() {
     }
 }
 
+/// The L-BFGS gradient `H (u − G(u))`, `H = 2·mult·(−L)` on the free rows, is the energy's
+/// gradient (rotations at their best): its product with a direction equals the central
+/// difference of the energy along it, for each energy.
+#[test]
+fn lbfgs_gradient_is_the_energy_gradient() {
+    let m = noisy_sphere();
+    let handles = [0u32, 7, 40];
+    for energy in ENERGIES {
+        let (s, targets, y) = sphere_problem(&handles, energy);
+        // A point off the rest shape with the handles on their targets.
+        let mut u: Vec<Point3<f64>> = m
+            .positions()
+            .iter()
+            .enumerate()
+            .map(|(i, p)| p + 0.05 * Vector3::new((i as f64).sin(), (i as f64 * 0.3).cos(), 0.2))
+            .collect();
+        for (&v, t) in handles.iter().zip(&targets) {
+            u[v as usize] = *t;
+        }
+        let (rot, _) = s.terms.local(&u).unwrap();
+        let image = s.global(&rot, &y, 1).unwrap();
+        let p: Vec<f64> =
+            u.iter().zip(&image).flat_map(|(a, b)| [a.x - b.x, a.y - b.y, a.z - b.z]).collect();
+        let g = lbfgs::sym_product(&s.laplacian, &p, 2.0 * s.terms.multiplicity(), &handles);
+        let mut d: Vec<Vector3<f64>> = (0..u.len())
+            .map(|i| Vector3::new((i as f64 * 0.7).cos(), (i as f64 * 1.1).sin(), 0.5))
+            .collect();
+        for &v in &handles {
+            d[v as usize] = Vector3::zeros();
+        }
+        let slope: f64 = d
+            .iter()
+            .enumerate()
+            .map(|(i, di)| di.dot(&Vector3::new(g[3 * i], g[3 * i + 1], g[3 * i + 2])))
+            .sum();
+        let h = 1e-6;
+        let at = |t: f64| {
+            let w: Vec<Point3<f64>> = u.iter().zip(&d).map(|(a, b)| a + t * b).collect();
+            s.terms.energy(&w).unwrap()
+        };
+        let fd = (at(h) - at(-h)) / (2.0 * h);
+        assert!((fd - slope).abs() <= 1e-5 * slope.abs().max(1.0), "{energy:?}: {fd} vs {slope}");
+    }
+}
+
+/// L-BFGS (`Acceleration::Lbfgs`) on the Anderson cases with the spokes and spokes-and-rims
+/// energies: the energy never rises and reaches that of 50 plain iterations within 13
+/// iterations (measured: spokes and rims 12 disk, 11 capsule, 13 bar; spokes 11, 11, 12). Not
+/// the issue's 10 either. With the elements energy it is not bounded here: the bar then needs 46.
+#[test]
+fn lbfgs_reaches_50_plain_iterations() {
+    for (name, m) in crate::testing::anderson_cases().unwrap() {
+        let (handles, targets) = bend(&m);
+        for energy in [ArapEnergy::SpokesAndRims, ArapEnergy::Spokes] {
+            let r = crate::testing::anderson_target(
+                &m,
+                &handles,
+                &targets,
+                energy,
+                Acceleration::Lbfgs(DEFAULT_WINDOW),
+            )
+            .unwrap();
+            let a = &r.accelerated;
+            let rise = a.windows(2).map(|w| (w[1] - w[0]) / w[0]).fold(f64::MIN, f64::max);
+            assert!(rise <= 1e-12, "{name} {energy:?}: the energy rose by {rise:e} (relative)");
+            let at = r.reached_at.unwrap_or(usize::MAX);
+            assert!(at <= 13, "{name} {energy:?}: plain 50 {:.6e} reached at {at}", r.plain_50);
+        }
+    }
+}
+
 /// The issue's target as stated: the energy of 50 plain iterations within 10 accelerated ones.
 /// NOT met (hence ignored; run with `--ignored` to see the gap): with the default energy the
 /// accelerated run needs 13-16 iterations on these meshes, 14 on the camel head and 15 on the
-/// armadillo (`examples/anderson_target.rs`).
+/// armadillo (`examples/anderson_target.rs`); L-BFGS (`Acceleration::Lbfgs`) needs 11-13.
 #[test]
 #[ignore = "issue 20's target is not met yet: 13-19 iterations needed, see the doc comment"]
 fn issue_target_is_met() {
