@@ -71,7 +71,10 @@
 //! 99-100% of the gap between 10 and 50 plain iterations, but the last percent still takes 1-3
 //! more. Real meshes (spokes and rims, the validation handles): camel head 11 (94% at 10;
 //! Anderson 14), armadillo 15 (73%; Anderson 15), and two unseen ones, `cow.obj` (closed) 11
-//! and `beetle.off` 11. L-BFGS therefore saves 1-3 iterations against Anderson where it saves
+//! (Anderson 14) and `beetle.off` (with boundary) 11 (Anderson 12). In wall time the two
+//! modes' iterations cost about the same (one solve and one local step each; L-BFGS's two-loop
+//! recursion against Anderson's Gram matrix); a time-to-target comparison at load 8-10 was
+//! within the noise and is not recorded. L-BFGS therefore saves 1-3 iterations against Anderson where it saves
 //! any and still misses the 10 everywhere but the disk with the elements energy. A secant extrapolation along the direction from the slope
 //! at the accepted point (its gradient needs a right-hand side and a product, no solve; one more
 //! local step): 11, 11, 13. Not tried (time box): several local steps per solve, Anderson over
