@@ -74,7 +74,13 @@
 //! (Anderson 14) and `beetle.off` (with boundary) 11 (Anderson 12). In wall time the two
 //! modes' iterations cost about the same (one solve and one local step each; L-BFGS's two-loop
 //! recursion against Anderson's Gram matrix); a time-to-target comparison at load 8-10 was
-//! within the noise and is not recorded. L-BFGS therefore saves 1-3 iterations against Anderson where it saves
+//! within the noise and is not recorded.
+//!
+//! Both modes without snapping the handles (`snap_handles: false` in the accelerated run only,
+//! measured through a temporary switch in `testing::anderson_target`; the plain runs as
+//! always): Anderson 11, 14, 14 (disk, capsule, bar), camel head 12, armadillo 13, cow 12,
+//! beetle 12 (elements on the bar: > 50); L-BFGS 11, 13, 12, 11, 11, 10, 10 (elements on the
+//! bar: 46). The closest any variant has come, and still not 10 on the procedural cases. L-BFGS therefore saves 1-3 iterations against Anderson where it saves
 //! any and still misses the 10 everywhere but the disk with the elements energy. A secant extrapolation along the direction from the slope
 //! at the accepted point (its gradient needs a right-hand side and a product, no solve; one more
 //! local step): 11, 11, 13. Not tried (time box): several local steps per solve, Anderson over
