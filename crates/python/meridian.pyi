@@ -105,7 +105,7 @@ class ARAP:
         energy: str = "spokes_and_rims",
         max_iter: int = 100,
         tolerance: float = 1e-6,
-        acceleration: bool = True,
+        acceleration: Union[bool, str, None] = True,
     ) -> None: ...
     @overload
     def solve(self, bc: ArrayLike, initial_guess: Optional[ArrayLike] = None) -> F64: ...

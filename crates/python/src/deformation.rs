@@ -21,9 +21,12 @@ use crate::errors::to_py;
 /// (best rotations) and global (one back-substitution) steps from the rest shape, or from
 /// `initial_guess`. `energy`: `"spokes"`, `"spokes_and_rims"` (libigl's default for surfaces)
 /// or `"elements"` (per face). Iterations stop when the relative energy change is below
-/// `tolerance` or after `max_iter`; with `acceleration` (default) Anderson mixing (Peng et al.
-/// 2018) is used, falling back to the plain step whenever the energy would rise. For libigl's
-/// exact behaviour (10 plain iterations) pass `max_iter=10, tolerance=0, acceleration=False`.
+/// `tolerance` or after `max_iter`. `acceleration`: `True` or `"anderson"` (default: Anderson
+/// mixing, Peng et al. 2018), `"lbfgs"` (L-BFGS preconditioned by the global system, Liu et
+/// al. 2017: fewer iterations with the spokes energies, may stall with `"elements"`) or
+/// `False` (plain iterations); the accelerated modes fall back to the plain step whenever the
+/// energy would rise. For libigl's exact behaviour (10 plain iterations) pass
+/// `max_iter=10, tolerance=0, acceleration=False`.
 ///
 /// >>> arap = meridian.ARAP(V, F, b)
 /// >>> U = arap.solve(bc)
@@ -34,10 +37,29 @@ pub struct Arap {
     n: usize,
 }
 
+/// `True`/`"anderson"`/None (the default), `"lbfgs"`, or `False`/`"none"`.
+fn acceleration_mode(a: Option<&Bound<'_, PyAny>>) -> PyResult<Acceleration> {
+    let Some(a) = a.filter(|a| !a.is_none()) else {
+        return Ok(Acceleration::default());
+    };
+    if let Ok(b) = a.extract::<bool>() {
+        return Ok(if b { Acceleration::default() } else { Acceleration::None });
+    }
+    match a.extract::<String>().as_deref() {
+        Ok("anderson") => Ok(Acceleration::default()),
+        Ok("lbfgs") => Ok(Acceleration::Lbfgs(meridian_deformation::arap::DEFAULT_WINDOW)),
+        Ok("none") => Ok(Acceleration::None),
+        _ => Err(PyValueError::new_err(format!(
+            "acceleration: expected True, False, \"anderson\" or \"lbfgs\", got {}",
+            a.repr()?
+        ))),
+    }
+}
+
 #[pymethods]
 impl Arap {
     #[new]
-    #[pyo3(signature = (v, f, b, energy = "spokes_and_rims", max_iter = 100, tolerance = 1e-6, acceleration = true))]
+    #[pyo3(signature = (v, f, b, energy = "spokes_and_rims", max_iter = 100, tolerance = 1e-6, acceleration = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -47,7 +69,7 @@ impl Arap {
         energy: &str,
         max_iter: usize,
         tolerance: f64,
-        acceleration: bool,
+        acceleration: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let energy = match energy {
             "spokes" => ArapEnergy::Spokes,
@@ -63,7 +85,7 @@ impl Arap {
             energy,
             max_iterations: max_iter,
             tolerance,
-            acceleration: if acceleration { Acceleration::default() } else { Acceleration::None },
+            acceleration: acceleration_mode(acceleration)?,
             ..Default::default()
         };
         let mesh = convert::mesh(v, f)?;

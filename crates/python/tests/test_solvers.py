@@ -100,6 +100,11 @@ def test_arap_matches_libigl_after_ten_plain_iterations(camel):
     u2, e2 = meridian.ARAP(v, f, b).solve(targets, return_energies=True)
     assert e2[-1] < energies[-1]
     assert np.abs(u2[b] - targets).max() == 0.0
+    # L-BFGS also ends below the 10 plain iterations; an unknown mode is refused.
+    u3, e3 = meridian.ARAP(v, f, b, acceleration="lbfgs").solve(targets, return_energies=True)
+    assert e3[-1] < energies[-1] and np.abs(u3[b] - targets).max() == 0.0
+    with pytest.raises(ValueError, match="acceleration"):
+        meridian.ARAP(v, f, b, acceleration="newton")
 
 
 def test_fair_and_smooth():

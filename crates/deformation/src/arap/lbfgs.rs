@@ -47,7 +47,7 @@ struct Pair {
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.par_iter().zip(b).map(|(x, y)| x * y).sum()
+    meridian_mesh_core::par::dot_in_order(a, b)
 }
 
 impl Lbfgs {
