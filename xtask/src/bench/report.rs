@@ -46,6 +46,27 @@ fn rss(m: &Outcome) -> String {
     }
 }
 
+/// Every peer package once, with its version (`name a / b` when records measured several):
+/// records carry `name version, name version, ...` lists that mostly repeat one another.
+fn peer_versions(records: &[Record]) -> String {
+    let mut packages: std::collections::BTreeMap<&str, std::collections::BTreeSet<&str>> =
+        std::collections::BTreeMap::new();
+    for r in records {
+        for item in r.peer_versions.split(',').map(str::trim).filter(|i| !i.is_empty()) {
+            let (name, version) = item.rsplit_once(' ').unwrap_or((item, ""));
+            packages.entry(name).or_default().insert(version);
+        }
+    }
+    let list: Vec<String> = packages
+        .iter()
+        .map(|(name, versions)| {
+            let v: Vec<&str> = versions.iter().copied().filter(|v| !v.is_empty()).collect();
+            if v.is_empty() { (*name).to_string() } else { format!("{name} {}", v.join(" / ")) }
+        })
+        .collect();
+    list.join(", ")
+}
+
 /// The whole report, one row per (case, peer) of the stored records.
 pub fn markdown(records: &[Record]) -> String {
     let mut s = String::new();
@@ -59,10 +80,7 @@ pub fn markdown(records: &[Record]) -> String {
     machines.sort_unstable();
     machines.dedup();
     let _ = writeln!(s, "- Machine: {}", machines.join("; "));
-    let mut versions: Vec<&str> = records.iter().map(|r| r.peer_versions.as_str()).collect();
-    versions.sort_unstable();
-    versions.dedup();
-    let _ = writeln!(s, "- Peers: {}", versions.join("; "));
+    let _ = writeln!(s, "- Peers: {}", peer_versions(records));
     let _ = writeln!(
         s,
         "- Method: each side of each case runs in its own process: one warm-up, then the median of the \
